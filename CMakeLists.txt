@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.22)
+project(stiffrt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(STIFFRT_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
+option(STIFFRT_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(STIFFRT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(STIFFRT_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(STIFFRT_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(STIFFRT_SANITIZE)
+  add_compile_options(-fsanitize=${STIFFRT_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${STIFFRT_SANITIZE})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+# One target per folder. A folder joins the build once it has a CMakeLists.txt,
+# so areas can land one at a time.
+foreach(area core drivers sim_bus firmware_rt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+if(STIFFRT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Shared test helpers: the heap-allocation counter used by every "the 1 kHz
+# path does not allocate" test.
+add_library(stiffrt_test_support STATIC support/alloc_counter.cpp)
+target_include_directories(stiffrt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(stiffrt_test_support PUBLIC GTest::gtest)
+
+add_executable(test_support support/alloc_counter_test.cpp)
+target_link_libraries(test_support PRIVATE stiffrt_test_support GTest::gtest_main)
+gtest_discover_tests(test_support)
+
+# One folder of tests per area; each joins once it exists.
+foreach(area core drivers sim_bus firmware_rt replay)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+endforeach()
+
+if(STIFFRT_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
