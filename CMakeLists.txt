@@ -23,6 +23,7 @@ if(STIFFRT_SANITIZE)
   add_link_options(-fsanitize=${STIFFRT_SANITIZE})
 endif()
 
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
