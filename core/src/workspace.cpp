@@ -7,6 +7,8 @@ Workspace::Workspace(const RobotModel& model) : n(model.dof()), m(model.task_dim
   for (auto& X : X_W_link) X.setIdentity();
   for (auto& a : axis_W) a.setZero();
   for (auto& p : p_W_joint) p.setZero();
+  for (auto& v : Jv_W) v.setZero();
+  for (auto& v : Jw_W) v.setZero();
   x = TaskVector::Zero(pos_dim);
   J = TaskJacobian::Zero(m, n);
   dJtf_dq = JointMatrix::Zero(n, n);
@@ -14,11 +16,13 @@ Workspace::Workspace(const RobotModel& model) : n(model.dof()), m(model.task_dim
   g = JointVector::Zero(n);
   c = JointVector::Zero(n);
   tau = JointVector::Zero(n);
-  for (auto& v : scratch_v) v.setZero();
-  for (auto& v : scratch_a) v.setZero();
-  for (auto& v : scratch_f) v.setZero();
-  for (auto& v : scratch_I) v.setZero();
-  for (auto& v : scratch_S) v.setZero();
+  for (auto& v : com_W) v.setZero();
+  for (auto& I : inertia_W) I.setZero();
+  composite_mass_kg.fill(0.0);
+  for (auto& v : composite_com_W) v.setZero();
+  for (auto& I : composite_inertia_W) I.setZero();
+  for (auto& v : rnea_force_W) v.setZero();
+  for (auto& v : rnea_moment_W) v.setZero();
 }
 
 }  // namespace stiffrt::core

@@ -2,7 +2,8 @@
 // Every temporary of the per-tick model computations (pinocchio's Data,
 // MuJoCo's mjData). Sized once from a RobotModel; the functions in
 // kinematics.hpp and dynamics.hpp write into it and never allocate.
-// Each field says its size and which function fills it.
+// Each field says its size and which function fills it. All vectors are in
+// the world frame W unless the name says otherwise.
 #include <array>
 
 #include "stiffrt/core/robot_model.hpp"
@@ -25,6 +26,11 @@ struct Workspace {
   Eigen::Isometry3d X_W_tool = Eigen::Isometry3d::Identity();
   // forward_kinematics: task position coordinates (planar: 2, else 3).
   TaskVector x;
+  // forward_kinematics: column k of the full 6-D geometric Jacobian of the
+  // tool point, whatever the task space: linear part Jv (tool point velocity
+  // per unit q̇_k) and angular part Jw (zero for a prismatic joint).
+  std::array<Eigen::Vector3d, kMaxDof> Jv_W{};
+  std::array<Eigen::Vector3d, kMaxDof> Jw_W{};
 
   // task_jacobian: m x n geometric Jacobian, world frame ([v; ω] for 6-D).
   TaskJacobian J;
@@ -39,13 +45,22 @@ struct Workspace {
   // inverse_dynamics: n, M q̈ + C q̇ + g.
   JointVector tau;
 
-  // Scratch for the recursive algorithms (spatial velocities, accelerations,
-  // forces, composite inertias), one per link. Owned by dynamics.cpp.
-  std::array<Eigen::Matrix<double, 6, 1>, kMaxDof> scratch_v{};
-  std::array<Eigen::Matrix<double, 6, 1>, kMaxDof> scratch_a{};
-  std::array<Eigen::Matrix<double, 6, 1>, kMaxDof> scratch_f{};
-  std::array<Eigen::Matrix<double, 6, 6>, kMaxDof> scratch_I{};
-  std::array<Eigen::Matrix<double, 6, 1>, kMaxDof> scratch_S{};
+  // mass_matrix, coriolis_torque, inverse_dynamics: per link k (moved by
+  // joint k), its centre of mass and its inertia about that COM, world axes.
+  std::array<Eigen::Vector3d, kMaxDof> com_W{};
+  std::array<Eigen::Matrix3d, kMaxDof> inertia_W{};
+  // mass_matrix, gravity_torque: composite body k = links k..n-1 (everything
+  // joint k moves): mass, centre of mass, inertia about that COM (world axes;
+  // gravity_torque leaves the inertia alone).
+  std::array<double, kMaxDof> composite_mass_kg{};
+  std::array<Eigen::Vector3d, kMaxDof> composite_com_W{};
+  std::array<Eigen::Matrix3d, kMaxDof> composite_inertia_W{};
+
+  // Scratch of the recursive Newton–Euler pass (coriolis_torque,
+  // inverse_dynamics), per link: the force and the moment about the COM that
+  // the link's motion needs.
+  std::array<Eigen::Vector3d, kMaxDof> rnea_force_W{};
+  std::array<Eigen::Vector3d, kMaxDof> rnea_moment_W{};
 };
 
 }  // namespace stiffrt::core
