@@ -35,6 +35,31 @@ std::string link_label(const RobotModel& m, int i) {
   return os.str();
 }
 
+std::string str(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
+  return os.str();
+}
+
+std::string str(const Eigen::Matrix3d& M) {
+  std::ostringstream os;
+  os << "[";
+  for (int r = 0; r < 3; ++r) {
+    os << (r ? "; " : "") << M(r, 0) << ", " << M(r, 1) << ", " << M(r, 2);
+  }
+  os << "]";
+  return os.str();
+}
+
+// A rigid transform: finite, with an orthonormal right-handed rotation.
+void check_frame(const RobotModel& m, const std::string& element, const Eigen::Isometry3d& X) {
+  if (!X.matrix().allFinite()) fail(m, element, "is not finite");
+  const Eigen::Matrix3d R = X.linear();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 || R.determinant() < 0.0) {
+    fail(m, element, "rotation " + str(R) + " is not a proper rotation matrix");
+  }
+}
+
 }  // namespace
 
 void RobotModel::validate() const {
@@ -47,16 +72,16 @@ void RobotModel::validate() const {
                              " joints; expected one per joint");
   }
   if (task == TaskSpace::kPlanarXY && n < 2) fail(*this, "task", "planar_xy needs at least 2 joints");
-  if (!gravity_W.allFinite()) fail(*this, "gravity", "is not finite");
+  if (!gravity_W.allFinite()) fail(*this, "gravity", str(gravity_W) + " is not finite");
+  check_frame(*this, "base frame", X_W_base);
+  check_frame(*this, "tool frame", X_last_tool);
   for (int i = 0; i < n; ++i) {
     const Joint& j = joints[i];
     const std::string label = joint_label(*this, i);
     if (!j.axis.allFinite() || std::abs(j.axis.norm() - 1.0) > 1e-9) {
-      std::ostringstream os;
-      os << "axis (" << j.axis.transpose() << ") is not a unit vector";
-      fail(*this, label, os.str());
+      fail(*this, label, "axis " + str(j.axis) + " is not a unit vector");
     }
-    if (!j.X_parent_joint.matrix().allFinite()) fail(*this, label, "origin is not finite");
+    check_frame(*this, label + " origin", j.X_parent_joint);
     if (!(j.limits.torque_max_Nm > 0.0) || !std::isfinite(j.limits.torque_max_Nm)) {
       fail(*this, label, "torque limit " + std::to_string(j.limits.torque_max_Nm) + " must be > 0 and finite");
     }
@@ -67,7 +92,13 @@ void RobotModel::validate() const {
       fail(*this, label, "position limits [" + std::to_string(j.limits.position_min) + ", " +
                              std::to_string(j.limits.position_max) + "] are empty");
     }
-    if (j.viscous_friction < 0.0 || j.coulomb_friction_Nm < 0.0) fail(*this, label, "friction must be >= 0");
+    if (!(j.viscous_friction >= 0.0) || !std::isfinite(j.viscous_friction)) {
+      fail(*this, label, "viscous friction " + std::to_string(j.viscous_friction) + " must be >= 0 and finite");
+    }
+    if (!(j.coulomb_friction_Nm >= 0.0) || !std::isfinite(j.coulomb_friction_Nm)) {
+      fail(*this, label,
+           "Coulomb friction " + std::to_string(j.coulomb_friction_Nm) + " N·m must be >= 0 and finite");
+    }
   }
   for (int i = 0; i < n; ++i) {
     const LinkInertia& l = links[i];
@@ -75,15 +106,20 @@ void RobotModel::validate() const {
     if (!(l.mass_kg > 0.0) || !std::isfinite(l.mass_kg)) {
       fail(*this, label, "mass " + std::to_string(l.mass_kg) + " kg must be > 0");
     }
-    if (!l.com_m.allFinite()) fail(*this, label, "centre of mass is not finite");
+    if (!l.com_m.allFinite()) fail(*this, label, "centre of mass " + str(l.com_m) + " is not finite");
     const Eigen::Matrix3d& I = l.inertia_com_kgm2;
     if (!I.allFinite() || (I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + I.cwiseAbs().maxCoeff())) {
-      fail(*this, label, "inertia tensor is not symmetric");
+      fail(*this, label, "inertia tensor " + str(I) + " is not finite and symmetric");
     }
     const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
     const double tol = 1e-12 * (1.0 + ev.cwiseAbs().maxCoeff());
-    if (ev.minCoeff() < -tol) fail(*this, label, "inertia tensor is not positive semi-definite");
-    if (ev[0] + ev[1] < ev[2] - tol) fail(*this, label, "principal inertias violate the triangle inequality");
+    if (ev.minCoeff() < -tol) {
+      fail(*this, label, "inertia tensor " + str(I) + " is not positive semi-definite (principal moments " +
+                             str(ev) + ")");
+    }
+    if (ev[0] + ev[1] < ev[2] - tol) {
+      fail(*this, label, "principal inertias " + str(ev) + " violate the triangle inequality");
+    }
   }
 }
 

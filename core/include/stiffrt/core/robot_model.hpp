@@ -71,9 +71,12 @@ struct RobotModel {
   JointVector torque_limits() const;
 
   // Throws ModelError unless: 1 ≤ n ≤ kMaxDof, links.size() == n, unit axes,
-  // positive masses, symmetric positive semi-definite inertias that satisfy
-  // the triangle inequality, torque limits > 0, velocity limits > 0,
-  // position_min < position_max, and a task dimension ≤ n for kPlanarXY.
+  // finite gravity, finite base/tool/joint frames with proper rotations,
+  // positive finite masses, finite COMs, symmetric positive semi-definite
+  // inertias that satisfy the triangle inequality, finite torque limits > 0,
+  // velocity limits > 0, position_min < position_max, finite friction ≥ 0,
+  // and n ≥ 2 for kPlanarXY. The message names the source, the element
+  // (1-based joint/link number and name) and the offending value.
   void validate() const;
 };
 
