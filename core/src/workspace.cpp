@@ -1,8 +1,18 @@
 #include "stiffrt/core/workspace.hpp"
 
+#include <string>
+
 namespace stiffrt::core {
 
 Workspace::Workspace(const RobotModel& model) : n(model.dof()), m(model.task_dim()) {
+  // Start-up code: a model too big for the fixed capacity must not reach the
+  // per-tick functions, which index the inline arrays without checks.
+  if (n < 0 || n > kMaxDof || static_cast<int>(model.links.size()) < n) {
+    throw ModelError((model.source.empty() ? std::string("<model>") : model.source) + ": chain: has " +
+                     std::to_string(n) + " joints and " + std::to_string(model.links.size()) +
+                     " link inertias; a workspace needs at most " + std::to_string(kMaxDof) +
+                     " joints with one inertia each");
+  }
   const int pos_dim = model.task == TaskSpace::kPlanarXY ? 2 : 3;
   for (auto& X : X_W_link) X.setIdentity();
   for (auto& a : axis_W) a.setZero();

@@ -12,6 +12,8 @@
 namespace stiffrt::core {
 
 struct Workspace {
+  // Throws ModelError if the model has more than kMaxDof joints or fewer link
+  // inertias than joints (the model need not be validated otherwise).
   explicit Workspace(const RobotModel& model);
 
   int n = 0;  // joints
