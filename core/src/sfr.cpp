@@ -1,0 +1,276 @@
+#include "stiffrt/core/sfr.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include "stiffrt/core/dynamics.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/sfp.hpp"
+#include "stiffrt/core/workspace.hpp"
+
+namespace stiffrt::core {
+
+const char* to_string(RedundancyResolution r) {
+  return r == RedundancyResolution::kMoorePenrose ? "moore-penrose" : "dynamically-consistent";
+}
+
+namespace {
+
+[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("SFR: " + what); }
+
+// Everything a march needs that does not change from ray to ray.
+struct MarchContext {
+  MarchContext(const RobotModel& mdl, const JointVector& q_start, const TaskMatrix& K, const SfrOptions& opt)
+      : model(mdl), q0(q_start), Kc(K), options(opt), ws(mdl) {
+    const int n = model.dof();
+    const int m = model.task_dim();
+    if (q0.size() != n) bad("pose has " + std::to_string(q0.size()) + " joint angles; the model has " + std::to_string(n));
+    if (!q0.allFinite()) bad("pose has NaN or inf entries");
+    if (Kc.rows() != m || Kc.cols() != m) {
+      bad("stiffness is " + std::to_string(Kc.rows()) + "x" + std::to_string(Kc.cols()) + "; expected " +
+          std::to_string(m) + "x" + std::to_string(m));
+    }
+    const FeasibilityStatus ks = check_stiffness(Kc);
+    if (ks != FeasibilityStatus::kOk) bad(std::string("stiffness: ") + to_string(ks));
+    if (!(options.step_m > 0.0) || !std::isfinite(options.step_m)) bad("step " + std::to_string(options.step_m) + " must be > 0");
+    if (!(options.max_extent_m > 0.0)) bad("max_extent must be > 0");
+    if (options.adaptive && !(options.adaptive_fraction > 0.0 && options.max_step_m >= options.step_m)) {
+      bad("adaptive step needs adaptive_fraction > 0 and max_step >= step");
+    }
+    f0 = options.f0.size() == 0 ? TaskVector::Zero(m) : options.f0;
+    if (f0.size() != m || !f0.allFinite()) bad("initial force must have " + std::to_string(m) + " finite entries");
+    limits = model.torque_limits();
+    forward_kinematics(model, q0, ws);
+    task_jacobian(model, ws);
+    x0 = ws.x;
+    R0 = ws.X_W_tool.linear();
+    tau0.noalias() = ws.J.transpose() * f0;
+    TaskMatrix JJt = ws.J * ws.J.transpose();
+    Eigen::LLT<TaskMatrix> llt(JJt);
+    if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) bad("the start pose is singular (J Jᵀ is not invertible)");
+  }
+
+  // Task error from the current configuration in ws to the point s along d.
+  void task_error(const TaskVector& d, double s, TaskVector& e) const {
+    const int m = model.task_dim();
+    e.resize(m);
+    if (model.task == TaskSpace::kPose6D) {
+      e.head<3>() = x0.head<3>() + s * d.head<3>() - ws.x.head<3>();
+      const Eigen::Vector3d w = s * d.tail<3>();
+      const double angle = w.norm();
+      Eigen::Matrix3d R_target = R0;
+      if (angle > 0.0) R_target = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * R0;
+      const Eigen::AngleAxisd err(R_target * ws.X_W_tool.linear().transpose());
+      e.tail<3>() = err.angle() * err.axis();
+    } else {
+      e = x0 + s * d - ws.x;
+    }
+  }
+
+  // Kinematics at q (and M for the dynamically consistent resolution), then
+  // the resolution matrix P (n x m). False if J loses rank.
+  bool update(const JointVector& q, JointTaskMatrix& P) {
+    if (options.resolution == RedundancyResolution::kDynamicallyConsistent) mass_matrix(model, q, ws);
+    forward_kinematics(model, q, ws);
+    task_jacobian(model, ws);
+    if (options.resolution == RedundancyResolution::kMoorePenrose) {
+      const TaskMatrix JJt = ws.J * ws.J.transpose();
+      Eigen::LLT<TaskMatrix> llt(JJt);
+      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
+      TaskJacobian PT = ws.J;
+      llt.solveInPlace(PT);  // (J Jᵀ)⁻¹ J
+      P = PT.transpose();    // J⁺ = Jᵀ (J Jᵀ)⁻¹
+    } else {
+      Eigen::LLT<JointMatrix> Mllt(ws.M);
+      if (Mllt.info() != Eigen::Success) return false;
+      JointTaskMatrix MinvJt = ws.J.transpose();
+      Mllt.solveInPlace(MinvJt);
+      const TaskMatrix L = ws.J * MinvJt;
+      Eigen::LLT<TaskMatrix> llt(L);
+      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
+      TaskJacobian PT = MinvJt.transpose();
+      llt.solveInPlace(PT);
+      P = PT.transpose();  // J̃ of eq. (11)
+    }
+    return true;
+  }
+
+  const RobotModel& model;
+  JointVector q0;
+  TaskMatrix Kc;
+  SfrOptions options;
+  Workspace ws;
+  TaskVector f0;
+  JointVector limits;
+  TaskVector x0;
+  Eigen::Matrix3d R0;
+  JointVector tau0;
+};
+
+SfrRay march(MarchContext& c, const TaskVector& direction) {
+  const int m = c.model.task_dim();
+  const int n = c.model.dof();
+  if (direction.size() != m) bad("direction has " + std::to_string(direction.size()) + " entries; expected " + std::to_string(m));
+  if (!direction.allFinite()) bad("direction has NaN or inf entries");
+  const double dn = direction.norm();
+  if (!(dn > 1e-12)) bad("direction has zero length");
+  const SfrOptions& o = c.options;
+  SfrRay ray;
+  ray.direction = direction / dn;
+  const TaskVector& d = ray.direction;
+  const TaskVector Kd = c.Kc * d;
+
+  JointVector q = c.q0, tau = c.tau0, tau_next(n), dq(n);
+  TaskVector f = c.f0, e(m);
+  JointTaskMatrix P(n, m);
+  double s = 0.0;
+  auto record = [&](double at, const JointVector& qq, const JointVector& tt) {
+    if (o.record_trace) ray.trace.push_back({at, qq, tt});
+  };
+  auto finish = [&](double at, const JointVector& qq, const JointVector& tt, int joint, FeasibilityStatus st) {
+    ray.extent_m = at;
+    ray.q_end = qq;
+    ray.tau_end_Nm = tt;
+    ray.saturating_joint = joint;
+    ray.status = st;
+    record(at, qq, tt);
+    return ray;
+  };
+  for (int i = 0; i < n; ++i) {
+    if (std::abs(tau[i]) >= c.limits[i]) return finish(0.0, q, tau, i, FeasibilityStatus::kOk);
+  }
+  if (!c.update(q, P)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
+  record(0.0, q, tau);
+  const bool need_dJtf = o.load_term && o.torque_update == SfrTorqueUpdate::kIncremental;
+  while (true) {
+    if (need_dJtf || o.adaptive) jacobian_transpose_force_derivative(c.model, f, c.ws);
+    double h = o.step_m;
+    if (o.adaptive) {
+      SfrMargin mg;
+      const FeasibilityStatus st = predicted_sfr_margin(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &P, mg);
+      h = st == FeasibilityStatus::kOk ? std::clamp(o.adaptive_fraction * mg.margin_m, o.step_m, o.max_step_m)
+                                       : o.max_step_m;
+    }
+    if (s >= o.max_extent_m) return finish(s, q, tau, -1, FeasibilityStatus::kUnbounded);
+    h = std::min(h, o.max_extent_m - s);
+    const double s_next = s + h;
+    c.task_error(d, s_next, e);  // h·d plus the drift from the ray so far
+    dq.noalias() = P * e;
+    if (o.torque_update == SfrTorqueUpdate::kIncremental) {
+      tau_next = tau;
+      tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
+      if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
+    }
+    const JointVector q_next = q + dq;
+    const TaskVector f_next = f + h * Kd;
+    if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+    if (o.torque_update == SfrTorqueUpdate::kDirect) tau_next.noalias() = c.ws.J.transpose() * f_next;
+    ++ray.steps;
+    // First joint to cross its limit within this step (linear in the step).
+    double t_best = 2.0;
+    int j_best = -1;
+    for (int i = 0; i < n; ++i) {
+      if (std::abs(tau_next[i]) < c.limits[i]) continue;
+      const double target = tau_next[i] > 0.0 ? c.limits[i] : -c.limits[i];
+      const double t = (target - tau[i]) / (tau_next[i] - tau[i]);
+      if (t < t_best) {
+        t_best = t;
+        j_best = i;
+      }
+    }
+    if (j_best >= 0) {
+      const double t = std::clamp(t_best, 0.0, 1.0);
+      return finish(s + t * h, q + t * dq, tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
+    }
+    tau = tau_next;
+    q = q_next;
+    f = f_next;
+    s = s_next;
+    record(s, q, tau);
+  }
+}
+
+void summarise(SfrRegion& r) {
+  r.min_extent_m = std::numeric_limits<double>::infinity();
+  r.max_extent_m = 0.0;
+  for (int i = 0; i < static_cast<int>(r.rays.size()); ++i) {
+    const double e = r.rays[i].extent_m;
+    if (e < r.min_extent_m) {
+      r.min_extent_m = e;
+      r.min_ray = i;
+    }
+    if (e > r.max_extent_m) {
+      r.max_extent_m = e;
+      r.max_ray = i;
+    }
+  }
+}
+
+void check_axes(const RobotModel& model, const std::vector<int>& axes, std::size_t want) {
+  if (axes.size() != want) bad("expected " + std::to_string(want) + " task axes, got " + std::to_string(axes.size()));
+  for (std::size_t i = 0; i < axes.size(); ++i) {
+    if (axes[i] < 0 || axes[i] >= model.task_dim()) {
+      bad("task axis " + std::to_string(axes[i]) + " outside the task space of dimension " +
+          std::to_string(model.task_dim()));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      if (axes[i] == axes[j]) bad("task axis " + std::to_string(axes[i]) + " given twice");
+    }
+  }
+}
+
+}  // namespace
+
+SfrRay sfr_march(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc,
+                 const TaskVector& direction, const SfrOptions& options) {
+  MarchContext c(model, q0, Kc, options);
+  return march(c, direction);
+}
+
+SfrRegion sfr_region_plane(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc, int count,
+                           const std::vector<int>& axes, const SfrOptions& options) {
+  check_axes(model, axes, 2);
+  MarchContext c(model, q0, Kc, options);
+  SfrRegion r;
+  r.dim = 2;
+  r.axes = axes;
+  std::vector<Eigen::Vector2d> boundary;
+  for (const Eigen::Vector2d& u : circle_directions(count)) {
+    TaskVector d = TaskVector::Zero(model.task_dim());
+    d[axes[0]] = u.x();
+    d[axes[1]] = u.y();
+    r.rays.push_back(march(c, d));
+    boundary.push_back(r.rays.back().extent_m * u);
+  }
+  r.measure = polygon_area(boundary);  // directions are ordered counter-clockwise
+  summarise(r);
+  return r;
+}
+
+SfrRegion sfr_region_3d(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc, int count,
+                        const std::vector<int>& axes, const SfrOptions& options) {
+  check_axes(model, axes, 3);
+  MarchContext c(model, q0, Kc, options);
+  SfrRegion r;
+  r.dim = 3;
+  r.axes = axes;
+  std::vector<double> radii;
+  for (const Eigen::Vector3d& u : fibonacci_sphere(count)) {
+    TaskVector d = TaskVector::Zero(model.task_dim());
+    for (int k = 0; k < 3; ++k) d[axes[k]] = u[k];
+    r.rays.push_back(march(c, d));
+    radii.push_back(r.rays.back().extent_m);
+  }
+  r.measure = star_volume_from_radii(radii);
+  summarise(r);
+  return r;
+}
+
+}  // namespace stiffrt::core
