@@ -1,0 +1,117 @@
+#pragma once
+// Joint space <-> CAN frames for any number of joints on any number of buses.
+// Built once at start-up from a JointMapConfig (one MotorProtocol per joint);
+// decode/encode/update_freshness are the per-tick calls: noexcept, no heap.
+//
+// Nothing passes silently: a frame no protocol on its bus recognises, a reply
+// naming a drive that is not on that bus, a wrong length, a drive fault code
+// and every tick a joint's feedback is stale are counted; feedback is fresh
+// only when it was received within stale_after_ticks ticks.
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "stiffrt/drivers/bus_budget.hpp"
+#include "stiffrt/drivers/can_frame.hpp"
+#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/motor_protocol.hpp"
+
+namespace stiffrt::drivers {
+
+inline constexpr std::uint64_t kNeverReceived = std::numeric_limits<std::uint64_t>::max();
+
+// Joint-space feedback of one joint (SI, joint side of the transmission).
+struct JointFeedback {
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+  double torque_Nm = 0.0;
+  bool received = false;              // at least one valid reply so far
+  std::uint64_t rx_tick = kNeverReceived;  // tick of the last valid reply
+  std::int64_t timestamp_ns = 0;      // receive timestamp of the last valid reply
+  bool has_status = false;
+  double temperature_C = 0.0;
+  std::uint8_t error_code = 0;        // last drive error code (0 = none)
+};
+
+struct JointCounters {
+  std::uint64_t replies = 0;          // valid replies decoded
+  std::uint64_t wrong_length = 0;     // replies naming this joint with a bad length
+  std::uint64_t stale_ticks = 0;      // update_freshness() calls that found it stale
+  std::uint64_t drive_faults = 0;     // replies with a non-zero error code
+  std::uint64_t commands = 0;         // torque commands encoded
+  std::uint64_t commands_clamped = 0;   // outside the motor torque range
+  std::uint64_t commands_nonfinite = 0;  // NaN/inf torque: limp command sent
+};
+
+struct MapBusCounters {
+  std::uint64_t unknown_id = 0;            // no protocol on this bus recognises the CAN id
+  std::uint64_t unexpected_drive_id = 0;   // a reply naming a drive not on this bus
+  std::uint64_t unattributed_wrong_length = 0;  // a reply too short to name its drive
+  std::uint64_t error_frames = 0;          // error frames passed to decode (ignored)
+  std::uint64_t bad_bus_index = 0;         // frame.bus not a configured bus
+};
+
+enum class BudgetPolicy : std::uint8_t { kRefuse, kWarnOnly };
+
+class JointBusMap {
+ public:
+  // Start-up: validates, makes the protocols, checks the bus budget. Throws
+  // std::runtime_error when a bus is over 100 % and policy is kRefuse.
+  explicit JointBusMap(JointMapConfig config, BudgetPolicy policy = BudgetPolicy::kRefuse);
+
+  std::size_t joint_count() const noexcept { return joints_.size(); }
+  std::size_t bus_count() const noexcept { return config_.buses.size(); }
+  const JointMapConfig& config() const noexcept { return config_; }
+  const BudgetReport& budget() const noexcept { return budget_; }
+  const MotorProtocol& protocol(std::size_t joint) const noexcept { return *joints_[joint].protocol; }
+
+  // Per tick. frame.bus selects the bus (as set by CanBus::receive).
+  void decode(const CanFrame& frame, std::uint64_t tick) noexcept;
+  void decode(std::span<const CanFrame> frames, std::uint64_t tick) noexcept;
+  // One command frame per joint into out (frame.bus = the joint's bus index);
+  // returns the number written (joint_count() when out is large enough and
+  // torque_Nm has one value per joint, else 0).
+  std::size_t encode_torques(std::span<const double> joint_torque_Nm, std::span<CanFrame> out) noexcept;
+  // Counts stale joints; call once per tick after decoding.
+  void update_freshness(std::uint64_t tick) noexcept;
+
+  const JointFeedback& feedback(std::size_t joint) const noexcept { return joints_[joint].feedback; }
+  std::uint64_t age_ticks(std::size_t joint, std::uint64_t tick) const noexcept;  // kNeverReceived if never
+  bool fresh(std::size_t joint, std::uint64_t tick) const noexcept;
+  bool all_fresh(std::uint64_t tick) const noexcept;
+  const JointCounters& counters(std::size_t joint) const noexcept { return joints_[joint].counters; }
+  const MapBusCounters& bus_counters(std::size_t bus) const noexcept { return bus_counters_[bus]; }
+
+  // Start-up / shut-down sequences for every joint (frame.bus set); return the count.
+  std::size_t enable_frames(std::span<CanFrame> out) const noexcept;
+  std::size_t disable_frames(std::span<CanFrame> out) const noexcept;
+
+  // Joint <-> drive conversions (exposed for tools and tests).
+  double drive_torque_Nm(std::size_t joint, double joint_torque_Nm) const noexcept;
+  JointFeedback to_joint(std::size_t joint, const DriveFeedback& drive) const noexcept;
+
+ private:
+  struct Joint {
+    std::unique_ptr<MotorProtocol> protocol;
+    std::size_t bus = 0;
+    JointFeedback feedback;
+    JointCounters counters;
+  };
+  // Joint index by (bus, drive id): fixed table built at start-up.
+  static constexpr std::uint16_t kNoJoint = 0xFFFF;
+  std::uint16_t lookup(std::size_t bus, std::uint8_t drive_id) const noexcept {
+    return by_bus_and_id_[bus * 256u + drive_id];
+  }
+
+  JointMapConfig config_;
+  BudgetReport budget_;
+  std::vector<Joint> joints_;
+  std::vector<std::uint16_t> by_bus_and_id_;
+  std::vector<std::vector<std::size_t>> joints_on_bus_;
+  std::vector<MapBusCounters> bus_counters_;
+};
+
+}  // namespace stiffrt::drivers

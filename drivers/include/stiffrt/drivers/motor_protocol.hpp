@@ -1,0 +1,88 @@
+#pragma once
+// The seam between the joint bus map (and so the loop) and one drive protocol.
+// The map holds one MotorProtocol per joint, made at start-up by
+// make_motor_protocol(); a second protocol (CANopen CiA 402 cyclic synchronous
+// torque) is one more subclass and one more name in the factory, nothing in
+// the loop changes. All per-tick methods are noexcept and allocation-free.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include "stiffrt/drivers/can_frame.hpp"
+#include "stiffrt/drivers/mit_protocol.hpp"
+
+namespace stiffrt::drivers {
+
+// Drive-side (motor shaft, after the drive's own gearbox) feedback.
+struct DriveFeedback {
+  std::uint8_t drive_id = 0;
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;
+  double torque_Nm = 0.0;
+  bool has_status = false;
+  double temperature_C = 0.0;
+  std::uint8_t error_code = 0;  // 0 = no fault reported
+};
+
+// What a protocol makes of a received frame.
+struct FeedbackClaim {
+  bool is_feedback = false;        // the frame is this protocol's feedback kind
+  std::optional<std::uint8_t> drive_id;  // the drive it names, when readable
+};
+
+class MotorProtocol {
+ public:
+  virtual ~MotorProtocol() = default;
+  virtual std::string_view name() const noexcept = 0;
+
+  // Does `frame` look like this protocol's feedback, and from which drive?
+  virtual FeedbackClaim claim(const CanFrame& frame) const noexcept = 0;
+  virtual DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept = 0;
+  // One torque command (drive-side torque) for this protocol's drive.
+  virtual EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept = 0;
+
+  // Start-up / shut-down sequences; return the number of frames written.
+  virtual std::size_t enable_frames(std::span<CanFrame> out) const noexcept = 0;
+  virtual std::size_t disable_frames(std::span<CanFrame> out) const noexcept = 0;
+  virtual std::size_t set_zero_frames(std::span<CanFrame> out) const noexcept = 0;
+
+  // The frames one tick puts on the bus for this drive (command + reply), for
+  // the start-up bus budget: {data length, extended id} pairs.
+  struct WireFrame { std::uint8_t len; bool extended; };
+  virtual std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept = 0;
+
+  // Which drive this instance talks to, and the largest torque it can command.
+  virtual std::uint8_t drive_id() const noexcept = 0;
+  virtual double max_abs_torque_Nm() const noexcept = 0;
+};
+
+// MIT motor mode with per-motor ranges; replies come on `host_id`.
+class MitMotorProtocol final : public MotorProtocol {
+ public:
+  MitMotorProtocol(std::uint8_t drive_id, std::uint32_t host_id, const MitRanges& ranges,
+                   std::uint8_t reply_len, double kd_Nm_s_per_rad = 0.0);
+
+  std::string_view name() const noexcept override { return "mit"; }
+  FeedbackClaim claim(const CanFrame& frame) const noexcept override;
+  DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept override;
+  EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept override;
+  std::size_t enable_frames(std::span<CanFrame> out) const noexcept override;
+  std::size_t disable_frames(std::span<CanFrame> out) const noexcept override;
+  std::size_t set_zero_frames(std::span<CanFrame> out) const noexcept override;
+  std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept override;
+  std::uint8_t drive_id() const noexcept override { return drive_id_; }
+  double max_abs_torque_Nm() const noexcept override;
+  const MitRanges& ranges() const noexcept { return ranges_; }
+
+ private:
+  std::uint8_t drive_id_;
+  std::uint32_t host_id_;
+  MitRanges ranges_;
+  std::uint8_t reply_len_;
+  double kd_Nm_s_per_rad_;
+};
+
+}  // namespace stiffrt::drivers

@@ -1,0 +1,269 @@
+#include "stiffrt/drivers/candump_log.hpp"
+
+#include <fstream>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+namespace stiffrt::drivers {
+namespace {
+
+constexpr std::uint32_t kErrFlag = 0x20000000u;
+
+int hex_value(char c) noexcept {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  return -1;
+}
+
+bool is_space(char c) noexcept { return c == ' ' || c == '\t'; }
+
+ParsedLine error(std::string_view why) noexcept {
+  ParsedLine p;
+  p.kind = LineKind::kError;
+  p.error = why;
+  return p;
+}
+
+// Data bytes as hex pairs, optionally separated by '.' as can-utils allows.
+std::string_view parse_data(std::string_view s, std::size_t max_len, CanFrame& f) noexcept {
+  std::size_t n = 0;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    if (s[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (i + 1 >= s.size()) return "odd number of hex digits in the data";
+    const int hi = hex_value(s[i]);
+    const int lo = hex_value(s[i + 1]);
+    if (hi < 0 || lo < 0) return "data is not hex";
+    if (n >= max_len) return max_len == kFdMaxLen ? "more than 64 data bytes" : "more than 8 data bytes in a classical frame";
+    f.data[n++] = static_cast<std::uint8_t>(hi * 16 + lo);
+    i += 2;
+  }
+  f.len = static_cast<std::uint8_t>(n);
+  return {};
+}
+
+}  // namespace
+
+ParsedLine parse_candump_line(std::string_view line) noexcept {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line.empty() || line[0] != '(') {
+    ParsedLine p;
+    p.kind = LineKind::kComment;
+    return p;
+  }
+  ParsedLine p;
+  CanFrame& f = p.frame;
+  // (seconds.microseconds)
+  std::size_t i = 1;
+  std::uint64_t sec = 0;
+  std::size_t digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    if (++digits > 10) return error("timestamp seconds have more than 10 digits");
+    sec = sec * 10 + static_cast<std::uint64_t>(line[i] - '0');
+    ++i;
+  }
+  if (digits == 0) return error("timestamp must start with the seconds, e.g. (1436509053.850870)");
+  if (i >= line.size() || line[i] != '.') return error("timestamp needs '.' and 6 digits of microseconds");
+  ++i;
+  std::uint64_t usec = 0;
+  digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    if (++digits > 6) return error("timestamp has more than 6 digits of microseconds");
+    usec = usec * 10 + static_cast<std::uint64_t>(line[i] - '0');
+    ++i;
+  }
+  if (digits != 6) return error("timestamp needs exactly 6 digits of microseconds");
+  if (i >= line.size() || line[i] != ')') return error("timestamp must end with ')'");
+  ++i;
+  f.timestamp_ns = static_cast<std::int64_t>(sec * 1'000'000'000ull + usec * 1000ull);
+  // interface
+  if (i >= line.size() || !is_space(line[i])) return error("expected a space after the timestamp");
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t if_start = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  if (i == if_start) return error("missing interface name");
+  if (i - if_start > kMaxInterfaceName) return error("interface name longer than 15 characters");
+  p.interface = line.substr(if_start, i - if_start);
+  if (i >= line.size()) return error("missing frame after the interface name");
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t frame_start = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  std::string_view frame = line.substr(frame_start, i - frame_start);
+  // optional direction
+  while (i < line.size() && is_space(line[i])) ++i;
+  std::string_view rest = line.substr(i);
+  if (rest == "T") {
+    p.direction = Direction::kTx;
+  } else if (rest == "R") {
+    p.direction = Direction::kRx;
+  } else if (!rest.empty()) {
+    return error("unexpected text after the frame (only ' T' or ' R' may follow)");
+  }
+  // id
+  const std::size_t hash = frame.find('#');
+  if (hash == std::string_view::npos) return error("frame has no '#' between id and data");
+  if (hash != 3 && hash != 8) return error("id must have 3 (standard) or 8 (extended) hex digits");
+  std::uint32_t id = 0;
+  for (std::size_t k = 0; k < hash; ++k) {
+    const int v = hex_value(frame[k]);
+    if (v < 0) return error("id is not hex");
+    id = id * 16 + static_cast<std::uint32_t>(v);
+  }
+  if (hash == 3) {
+    if (id > kStandardIdMask) return error("standard id above 0x7FF");
+    f.id = id;
+  } else if (id & kErrFlag) {
+    if (id & 0xC0000000u) return error("error frame id has EFF/RTR bits set");
+    f.error = true;
+    f.id = id & kExtendedIdMask;
+  } else {
+    if (id & 0xC0000000u) return error("extended id above 0x1FFFFFFF");
+    f.extended = true;
+    f.id = id;
+  }
+  std::string_view data = frame.substr(hash + 1);
+  if (!data.empty() && data[0] == '#') {
+    if (f.error) return error("an error frame cannot be CAN FD");
+    data.remove_prefix(1);
+    if (data.empty()) return error("CAN FD frame needs a flags nibble after '##'");
+    const int flags = hex_value(data[0]);
+    if (flags < 0) return error("CAN FD flags nibble is not hex");
+    if (flags & ~0x3) return error("CAN FD flags nibble has bits other than BRS (1) and ESI (2)");
+    f.fd = true;
+    f.fd_flags = static_cast<std::uint8_t>(flags);
+    if (const auto why = parse_data(data.substr(1), kFdMaxLen, f); !why.empty()) return error(why);
+    if (!is_valid_fd_length(f.len)) return error("CAN FD length must be 0..8, 12, 16, 20, 24, 32, 48 or 64");
+  } else if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
+    if (f.error) return error("an error frame cannot be RTR");
+    f.rtr = true;
+    if (data.size() == 1) {
+      f.len = 0;
+    } else if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
+      f.len = static_cast<std::uint8_t>(data[1] - '0');
+    } else {
+      return error("RTR must be 'R' or 'R' and one length digit 0..8");
+    }
+  } else {
+    if (data.find('_') != std::string_view::npos) return error("len8_dlc suffix '_' is not supported");
+    if (const auto why = parse_data(data, kClassicalMaxLen, f); !why.empty()) return error(why);
+  }
+  p.kind = LineKind::kFrame;
+  return p;
+}
+
+std::size_t format_candump_line(const CanFrame& f, std::string_view interface, Direction direction,
+                                std::span<char> out) noexcept {
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  if (out.size() < kMaxCandumpLine || interface.empty() || interface.size() > kMaxInterfaceName) return 0;
+  for (char c : interface) {
+    if (is_space(c) || c == '\n' || c == '\r' || c == '\0') return 0;
+  }
+  if (f.error ? (f.fd || f.rtr || f.len > 8 || (f.id & ~kExtendedIdMask)) : !is_valid(f)) return 0;
+  if (f.timestamp_ns < 0 || f.timestamp_ns / 1'000'000'000 >= 10'000'000'000) return 0;
+  std::size_t n = 0;
+  auto put = [&](char c) { out[n++] = c; };
+  auto put_dec = [&](std::uint64_t v, int width) {
+    char tmp[24];
+    int k = 0;
+    do {
+      tmp[k++] = static_cast<char>('0' + v % 10);
+      v /= 10;
+    } while (v > 0);
+    while (k < width) tmp[k++] = '0';
+    while (k > 0) put(tmp[--k]);
+  };
+  auto put_hex = [&](std::uint32_t v, int digits) {
+    for (int d = digits - 1; d >= 0; --d) put(kHex[(v >> (4 * d)) & 0xF]);
+  };
+  const auto ns = static_cast<std::uint64_t>(f.timestamp_ns);
+  put('(');
+  put_dec(ns / 1'000'000'000ull, 1);
+  put('.');
+  put_dec((ns % 1'000'000'000ull) / 1000ull, 6);
+  put(')');
+  put(' ');
+  for (char c : interface) put(c);
+  put(' ');
+  if (f.error) {
+    put_hex(f.id | kErrFlag, 8);
+  } else if (f.extended) {
+    put_hex(f.id, 8);
+  } else {
+    put_hex(f.id, 3);
+  }
+  put('#');
+  if (f.rtr) {
+    put('R');
+    if (f.len > 0) put(static_cast<char>('0' + f.len));
+  } else {
+    if (f.fd) {
+      put('#');
+      put(kHex[f.fd_flags & 0xF]);
+    }
+    for (std::size_t k = 0; k < f.len; ++k) {
+      put(kHex[f.data[k] >> 4]);
+      put(kHex[f.data[k] & 0xF]);
+    }
+  }
+  if (direction != Direction::kUnknown) {
+    put(' ');
+    put(direction == Direction::kTx ? 'T' : 'R');
+  }
+  return n;
+}
+
+std::string format_candump_line(const CanFrame& frame, std::string_view interface, Direction direction) {
+  char buf[kMaxCandumpLine];
+  const std::size_t n = format_candump_line(frame, interface, direction, buf);
+  return std::string(buf, n);
+}
+
+void CandumpWriter::write(const CanFrame& frame, std::string_view interface, Direction direction) {
+  char buf[kMaxCandumpLine];
+  const std::size_t n = format_candump_line(frame, interface, direction, buf);
+  if (n == 0) {
+    throw std::invalid_argument("candump writer: frame id 0x" + std::to_string(frame.id) + " on '" +
+                                std::string(interface) + "' cannot be written (invalid frame or interface name)");
+  }
+  out_.write(buf, static_cast<std::streamsize>(n));
+  out_.put('\n');
+}
+
+std::vector<LogRecord> read_candump(std::istream& in, const std::string& source) {
+  std::vector<LogRecord> records;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const ParsedLine p = parse_candump_line(line);
+    if (p.kind == LineKind::kComment) continue;
+    if (p.kind == LineKind::kError) {
+      std::string shown = line.size() > 80 ? line.substr(0, 80) + "..." : line;
+      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": " + std::string(p.error) + ": '" +
+                               shown + "'");
+    }
+    records.push_back({p.frame, std::string(p.interface), p.direction});
+  }
+  return records;
+}
+
+std::vector<LogRecord> read_candump_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the candump log");
+  return read_candump(in, path);
+}
+
+void write_candump_file(const std::string& path, std::span<const LogRecord> records) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot create the candump log");
+  CandumpWriter w(out);
+  for (const auto& r : records) w.write(r);
+  if (!out) throw std::runtime_error(path + ": write failed");
+}
+
+}  // namespace stiffrt::drivers

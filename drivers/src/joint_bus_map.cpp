@@ -1,0 +1,150 @@
+#include "stiffrt/drivers/joint_bus_map.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace stiffrt::drivers {
+
+JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(std::move(config)) {
+  validate(config_);
+  budget_ = check_bus_budget(config_);
+  if (policy == BudgetPolicy::kRefuse && budget_.refused()) {
+    throw std::runtime_error(config_.source + ": bus budget exceeded:\n" + budget_.summary());
+  }
+  if (config_.joints.size() >= kNoJoint) throw std::runtime_error(config_.source + ": too many joints");
+  by_bus_and_id_.assign(config_.buses.size() * 256u, kNoJoint);
+  joints_on_bus_.resize(config_.buses.size());
+  bus_counters_.resize(config_.buses.size());
+  joints_.reserve(config_.joints.size());
+  for (std::size_t j = 0; j < config_.joints.size(); ++j) {
+    const JointConfig& jc = config_.joints[j];
+    Joint joint;
+    joint.protocol = make_motor_protocol(jc, config_.buses[jc.bus_index]);
+    joint.bus = jc.bus_index;
+    joints_.push_back(std::move(joint));
+    by_bus_and_id_[jc.bus_index * 256u + jc.drive_id] = static_cast<std::uint16_t>(j);
+    joints_on_bus_[jc.bus_index].push_back(j);
+  }
+}
+
+JointFeedback JointBusMap::to_joint(std::size_t j, const DriveFeedback& d) const noexcept {
+  const JointConfig& jc = config_.joints[j];
+  JointFeedback f = joints_[j].feedback;
+  const double sign = static_cast<double>(jc.direction);
+  f.position_rad = sign * (d.position_rad - jc.zero_offset_rad) / jc.gear_ratio;
+  f.velocity_rad_s = sign * d.velocity_rad_s / jc.gear_ratio;
+  f.torque_Nm = sign * d.torque_Nm * jc.gear_ratio;
+  f.has_status = d.has_status;
+  f.temperature_C = d.temperature_C;
+  f.error_code = d.error_code;
+  return f;
+}
+
+double JointBusMap::drive_torque_Nm(std::size_t j, double joint_torque_Nm) const noexcept {
+  const JointConfig& jc = config_.joints[j];
+  return static_cast<double>(jc.direction) * joint_torque_Nm / jc.gear_ratio;
+}
+
+void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
+  if (frame.bus >= bus_counters_.size()) {
+    // No bus to charge it to: count on bus 0 so it is still seen.
+    if (!bus_counters_.empty()) ++bus_counters_[0].bad_bus_index;
+    return;
+  }
+  MapBusCounters& bus = bus_counters_[frame.bus];
+  if (frame.error) {
+    ++bus.error_frames;
+    return;
+  }
+  for (const std::size_t candidate : joints_on_bus_[frame.bus]) {
+    const FeedbackClaim claim = joints_[candidate].protocol->claim(frame);
+    if (!claim.is_feedback) continue;
+    if (!claim.drive_id) {
+      ++bus.unattributed_wrong_length;
+      return;
+    }
+    const std::uint16_t j = lookup(frame.bus, *claim.drive_id);
+    if (j == kNoJoint) {
+      ++bus.unexpected_drive_id;
+      return;
+    }
+    Joint& joint = joints_[j];
+    DriveFeedback drive;
+    const DecodeStatus s = joint.protocol->decode_feedback(frame, drive);
+    if (s != DecodeStatus::kOk) {
+      ++joint.counters.wrong_length;
+      return;
+    }
+    joint.feedback = to_joint(j, drive);
+    joint.feedback.received = true;
+    joint.feedback.rx_tick = tick;
+    joint.feedback.timestamp_ns = frame.timestamp_ns;
+    ++joint.counters.replies;
+    if (drive.error_code != 0) ++joint.counters.drive_faults;
+    return;
+  }
+  ++bus.unknown_id;
+}
+
+void JointBusMap::decode(std::span<const CanFrame> frames, std::uint64_t tick) noexcept {
+  for (const CanFrame& f : frames) decode(f, tick);
+}
+
+std::size_t JointBusMap::encode_torques(std::span<const double> torque_Nm, std::span<CanFrame> out) noexcept {
+  if (torque_Nm.size() != joints_.size() || out.size() < joints_.size()) return 0;
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    Joint& joint = joints_[j];
+    const double tau = std::isfinite(torque_Nm[j]) ? drive_torque_Nm(j, torque_Nm[j]) : torque_Nm[j];
+    const EncodeStatus s = joint.protocol->encode_torque(tau, out[j]);
+    out[j].bus = static_cast<std::uint8_t>(joint.bus);
+    ++joint.counters.commands;
+    if (s == EncodeStatus::kClamped) ++joint.counters.commands_clamped;
+    if (s == EncodeStatus::kNonFinite) ++joint.counters.commands_nonfinite;
+  }
+  return joints_.size();
+}
+
+std::uint64_t JointBusMap::age_ticks(std::size_t j, std::uint64_t tick) const noexcept {
+  const JointFeedback& f = joints_[j].feedback;
+  if (!f.received) return kNeverReceived;
+  return tick >= f.rx_tick ? tick - f.rx_tick : 0;
+}
+
+bool JointBusMap::fresh(std::size_t j, std::uint64_t tick) const noexcept {
+  return age_ticks(j, tick) <= config_.stale_after_ticks;
+}
+
+bool JointBusMap::all_fresh(std::uint64_t tick) const noexcept {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    if (!fresh(j, tick)) return false;
+  }
+  return true;
+}
+
+void JointBusMap::update_freshness(std::uint64_t tick) noexcept {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    if (!fresh(j, tick)) ++joints_[j].counters.stale_ticks;
+  }
+}
+
+std::size_t JointBusMap::enable_frames(std::span<CanFrame> out) const noexcept {
+  std::size_t n = 0;
+  for (const Joint& joint : joints_) {
+    const std::size_t k = joint.protocol->enable_frames(out.subspan(n));
+    for (std::size_t i = n; i < n + k; ++i) out[i].bus = static_cast<std::uint8_t>(joint.bus);
+    n += k;
+  }
+  return n;
+}
+
+std::size_t JointBusMap::disable_frames(std::span<CanFrame> out) const noexcept {
+  std::size_t n = 0;
+  for (const Joint& joint : joints_) {
+    const std::size_t k = joint.protocol->disable_frames(out.subspan(n));
+    for (std::size_t i = n; i < n + k; ++i) out[i].bus = static_cast<std::uint8_t>(joint.bus);
+    n += k;
+  }
+  return n;
+}
+
+}  // namespace stiffrt::drivers

@@ -1,0 +1,232 @@
+#include "stiffrt/drivers/joint_map_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace stiffrt::drivers {
+namespace {
+
+[[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& value,
+                       const std::string& expected) {
+  throw std::runtime_error(source + ": " + key + ": value '" + value + "': expected " + expected);
+}
+
+std::string show(const YAML::Node& n) {
+  if (!n.IsDefined() || n.IsNull()) return "<missing>";
+  if (n.IsScalar()) return n.Scalar();
+  return n.IsSequence() ? "<list>" : "<map>";
+}
+
+template <typename T>
+T get(const YAML::Node& parent, const std::string& key, const std::string& path, const std::string& source,
+      const std::string& expected) {
+  const YAML::Node n = parent[key];
+  if (!n.IsDefined() || !n.IsScalar()) fail(source, path + key, show(n), expected);
+  try {
+    return n.as<T>();
+  } catch (const YAML::Exception&) {
+    fail(source, path + key, show(n), expected);
+  }
+}
+
+template <typename T>
+T get_or(const YAML::Node& parent, const std::string& key, T fallback, const std::string& path,
+         const std::string& source, const std::string& expected) {
+  if (!parent[key].IsDefined()) return fallback;
+  return get<T>(parent, key, path, source, expected);
+}
+
+double get_double(const YAML::Node& parent, const std::string& key, double fallback, const std::string& path,
+                  const std::string& source) {
+  const double x = get_or<double>(parent, key, fallback, path, source, "a finite number");
+  if (!std::isfinite(x)) fail(source, path + key, show(parent[key]), "a finite number");
+  return x;
+}
+
+void check_keys(const YAML::Node& map, const std::set<std::string>& allowed, const std::string& path,
+                const std::string& source) {
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    if (!allowed.count(k)) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      fail(source, path + k, show(kv.second), "a known key (" + list + ")");
+    }
+  }
+}
+
+MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::string& source) {
+  MitRanges r;
+  if (!n.IsDefined()) return r;
+  if (!n.IsMap()) fail(source, path.substr(0, path.size() - 1), show(n), "a map of motor ranges");
+  check_keys(n,
+             {"position_min_rad", "position_max_rad", "velocity_min_rad_s", "velocity_max_rad_s",
+              "kp_min_Nm_per_rad", "kp_max_Nm_per_rad", "kd_min_Nm_s_per_rad", "kd_max_Nm_s_per_rad",
+              "torque_min_Nm", "torque_max_Nm", "temperature_offset_C"},
+             path, source);
+  r.position_min_rad = get_double(n, "position_min_rad", r.position_min_rad, path, source);
+  r.position_max_rad = get_double(n, "position_max_rad", r.position_max_rad, path, source);
+  r.velocity_min_rad_s = get_double(n, "velocity_min_rad_s", r.velocity_min_rad_s, path, source);
+  r.velocity_max_rad_s = get_double(n, "velocity_max_rad_s", r.velocity_max_rad_s, path, source);
+  r.kp_min_Nm_per_rad = get_double(n, "kp_min_Nm_per_rad", r.kp_min_Nm_per_rad, path, source);
+  r.kp_max_Nm_per_rad = get_double(n, "kp_max_Nm_per_rad", r.kp_max_Nm_per_rad, path, source);
+  r.kd_min_Nm_s_per_rad = get_double(n, "kd_min_Nm_s_per_rad", r.kd_min_Nm_s_per_rad, path, source);
+  r.kd_max_Nm_s_per_rad = get_double(n, "kd_max_Nm_s_per_rad", r.kd_max_Nm_s_per_rad, path, source);
+  r.torque_min_Nm = get_double(n, "torque_min_Nm", r.torque_min_Nm, path, source);
+  r.torque_max_Nm = get_double(n, "torque_max_Nm", r.torque_max_Nm, path, source);
+  r.temperature_offset_C = get_double(n, "temperature_offset_C", r.temperature_offset_C, path, source);
+  const auto pair = [&](const char* lo, const char* hi, double a, double b) {
+    if (!(a < b)) {
+      std::ostringstream v;
+      v << a << " .. " << b;
+      fail(source, path + lo + "/" + hi, v.str(), "min < max");
+    }
+  };
+  pair("position_min_rad", "position_max_rad", r.position_min_rad, r.position_max_rad);
+  pair("velocity_min_rad_s", "velocity_max_rad_s", r.velocity_min_rad_s, r.velocity_max_rad_s);
+  pair("kp_min_Nm_per_rad", "kp_max_Nm_per_rad", r.kp_min_Nm_per_rad, r.kp_max_Nm_per_rad);
+  pair("kd_min_Nm_s_per_rad", "kd_max_Nm_s_per_rad", r.kd_min_Nm_s_per_rad, r.kd_max_Nm_s_per_rad);
+  pair("torque_min_Nm", "torque_max_Nm", r.torque_min_Nm, r.torque_max_Nm);
+  return r;
+}
+
+}  // namespace
+
+JointMapConfig parse_joint_map(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+  }
+  if (!root.IsMap()) fail(source, "<top level>", show(root), "a map with keys buses and joints");
+  check_keys(root, {"tick_rate_hz", "stale_after_ticks", "buses", "joints"}, "", source);
+
+  JointMapConfig c;
+  c.source = source;
+  c.tick_rate_hz = get_double(root, "tick_rate_hz", c.tick_rate_hz, "", source);
+  if (!(c.tick_rate_hz > 0.0)) fail(source, "tick_rate_hz", show(root["tick_rate_hz"]), "a rate > 0 Hz");
+  const auto stale = get_or<long long>(root, "stale_after_ticks", c.stale_after_ticks, "", source,
+                                       "a whole number of ticks >= 1");
+  if (stale < 1 || stale > 1'000'000) fail(source, "stale_after_ticks", show(root["stale_after_ticks"]),
+                                           "a whole number of ticks in 1..1000000");
+  c.stale_after_ticks = static_cast<std::uint32_t>(stale);
+
+  const YAML::Node buses = root["buses"];
+  if (!buses.IsSequence() || buses.size() == 0) fail(source, "buses", show(buses), "a non-empty list of buses");
+  for (std::size_t i = 0; i < buses.size(); ++i) {
+    const std::string path = "buses[" + std::to_string(i) + "].";
+    const YAML::Node b = buses[i];
+    if (!b.IsMap()) fail(source, path.substr(0, path.size() - 1), show(b), "a map with name, uri, bitrate_bps");
+    check_keys(b, {"name", "uri", "bitrate_bps", "host_id"}, path, source);
+    BusConfig bus;
+    bus.name = get<std::string>(b, "name", path, source, "a bus name");
+    bus.uri = get<std::string>(b, "uri", path, source, "a bus URI such as socketcan:can0 or loopback:sim");
+    const auto bitrate = get_or<long long>(b, "bitrate_bps", bus.bitrate_bps, path, source, "a bitrate in bit/s");
+    if (bitrate < 10'000 || bitrate > 8'000'000) fail(source, path + "bitrate_bps", show(b["bitrate_bps"]),
+                                                      "a bitrate in 10000..8000000 bit/s");
+    bus.bitrate_bps = static_cast<std::uint32_t>(bitrate);
+    const auto host = get_or<long long>(b, "host_id", bus.host_id, path, source, "an 11-bit CAN id");
+    if (host < 0 || host > 0x7FF) fail(source, path + "host_id", show(b["host_id"]), "an 11-bit CAN id 0..2047");
+    bus.host_id = static_cast<std::uint32_t>(host);
+    c.buses.push_back(bus);
+  }
+
+  const YAML::Node joints = root["joints"];
+  if (!joints.IsSequence() || joints.size() == 0) fail(source, "joints", show(joints), "a non-empty list of joints");
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    const std::string path = "joints[" + std::to_string(i) + "].";
+    const YAML::Node j = joints[i];
+    if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
+    check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
+                   "zero_offset_rad", "gear_ratio"},
+               path, source);
+    JointConfig jc;
+    jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
+    jc.bus = get<std::string>(j, "bus", path, source, "the name of a bus in buses");
+    const auto id = get<long long>(j, "drive_id", path, source, "a drive id 1..127");
+    if (id < 1 || id > 127) fail(source, path + "drive_id", show(j["drive_id"]), "a drive id 1..127");
+    jc.drive_id = static_cast<std::uint8_t>(id);
+    jc.protocol = get_or<std::string>(j, "protocol", jc.protocol, path, source, "a protocol name");
+    if (jc.protocol != "mit") fail(source, path + "protocol", jc.protocol, "one of: mit");
+    jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source);
+    const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6 or 8");
+    if (reply != 6 && reply != 8) fail(source, path + "reply_len", show(j["reply_len"]), "6 or 8");
+    jc.reply_len = static_cast<std::uint8_t>(reply);
+    jc.kd_Nm_s_per_rad = get_double(j, "kd_Nm_s_per_rad", jc.kd_Nm_s_per_rad, path, source);
+    if (jc.kd_Nm_s_per_rad < jc.ranges.kd_min_Nm_s_per_rad || jc.kd_Nm_s_per_rad > jc.ranges.kd_max_Nm_s_per_rad) {
+      fail(source, path + "kd_Nm_s_per_rad", show(j["kd_Nm_s_per_rad"]), "a damping inside ranges.kd_*");
+    }
+    const auto dir = get_or<long long>(j, "direction", jc.direction, path, source, "+1 or -1");
+    if (dir != 1 && dir != -1) fail(source, path + "direction", show(j["direction"]), "+1 or -1");
+    jc.direction = static_cast<int>(dir);
+    jc.zero_offset_rad = get_double(j, "zero_offset_rad", jc.zero_offset_rad, path, source);
+    jc.gear_ratio = get_double(j, "gear_ratio", jc.gear_ratio, path, source);
+    if (!(jc.gear_ratio > 0.0)) fail(source, path + "gear_ratio", show(j["gear_ratio"]), "a ratio > 0");
+    c.joints.push_back(jc);
+  }
+  validate(c);
+  return c;
+}
+
+JointMapConfig load_joint_map(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the joint map config file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_joint_map(ss.str(), path);
+}
+
+void validate(JointMapConfig& c) {
+  if (c.buses.empty()) fail(c.source, "buses", "<empty>", "at least one bus");
+  if (c.joints.empty()) fail(c.source, "joints", "<empty>", "at least one joint");
+  if (c.buses.size() > 255) fail(c.source, "buses", std::to_string(c.buses.size()), "at most 255 buses");
+  std::set<std::string> names;
+  for (std::size_t b = 0; b < c.buses.size(); ++b) {
+    if (!names.insert(c.buses[b].name).second) {
+      fail(c.source, "buses[" + std::to_string(b) + "].name", c.buses[b].name, "a name not used by another bus");
+    }
+  }
+  std::set<std::pair<std::size_t, int>> ids;
+  std::set<std::string> joint_names;
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    JointConfig& jc = c.joints[j];
+    const std::string path = "joints[" + std::to_string(j) + "].";
+    std::size_t b = 0;
+    while (b < c.buses.size() && c.buses[b].name != jc.bus) ++b;
+    if (b == c.buses.size()) {
+      std::string list;
+      for (const auto& bus : c.buses) list += (list.empty() ? "" : ", ") + bus.name;
+      fail(c.source, path + "bus", jc.bus, "one of the buses (" + list + ")");
+    }
+    jc.bus_index = b;
+    if (!joint_names.insert(jc.name).second) fail(c.source, path + "name", jc.name, "a name not used by another joint");
+    if (!ids.insert({b, jc.drive_id}).second) {
+      fail(c.source, path + "drive_id", std::to_string(jc.drive_id), "a drive id not used by another joint on bus " + jc.bus);
+    }
+    if (jc.drive_id == c.buses[b].host_id) {
+      fail(c.source, path + "drive_id", std::to_string(jc.drive_id),
+           "a drive id different from the bus host_id " + std::to_string(c.buses[b].host_id));
+    }
+    if (const auto why = check_ranges(jc.ranges); !why.empty()) fail(c.source, path + "ranges", "", std::string(why));
+    if (jc.direction != 1 && jc.direction != -1) fail(c.source, path + "direction", std::to_string(jc.direction), "+1 or -1");
+    if (!(jc.gear_ratio > 0.0) || !std::isfinite(jc.gear_ratio)) {
+      fail(c.source, path + "gear_ratio", std::to_string(jc.gear_ratio), "a finite ratio > 0");
+    }
+  }
+}
+
+std::unique_ptr<MotorProtocol> make_motor_protocol(const JointConfig& joint, const BusConfig& bus) {
+  if (joint.protocol == "mit") {
+    return std::make_unique<MitMotorProtocol>(joint.drive_id, bus.host_id, joint.ranges, joint.reply_len,
+                                              joint.kd_Nm_s_per_rad);
+  }
+  throw std::runtime_error("joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit");
+}
+
+}  // namespace stiffrt::drivers
