@@ -1,0 +1,134 @@
+#include "stiffrt/drivers/udp_bus.hpp"
+
+#include <arpa/inet.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <ctime>
+
+#include "stiffrt/drivers/cannelloni.hpp"
+
+namespace stiffrt::drivers {
+namespace {
+sockaddr_in make_address(const std::string& host, std::uint16_t port, const std::string& what, const std::string& name) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  if (inet_pton(AF_INET, host.c_str(), &a.sin_addr) != 1) {
+    throw BusOpenError(BusOpenFailure::kBadUri, name + ": " + what + " '" + host + "' is not an IPv4 address");
+  }
+  return a;
+}
+}  // namespace
+
+UdpBus::UdpBus(UdpBusOptions options) : options_(std::move(options)) {
+  name_ = "udp://" + options_.local_host + ":" + std::to_string(options_.local_port) + "?remote=" +
+          options_.remote_host + ":" + std::to_string(options_.remote_port);
+  if (options_.remote_port == 0) throw BusOpenError(BusOpenFailure::kBadUri, name_ + ": remote port must be 1..65535");
+  if (options_.rx_capacity == 0) throw BusOpenError(BusOpenFailure::kBadUri, name_ + ": rx_capacity must be > 0");
+  const sockaddr_in local = make_address(options_.local_host, options_.local_port, "local address", name_);
+  remote_ = make_address(options_.remote_host, options_.remote_port, "remote address", name_);
+  fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) throw BusOpenError(BusOpenFailure::kSystem, name_ + ": socket: " + std::strerror(errno));
+  if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    throw BusOpenError(BusOpenFailure::kSystem, name_ + ": bind " + options_.local_host + ":" +
+                                                    std::to_string(options_.local_port) + ": " + std::strerror(e));
+  }
+  sockaddr_in bound{};
+  socklen_t len = sizeof bound;
+  ::getsockname(fd_, reinterpret_cast<sockaddr*>(&bound), &len);
+  bound_port_ = ntohs(bound.sin_port);
+  pending_.resize(options_.rx_capacity);
+  packet_.resize(65535);
+}
+
+UdpBus::~UdpBus() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+SendStatus UdpBus::send(const CanFrame& frame) noexcept {
+  if ((frame.fd && !options_.fd) || frame.error) {
+    ++stats_.tx_invalid;
+    return SendStatus::kInvalid;
+  }
+  std::uint8_t buf[kCannelloniHeaderBytes + kCannelloniMaxFrameBytes];
+  const std::size_t n = cannelloni_encode(std::span<const CanFrame>(&frame, 1), tx_sequence_, buf);
+  if (n == 0) {
+    ++stats_.tx_invalid;
+    return SendStatus::kInvalid;
+  }
+  for (std::uint32_t attempt = 0; attempt <= options_.tx_retry_budget; ++attempt) {
+    const ssize_t w = ::sendto(fd_, buf, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&remote_), sizeof remote_);
+    if (w == static_cast<ssize_t>(n)) {
+      ++tx_sequence_;
+      ++stats_.frames_out;
+      return SendStatus::kOk;
+    }
+    if (w < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
+      ++stats_.tx_queue_full;
+      continue;
+    }
+    if (w < 0 && errno == EINTR) continue;
+    // ECONNREFUSED from an earlier datagram (no peer yet) is not our frame's fault.
+    if (w < 0 && errno == ECONNREFUSED) continue;
+    ++stats_.io_errors;
+    return SendStatus::kIoError;
+  }
+  ++stats_.tx_dropped;
+  return SendStatus::kQueueFull;
+}
+
+std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
+  std::size_t n = 0;
+  while (n < out.size()) {
+    if (pending_count_ > 0) {
+      out[n] = pending_[pending_head_];
+      out[n].bus = bus_index();
+      pending_head_ = (pending_head_ + 1) % pending_.size();
+      --pending_count_;
+      if (out[n].error) {
+        apply_error_frame(out[n], stats_);
+      } else {
+        ++stats_.frames_in;
+      }
+      ++n;
+      continue;
+    }
+    const ssize_t r = ::recv(fd_, packet_.data(), packet_.size(), MSG_DONTWAIT);
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      if (errno == ECONNREFUSED) continue;  // ICMP from an earlier send; not data
+      if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.io_errors;
+      break;
+    }
+    timespec now{};
+    clock_gettime(CLOCK_REALTIME, &now);
+    const CannelloniDecoded d =
+        cannelloni_decode(std::span<const std::uint8_t>(packet_.data(), static_cast<std::size_t>(r)), pending_);
+    if (!d.ok()) {
+      ++stats_.rx_malformed;
+      continue;
+    }
+    if (have_rx_sequence_ && d.sequence != static_cast<std::uint8_t>(rx_sequence_ + 1)) ++sequence_gaps_;
+    have_rx_sequence_ = true;
+    rx_sequence_ = d.sequence;
+    const std::int64_t stamp = static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+    for (std::size_t k = 0; k < d.frames; ++k) {
+      if (pending_[k].fd && !options_.fd) {
+        ++stats_.rx_malformed;
+        continue;
+      }
+      pending_[pending_count_] = pending_[k];
+      pending_[pending_count_].timestamp_ns = stamp;
+      ++pending_count_;
+    }
+    pending_head_ = 0;
+  }
+  return n;
+}
+
+}  // namespace stiffrt::drivers

@@ -1,0 +1,292 @@
+// Bus URIs and the factory, the UDP bus on 127.0.0.1, and SocketCAN: frame
+// conversions everywhere, live sockets only where the kernel has AF_CAN and
+// vcan0 exists (skipped with the reason otherwise).
+#include <gtest/gtest.h>
+#include <linux/can.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstring>
+#include <memory>
+
+#include "alloc_counter.hpp"
+#include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/drivers/loopback_bus.hpp"
+#include "stiffrt/drivers/socketcan_bus.hpp"
+#include "stiffrt/drivers/udp_bus.hpp"
+
+using namespace stiffrt::drivers;
+
+namespace {
+BusOpenFailure failure_of(const std::string& uri, std::string* message = nullptr) {
+  try {
+    open_bus(uri);
+  } catch (const BusOpenError& e) {
+    if (message) *message = e.what();
+    return e.failure();
+  }
+  ADD_FAILURE() << uri << " opened";
+  return BusOpenFailure::kSystem;
+}
+
+// Wait (bounded) until the socket has data; an event wait, not a timing sleep.
+bool wait_readable(int fd) {
+  pollfd p{fd, POLLIN, 0};
+  return ::poll(&p, 1, 2000) == 1;
+}
+
+std::uint16_t test_port(int offset) { return static_cast<std::uint16_t>(21000 + (::getpid() % 4000) * 2 + offset); }
+}  // namespace
+
+TEST(BusUri, ParsesSchemesTargetsAndOptions) {
+  auto u = parse_bus_uri("socketcan:vcan0?fd=1");
+  EXPECT_EQ(u.scheme, "socketcan");
+  EXPECT_EQ(u.target, "vcan0");
+  ASSERT_EQ(u.params.size(), 1u);
+  EXPECT_EQ(u.params[0].first, "fd");
+  u = parse_bus_uri("udp://127.0.0.1:20000?remote=127.0.0.1:20001");
+  EXPECT_EQ(u.scheme, "udp");
+  EXPECT_EQ(u.target, "127.0.0.1:20000");
+  EXPECT_EQ(u.params[0].second, "127.0.0.1:20001");
+  EXPECT_EQ(parse_bus_uri("loopback:sim").target, "sim");
+}
+
+TEST(BusUri, WrongUrisSayWhatIsWrong) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"can0", "unknown scheme"},
+      {"socketcan:", "missing interface name"},
+      {"loopback:", "missing bus name"},
+      {"socketcan:vcan0?fd=2", "fd='2' must be 0 or 1"},
+      {"socketcan:vcan0?speed=1", "unknown socketcan option 'speed'"},
+      {"socketcan:vcan0?filter=123", "must be ID:MASK"},
+      {"socketcan:vcan0?filter=800:7FF", "filter id '800'"},
+      {"udp://127.0.0.1:20000", "missing remote=HOST:PORT"},
+      {"udp://127.0.0.1?remote=127.0.0.1:1", "must be HOST:PORT"},
+      {"udp://127.0.0.1:99999?remote=127.0.0.1:1", "port '99999'"},
+      {"udp://localhost:0?remote=127.0.0.1:1", "'localhost' is not an IPv4 address"},
+      {"loopback:sim?capacity=0", "capacity must be > 0"},
+      {"loopback:sim?fd", "must be KEY=VALUE"},
+  };
+  for (const auto& [uri, text] : cases) {
+    std::string msg;
+    EXPECT_EQ(failure_of(uri, &msg), BusOpenFailure::kBadUri) << uri;
+    EXPECT_NE(msg.find(text), std::string::npos) << uri << ": " << msg;
+    EXPECT_NE(msg.find(uri), std::string::npos) << msg;
+  }
+}
+
+TEST(BusUri, MissingInterfaceIsReportedAsSuch) {
+  std::string msg;
+  EXPECT_EQ(failure_of("socketcan:nosuchcan7", &msg), BusOpenFailure::kNoInterface);
+  EXPECT_NE(msg.find("no network interface 'nosuchcan7'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("ip link add dev nosuchcan7 type vcan"), std::string::npos) << msg;
+}
+
+// `lo` exists everywhere, so opening it reaches socket(PF_CAN): without AF_CAN
+// that is a clear "no SocketCAN" error; with AF_CAN, binding a non-CAN device fails.
+TEST(BusUri, KernelWithoutAfCanGivesAClearMessage) {
+  std::string msg;
+  const BusOpenFailure f = failure_of("socketcan:lo", &msg);
+  if (f == BusOpenFailure::kNoAfCan) {
+    EXPECT_NE(msg.find("this kernel has no SocketCAN"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("socketcan:lo"), std::string::npos) << msg;
+  } else {
+    EXPECT_EQ(f, BusOpenFailure::kSystem) << msg;
+  }
+}
+
+TEST(BusUri, LoopbackUrisWithTheSameNameShareABus) {
+  auto a = open_bus("loopback:uri-test");
+  auto b = open_bus("loopback:uri-test");
+  auto other = open_bus("loopback:uri-test-2");
+  CanFrame f;
+  f.id = 0x42;
+  f.len = 1;
+  ASSERT_EQ(a->send(f), SendStatus::kOk);
+  std::array<CanFrame, 4> rx;
+  EXPECT_EQ(b->receive(rx), 1u);
+  EXPECT_EQ(rx[0].id, 0x42u);
+  EXPECT_EQ(other->receive(rx), 0u);
+}
+
+TEST(UdpBus, FramesCrossBetweenTwoLocalSocketsInCannelloniPackets) {
+  const auto pa = test_port(0), pb = test_port(1);
+  auto a = open_bus("udp://127.0.0.1:" + std::to_string(pa) + "?remote=127.0.0.1:" + std::to_string(pb));
+  auto b = open_bus("udp://127.0.0.1:" + std::to_string(pb) + "?remote=127.0.0.1:" + std::to_string(pa));
+  b->set_bus_index(3);
+  std::array<CanFrame, 14> tx{};
+  for (std::size_t i = 0; i < tx.size(); ++i) {
+    tx[i].id = static_cast<std::uint32_t>(0x100 + i);
+    tx[i].len = 8;
+    tx[i].data[0] = static_cast<std::uint8_t>(i);
+  }
+  tx[13].fd = true;
+  tx[13].len = 64;
+  for (const auto& f : tx) ASSERT_EQ(a->send(f), SendStatus::kOk);
+  std::array<CanFrame, 32> rx{};
+  std::size_t got = 0;
+  auto& udp_b = dynamic_cast<UdpBus&>(*b);
+  while (got < tx.size() && wait_readable(udp_b.native_handle())) {
+    got += b->receive(std::span<CanFrame>(rx).subspan(got));
+  }
+  ASSERT_EQ(got, tx.size());
+  for (std::size_t i = 0; i < tx.size(); ++i) {
+    EXPECT_TRUE(same_on_wire(rx[i], tx[i])) << i;
+    EXPECT_EQ(rx[i].bus, 3);
+    EXPECT_GT(rx[i].timestamp_ns, 0);
+  }
+  EXPECT_EQ(a->stats().frames_out, 14u);
+  EXPECT_EQ(b->stats().frames_in, 14u);
+  EXPECT_EQ(udp_b.sequence_gaps(), 0u);
+}
+
+TEST(UdpBus, MalformedDatagramsAreCountedNotDelivered) {
+  const auto pa = test_port(2), pb = test_port(3);
+  auto b = open_bus("udp://127.0.0.1:" + std::to_string(pb) + "?remote=127.0.0.1:" + std::to_string(pa));
+  auto& udp_b = dynamic_cast<UdpBus&>(*b);
+  // A raw socket stands in for a broken peer.
+  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(pb);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const std::uint8_t junk[] = {0x01, 0x00, 0x00, 0x00, 0x00};
+  ASSERT_EQ(::sendto(raw, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 5);
+  ASSERT_TRUE(wait_readable(udp_b.native_handle()));
+  std::array<CanFrame, 4> rx{};
+  EXPECT_EQ(b->receive(rx), 0u);
+  EXPECT_EQ(b->stats().rx_malformed, 1u);
+  ::close(raw);
+}
+
+TEST(UdpBus, SendAndReceiveDoNotAllocate) {
+  const auto pa = test_port(4), pb = test_port(5);
+  auto a = open_bus("udp://127.0.0.1:" + std::to_string(pa) + "?remote=127.0.0.1:" + std::to_string(pb));
+  auto b = open_bus("udp://127.0.0.1:" + std::to_string(pb) + "?remote=127.0.0.1:" + std::to_string(pa));
+  CanFrame f;
+  f.id = 1;
+  f.len = 8;
+  std::array<CanFrame, 16> rx{};
+  stiffrt::test::AllocationCounter counter;
+  for (int k = 0; k < 50; ++k) {
+    a->send(f);
+    b->receive(rx);
+  }
+  EXPECT_EQ(counter.count(), 0u);
+}
+
+TEST(SocketCanConvert, ClassicalExtendedRtrAndFdMatchTheKernelLayout) {
+  std::array<std::uint8_t, kSocketCanFdMtu> buf{};
+  CanFrame f;
+  f.id = 0x1ABCDEF;
+  f.extended = true;
+  f.len = 3;
+  f.data[0] = 9;
+  ASSERT_EQ(to_socketcan(f, buf), sizeof(can_frame));
+  can_frame k{};
+  std::memcpy(&k, buf.data(), sizeof k);
+  EXPECT_EQ(k.can_id, 0x1ABCDEFu | CAN_EFF_FLAG);
+  EXPECT_EQ(k.len, 3);
+  EXPECT_EQ(k.data[0], 9);
+
+  CanFrame fd;
+  fd.id = 0x123;
+  fd.fd = true;
+  fd.fd_flags = kFdFlagBrs;
+  fd.len = 12;
+  fd.data[11] = 0xEE;
+  ASSERT_EQ(to_socketcan(fd, buf), sizeof(canfd_frame));
+  canfd_frame kf{};
+  std::memcpy(&kf, buf.data(), sizeof kf);
+  EXPECT_EQ(kf.can_id, 0x123u);
+  EXPECT_EQ(kf.len, 12);
+  EXPECT_EQ(kf.flags & CANFD_BRS, CANFD_BRS);
+  EXPECT_EQ(kf.data[11], 0xEE);
+  CanFrame back;
+  ASSERT_TRUE(from_socketcan(std::span<const std::uint8_t>(buf.data(), sizeof(canfd_frame)), back));
+  EXPECT_TRUE(same_on_wire(back, fd));
+
+  CanFrame rtr;
+  rtr.id = 0x7FF;
+  rtr.rtr = true;
+  rtr.len = 2;
+  ASSERT_EQ(to_socketcan(rtr, buf), sizeof(can_frame));
+  std::memcpy(&k, buf.data(), sizeof k);
+  EXPECT_EQ(k.can_id, 0x7FFu | CAN_RTR_FLAG);
+}
+
+TEST(SocketCanConvert, KernelErrorFramesAndBadReadsAreRecognised) {
+  can_frame k{};
+  k.can_id = CAN_ERR_FLAG | 0x004;
+  k.len = 8;
+  k.data[1] = 0x10;
+  std::array<std::uint8_t, sizeof(can_frame)> bytes{};
+  std::memcpy(bytes.data(), &k, sizeof k);
+  CanFrame f;
+  ASSERT_TRUE(from_socketcan(bytes, f));
+  EXPECT_TRUE(f.error);
+  EXPECT_EQ(f.id, 0x004u);
+  BusStats s;
+  apply_error_frame(f, s);
+  EXPECT_EQ(s.state, BusState::kPassive);
+  EXPECT_FALSE(from_socketcan(std::span<const std::uint8_t>(bytes.data(), 10), f));  // short read
+  k.can_id = 0x10;
+  k.len = 9;
+  std::memcpy(bytes.data(), &k, sizeof k);
+  EXPECT_FALSE(from_socketcan(bytes, f));
+}
+
+namespace {
+// Opens vcan0 or says why the live test cannot run here.
+std::unique_ptr<CanBus> open_live(const std::string& uri, std::string& why) {
+  try {
+    return open_bus(uri);
+  } catch (const BusOpenError& e) {
+    if (e.failure() == BusOpenFailure::kNoAfCan || e.failure() == BusOpenFailure::kNoInterface) {
+      why = e.what();
+      return nullptr;
+    }
+    throw;
+  }
+}
+}  // namespace
+
+TEST(SocketCanLive, FramesCrossVcan0WithTimestamps) {
+  std::string why;
+  auto a = open_live("socketcan:vcan0", why);
+  if (!a) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  auto b = open_live("socketcan:vcan0", why);
+  CanFrame f;
+  f.id = 0x321;
+  f.len = 2;
+  f.data[0] = 0xAA;
+  ASSERT_EQ(a->send(f), SendStatus::kOk);
+  ASSERT_TRUE(wait_readable(dynamic_cast<SocketCanBus&>(*b).native_handle()));
+  std::array<CanFrame, 4> rx{};
+  ASSERT_EQ(b->receive(rx), 1u);
+  EXPECT_TRUE(same_on_wire(rx[0], f));
+  EXPECT_GT(rx[0].timestamp_ns, 0);
+}
+
+TEST(SocketCanLive, FdFramesNeedFdAndFiltersDropOtherIds) {
+  std::string why;
+  auto a = open_live("socketcan:vcan0?fd=1", why);
+  if (!a) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  auto b = open_live("socketcan:vcan0?fd=1&filter=100:7F0", why);
+  auto classic = open_live("socketcan:vcan0", why);
+  CanFrame fd;
+  fd.id = 0x105;
+  fd.fd = true;
+  fd.len = 64;
+  EXPECT_EQ(classic->send(fd), SendStatus::kInvalid);
+  CanFrame other;
+  other.id = 0x205;
+  other.len = 1;
+  ASSERT_EQ(a->send(other), SendStatus::kOk);
+  ASSERT_EQ(a->send(fd), SendStatus::kOk);
+  ASSERT_TRUE(wait_readable(dynamic_cast<SocketCanBus&>(*b).native_handle()));
+  std::array<CanFrame, 4> rx{};
+  ASSERT_EQ(b->receive(rx), 1u);
+  EXPECT_TRUE(same_on_wire(rx[0], fd));
+}
