@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <memory>
 
@@ -240,6 +241,12 @@ TEST(SocketCanConvert, KernelErrorFramesAndBadReadsAreRecognised) {
 namespace {
 // Opens vcan0 or says why the live test cannot run here.
 std::unique_ptr<CanBus> open_live(const std::string& uri, std::string& why) {
+  const int probe = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  if (probe < 0) {
+    why = std::string("the kernel has no AF_CAN (socket(PF_CAN): ") + std::strerror(errno) + ")";
+    return nullptr;
+  }
+  ::close(probe);
   try {
     return open_bus(uri);
   } catch (const BusOpenError& e) {
