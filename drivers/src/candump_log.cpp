@@ -68,6 +68,8 @@ ParsedLine parse_candump_line(std::string_view line) noexcept {
     ++i;
   }
   if (digits == 0) return error("timestamp must start with the seconds, e.g. (1436509053.850870)");
+  // Nanoseconds are kept in an int64: that reaches the year 2262.
+  if (sec > 9'223'372'035ull) return error("timestamp seconds beyond 9223372035 (year 2262)");
   if (i >= line.size() || line[i] != '.') return error("timestamp needs '.' and 6 digits of microseconds");
   ++i;
   std::uint64_t usec = 0;

@@ -111,6 +111,7 @@ TEST(CandumpParse, MalformedLinesAreRejectedWithAReason) {
       "(1.000000) can0 123#1122334455667788_E",
       "(1.000000) averyveryverylongname 123#00",
       "(12345678901.000000) can0 123#00",
+      "(9436509053.855000) can1 321##300112233445566778899AABB",  // found by fuzzing: ns overflow
   };
   for (const char* line : bad) {
     const ParsedLine p = parse_candump_line(line);

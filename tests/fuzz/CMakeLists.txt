@@ -1,0 +1,45 @@
+# Fuzz targets for the parsers that read outside input: the candump reader,
+# the MIT decoder (and the joint map behind it) and the cannelloni decoder.
+#
+#   clang:  cmake -B build/fuzz -DSTIFFRT_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
+#           -> real libFuzzer binaries (ASan + UBSan), each also run briefly by ctest
+#   other:  the same sources with replay_main.cpp: the seed corpus plus a few
+#           thousand deterministic pseudo-random and mutated inputs, as a
+#           ctest smoke run of about a second.
+option(STIFFRT_FUZZ "Build libFuzzer fuzz targets (needs clang)" OFF)
+find_package(yaml-cpp REQUIRED)
+
+set(STIFFRT_FUZZ_TARGETS candump mit cannelloni)
+set(libfuzzer OFF)
+if(STIFFRT_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(libfuzzer ON)
+  else()
+    message(WARNING "STIFFRT_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++); building replay drivers instead")
+  endif()
+endif()
+
+foreach(name ${STIFFRT_FUZZ_TARGETS})
+  set(target fuzz_${name})
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(libfuzzer)
+    # The driver sources are compiled into the target so that they carry the
+    # coverage instrumentation libFuzzer needs.
+    file(GLOB fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
+    add_executable(${target} ${target}.cpp ${fuzz_driver_sources})
+    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/drivers/include)
+    target_link_libraries(${target} PRIVATE yaml-cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/work_${name})
+    file(MAKE_DIRECTORY ${work})
+    set(test_name ${target}_libfuzzer)
+    add_test(NAME ${test_name} COMMAND ${target} -runs=20000 -seed=1 ${work} ${corpus})
+  else()
+    add_executable(${target} ${target}.cpp replay_main.cpp)
+    target_link_libraries(${target} PRIVATE stiffrt::drivers)
+    set(test_name ${target}_smoke)
+    add_test(NAME ${test_name} COMMAND ${target} ${corpus})
+  endif()
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 60 LABELS fuzz)
+endforeach()
