@@ -1,0 +1,254 @@
+// URDF → RobotModel: the serial chain from base_link to tip_link. Fixed joints
+// are folded away (their origins into the next joint origin or the tool
+// frame, their links' inertias into the moving parent link); revolute,
+// continuous and prismatic joints become model joints.
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+#include "model_loader_detail.hpp"
+#include "stiffrt/core/model_loader.hpp"
+
+namespace stiffrt::core {
+
+using detail::model_fail;
+using detail::num;
+
+namespace {
+
+// Collects urdfdom's console messages during one parse so that its reason
+// for rejecting a file ends up in our error instead of on stderr.
+class CapturedConsole : public console_bridge::OutputHandler {
+ public:
+  CapturedConsole() { console_bridge::useOutputHandler(this); }
+  ~CapturedConsole() override { console_bridge::restorePreviousOutputHandler(); }
+  CapturedConsole(const CapturedConsole&) = delete;
+  CapturedConsole& operator=(const CapturedConsole&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors_ += (errors_.empty() ? "" : "; ") + text;
+  }
+  const std::string& errors() const { return errors_; }
+
+ private:
+  std::string errors_;
+};
+
+Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
+  X.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  return X;
+}
+
+std::string link_name(const std::string& name) { return "link '" + name + "'"; }
+std::string joint_name(const std::string& name) { return "joint '" + name + "'"; }
+
+// The inertia of one URDF link in its own frame. Every mass is checked, also
+// on links that are only lumped.
+LinkInertia link_inertia(const std::string& source, const urdf::Link& link) {
+  LinkInertia out;
+  out.name = link.name;
+  if (!link.inertial) return out;
+  const urdf::Inertial& in = *link.inertial;
+  if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
+    model_fail(source, link_name(link.name), "<inertial><mass value=\"" + num(in.mass) + "\"/>: mass must be > 0 kg");
+  }
+  const Eigen::Isometry3d X = to_isometry(in.origin);
+  Eigen::Matrix3d I;
+  I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  out.mass_kg = in.mass;
+  out.com_m = X.translation();
+  out.inertia_com_kgm2 = X.linear() * I * X.linear().transpose();
+  return out;
+}
+
+// A link that is the child of two joints makes the "tree" a graph with a
+// loop; urdfdom silently keeps only the last parent, so check it here.
+void reject_loops(const std::string& source, const urdf::ModelInterface& urdf) {
+  std::map<std::string, std::string> parent_joint_of;
+  for (const auto& [name, joint] : urdf.joints_) {
+    auto [it, inserted] = parent_joint_of.emplace(joint->child_link_name, name);
+    if (!inserted) {
+      model_fail(source, link_name(joint->child_link_name),
+                 "is the child of both " + joint_name(it->second) + " and " + joint_name(name) +
+                     ": the joints form a loop; expected a tree (each link has at most one parent joint)");
+    }
+  }
+}
+
+std::vector<std::string> leaves_below(const urdf::Link& base) {
+  std::vector<std::string> leaves;
+  std::vector<const urdf::Link*> stack{&base};
+  while (!stack.empty()) {
+    const urdf::Link* l = stack.back();
+    stack.pop_back();
+    if (l->child_links.empty()) leaves.push_back(l->name);
+    for (const auto& c : l->child_links) stack.push_back(c.get());
+  }
+  std::sort(leaves.begin(), leaves.end());
+  return leaves;
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "'" : ", '") + n + "'";
+  return s;
+}
+
+// The URDF joints from base to tip, in order.
+std::vector<urdf::JointConstSharedPtr> chain_joints(const std::string& source, const urdf::ModelInterface& urdf,
+                                                    const std::string& base, const std::string& tip) {
+  std::vector<urdf::JointConstSharedPtr> chain;
+  urdf::LinkConstSharedPtr link = urdf.getLink(tip);
+  while (link && link->name != base) {
+    if (!link->parent_joint) {
+      model_fail(source, link_name(tip), "tip link is not below base link '" + base + "'");
+    }
+    chain.push_back(link->parent_joint);
+    link = urdf.getLink(link->parent_joint->parent_link_name);
+  }
+  std::reverse(chain.begin(), chain.end());
+  return chain;
+}
+
+JointLimits joint_limits(const std::string& source, const urdf::Joint& j) {
+  JointLimits lim;
+  const std::string el = joint_name(j.name);
+  if (!j.limits) model_fail(source, el, "has no <limit>; a torque limit <limit effort=\"…\"/> > 0 is required");
+  const urdf::JointLimits& l = *j.limits;
+  if (!(l.effort > 0.0) || !std::isfinite(l.effort)) {
+    model_fail(source, el, "<limit effort=\"" + num(l.effort) + "\">: torque limit must be > 0");
+  }
+  lim.torque_max_Nm = l.effort;
+  if (l.velocity > 0.0) {
+    lim.velocity_max = l.velocity;
+  } else if (l.velocity < 0.0 || !std::isfinite(l.velocity)) {
+    model_fail(source, el, "<limit velocity=\"" + num(l.velocity) + "\">: velocity limit must be > 0");
+  }  // velocity="0" is urdfdom's "not given": keep the default (no limit)
+  if (j.type != urdf::Joint::CONTINUOUS && (l.lower != 0.0 || l.upper != 0.0)) {
+    if (!(l.lower < l.upper)) {
+      model_fail(source, el, "<limit lower=\"" + num(l.lower) + "\" upper=\"" + num(l.upper) + "\">: expected lower < upper");
+    }
+    lim.position_min = l.lower;
+    lim.position_max = l.upper;
+  }
+  return lim;
+}
+
+void apply_override(const std::string& source, const char* key, const std::optional<std::vector<double>>& values,
+                    RobotModel& model, double JointLimits::*field) {
+  if (!values) return;
+  if (static_cast<int>(values->size()) != model.dof()) {
+    model_fail(source, key, "has " + std::to_string(values->size()) + " values; the chain has " +
+                                std::to_string(model.dof()) + " joints");
+  }
+  for (int i = 0; i < model.dof(); ++i) {
+    const double v = (*values)[i];
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      model_fail(source, std::string(key) + "[" + std::to_string(i + 1) + "]", "value " + num(v) + " must be > 0");
+    }
+    model.joints[i].limits.*field = v;
+  }
+}
+
+RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt) {
+  reject_loops(source, urdf);
+  const urdf::LinkConstSharedPtr root = urdf.getRoot();
+  const std::string base = opt.base_link.empty() ? root->name : opt.base_link;
+  const urdf::LinkConstSharedPtr base_link = urdf.getLink(base);
+  if (!base_link) model_fail(source, link_name(base), "base link does not exist in the URDF");
+
+  std::string tip = opt.tip_link;
+  if (tip.empty()) {
+    const std::vector<std::string> leaves = leaves_below(*base_link);
+    if (leaves.size() != 1) {
+      model_fail(source, link_name(base), "the tree branches below it into leaves " + join(leaves) +
+                                              "; name the tip link (tip_link: in a YAML that names this URDF)");
+    }
+    tip = leaves.front();
+  } else if (!urdf.getLink(tip)) {
+    model_fail(source, link_name(tip), "tip link does not exist in the URDF");
+  }
+
+  RobotModel model;
+  model.name = urdf.getName();
+  model.source = source;
+  model.task = opt.task;
+  model.gravity_W = opt.gravity_W;
+  model.X_W_base = opt.X_W_base;
+
+  // X_acc: the frame reached so far, in the frame of the last moving link
+  // (the base before the first moving joint).
+  Eigen::Isometry3d X_acc = Eigen::Isometry3d::Identity();
+  for (const urdf::JointConstSharedPtr& uj : chain_joints(source, urdf, base, tip)) {
+    const urdf::Link& child = *urdf.getLink(uj->child_link_name);
+    const LinkInertia child_inertia = link_inertia(source, child);
+    X_acc = X_acc * to_isometry(uj->parent_to_joint_origin_transform);
+    switch (uj->type) {
+      case urdf::Joint::FIXED:
+        // The child rides on the last moving link; the base's inertia never matters.
+        if (!model.links.empty()) detail::lump_inertia(model.links.back(), child_inertia, X_acc);
+        continue;
+      case urdf::Joint::REVOLUTE:
+      case urdf::Joint::CONTINUOUS:
+      case urdf::Joint::PRISMATIC:
+        break;
+      default: {
+        const char* type = uj->type == urdf::Joint::FLOATING ? "floating" : uj->type == urdf::Joint::PLANAR ? "planar" : "unknown";
+        model_fail(source, joint_name(uj->name), std::string("type '") + type +
+                                                     "' is not supported; expected revolute, continuous, prismatic or fixed");
+      }
+    }
+    Joint j;
+    j.name = uj->name;
+    j.type = uj->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+    j.X_parent_joint = X_acc;
+    const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
+    if (!(axis.norm() > 1e-12)) model_fail(source, joint_name(uj->name), "<axis xyz=\"0 0 0\">: axis must be non-zero");
+    j.axis = axis.normalized();
+    j.limits = joint_limits(source, *uj);
+    if (uj->dynamics) {
+      j.viscous_friction = uj->dynamics->damping;
+      j.coulomb_friction_Nm = uj->dynamics->friction;
+    }
+    if (!child.inertial) {
+      model_fail(source, link_name(child.name), "moved by " + joint_name(uj->name) +
+                                                    " but has no <inertial>; expected mass, origin and inertia");
+    }
+    model.joints.push_back(j);
+    model.links.push_back(child_inertia);
+    X_acc.setIdentity();
+  }
+  if (model.joints.empty()) model_fail(source, link_name(tip), "no moving joint between base '" + base + "' and tip");
+  model.X_last_tool = X_acc * opt.X_tip_tool;
+  apply_override(source, "torque_limits_Nm", opt.torque_limits_Nm, model, &JointLimits::torque_max_Nm);
+  apply_override(source, "velocity_limits", opt.velocity_limits, model, &JointLimits::velocity_max);
+  model.validate();
+  return model;
+}
+
+}  // namespace
+
+RobotModel parse_urdf_model(const std::string& xml, const std::string& source, const UrdfChainOptions& options) {
+  urdf::ModelInterfaceSharedPtr urdf;
+  {
+    CapturedConsole console;
+    urdf = urdf::parseURDF(xml);
+    if (!urdf) {
+      const std::string why = console.errors().empty() ? std::string("urdfdom rejected it") : console.errors();
+      const bool no_root = why.find("No root link") != std::string::npos;
+      model_fail(source, "robot", "not a valid URDF: " + why +
+                                      (no_root ? " (every link has a parent joint: the joints form a loop)" : ""));
+    }
+  }
+  return build_chain(source, *urdf, options);
+}
+
+RobotModel load_urdf_model(const std::string& path, const UrdfChainOptions& options) {
+  return parse_urdf_model(detail::read_text_file(path), path, options);
+}
+
+}  // namespace stiffrt::core

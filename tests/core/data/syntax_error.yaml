@@ -1,0 +1,3 @@
+# Broken YAML: an unclosed flow sequence.
+kinematics: planar
+task: [planar_xy
