@@ -12,7 +12,7 @@ target_link_libraries(test_support PRIVATE stiffrt_test_support GTest::gtest_mai
 gtest_discover_tests(test_support)
 
 # One folder of tests per area; each joins once it exists.
-foreach(area core drivers sim_bus firmware_rt replay)
+foreach(area core drivers sim_bus firmware_rt replay apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

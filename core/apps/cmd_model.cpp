@@ -1,0 +1,122 @@
+// stiffrt-analyze model: the robot model at one pose — end-effector pose, J,
+// M, g and the torque limits — as text or as one JSON object.
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "stiffrt/core/dynamics.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model_loader.hpp"
+
+namespace stiffrt::core::cli {
+namespace {
+
+const std::vector<FlagSpec> kFlags = {
+    {"--config", "FILE", true, "robot model: URDF, chain YAML, or a YAML naming a URDF"},
+    {"--q-deg", "a,b,...", true, "joint angles in degrees (metres for prismatic joints), one per joint"},
+    {"--json", "", false, "print one JSON object instead of text"},
+};
+
+std::string usage() {
+  return "usage: stiffrt-analyze model --config FILE --q-deg a,b,... [--json]\n\n"
+         "Prints, at pose q, the end-effector pose, the task Jacobian J (rows = task\n"
+         "coordinates, world frame, at the tool point), the mass matrix M(q), the\n"
+         "gravity torque g(q) and the joint torque limits.\n\nflags:\n" +
+         flags_usage(kFlags);
+}
+
+std::vector<std::string> row_names(TaskSpace task) {
+  switch (task) {
+    case TaskSpace::kPlanarXY:
+      return {"x", "y"};
+    case TaskSpace::kPosition3D:
+      return {"x", "y", "z"};
+    case TaskSpace::kPose6D:
+      return {"vx", "vy", "vz", "wx", "wy", "wz"};
+  }
+  return {};
+}
+
+template <typename Derived>
+void print_matrix(std::ostream& os, const Eigen::MatrixBase<Derived>& m, const std::vector<std::string>& rows = {}) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    os << "  " << std::setw(3) << (r < static_cast<Eigen::Index>(rows.size()) ? rows[r] : "") << " ";
+    for (Eigen::Index c = 0; c < m.cols(); ++c) os << std::setw(12) << m(r, c);
+    os << "\n";
+  }
+}
+
+template <typename Derived>
+void print_row(std::ostream& os, const Eigen::MatrixBase<Derived>& v) {
+  for (Eigen::Index i = 0; i < v.size(); ++i) os << std::setw(12) << v[i];
+  os << "\n";
+}
+
+int run_model(const std::vector<std::string>& args) {
+  const Flags flags = parse_flags(args, kFlags);
+  if (flags.has("--help")) {
+    std::cout << usage();
+    return kExitOk;
+  }
+  const std::string config = flags.value("--config");
+  const RobotModel model = load_robot_model(config);
+  const JointVector q_si = parse_q_deg(flags.value("--q-deg"), model);
+  JointVector q_display = q_si;  // as typed: degrees, or metres for prismatic joints
+  for (int i = 0; i < model.dof(); ++i) {
+    if (model.joints[i].type == JointType::kRevolute) q_display[i] = q_si[i] * 180.0 / M_PI;
+  }
+
+  Workspace ws(model);
+  forward_kinematics(model, q_si, ws);
+  task_jacobian(model, ws);
+  mass_matrix(model, q_si, ws);
+  gravity_torque(model, q_si, ws);
+
+  const Eigen::Vector3d p = ws.X_W_tool.translation();
+  const Eigen::Matrix3d R = ws.X_W_tool.linear();
+  if (flags.has("--json")) {
+    nlohmann::json out;
+    out["command"] = "model";
+    out["config"] = config;
+    out["model"] = model.name;
+    out["dof"] = model.dof();
+    out["task"] = task_name(model.task);
+    out["q_rad"] = to_json(q_si);
+    out["pose"]["p_m"] = to_json(p);
+    out["pose"]["R"] = to_json(R);
+    if (model.task == TaskSpace::kPlanarXY) out["pose"]["xy_m"] = to_json(p.head<2>());
+    out["jacobian_rows"] = row_names(model.task);
+    out["jacobian"] = to_json(ws.J);
+    out["mass_matrix"] = to_json(ws.M);
+    out["gravity_Nm"] = to_json(ws.g);
+    out["torque_limits_Nm"] = to_json(model.torque_limits());
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(6);
+  os << "model " << (model.name.empty() ? std::string("(unnamed)") : model.name) << " from " << config << ": "
+     << model.dof() << " joints, task " << task_name(model.task) << "\n";
+  os << "q [deg, or m for prismatic]:\n     ";
+  print_row(os, q_display);
+  os << "end-effector position p [m] (world frame):\n     ";
+  print_row(os, p);
+  os << "end-effector rotation R (world frame):\n";
+  print_matrix(os, R);
+  os << "task Jacobian J (" << ws.J.rows() << " x " << ws.J.cols() << ", world frame at the tool point):\n";
+  print_matrix(os, ws.J, row_names(model.task));
+  os << "mass matrix M(q) [kg m^2]:\n";
+  print_matrix(os, ws.M);
+  os << "gravity torque g(q) [N m] (holds the arm against gravity):\n     ";
+  print_row(os, ws.g);
+  os << "torque limits [N m]:\n     ";
+  print_row(os, model.torque_limits());
+  std::cout << os.str();
+  return kExitOk;
+}
+
+const bool kRegistered = register_subcommand({"model", "robot model at a pose: end-effector pose, J, M, g, torque limits", run_model});
+
+}  // namespace
+}  // namespace stiffrt::core::cli
