@@ -19,18 +19,18 @@ const std::string kExe = STIFFRT_ANALYZE_EXE;
 const std::string kConfig = STIFFRT_CONFIG_DIR "/robots/";
 const std::string kData = STIFFRT_TEST_DATA_DIR "/";
 
-struct Run {
+struct RunResult {
   int exit_code = -1;
   std::string out;
   std::string err;
 };
 
 // Runs stiffrt-analyze with `args` (already shell-quoted where needed).
-Run run(const std::string& args) {
+RunResult run(const std::string& args) {
   const std::string err_path =
       (std::filesystem::temp_directory_path() / ("stiffrt_analyze_test_" + std::to_string(::getpid()) + ".err")).string();
   const std::string cmd = "'" + kExe + "' " + args + " 2>'" + err_path + "'";
-  Run r;
+  RunResult r;
   FILE* pipe = ::popen(cmd.c_str(), "r");
   if (pipe == nullptr) return r;
   std::array<char, 4096> buf{};
@@ -52,7 +52,7 @@ int count_lines(const std::string& s) {
 
 // Bad input: exit 2, exactly one line on stderr containing `expected`, nothing on stdout.
 void expect_bad_input(const std::string& args, const std::string& expected) {
-  const Run r = run(args);
+  const RunResult r = run(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\nstderr: " << r.err;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(expected), std::string::npos) << "want '" << expected << "' in: " << r.err;
@@ -98,10 +98,10 @@ TEST(AnalyzeModel, UnknownOrNoCommandIsExit2) {
 }
 
 TEST(AnalyzeModel, HelpPrintsUsageAndExits0) {
-  const Run top = run("--help");
+  const RunResult top = run("--help");
   EXPECT_EQ(top.exit_code, 0);
   EXPECT_NE(top.out.find("model"), std::string::npos) << top.out;
-  const Run sub = run("model --help");
+  const RunResult sub = run("model --help");
   EXPECT_EQ(sub.exit_code, 0);
   EXPECT_NE(sub.out.find("usage: stiffrt-analyze model --config FILE --q-deg"), std::string::npos) << sub.out;
   EXPECT_TRUE(sub.err.empty());
@@ -112,7 +112,7 @@ TEST(AnalyzeModel, HelpPrintsUsageAndExits0) {
 // the two-link mass matrix of uniform rods (masses and inertias as in the
 // YAML), zero gravity torque (horizontal arm) and the paper's torque limits.
 TEST(AnalyzeModel, JsonOfPaper2LinkMatchesClosedForms) {
-  const Run r = run("model " + k2Link + " --q-deg 10,110 --json");
+  const RunResult r = run("model " + k2Link + " --q-deg 10,110 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const double L1 = 0.14, L2 = 0.12;
@@ -152,7 +152,7 @@ TEST(AnalyzeModel, JsonOfPaper2LinkMatchesClosedForms) {
 // 0.19 + 0.078 m, identity rotation, a 6 x 7 Jacobian whose z joints give
 // ω = e_z, and no gravity torque on the vertical (z) joints.
 TEST(AnalyzeModel, JsonOfLwr4AtZeroIsUpright) {
-  const Run r = run("model --config '" + kConfig + "kuka_lwr4.yaml' --q-deg 0,0,0,0,0,0,0 --json");
+  const RunResult r = run("model --config '" + kConfig + "kuka_lwr4.yaml' --q-deg 0,0,0,0,0,0,0 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["pose"]["p_m"][2].get<double>(), 0.11 + 0.8 + 0.19 + 0.078, 1e-12);
