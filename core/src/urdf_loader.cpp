@@ -138,6 +138,21 @@ JointLimits joint_limits(const std::string& source, const urdf::Joint& j) {
   return lim;
 }
 
+// Links hung off the chain by fixed joints only (a camera, a sensor plate)
+// ride on the chain link they hang from: lump them into its moving link.
+// Subtrees behind an off-chain moving joint are not part of this chain.
+void lump_fixed_subtree(const std::string& source, const urdf::ModelInterface& urdf, const urdf::Link& link,
+                        const Eigen::Isometry3d& X_owner_link, const std::set<std::string>& chain_links,
+                        LinkInertia& owner) {
+  for (const urdf::JointSharedPtr& cj : link.child_joints) {
+    if (chain_links.count(cj->child_link_name) || cj->type != urdf::Joint::FIXED) continue;
+    const urdf::Link& child = *urdf.getLink(cj->child_link_name);
+    const Eigen::Isometry3d X_owner_child = X_owner_link * to_isometry(cj->parent_to_joint_origin_transform);
+    detail::lump_inertia(owner, link_inertia(source, child), X_owner_child);
+    lump_fixed_subtree(source, urdf, child, X_owner_child, chain_links, owner);
+  }
+}
+
 void apply_override(const std::string& source, const char* key, const std::optional<std::vector<double>>& values,
                     RobotModel& model, double JointLimits::*field) {
   if (!values) return;
@@ -183,14 +198,27 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
   // X_acc: the frame reached so far, in the frame of the last moving link
   // (the base before the first moving joint).
   Eigen::Isometry3d X_acc = Eigen::Isometry3d::Identity();
-  for (const urdf::JointConstSharedPtr& uj : chain_joints(source, urdf, base, tip)) {
+  const std::vector<urdf::JointConstSharedPtr> chain = chain_joints(source, urdf, base, tip);
+  std::set<std::string> chain_links{base};
+  for (const auto& uj : chain) chain_links.insert(uj->child_link_name);
+  // Chain links that ride on a moving link, with their pose in its frame.
+  struct Rider {
+    const urdf::Link* link;
+    int owner;
+    Eigen::Isometry3d X_owner_link;
+  };
+  std::vector<Rider> riders;
+  for (const urdf::JointConstSharedPtr& uj : chain) {
     const urdf::Link& child = *urdf.getLink(uj->child_link_name);
     const LinkInertia child_inertia = link_inertia(source, child);
     X_acc = X_acc * to_isometry(uj->parent_to_joint_origin_transform);
     switch (uj->type) {
       case urdf::Joint::FIXED:
         // The child rides on the last moving link; the base's inertia never matters.
-        if (!model.links.empty()) detail::lump_inertia(model.links.back(), child_inertia, X_acc);
+        if (!model.links.empty()) {
+          detail::lump_inertia(model.links.back(), child_inertia, X_acc);
+          riders.push_back({&child, model.dof() - 1, X_acc});
+        }
         continue;
       case urdf::Joint::REVOLUTE:
       case urdf::Joint::CONTINUOUS:
@@ -220,7 +248,11 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
     }
     model.joints.push_back(j);
     model.links.push_back(child_inertia);
+    riders.push_back({&child, model.dof() - 1, Eigen::Isometry3d::Identity()});
     X_acc.setIdentity();
+  }
+  for (const Rider& r : riders) {
+    lump_fixed_subtree(source, urdf, *r.link, r.X_owner_link, chain_links, model.links[r.owner]);
   }
   if (model.joints.empty()) model_fail(source, link_name(tip), "no moving joint between base '" + base + "' and tip");
   model.X_last_tool = X_acc * opt.X_tip_tool;

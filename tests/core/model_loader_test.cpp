@@ -119,6 +119,30 @@ TEST(ModelLoader, ExplicitTipSelectsOneBranch) {
   EXPECT_EQ(m.task, TaskSpace::kPosition3D);
 }
 
+// Property: a camera hung off link 4 by a fixed joint (not on the chain to the
+// tip) adds its mass to link 4 by the parallel-axis theorem; nothing else changes.
+TEST(ModelLoader, OffChainFixedLinkIsLumpedIntoItsMovingLink) {
+  const RobotModel a = load_robot_model(kData + "fixed_mid_chain.urdf");
+  const RobotModel b = load_robot_model(kData + "fixed_branch_camera.yaml");
+  ASSERT_EQ(a.dof(), 5);
+  ASSERT_EQ(b.dof(), 5);
+  const double mc = 0.1;
+  const Eigen::Vector3d pc(0, 0.05, 0);
+  const auto& la = a.links[3];
+  const double m = la.mass_kg + mc;
+  const Eigen::Vector3d c = (la.mass_kg * la.com_m + mc * pc) / m;
+  auto shift = [](double mass, const Eigen::Vector3d& d) {
+    return Eigen::Matrix3d(mass * (d.dot(d) * Eigen::Matrix3d::Identity() - d * d.transpose()));
+  };
+  const Eigen::Matrix3d I = la.inertia_com_kgm2 + shift(la.mass_kg, la.com_m - c) + 1e-4 * Eigen::Matrix3d::Identity() +
+                            shift(mc, pc - c);
+  EXPECT_NEAR(b.links[3].mass_kg, m, 1e-15);
+  EXPECT_TRUE(b.links[3].com_m.isApprox(c, 1e-12));
+  EXPECT_TRUE(b.links[3].inertia_com_kgm2.isApprox(I, 1e-12));
+  for (int k : {0, 1, 2, 4}) EXPECT_EQ(a.links[k].mass_kg, b.links[k].mass_kg) << k;
+  EXPECT_TRUE(a.X_last_tool.isApprox(b.X_last_tool));
+}
+
 constexpr const char* kPlanarHead = R"(kinematics: planar
 task: planar_xy
 gravity_mps2: [0, 0, 0]
