@@ -7,13 +7,6 @@ add_library(stiffrt_cli STATIC cli.cpp)
 target_include_directories(stiffrt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stiffrt_cli PUBLIC stiffrt::core nlohmann_json::nlohmann_json)
 
-# TEMPORARY until kinematics.cpp/dynamics.cpp land from core-model: without
-# them the executable cannot link, so it is left out of the build.
-if(NOT EXISTS ${PROJECT_SOURCE_DIR}/core/src/kinematics.cpp OR NOT EXISTS ${PROJECT_SOURCE_DIR}/core/src/dynamics.cpp)
-  message(STATUS "stiffrt-analyze: waiting for core/src/kinematics.cpp and dynamics.cpp")
-  return()
-endif()
-
 file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 add_executable(stiffrt-analyze analyze_main.cpp ${STIFFRT_ANALYZE_COMMANDS})
 target_link_libraries(stiffrt-analyze PRIVATE stiffrt_cli)

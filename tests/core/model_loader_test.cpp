@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include <random>
+
+#include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
 namespace {
@@ -141,6 +144,73 @@ TEST(ModelLoader, OffChainFixedLinkIsLumpedIntoItsMovingLink) {
   EXPECT_TRUE(b.links[3].inertia_com_kgm2.isApprox(I, 1e-12));
   for (int k : {0, 1, 2, 4}) EXPECT_EQ(a.links[k].mass_kg, b.links[k].mass_kg) << k;
   EXPECT_TRUE(a.X_last_tool.isApprox(b.X_last_tool));
+}
+
+// Property: the planar configs' FK is the closed form x = Σ L_k cos(q_1 + … + q_k),
+// y = Σ L_k sin(…), and the tool frame's x axis points along the last link.
+TEST(ModelLoader, PlanarConfigsFollowClosedFormFk) {
+  struct Arm {
+    const char* file;
+    std::vector<double> lengths;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-M_PI, M_PI);
+  for (const Arm& arm : {Arm{"paper_2link.yaml", {0.14, 0.12}}, Arm{"paper_4link.yaml", {0.2, 0.2, 0.2, 0.2}}}) {
+    const RobotModel m = load_robot_model(kConfig + arm.file);
+    stiffrt::core::Workspace ws(m);
+    for (int pose = 0; pose < 50; ++pose) {
+      stiffrt::core::JointVector q(m.dof());
+      for (int i = 0; i < m.dof(); ++i) q[i] = u(rng);
+      stiffrt::core::forward_kinematics(m, q, ws);
+      double x = 0, y = 0, phi = 0;
+      for (int i = 0; i < m.dof(); ++i) {
+        phi += q[i];
+        x += arm.lengths[i] * std::cos(phi);
+        y += arm.lengths[i] * std::sin(phi);
+      }
+      ASSERT_EQ(ws.x.size(), 2);
+      EXPECT_NEAR(ws.x[0], x, 1e-12) << arm.file;
+      EXPECT_NEAR(ws.x[1], y, 1e-12) << arm.file;
+      EXPECT_NEAR(ws.X_W_tool.translation().z(), 0.0, 1e-12);
+      EXPECT_TRUE((ws.X_W_tool.linear() * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d(std::cos(phi), std::sin(phi), 0)));
+    }
+  }
+}
+
+// Property: a DH chain with a twist matches the DH product of its own table:
+// frame n = Π Rz(θ_i + q_i) Tz(d_i) Tx(a_i) Rx(α_i), computed here by hand.
+TEST(ModelLoader, DhChainFkEqualsDhProduct) {
+  const std::string dh = R"(kinematics: dh
+task: pose_6d
+gravity_mps2: [0, 0, -9.81]
+joints:
+  - {name: j1, d_m: 0.3, alpha_rad: 1.5707963267948966, theta_rad: 0.1, torque_limit_Nm: 1, link: {mass_kg: 1, com_m: [0, 0, 0], inertia_kgm2: [1e-2, 1e-2, 1e-2, 0, 0, 0]}}
+  - {name: j2, a_m: 0.4, alpha_rad: -0.7, d_m: 0.05, torque_limit_Nm: 1, link: {mass_kg: 1, com_m: [0, 0, 0], inertia_kgm2: [1e-2, 1e-2, 1e-2, 0, 0, 0]}}
+  - {name: j3, type: prismatic, a_m: 0.1, theta_rad: 0.4, d_m: 0.2, alpha_rad: 0.3, torque_limit_Nm: 1, link: {mass_kg: 1, com_m: [0, 0, 0], inertia_kgm2: [1e-2, 1e-2, 1e-2, 0, 0, 0]}}
+)";
+  const RobotModel m = parse_yaml_model(dh, "dh.yaml");
+  struct Row {
+    double a, alpha, d, theta;
+    bool prismatic;
+  };
+  const Row rows[] = {{0, M_PI / 2, 0.3, 0.1, false}, {0.4, -0.7, 0.05, 0, false}, {0.1, 0.3, 0.2, 0.4, true}};
+  stiffrt::core::Workspace ws(m);
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int pose = 0; pose < 20; ++pose) {
+    stiffrt::core::JointVector q(3);
+    for (int i = 0; i < 3; ++i) q[i] = u(rng);
+    stiffrt::core::forward_kinematics(m, q, ws);
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    for (int i = 0; i < 3; ++i) {
+      const Row& r = rows[i];
+      const double theta = r.theta + (r.prismatic ? 0.0 : q[i]);
+      const double d = r.d + (r.prismatic ? q[i] : 0.0);
+      X = X * Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()) * Eigen::Translation3d(0, 0, d) *
+          Eigen::Translation3d(r.a, 0, 0) * Eigen::AngleAxisd(r.alpha, Eigen::Vector3d::UnitX());
+    }
+    EXPECT_TRUE(ws.X_W_tool.isApprox(X, 1e-12)) << ws.X_W_tool.matrix() << "\n" << X.matrix();
+  }
 }
 
 constexpr const char* kPlanarHead = R"(kinematics: planar
