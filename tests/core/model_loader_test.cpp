@@ -303,6 +303,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"loop.urdf", {"link 'link_a'", "joint 'j1'", "joint 'j3'", "loop"}},
         BadFile{"loop_no_root.urdf", {"No root link", "loop"}},
         BadFile{"floating_joint.urdf", {"joint 'j_float'", "'floating'", "expected revolute"}},
+        BadFile{"unknown_joint_type.urdf", {"j_ball", "ball", "not a valid URDF"}},
         BadFile{"planar_joint.urdf", {"joint 'j_planar'", "'planar'", "expected revolute"}},
         BadFile{"tip_missing.yaml", {"link 'hand'", "does not exist"}},
         BadFile{"missing_inertia.urdf", {"link 'link_2'", "joint 'j2'", "no <inertial>"}},

@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<!-- "ball" is not a URDF joint type. -->
+<robot name="bad">
+  <link name="base">
+    <inertial><origin xyz="0 0 0.1"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005"/></inertial>
+  </link>
+  <link name="link_1">
+    <inertial><origin xyz="0 0 0.1"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005"/></inertial>
+  </link>
+  <joint name="j_ball" type="ball">
+    <parent link="base"/><child link="link_1"/><origin xyz="0 0 0.2"/><axis xyz="0 0 1"/>
+  </joint>
+</robot>
