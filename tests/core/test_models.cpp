@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stiffrt::test {
@@ -170,18 +171,57 @@ RobotModel make_random_chain(int dof, std::uint32_t seed, TaskSpace task, bool a
   return model;
 }
 
-std::vector<RobotModel> all_test_models() {
-  std::vector<RobotModel> models = {make_paper_2link(), make_paper_4link(), make_lwr4_like()};
-  const TaskSpace tasks[3] = {TaskSpace::kPlanarXY, TaskSpace::kPosition3D, TaskSpace::kPose6D};
-  for (int dof = 1; dof <= core::kMaxDof; ++dof) {
-    for (int t = 0; t < 3; ++t) {
-      if (tasks[t] == TaskSpace::kPlanarXY && dof < 2) continue;
-      const auto seed = static_cast<std::uint32_t>(1000 * dof + 10 * t);
-      models.push_back(make_random_chain(dof, seed, tasks[t], true));
-      models.push_back(make_random_chain(dof, seed + 1, tasks[t], false));
-    }
+std::vector<RobotModel> models_of(ModelGroup group) {
+  TaskSpace task = TaskSpace::kPose6D;
+  switch (group) {
+    case ModelGroup::kPaper2Link:
+      return {make_paper_2link()};
+    case ModelGroup::kPaper4Link:
+      return {make_paper_4link()};
+    case ModelGroup::kLwr4Like:
+      return {make_lwr4_like()};
+    case ModelGroup::kRandomPlanar:
+      task = TaskSpace::kPlanarXY;
+      break;
+    case ModelGroup::kRandomPosition3D:
+      task = TaskSpace::kPosition3D;
+      break;
+    case ModelGroup::kRandomPose6D:
+      break;
+  }
+  std::vector<RobotModel> models;
+  for (int dof = task == TaskSpace::kPlanarXY ? 2 : 1; dof <= core::kMaxDof; ++dof) {
+    const auto seed = static_cast<std::uint32_t>(1000 * dof + 10 * static_cast<int>(task));
+    models.push_back(make_random_chain(dof, seed, task, true));
+    models.push_back(make_random_chain(dof, seed + 1, task, false));
   }
   return models;
+}
+
+const char* group_name(ModelGroup group) {
+  switch (group) {
+    case ModelGroup::kPaper2Link:
+      return "Paper2Link";
+    case ModelGroup::kPaper4Link:
+      return "Paper4Link";
+    case ModelGroup::kLwr4Like:
+      return "Lwr4Like";
+    case ModelGroup::kRandomPlanar:
+      return "RandomPlanar";
+    case ModelGroup::kRandomPosition3D:
+      return "RandomPosition3D";
+    case ModelGroup::kRandomPose6D:
+      return "RandomPose6D";
+  }
+  return "?";
+}
+
+std::vector<RobotModel> all_test_models() {
+  std::vector<RobotModel> all;
+  for (int g = 0; g < kModelGroupCount; ++g) {
+    for (RobotModel& m : models_of(static_cast<ModelGroup>(g))) all.push_back(std::move(m));
+  }
+  return all;
 }
 
 core::JointVector random_q(const RobotModel& model, std::mt19937& rng) {

@@ -31,9 +31,17 @@ core::RobotModel make_lwr4_like();
 core::RobotModel make_random_chain(int dof, std::uint32_t seed, core::TaskSpace task,
                                    bool allow_prismatic = true);
 
-// Every model above, for tests that check a property on all of them: the
-// three named arms and random chains of 1..8 joints in all task spaces
-// (with and without prismatic joints).
+// The test models in groups, so a parameterised suite runs one test per
+// group (not one process per model under ctest).
+enum class ModelGroup { kPaper2Link, kPaper4Link, kLwr4Like, kRandomPlanar, kRandomPosition3D, kRandomPose6D };
+inline constexpr int kModelGroupCount = 6;
+
+// The random groups hold chains of 1..8 joints (2..8 for planar), each with
+// and without prismatic joints.
+std::vector<core::RobotModel> models_of(ModelGroup group);
+const char* group_name(ModelGroup group);
+
+// Every model of every group, for tests that check a property on all of them.
 std::vector<core::RobotModel> all_test_models();
 
 // A random pose inside the joint limits (revolute joints in [−π, π],
