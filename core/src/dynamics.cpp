@@ -46,8 +46,7 @@ void composite_bodies(const RobotModel& model, Workspace& ws) {
     ws.composite_com_W[k] = com;
     if constexpr (kWithInertia) {
       ws.composite_inertia_W[k] = ws.inertia_W[k] + parallel_axis(m_link, ws.com_W[k] - com) +
-                                  ws.composite_inertia_W[k + 1] +
-                                  parallel_axis(m_out, ws.composite_com_W[k + 1] - com);
+                                  ws.composite_inertia_W[k + 1] + parallel_axis(m_out, ws.composite_com_W[k + 1] - com);
     }
   }
 }
@@ -101,8 +100,8 @@ void gravity_from_composites(const RobotModel& model, Workspace& ws) {
 // (gravity enters as a base acceleration of −g). Inward: the force and the
 // moment about each joint point that the subtree needs; τ is their projection
 // on the joint axis. Needs forward_kinematics and link_inertias_world<true>.
-void rnea(const RobotModel& model, const JointVector& qd, const JointVector* qdd,
-          const Eigen::Vector3d& base_acc, Workspace& ws, JointVector& tau) {
+void rnea(const RobotModel& model, const JointVector& qd, const JointVector* qdd, const Eigen::Vector3d& base_acc,
+          Workspace& ws, JointVector& tau) {
   const int n = ws.n;
   Eigen::Vector3d omega = Eigen::Vector3d::Zero();
   Eigen::Vector3d alpha = Eigen::Vector3d::Zero();
@@ -170,8 +169,8 @@ void coriolis_torque(const RobotModel& model, const JointVector& q, const JointV
   rnea(model, qd, nullptr, Eigen::Vector3d::Zero(), ws, ws.c);
 }
 
-void inverse_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd,
-                      const JointVector& qdd, Workspace& ws) {
+void inverse_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                      Workspace& ws) {
   forward_kinematics(model, q, ws);
   link_inertias_world<true>(model, ws);
   rnea(model, qd, &qdd, -model.gravity_W, ws, ws.tau);

@@ -45,8 +45,8 @@ KDL::Chain to_kdl_chain(const RobotModel& model) {
     const KDL::Joint::JointType type = j.type == JointType::kRevolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis;
     const KDL::Joint joint(j.name, to_kdl(j.X_parent_joint.translation()), to_kdl(axis_parent), type);
     const Eigen::Matrix3d& I = l.inertia_com_kgm2;
-    const KDL::RigidBodyInertia inertia(
-        l.mass_kg, to_kdl(l.com_m), KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+    const KDL::RigidBodyInertia inertia(l.mass_kg, to_kdl(l.com_m),
+                                        KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
     chain.addSegment(KDL::Segment(l.name, joint, to_kdl(j.X_parent_joint), inertia));
   }
   chain.addSegment(KDL::Segment("tool", KDL::Joint(KDL::Joint::Fixed), to_kdl(model.X_last_tool)));
@@ -90,7 +90,8 @@ void expect_equal_to_kdl(const RobotModel& model, std::uint32_t seed, int poses)
     KDL::Jacobian J(n);
     ASSERT_GE(jac.JntToJac(kq, J), 0);
     Eigen::MatrixXd J6(6, model.dof());
-    for (int k = 0; k < model.dof(); ++k) J6.col(k) << ws.Jv_W[static_cast<std::size_t>(k)], ws.Jw_W[static_cast<std::size_t>(k)];
+    for (int k = 0; k < model.dof(); ++k)
+      J6.col(k) << ws.Jv_W[static_cast<std::size_t>(k)], ws.Jw_W[static_cast<std::size_t>(k)];
     EXPECT_LT((J6 - J.data).cwiseAbs().maxCoeff(), kTol * scale(J.data)) << model.name << " J";
     core::task_jacobian(model, ws);
     EXPECT_LT((ws.J - J.data.topRows(model.task_dim())).cwiseAbs().maxCoeff(), kTol * scale(J.data))

@@ -114,12 +114,12 @@ RobotModel make_lwr4_like() {
   // Joint origins in the parent link frame: shoulder (joints 1, 2) 0.31 m up,
   // elbow (joint 4) 0.40 m above the shoulder, wrist (joints 6, 7) 0.39 m
   // above the elbow, flange 0.078 m above the wrist.
-  const Eigen::Vector3d origins[7] = {{0, 0, 0.31}, {0, 0, 0}, {0, 0, 0.20}, {0, 0, 0.20},
+  const Eigen::Vector3d origins[7] = {{0, 0, 0.31}, {0, 0, 0},    {0, 0, 0.20}, {0, 0, 0.20},
                                       {0, 0, 0.20}, {0, 0, 0.19}, {0, 0, 0}};
   const Eigen::Vector3d axes[7] = {z, y, z, -y, z, y, z};
   const double limits[7] = {176, 176, 100, 100, 100, 38, 38};
   // Each link's COM sits a little off its axis so no inertia term is trivially zero.
-  const Eigen::Vector3d coms[7] = {{0, -0.01, 0.10}, {0, 0.02, 0.09}, {0.005, 0, 0.10}, {0, -0.02, 0.09},
+  const Eigen::Vector3d coms[7] = {{0, -0.01, 0.10}, {0, 0.02, 0.09},  {0.005, 0, 0.10}, {0, -0.02, 0.09},
                                    {0, 0.005, 0.10}, {0, 0.002, 0.01}, {0, 0, 0.04}};
   const double masses[7] = {2.0, 2.0, 2.0, 2.0, 2.0, 1.2, 0.3};
   const double lengths[7] = {0.2, 0.2, 0.2, 0.2, 0.19, 0.08, 0.078};
@@ -159,8 +159,8 @@ RobotModel make_random_chain(int dof, std::uint32_t seed, TaskSpace task, bool a
     // Second moments a, b, c > 0 of some mass distribution give principal
     // inertias b+c, a+c, a+b, which always satisfy the triangle inequality.
     const double mass = 0.3 + 2.7 * unit(rng);
-    const Eigen::Vector3d second = mass * Eigen::Vector3d(0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng),
-                                                          0.001 + 0.01 * unit(rng));
+    const Eigen::Vector3d second =
+        mass * Eigen::Vector3d(0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng));
     const Eigen::Vector3d principal(second.y() + second.z(), second.x() + second.z(), second.x() + second.y());
     const Eigen::Matrix3d R = random_rotation(rng);
     Eigen::Matrix3d I = R * principal.asDiagonal() * R.transpose();

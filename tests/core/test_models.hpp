@@ -28,8 +28,7 @@ core::RobotModel make_lwr4_like();
 // joint origins (rotation and up to 0.3 m offset), masses, COMs and valid
 // inertias, random base and tool frames. With allow_prismatic about one joint
 // in four is prismatic (joint 1 always is when dof ≥ 3, so every such chain has one).
-core::RobotModel make_random_chain(int dof, std::uint32_t seed, core::TaskSpace task,
-                                   bool allow_prismatic = true);
+core::RobotModel make_random_chain(int dof, std::uint32_t seed, core::TaskSpace task, bool allow_prismatic = true);
 
 // The test models in groups, so a parameterised suite runs one test per
 // group (not one process per model under ctest).

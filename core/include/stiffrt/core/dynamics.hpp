@@ -20,8 +20,8 @@ void gravity_torque(const RobotModel& model, const JointVector& q, Workspace& ws
 void coriolis_torque(const RobotModel& model, const JointVector& q, const JointVector& qd, Workspace& ws);
 
 // Fills ws.tau = M q̈ + C q̇ + g (full RNEA). Runs its own kinematics.
-void inverse_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd,
-                      const JointVector& qdd, Workspace& ws);
+void inverse_dynamics(const RobotModel& model, const JointVector& q, const JointVector& qd, const JointVector& qdd,
+                      Workspace& ws);
 
 // Fills ws.M and ws.g (and the link/composite inertia fields) from the
 // kinematics already in ws. Needs forward_kinematics(q).
