@@ -1,0 +1,66 @@
+#pragma once
+// Real-time setup of the calling thread, driven by policy (DESIGN.md):
+//   enforce     — every step must succeed, else throw RtSetupError naming the
+//                 step, the errno and the fix;
+//   best_effort — try every step, collect one warning per failed step, go on.
+// Steps, in order: lock memory (mlockall MCL_CURRENT|MCL_FUTURE), prefault the
+// stack, SCHED_FIFO at the configured priority, pin to one CPU.
+//
+// Every syscall goes through RtSyscalls so tests can make any step fail
+// without needing (or lacking) privileges.
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace stiffrt::firmware_rt {
+
+enum class RtPolicy { kEnforce, kBestEffort };
+
+struct RtSetupOptions {
+  RtPolicy policy = RtPolicy::kBestEffort;
+  bool lock_memory = true;
+  std::size_t prefault_stack_bytes = 512 * 1024;  // 0 skips the step
+  int priority = 80;                              // SCHED_FIFO 1..99; 0 keeps SCHED_OTHER
+  int cpu = -1;                                   // -1 keeps the inherited affinity
+};
+
+// The OS calls, each returning 0 or an errno value.
+class RtSyscalls {
+ public:
+  virtual ~RtSyscalls() = default;
+  virtual int lock_all_memory();                        // mlockall(MCL_CURRENT | MCL_FUTURE)
+  virtual int stack_limit_bytes(std::size_t& out);      // getrlimit(RLIMIT_STACK) soft limit
+  virtual int set_fifo_priority(int priority);          // pthread_setschedparam(self, SCHED_FIFO)
+  virtual int set_cpu_affinity(int cpu);                // pthread_setaffinity_np(self, {cpu})
+  virtual int online_cpu_count();                       // sysconf(_SC_NPROCESSORS_ONLN)
+  virtual std::optional<std::string> read_file(const std::string& path);
+  virtual std::string kernel_version();                 // uname().version
+};
+
+struct RtSetupReport {
+  bool memory_locked = false;
+  bool stack_prefaulted = false;
+  bool fifo_priority_set = false;
+  bool cpu_pinned = false;
+  bool preempt_rt = false;       // /sys/kernel/realtime == 1 or "PREEMPT_RT" in uname -v
+  std::string kernel_version;
+  std::vector<std::string> warnings;  // best_effort: one line per failed step
+};
+
+class RtSetupError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Runs the steps on the calling thread. Start-up only (allocates, may throw).
+RtSetupReport apply_rt_setup(const RtSetupOptions& options, RtSyscalls& syscalls);
+RtSetupReport apply_rt_setup(const RtSetupOptions& options);  // real syscalls
+
+// PREEMPT_RT detection alone (also used by the summary).
+bool kernel_is_preempt_rt(RtSyscalls& syscalls);
+
+const char* to_string(RtPolicy policy) noexcept;
+
+}  // namespace stiffrt::firmware_rt

@@ -1,0 +1,25 @@
+#include "stiffrt/firmware_rt/fault_action.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace stiffrt::firmware_rt {
+
+void fault_torque(const FaultActionConfig& config, std::span<const double> qd_rad_s,
+                  std::span<const double> tau_limit_Nm, std::span<double> tau_out_Nm) noexcept {
+  const std::size_t n = std::min({qd_rad_s.size(), tau_limit_Nm.size(), tau_out_Nm.size()});
+  for (std::size_t i = 0; i < tau_out_Nm.size(); ++i) tau_out_Nm[i] = 0.0;
+  if (config.action == FaultAction::kZeroTorque) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double qd = qd_rad_s[i];
+    const double bound = config.torque_fraction * std::abs(tau_limit_Nm[i]);
+    if (!std::isfinite(qd) || !std::isfinite(bound)) continue;
+    tau_out_Nm[i] = std::clamp(-config.damping_Nms_rad * qd, -bound, bound);
+  }
+}
+
+const char* to_string(FaultAction action) noexcept {
+  return action == FaultAction::kZeroTorque ? "zero_torque" : "damping_only";
+}
+
+}  // namespace stiffrt::firmware_rt
