@@ -1,0 +1,95 @@
+#pragma once
+// The runtime's one YAML config, loaded and validated strictly at start-up.
+// Every key, its type, unit, default and range: firmware_rt/CONFIG.md.
+// Any problem throws ConfigError naming the file, the key path (e.g.
+// `controller.stiffness`), the value and what was expected.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "stiffrt/firmware_rt/fault_action.hpp"
+#include "stiffrt/firmware_rt/rt_setup.hpp"
+#include "stiffrt/firmware_rt/stiffness_check.hpp"
+
+namespace stiffrt::firmware_rt {
+
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct NullspaceConfig {
+  double gain = 1.0;                 // scale of the nullspace gradient step, eq. (10)
+  double damping_Nms_rad = 0.5;      // joint damping inside the nullspace
+  std::vector<double> axis_weights;  // w_i of eq. (9), one per SFE axis (l <= m); default all 1
+};
+
+struct TorqueLoopConfig {
+  // eq. (12): tau_m = tau_d - K_tau (tau - tau_d) - K_tau_dot tau_dot. Diagonal
+  // gains: one entry = the same on every joint, else one per joint (checked
+  // against the model's joint count when the model is loaded).
+  std::vector<double> k_tau{0.0};
+  std::vector<double> k_tau_dot_s{0.0};
+  double derivative_filter_hz = 100.0;  // first-order low-pass on tau_dot
+};
+
+struct ControllerConfig {
+  StiffnessMatrix stiffness;  // Kc, m x m, SPD [N/m | N·m/rad]
+  double damping_ratio = 0.7;
+  NullspaceConfig nullspace;
+  TorqueLoopConfig torque_loop;
+  int task_dim() const { return static_cast<int>(stiffness.rows()); }
+};
+
+struct LimitsConfig {
+  double torque_rate_Nm_s = 500.0;
+  StiffnessBounds stiffness;  // bounds on Kc from config and from commands
+};
+
+struct SafetyConfig {
+  int stale_feedback_ticks = 5;     // a joint may miss this many ticks of feedback, then fault
+  int missed_deadline_burst = 10;   // this many consecutive missed deadlines fault
+  FaultActionConfig fault;
+};
+
+struct LoopConfig {
+  double rate_hz = 1000.0;
+  std::int64_t period_ns() const { return static_cast<std::int64_t>(1e9 / rate_hz + 0.5); }
+};
+
+struct LcmConfig {
+  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  std::string channel_prefix = "STIFFRT_";
+  int joint_state_decimation = 1;      // publish every k-th tick
+  int cartesian_state_decimation = 1;
+  int timing_period_ticks = 500;       // one timing_stats message per this many ticks
+  bool command_channel_enabled = false;
+  bool allow_without_telemetry = false;
+};
+
+struct RuntimeConfig {
+  std::string source_file;         // the file this was loaded from
+  std::string robot_model_path;    // absolute or relative to the process cwd (resolved)
+  // joint↔bus map: either a file (path) or an inline section (YAML text),
+  // handed as-is to the drivers' parser.
+  std::string joint_bus_map_path;
+  std::string joint_bus_map_yaml;
+  ControllerConfig controller;
+  LimitsConfig limits;
+  SafetyConfig safety;
+  RtSetupOptions rt;
+  LoopConfig loop;
+  LcmConfig lcm;
+  std::string simulation_yaml;     // the `simulation` section as YAML text; empty if absent
+};
+
+// Loads and validates; throws ConfigError. Relative paths in the file are
+// resolved against the directory of `path`.
+RuntimeConfig load_runtime_config(const std::string& path);
+// Same from text; `source_name` stands for the file in messages and
+// `base_dir` resolves relative paths.
+RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::string& source_name,
+                                   const std::string& base_dir);
+
+}  // namespace stiffrt::firmware_rt

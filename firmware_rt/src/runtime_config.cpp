@@ -1,0 +1,260 @@
+#include "stiffrt/firmware_rt/runtime_config.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "config_reader.hpp"
+
+namespace stiffrt::firmware_rt {
+
+namespace {
+
+using detail::ConfigReader;
+using detail::Range;
+namespace fs = std::filesystem;
+
+std::string resolve(const std::string& base_dir, const std::string& p) {
+  const fs::path path(p);
+  return (path.is_absolute() || base_dir.empty()) ? path.lexically_normal().string()
+                                                  : (fs::path(base_dir) / path).lexically_normal().string();
+}
+
+std::string existing_file(const ConfigReader& r, const std::string& base_dir, const std::string& key_path,
+                          const std::string& value) {
+  if (value.empty()) r.fail(key_path, "empty path", "a path to an existing file");
+  const std::string full = resolve(base_dir, value);
+  std::error_code ec;
+  if (!fs::is_regular_file(full, ec)) {
+    r.fail(key_path, "file not found: '" + value + "' (resolved to " + full + ")",
+           "a path to an existing file (relative paths are relative to the config file)");
+  }
+  return full;
+}
+
+StiffnessMatrix read_stiffness(const ConfigReader& r, const YAML::Node& node, const std::string& path,
+                               const StiffnessBounds& bounds) {
+  const std::string expected =
+      "an m x m list of lists (m = 1..6) or a list of m diagonal entries, in N/m (rows 1-3) and N·m/rad (rows 4-6), "
+      "symmetric positive definite";
+  if (!node.IsDefined() || node.IsNull()) r.fail(path, "missing required key", expected);
+  if (!node.IsSequence() || node.size() < 1 || node.size() > kMaxTaskDim) {
+    r.fail(path, "wrong shape: got " + ConfigReader::show(node), expected);
+  }
+  const auto m = static_cast<Eigen::Index>(node.size());
+  StiffnessMatrix k = StiffnessMatrix::Zero(m, m);
+  const Range any{-1e12, 1e12};
+  if (node[0].IsScalar()) {  // diagonal shorthand
+    const auto diagonal = r.number_list(node, path, any, false);
+    for (Eigen::Index i = 0; i < m; ++i) k(i, i) = diagonal[static_cast<std::size_t>(i)];
+  } else {
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const std::string row_path = path + "[" + std::to_string(i) + "]";
+      const YAML::Node row = node[static_cast<std::size_t>(i)];
+      if (!row.IsSequence() || static_cast<Eigen::Index>(row.size()) != m) {
+        r.fail(row_path, "row has wrong length: got " + ConfigReader::show(row),
+               "a row of " + std::to_string(m) + " numbers (the matrix is " + std::to_string(m) + " x " +
+                   std::to_string(m) + ")");
+      }
+      const auto values = r.number_list(row, row_path, any, false);
+      for (Eigen::Index j = 0; j < m; ++j) k(i, j) = values[static_cast<std::size_t>(j)];
+    }
+  }
+  if (auto problem = stiffness_problem(k, bounds)) {
+    r.fail(path, *problem, "a symmetric positive definite matrix within the limits.* stiffness bounds");
+  }
+  return k;
+}
+
+void read_controller(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "controller";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) r.fail(p, "missing required section", "a mapping with at least `stiffness`");
+  r.require_map(node, p);
+  r.only_keys(node, p, {"stiffness", "damping_ratio", "nullspace", "torque_loop"});
+  auto& ctl = c.controller;
+  ctl.stiffness = read_stiffness(r, node["stiffness"], "controller.stiffness", c.limits.stiffness);
+  ctl.damping_ratio = r.number(node, p, "damping_ratio", 0.7, {0.0, 2.0});
+
+  const int m = ctl.task_dim();
+  ctl.nullspace.axis_weights.assign(static_cast<std::size_t>(m), 1.0);
+  if (const YAML::Node ns = node["nullspace"]; ns.IsDefined()) {
+    const std::string np = "controller.nullspace";
+    r.require_map(ns, np);
+    r.only_keys(ns, np, {"gain", "damping_Nms_rad", "axis_weights"});
+    ctl.nullspace.gain = r.number(ns, np, "gain", 1.0, {0.0, 1e3});
+    ctl.nullspace.damping_Nms_rad = r.number(ns, np, "damping_Nms_rad", 0.5, {0.0, 100.0});
+    if (const YAML::Node w = ns["axis_weights"]; w.IsDefined()) {
+      ctl.nullspace.axis_weights = r.number_list(w, np + ".axis_weights", {0.0, 1e6, false, true}, false);
+      if (static_cast<int>(ctl.nullspace.axis_weights.size()) > m) {
+        r.fail(np + ".axis_weights", "too many weights: got " + std::to_string(ctl.nullspace.axis_weights.size()),
+               "at most one weight per SFE axis (" + std::to_string(m) + " = task dimension)");
+      }
+    }
+  }
+
+  if (const YAML::Node tl = node["torque_loop"]; tl.IsDefined()) {
+    const std::string tp = "controller.torque_loop";
+    r.require_map(tl, tp);
+    r.only_keys(tl, tp, {"k_tau", "k_tau_dot_s", "derivative_filter_hz"});
+    if (tl["k_tau"].IsDefined()) ctl.torque_loop.k_tau = r.number_list(tl["k_tau"], tp + ".k_tau", {0.0, 100.0}, true);
+    if (tl["k_tau_dot_s"].IsDefined()) {
+      ctl.torque_loop.k_tau_dot_s = r.number_list(tl["k_tau_dot_s"], tp + ".k_tau_dot_s", {0.0, 10.0}, true);
+    }
+    // The filter must sit below the loop's Nyquist frequency.
+    ctl.torque_loop.derivative_filter_hz =
+        r.number(tl, tp, "derivative_filter_hz", std::min(100.0, c.loop.rate_hz / 2.0),
+                 {0.0, c.loop.rate_hz / 2.0, false, true});
+  } else {
+    ctl.torque_loop.derivative_filter_hz = std::min(100.0, c.loop.rate_hz / 2.0);
+  }
+}
+
+void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "limits";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) return;
+  r.require_map(node, p);
+  r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad"});
+  c.limits.torque_rate_Nm_s = r.number(node, p, "torque_rate_Nm_s", 500.0, {0.0, 1e6, false, true});
+  c.limits.stiffness.translational_max_N_m =
+      r.number(node, p, "translational_stiffness_max_N_m", 1e4, {0.0, 1e7, false, true});
+  c.limits.stiffness.rotational_max_Nm_rad =
+      r.number(node, p, "rotational_stiffness_max_Nm_rad", 1e3, {0.0, 1e6, false, true});
+}
+
+void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "safety";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) return;
+  r.require_map(node, p);
+  r.only_keys(node, p, {"stale_feedback_ticks", "missed_deadline_burst", "fault_action", "fault_damping_Nms_rad",
+                        "fault_torque_fraction"});
+  c.safety.stale_feedback_ticks = static_cast<int>(r.integer(node, p, "stale_feedback_ticks", 5, 1, 1000));
+  c.safety.missed_deadline_burst = static_cast<int>(r.integer(node, p, "missed_deadline_burst", 10, 1, 100000));
+  c.safety.fault.action = r.choice(node, p, "fault_action", "damping_only", {"damping_only", "zero_torque"}) ==
+                                  "zero_torque"
+                              ? FaultAction::kZeroTorque
+                              : FaultAction::kDampingOnly;
+  c.safety.fault.damping_Nms_rad = r.number(node, p, "fault_damping_Nms_rad", 2.0, {0.0, 1000.0});
+  c.safety.fault.torque_fraction = r.number(node, p, "fault_torque_fraction", 0.2, {0.0, 1.0, false, true});
+}
+
+void read_rt(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "rt";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) return;
+  r.require_map(node, p);
+  r.only_keys(node, p, {"policy", "priority", "cpu", "prefault_stack_bytes", "lock_memory"});
+  c.rt.policy = r.choice(node, p, "policy", "best_effort", {"enforce", "best_effort"}) == "enforce"
+                    ? RtPolicy::kEnforce
+                    : RtPolicy::kBestEffort;
+  c.rt.priority = static_cast<int>(r.integer(node, p, "priority", 80, 1, 99));
+  c.rt.cpu = static_cast<int>(r.integer(node, p, "cpu", -1, -1, 1023));
+  c.rt.prefault_stack_bytes =
+      static_cast<std::size_t>(r.integer(node, p, "prefault_stack_bytes", 512 * 1024, 0, 64LL * 1024 * 1024));
+  c.rt.lock_memory = r.boolean(node, p, "lock_memory", true);
+}
+
+void read_loop(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "loop";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) return;
+  r.require_map(node, p);
+  r.only_keys(node, p, {"rate_hz"});
+  c.loop.rate_hz = r.number(node, p, "rate_hz", 1000.0, {1.0, 10000.0});
+}
+
+void read_lcm(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+  const std::string p = "lcm";
+  const YAML::Node node = root[p];
+  if (!node.IsDefined()) return;
+  r.require_map(node, p);
+  r.only_keys(node, p, {"url", "channel_prefix", "joint_state_decimation", "cartesian_state_decimation",
+                        "timing_period_ticks", "command_channel_enabled", "allow_without_telemetry"});
+  auto& l = c.lcm;
+  l.url = r.string(node, p, "url", l.url);
+  static const std::regex kUrl(R"(^(udpm|memq|file|tcpq|mpudpm)://.*$)");
+  if (!std::regex_match(l.url, kUrl)) {
+    r.fail("lcm.url", "unsupported LCM URL '" + l.url + "'",
+           "a URL of provider udpm://, memq://, file://, tcpq:// or mpudpm:// (e.g. udpm://239.255.76.67:7667?ttl=0)");
+  }
+  l.channel_prefix = r.string(node, p, "channel_prefix", l.channel_prefix);
+  static const std::regex kPrefix(R"(^[A-Za-z0-9_]{0,32}$)");
+  if (!std::regex_match(l.channel_prefix, kPrefix)) {
+    r.fail("lcm.channel_prefix", "invalid prefix '" + l.channel_prefix + "'",
+           "at most 32 characters of A-Z, a-z, 0-9 and _");
+  }
+  l.joint_state_decimation = static_cast<int>(r.integer(node, p, "joint_state_decimation", 1, 1, 10000));
+  l.cartesian_state_decimation = static_cast<int>(r.integer(node, p, "cartesian_state_decimation", 1, 1, 10000));
+  l.timing_period_ticks = static_cast<int>(r.integer(node, p, "timing_period_ticks", 500, 1, 1000000));
+  l.command_channel_enabled = r.boolean(node, p, "command_channel_enabled", false);
+  l.allow_without_telemetry = r.boolean(node, p, "allow_without_telemetry", false);
+}
+
+}  // namespace
+
+RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::string& source_name,
+                                   const std::string& base_dir) {
+  const ConfigReader r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(source_name + ": line " + std::to_string(e.mark.line + 1) + ", column " +
+                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg +
+                      "; expected a YAML mapping of sections");
+  }
+  if (!root.IsDefined() || root.IsNull()) r.fail("", "file is empty", "a YAML mapping with at least robot, "
+                                                                     "joint_bus_map and controller");
+  r.require_map(root, "");
+  r.only_keys(root, "", {"robot", "joint_bus_map", "controller", "limits", "safety", "rt", "loop", "lcm",
+                         "simulation"});
+
+  RuntimeConfig c;
+  c.source_file = source_name;
+
+  const YAML::Node robot = root["robot"];
+  if (!robot.IsDefined()) r.fail("robot", "missing required section", "a mapping with `model: <path>`");
+  r.require_map(robot, "robot");
+  r.only_keys(robot, "robot", {"model"});
+  c.robot_model_path = existing_file(r, base_dir, "robot.model", r.string(robot, "robot", "model", std::nullopt));
+
+  const YAML::Node map = root["joint_bus_map"];
+  if (!map.IsDefined() || map.IsNull()) {
+    r.fail("joint_bus_map", "missing required key", "a path to a joint↔bus map file or an inline mapping");
+  } else if (map.IsScalar()) {
+    c.joint_bus_map_path = existing_file(r, base_dir, "joint_bus_map", map.Scalar());
+  } else if (map.IsMap() || map.IsSequence()) {
+    YAML::Emitter out;
+    out << map;
+    c.joint_bus_map_yaml = out.c_str();  // the drivers' parser validates the content
+  }
+
+  // Order matters: loop (rate) and limits (Kc bounds) feed checks in controller.
+  read_loop(r, root, c);
+  read_limits(r, root, c);
+  read_controller(r, root, c);
+  read_safety(r, root, c);
+  read_rt(r, root, c);
+  read_lcm(r, root, c);
+
+  if (const YAML::Node sim = root["simulation"]; sim.IsDefined() && !sim.IsNull()) {
+    r.require_map(sim, "simulation");
+    YAML::Emitter out;
+    out << sim;
+    c.simulation_yaml = out.c_str();
+  }
+  return c;
+}
+
+RuntimeConfig load_runtime_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot open config file; expected a readable YAML file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_runtime_config(text.str(), path, fs::path(path).parent_path().string());
+}
+
+}  // namespace stiffrt::firmware_rt
