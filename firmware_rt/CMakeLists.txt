@@ -17,7 +17,7 @@ foreach(type_file ${STIFFRT_LCM_TYPES})
   add_custom_command(
     OUTPUT ${header}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${LCM_GEN_DIR}
-    COMMAND ${LCM_GEN} -x --cpp-hpath ${LCM_GEN_DIR} ${type_file}
+    COMMAND ${LCM_GEN} -x --cpp-std c++11 --cpp-hpath ${LCM_GEN_DIR} ${type_file}
     DEPENDS ${type_file}
     COMMENT "lcm-gen (C++) ${type_name}.lcm"
     VERBATIM)
