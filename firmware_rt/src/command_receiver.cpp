@@ -8,13 +8,20 @@ CommandReceiver::CommandReceiver(lcm::LCM& lcm, const std::string& channel, Comm
                                  CommandRing& accepted, EventRing& events)
     : lcm_(lcm), limits_(limits), accepted_(accepted), events_(events) {
   // Raw subscription: we decode ourselves so that undecodable bytes are
-  // reported as a rejected command instead of vanishing inside LCM.
-  subscription_ = lcm_.subscribe(channel, &CommandReceiver::on_message, this);
+  // reported as a rejected command instead of vanishing inside LCM. The C API
+  // is used on purpose: GCC's UBSan miscompiles the pointer-to-member call in
+  // lcm-cpp's subscribe(channel, &Class::method, object) (it then calls
+  // through a null object), which would break the dev (sanitizer) build.
+  subscription_ = lcm_subscribe(lcm_.getUnderlyingLCM(), channel.c_str(), &CommandReceiver::on_raw, this);
 }
 
 CommandReceiver::~CommandReceiver() {
   stop();
-  if (subscription_ != nullptr) lcm_.unsubscribe(subscription_);
+  if (subscription_ != nullptr) lcm_unsubscribe(lcm_.getUnderlyingLCM(), subscription_);
+}
+
+void CommandReceiver::on_raw(const lcm_recv_buf_t* buffer, const char* channel, void* self) {
+  static_cast<CommandReceiver*>(self)->on_message(buffer->data, buffer->data_size, channel);
 }
 
 void CommandReceiver::emit(EventKind kind, const std::string& text) {
@@ -25,12 +32,12 @@ void CommandReceiver::emit(EventKind kind, const std::string& text) {
   events_.try_push(event);
 }
 
-void CommandReceiver::on_message(const lcm::ReceiveBuffer* buffer, const std::string& channel) {
+void CommandReceiver::on_message(const void* data, std::uint32_t size, const char* channel) {
   stiffrt_lcm::command message;
-  if (message.decode(buffer->data, 0, static_cast<int>(buffer->data_size)) < 0) {
+  if (message.decode(data, 0, static_cast<int>(size)) < 0) {
     rejected_count_.fetch_add(1, std::memory_order_relaxed);
-    emit(EventKind::kRejectedCommand, "command on " + channel + " rejected: could not decode " +
-                                          std::to_string(buffer->data_size) +
+    emit(EventKind::kRejectedCommand, std::string("command on ") + channel + " rejected: could not decode " +
+                                          std::to_string(size) +
                                           " bytes as stiffrt_lcm.command (wrong type or truncated)");
     return;
   }

@@ -1,5 +1,6 @@
 #include "config_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -48,8 +49,15 @@ void ConfigReader::require_map(const YAML::Node& node, const std::string& path) 
 
 void ConfigReader::only_keys(const YAML::Node& map, const std::string& path,
                              std::initializer_list<std::string_view> allowed) const {
+  std::vector<std::string> seen;
   for (const auto& entry : map) {
     const std::string key = entry.first.Scalar();
+    // yaml-cpp keeps both entries of a repeated key and lookups see the
+    // first; a silently ignored second value is exactly what strictness is for.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+      fail(join(path, key), "duplicate key", "each key at most once per section");
+    }
+    seen.push_back(key);
     bool known = false;
     for (auto a : allowed) known = known || key == a;
     if (!known) {

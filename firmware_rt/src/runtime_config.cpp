@@ -150,7 +150,7 @@ void read_rt(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
   c.rt.policy = r.choice(node, p, "policy", "best_effort", {"enforce", "best_effort"}) == "enforce"
                     ? RtPolicy::kEnforce
                     : RtPolicy::kBestEffort;
-  c.rt.priority = static_cast<int>(r.integer(node, p, "priority", 80, 1, 99));
+  c.rt.priority = static_cast<int>(r.integer(node, p, "priority", 80, 0, 99));  // 0: keep SCHED_OTHER
   c.rt.cpu = static_cast<int>(r.integer(node, p, "cpu", -1, -1, 1023));
   c.rt.prefault_stack_bytes =
       static_cast<std::size_t>(r.integer(node, p, "prefault_stack_bytes", 512 * 1024, 0, 64LL * 1024 * 1024));

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 namespace stiffrt::firmware_rt {
@@ -53,6 +55,20 @@ void ReasonText::append(std::string_view s) noexcept {
   std::memcpy(text + length, s.data(), n);
   length += n;
   text[length] = '\0';
+}
+
+void ReasonText::append_int(long long v) noexcept {
+  char buffer[24];
+  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  append(std::string_view(buffer, static_cast<std::size_t>(r.ptr - buffer)));
+}
+
+void ReasonText::append_number(double v) noexcept {
+  if (std::isnan(v)) return append("nan");
+  if (std::isinf(v)) return append(v > 0 ? "inf" : "-inf");
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  append(std::string_view(buffer, static_cast<std::size_t>(r.ptr - buffer)));
 }
 
 namespace {

@@ -24,20 +24,17 @@ struct Listener {
   std::vector<stiffrt_lcm::timing_stats> timings;
   std::vector<stiffrt_lcm::event> events;
 
-  void on_joint(const lcm::ReceiveBuffer*, const std::string&, const stiffrt_lcm::joint_state* m) { joints.push_back(*m); }
-  void on_cart(const lcm::ReceiveBuffer*, const std::string&, const stiffrt_lcm::cartesian_state* m) {
-    cartesians.push_back(*m);
+  // subscribeFunction (plain function + context), not the pointer-to-member
+  // overload: GCC's UBSan miscompiles that one (see command_receiver.cpp).
+  template <typename M>
+  static void collect(const lcm::ReceiveBuffer*, const std::string&, const M* m, std::vector<M>* out) {
+    out->push_back(*m);
   }
-  void on_timing(const lcm::ReceiveBuffer*, const std::string&, const stiffrt_lcm::timing_stats* m) {
-    timings.push_back(*m);
-  }
-  void on_event(const lcm::ReceiveBuffer*, const std::string&, const stiffrt_lcm::event* m) { events.push_back(*m); }
-
   void subscribe(lcm::LCM& lcm, const ChannelNames& ch) {
-    lcm.subscribe(ch.joint_state, &Listener::on_joint, this);
-    lcm.subscribe(ch.cartesian_state, &Listener::on_cart, this);
-    lcm.subscribe(ch.timing, &Listener::on_timing, this);
-    lcm.subscribe(ch.event, &Listener::on_event, this);
+    lcm.subscribeFunction(ch.joint_state, &collect<stiffrt_lcm::joint_state>, &joints);
+    lcm.subscribeFunction(ch.cartesian_state, &collect<stiffrt_lcm::cartesian_state>, &cartesians);
+    lcm.subscribeFunction(ch.timing, &collect<stiffrt_lcm::timing_stats>, &timings);
+    lcm.subscribeFunction(ch.event, &collect<stiffrt_lcm::event>, &events);
   }
 };
 

@@ -37,11 +37,12 @@ class CommandReceiver {
   std::uint64_t rejected_count() const noexcept { return rejected_count_.load(std::memory_order_relaxed); }
 
  private:
-  void on_message(const lcm::ReceiveBuffer* buffer, const std::string& channel);
+  static void on_raw(const lcm_recv_buf_t* buffer, const char* channel, void* self);
+  void on_message(const void* data, std::uint32_t size, const char* channel);
   void emit(EventKind kind, const std::string& text);
 
   lcm::LCM& lcm_;
-  lcm::Subscription* subscription_ = nullptr;
+  lcm_subscription_t* subscription_ = nullptr;
   CommandLimits limits_;
   CommandRing& accepted_;
   EventRing& events_;

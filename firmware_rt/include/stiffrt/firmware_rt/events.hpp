@@ -33,6 +33,9 @@ struct ReasonText {
 
   void assign(std::string_view s) noexcept;
   void append(std::string_view s) noexcept;
+  // Number formatting without heap (std::to_chars), for RT-side reasons.
+  void append_int(long long v) noexcept;
+  void append_number(double v) noexcept;  // shortest round-trip form, e.g. 3.2, 1e-05, nan
   std::string_view view() const noexcept { return {text, length}; }
 };
 

@@ -1,0 +1,5 @@
+# expect: rt.priority: out of range: got '120'; expected an integer in [0, 99]
+robot: {model: ../models/planar_2link.urdf}
+joint_bus_map: {joints: []}
+controller: {stiffness: [100]}
+rt: {priority: 120}
