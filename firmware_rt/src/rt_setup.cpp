@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -18,9 +19,20 @@ namespace stiffrt::firmware_rt {
 int RtSyscalls::lock_all_memory() { return mlockall(MCL_CURRENT | MCL_FUTURE) == 0 ? 0 : errno; }
 
 int RtSyscalls::stack_limit_bytes(std::size_t& out) {
-  rlimit limit{};
-  if (getrlimit(RLIMIT_STACK, &limit) != 0) return errno;
-  out = limit.rlim_cur == RLIM_INFINITY ? static_cast<std::size_t>(-1) : static_cast<std::size_t>(limit.rlim_cur);
+  // The calling thread's own stack (a std::thread's is not RLIMIT_STACK), minus
+  // what is already in use above this frame.
+  pthread_attr_t attr;
+  if (const int err = pthread_getattr_np(pthread_self(), &attr); err != 0) return err;
+  void* base = nullptr;
+  std::size_t size = 0;
+  const int err = pthread_attr_getstack(&attr, &base, &size);
+  pthread_attr_destroy(&attr);
+  if (err != 0) return err;
+  const char marker = 0;
+  const auto top = reinterpret_cast<std::uintptr_t>(base) + size;  // stacks grow down
+  const auto here = reinterpret_cast<std::uintptr_t>(&marker);
+  const std::size_t used = here < top ? static_cast<std::size_t>(top - here) : 0;
+  out = size > used ? size - used : 0;
   return 0;
 }
 
@@ -109,13 +121,13 @@ RtSetupReport apply_rt_setup(const RtSetupOptions& options, RtSyscalls& sys) {
   if (options.prefault_stack_bytes > 0) {
     std::size_t limit = 0;
     if (const int err = sys.stack_limit_bytes(limit); err != 0) {
-      step_failed(options, report, "stack prefault (getrlimit RLIMIT_STACK)", errno_text(err),
-                  "check the process limits");
+      step_failed(options, report, "stack prefault (pthread_getattr_np)", errno_text(err),
+                  "check the thread's stack attributes");
     } else if (options.prefault_stack_bytes + 64 * 1024 > limit) {
       // Leave 64 KiB headroom for the frames already on the stack.
       step_failed(options, report, "stack prefault of " + std::to_string(options.prefault_stack_bytes) + " bytes",
-                  "stack limit is " + std::to_string(limit) + " bytes",
-                  "lower rt.prefault_stack_bytes or raise `ulimit -s`");
+                  "only " + std::to_string(limit) + " bytes of stack are free",
+                  "lower rt.prefault_stack_bytes, or raise `ulimit -s` (main thread) / the RT thread's stack size");
     } else {
       prefault_stack(options.prefault_stack_bytes);
       report.stack_prefaulted = true;

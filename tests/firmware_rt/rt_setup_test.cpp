@@ -104,7 +104,7 @@ TEST(RtSetup, EnforceFailsNamingStepAndErrno) {
     FakeSyscalls sys;
     sys.stack_limit = 32 * 1024;
     const auto msg = enforce_error(sys);
-    EXPECT_NE(msg.find("stack prefault of 65536 bytes failed: stack limit is 32768 bytes"), std::string::npos)
+    EXPECT_NE(msg.find("stack prefault of 65536 bytes failed: only 32768 bytes of stack are free"), std::string::npos)
         << msg;
   }
   {
@@ -163,6 +163,34 @@ TEST(RtSetup, RealBestEffortReportIsConsistent) {
   EXPECT_EQ(static_cast<int>(report.warnings.size()), failed);
   for (const auto& w : report.warnings) EXPECT_NE(w.find("rt setup (best_effort)"), std::string::npos) << w;
   EXPECT_FALSE(report.kernel_version.empty());
+}
+
+// A prefault larger than the thread's real stack is refused (not a crash):
+// enforce throws, best_effort warns. std::thread stacks are far below 64 MiB.
+TEST(RtSetup, RealPrefaultLargerThanThreadStackIsRefused) {
+  RtSetupOptions o;
+  o.lock_memory = false;
+  o.priority = 0;
+  o.cpu = -1;
+  o.prefault_stack_bytes = 64u * 1024 * 1024;
+  std::string enforce_message;
+  RtSetupReport best;
+  std::thread worker([&] {
+    o.policy = RtPolicy::kEnforce;
+    try {
+      apply_rt_setup(o);
+    } catch (const RtSetupError& e) {
+      enforce_message = e.what();
+    }
+    o.policy = RtPolicy::kBestEffort;
+    best = apply_rt_setup(o);
+  });
+  worker.join();
+  EXPECT_NE(enforce_message.find("stack prefault of 67108864 bytes failed: only"), std::string::npos)
+      << enforce_message;
+  EXPECT_FALSE(best.stack_prefaulted);
+  ASSERT_EQ(best.warnings.size(), 1u);
+  EXPECT_NE(best.warnings[0].find("bytes of stack are free"), std::string::npos) << best.warnings[0];
 }
 
 }  // namespace

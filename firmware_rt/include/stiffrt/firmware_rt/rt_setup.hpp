@@ -31,7 +31,7 @@ class RtSyscalls {
  public:
   virtual ~RtSyscalls() = default;
   virtual int lock_all_memory();                        // mlockall(MCL_CURRENT | MCL_FUTURE)
-  virtual int stack_limit_bytes(std::size_t& out);      // getrlimit(RLIMIT_STACK) soft limit
+  virtual int stack_limit_bytes(std::size_t& out);      // free stack of this thread (pthread_getattr_np)
   virtual int set_fifo_priority(int priority);          // pthread_setschedparam(self, SCHED_FIFO)
   virtual int set_cpu_affinity(int cpu);                // pthread_setaffinity_np(self, {cpu})
   virtual int online_cpu_count();                       // sysconf(_SC_NPROCESSORS_ONLN)
