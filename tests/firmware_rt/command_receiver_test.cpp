@@ -9,6 +9,7 @@
 #include <string>
 
 #include "stiffrt/firmware_rt/command_receiver.hpp"
+#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
 
 namespace stiffrt::firmware_rt {
 namespace {
@@ -160,6 +161,38 @@ TEST_F(Fixture, ThreadDeliversCommands) {
   while (!accepted->try_pop(v)) std::this_thread::yield();
   receiver.stop();
   EXPECT_EQ(v.kind, CommandKind::kReset);
+}
+
+void collect_event(const lcm::ReceiveBuffer*, const std::string&, const stiffrt_lcm::event* e,
+                   std::vector<stiffrt_lcm::event>* out) {
+  out->push_back(*e);
+}
+
+// End to end over LCM: a bad command comes back on the EVENT channel as a
+// rejected_command event carrying the reason.
+TEST(CommandOverLcm, RejectionIsPublishedAsEvent) {
+  lcm::LCM lcm("memq://");
+  const auto channels = ChannelNames::with_prefix("E2E_");
+  auto rings = std::make_unique<TelemetryRings>();
+  auto accepted = std::make_unique<CommandRing>();
+  TelemetryPublisher publisher(&lcm, *rings, channels);
+  CommandReceiver receiver(lcm, channels.command, CommandLimits{2, {}}, *accepted, rings->command_events);
+  std::vector<stiffrt_lcm::event> events;
+  lcm.subscribeFunction(channels.event, &collect_event, &events);
+
+  const Cmd bad = direction_command(5, {0.0, 0.0});
+  lcm.publish(channels.command, &bad);
+  receiver.poll(0);
+  publisher.drain_once();
+  while (lcm.handleTimeout(0) > 0) {
+  }
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].seq, 0);
+  EXPECT_EQ(events[0].tick, -1);
+  EXPECT_EQ(events[0].kind, stiffrt_lcm::event::KIND_REJECTED_COMMAND);
+  EXPECT_NE(events[0].reason.find("command seq 5 (set_disturbance_direction) rejected: direction is zero"),
+            std::string::npos)
+      << events[0].reason;
 }
 
 }  // namespace
