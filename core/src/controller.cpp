@@ -1,0 +1,396 @@
+#include "stiffrt/core/controller.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "stiffrt/core/dynamics.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/orientation_error.hpp"
+
+namespace stiffrt::core {
+namespace {
+
+// Below this the displacement has no usable direction (m / rad).
+constexpr double kMinDirectionNorm = 1e-9;
+
+bool pose_finite(const EquilibriumPose& p) { return p.position_m.allFinite() && p.rotation.allFinite(); }
+
+JointVector or_zero(const JointVector& v, int n) { return v.size() == 0 ? JointVector::Zero(n) : v; }
+
+}  // namespace
+
+const char* to_string(ControllerStatus s) {
+  switch (s) {
+    case ControllerStatus::kOk:
+      return "ok";
+    case ControllerStatus::kNullspaceUnavailable:
+      return "nullspace unavailable (M not SPD or J M^-1 J^T singular)";
+    case ControllerStatus::kNonFiniteInput:
+      return "non-finite input";
+    case ControllerStatus::kBadTimeStep:
+      return "time step not > 0";
+    case ControllerStatus::kSizeMismatch:
+      return "input size mismatch";
+    case ControllerStatus::kInvalidStiffness:
+      return "stiffness override not symmetric positive definite";
+    case ControllerStatus::kNonFiniteOutput:
+      return "non-finite torque computed";
+  }
+  return "unknown";
+}
+
+Controller::Controller(const RobotModel& model, const ControllerConfig& config)
+    : model_((model.validate(), model)),
+      config_((config.validate(model), config)),
+      n_(model.dof()),
+      m_(model.task_dim()),
+      ws_(model_),
+      nws_(n_, m_),
+      sfe_ws_(n_, m_),
+      torque_loop_(or_zero(config.torque_gain, n_), or_zero(config.torque_rate_gain_s, n_),
+                   config.torque_rate_cutoff_Hz),
+      estimator_(m_, config.disturbance_threshold, config.disturbance_time_constant_s) {
+  config_.nullspace_damping = or_zero(config_.nullspace_damping, n_);
+  torque_limits_ = model_.torque_limits();
+  w_tau_ = torque_scaling(torque_limits_);
+  zero_n_ = JointVector::Zero(n_);
+
+  cost_.count = 0;
+  for (auto& d : cost_.directions) d = TaskVector::Zero(m_);
+  cost_.weights.fill(0.0);
+
+  q_prev_ = JointVector::Zero(n_);
+  J_prev_ = TaskJacobian::Zero(m_, n_);
+  f_prev_ = TaskVector::Zero(m_);
+  dJtf_prev_ = JointMatrix::Zero(n_, n_);
+  tau_c_ = JointVector::Zero(n_);
+
+  e_ = TaskVector::Zero(m_);
+  f_ = TaskVector::Zero(m_);
+  deviation_ = TaskVector::Zero(m_);
+  dJtf_now_ = JointMatrix::Zero(n_, n_);
+  dJtf_neg_ = JointMatrix::Zero(n_, n_);
+  N_ = JointMatrix::Zero(n_, n_);
+  D_ = TaskMatrix::Zero(m_, m_);
+  Lambda_ = TaskMatrix::Zero(m_, m_);
+  eye_m_ = TaskMatrix::Identity(m_, m_);
+  // Until the first pose with an invertible J M⁻¹ Jᵀ: 1 kg / 1 kg·m² per axis.
+  lambda_diag_ = TaskVector::Ones(m_);
+  u_ = TaskVector::Zero(m_);
+  grad_term_ = JointVector::Zero(n_);
+  grad_V_ = JointVector::Zero(n_);
+  tmp_n_ = JointVector::Zero(n_);
+  tau_now_paper_ = JointVector::Zero(n_);
+  tmp_m_ = TaskVector::Zero(m_);
+  margin_dir_ = TaskVector::Zero(m_);
+
+  out_.tau_command_Nm = JointVector::Zero(n_);
+  out_.tau_desired_Nm = JointVector::Zero(n_);
+  out_.tau_stiffness_Nm = JointVector::Zero(n_);
+  out_.tau_stiffness_direct_Nm = JointVector::Zero(n_);
+  out_.tau_damping_Nm = JointVector::Zero(n_);
+  out_.tau_gravity_Nm = JointVector::Zero(n_);
+  out_.tau_nullspace_Nm = JointVector::Zero(n_);
+  out_.tau_rate_Nm_s = JointVector::Zero(n_);
+  out_.error = TaskVector::Zero(m_);
+  out_.force = TaskVector::Zero(m_);
+  out_.disturbance_direction = TaskVector::Zero(m_);
+  out_.sfe.axes = TaskMatrix::Zero(m_, m_);
+  out_.sfe.semi_axes_m = TaskVector::Zero(m_);
+  out_.sfe.eigenvalues = TaskVector::Zero(m_);
+
+  // Default spring rest pose: the tool at q = 0.
+  forward_kinematics(model_, JointVector::Zero(n_), ws_);
+  equilibrium_.position_m.setZero();
+  equilibrium_.position_m.head(ws_.x.size()) = ws_.x;
+  equilibrium_.rotation = ws_.X_W_tool.linear();
+}
+
+void Controller::task_error(TaskSpace task, const EquilibriumPose& x0, const Workspace& ws, TaskVector& e) {
+  switch (task) {
+    case TaskSpace::kPlanarXY:
+      e.resize(2);
+      e = x0.position_m.head<2>() - ws.x.head(2);
+      return;
+    case TaskSpace::kPosition3D:
+      e.resize(3);
+      e = x0.position_m - ws.x.head(3);
+      return;
+    case TaskSpace::kPose6D:
+      e.resize(6);
+      e.head<3>() = x0.position_m - ws.x.head(3);
+      e.tail<3>() = orientation_error(x0.rotation, ws.X_W_tool.linear());
+      return;
+  }
+}
+
+void Controller::linearise(const JointVector& q, const EquilibriumPose& x0, const TaskMatrix& Kc) {
+  forward_kinematics(model_, q, ws_);
+  task_jacobian(model_, ws_);
+  task_error(model_.task, x0, ws_, e_);
+  f_.noalias() = Kc * e_;
+  // The load term of eq. (3) for the next tick, taken at this tick's state.
+  jacobian_transpose_force_derivative(model_, f_, ws_);
+  dJtf_now_ = ws_.dJtf_dq;
+}
+
+void Controller::anchor(const JointVector& q) {
+  tau_c_.noalias() = ws_.J.transpose() * f_;
+  q_prev_ = q;
+  J_prev_ = ws_.J;
+  f_prev_ = f_;
+  dJtf_prev_ = dJtf_now_;
+  anchored_ = true;
+}
+
+ControllerStatus Controller::reset(const JointVector& q_rad) {
+  if (q_rad.size() != n_) return ControllerStatus::kSizeMismatch;
+  if (!q_rad.allFinite()) return ControllerStatus::kNonFiniteInput;
+  linearise(q_rad, equilibrium_, config_.stiffness);
+  anchor(q_rad);
+  torque_loop_.reset();
+  estimator_.reset();
+  return ControllerStatus::kOk;
+}
+
+ControllerStatus Controller::capture_equilibrium(const JointVector& q_rad, EquilibriumPose* pose_out) {
+  if (q_rad.size() != n_) return ControllerStatus::kSizeMismatch;
+  if (!q_rad.allFinite()) return ControllerStatus::kNonFiniteInput;
+  forward_kinematics(model_, q_rad, ws_);
+  equilibrium_.position_m.setZero();
+  equilibrium_.position_m.head(ws_.x.size()) = ws_.x;
+  equilibrium_.rotation = ws_.X_W_tool.linear();
+  if (pose_out != nullptr) *pose_out = equilibrium_;
+  return reset(q_rad);
+}
+
+ControllerStatus Controller::fault(ControllerStatus s) {
+  // Defined safe output: zero torques everywhere. The state of eq. (3) is
+  // stale after a bad tick, so the next good tick re-anchors from its own q.
+  out_.status = s;
+  out_.tau_command_Nm.setZero();
+  out_.tau_desired_Nm.setZero();
+  out_.tau_stiffness_Nm.setZero();
+  out_.tau_stiffness_direct_Nm.setZero();
+  out_.tau_damping_Nm.setZero();
+  out_.tau_gravity_Nm.setZero();
+  out_.tau_nullspace_Nm.setZero();
+  out_.reanchored = false;
+  anchored_ = false;
+  ++out_.counters.faults;
+  if (s == ControllerStatus::kNonFiniteInput) ++out_.counters.non_finite_input;
+  if (s == ControllerStatus::kNonFiniteOutput) ++out_.counters.non_finite_output;
+  return s;
+}
+
+bool Controller::inputs_ok(const ControllerInputs& in, ControllerStatus& s) const {
+  if (in.q_rad.size() != n_ || in.qd_rad_s.size() != n_ || in.tau_measured_Nm.size() != n_ ||
+      (in.stiffness && (in.stiffness->rows() != m_ || in.stiffness->cols() != m_)) ||
+      (in.disturbance_direction && in.disturbance_direction->size() != m_)) {
+    s = ControllerStatus::kSizeMismatch;
+    return false;
+  }
+  if (!in.q_rad.allFinite() || !in.qd_rad_s.allFinite() || !in.tau_measured_Nm.allFinite() ||
+      !std::isfinite(in.dt_s) || (in.equilibrium && !pose_finite(*in.equilibrium)) ||
+      (in.stiffness && !in.stiffness->allFinite()) ||
+      (in.disturbance_direction && !in.disturbance_direction->allFinite())) {
+    s = ControllerStatus::kNonFiniteInput;
+    return false;
+  }
+  if (!(in.dt_s > 0.0)) {
+    s = ControllerStatus::kBadTimeStep;
+    return false;
+  }
+  if (in.stiffness && check_stiffness(*in.stiffness) != FeasibilityStatus::kOk) {
+    s = ControllerStatus::kInvalidStiffness;
+    return false;
+  }
+  return true;
+}
+
+void Controller::compute_damping(const TaskMatrix& Kc, bool have_lambda, const JointVector& qd) {
+  if (config_.damping.size() != 0) {
+    D_ = config_.damping;
+  } else {
+    if (have_lambda) {
+      // Λ = (J M⁻¹ Jᵀ)⁻¹ from the projector's factorisation.
+      Lambda_ = nws_.Lambda_inv_llt.solve(eye_m_);
+      lambda_diag_ = Lambda_.diagonal();
+    }
+    D_.setZero();
+    for (int i = 0; i < m_; ++i) {
+      D_(i, i) = 2.0 * config_.damping_ratio * std::sqrt(std::max(0.0, Kc(i, i) * lambda_diag_(i)));
+    }
+  }
+  tmp_m_.noalias() = ws_.J * qd;              // task velocity
+  u_.noalias() = D_ * tmp_m_;                  // damping wrench magnitude
+  out_.tau_damping_Nm.noalias() = -ws_.J.transpose() * u_;
+}
+
+void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& qd) {
+  // Terms of eq. (9): [disturbance direction], then the fixed ones.
+  cost_.count = 0;
+  if (out_.has_disturbance_direction && config_.disturbance_weight > 0.0) {
+    cost_.directions[0] = out_.disturbance_direction;
+    cost_.weights[0] = config_.disturbance_weight;
+    cost_.count = 1;
+  }
+  for (const NullspaceTerm& t : config_.fixed_terms) {
+    cost_.directions[cost_.count] = t.direction;
+    cost_.weights[cost_.count] = t.weight;
+    ++cost_.count;
+  }
+
+  out_.cost_V = 0.0;
+  grad_V_.setZero();
+  const bool projector_ok = out_.nullspace_status == FeasibilityStatus::kOk;
+  const bool want_gradient = projector_ok && config_.nullspace_gain > 0.0;
+  for (int t = 0; t < cost_.count; ++t) {
+    double sigma_sq = 0.0;
+    if (want_gradient) {
+      if (sigma_gradient_force(Kc, cost_.directions[t], u_) != FeasibilityStatus::kOk) continue;
+      jacobian_transpose_force_derivative(model_, u_, ws_);
+      const FeasibilityStatus s =
+          sigma_squared_gradient(ws_.J, Kc, w_tau_, cost_.directions[t], ws_.dJtf_dq, sigma_sq, grad_term_);
+      if (s != FeasibilityStatus::kOk) continue;  // unbounded σ: no finite gradient to climb
+      grad_V_ += cost_.weights[t] * grad_term_;
+    } else {
+      double sigma = 0.0;
+      if (sfe_sigma(sfe_ws_.A, cost_.directions[t], sigma) != FeasibilityStatus::kOk) continue;
+      sigma_sq = sigma * sigma;
+    }
+    out_.cost_V += cost_.weights[t] * sigma_sq;
+  }
+
+  // eq. (10) plus nullspace damping, both through the dynamically consistent
+  // projector so neither accelerates the end effector. N = 0 when the
+  // projector is unavailable.
+  tmp_n_ = config_.nullspace_gain * grad_V_ - config_.nullspace_damping.cwiseProduct(qd);
+  out_.tau_nullspace_Nm.noalias() = N_ * tmp_n_;
+}
+
+void Controller::compute_feasibility(const TaskMatrix& Kc) {
+  // SFE of eq. (5); its A is reused for σ of eq. (8).
+  if (config_.compute_sfe_axes) {
+    out_.sfe_status = sfe_axes(ws_.J, Kc, w_tau_, sfe_ws_, out_.sfe);
+  } else {
+    out_.sfe_status = sfe_matrix(ws_.J, Kc, w_tau_, sfe_ws_.A);
+  }
+  if (out_.has_disturbance_direction) {
+    out_.sigma_status = sfe_sigma(sfe_ws_.A, out_.disturbance_direction, out_.sigma_m);
+  } else {
+    out_.sigma_m = 0.0;
+    out_.sigma_status = FeasibilityStatus::kZeroDirection;
+  }
+}
+
+const ControllerOutput& Controller::step(const ControllerInputs& in) {
+  ++out_.counters.ticks;
+  ControllerStatus bad = ControllerStatus::kOk;
+  if (!inputs_ok(in, bad)) {
+    fault(bad);
+    return out_;
+  }
+  const TaskMatrix& Kc = in.stiffness ? *in.stiffness : config_.stiffness;
+  const EquilibriumPose& x0 = in.equilibrium ? *in.equilibrium : equilibrium_;
+  const JointVector& q = in.q_rad;
+  const JointVector& qd = in.qd_rad_s;
+
+  // Cartesian stiffness torque, eq. (3), and the direct form beside it.
+  const bool was_anchored = anchored_;
+  linearise(q, x0, Kc);
+  if (!was_anchored) {
+    anchor(q);
+    torque_loop_.reset();
+  }
+  out_.tau_stiffness_direct_Nm.noalias() = ws_.J.transpose() * f_;
+  if (was_anchored) {
+    u_ = f_ - f_prev_;  // = Kc δxk for a constant Kc and x0
+    tmp_n_ = q - q_prev_;
+    tau_c_.noalias() += J_prev_.transpose() * u_;
+    tau_c_.noalias() += dJtf_prev_ * tmp_n_;
+  }
+  out_.incremental_difference_Nm = (tau_c_ - out_.tau_stiffness_direct_Nm).cwiseAbs().maxCoeff();
+  out_.reanchored = out_.incremental_difference_Nm > config_.reanchor_bound_Nm;
+  if (out_.reanchored) {
+    tau_c_ = out_.tau_stiffness_direct_Nm;
+    ++out_.counters.reanchors;
+  }
+  out_.tau_stiffness_Nm = tau_c_;
+  out_.error = e_;
+  out_.force = f_;
+  deviation_ = -e_;
+
+  // Dynamics at q: M for the projector and Λ, g for compensation.
+  mass_matrix(model_, q, ws_);
+  if (config_.gravity_compensation) {
+    gravity_torque(model_, q, ws_);
+    out_.tau_gravity_Nm = ws_.g;
+  } else {
+    out_.tau_gravity_Nm.setZero();
+  }
+  out_.nullspace_status = nullspace_projector(ws_.J, ws_.M, nws_, N_);
+  const bool projector_ok = out_.nullspace_status == FeasibilityStatus::kOk;
+  if (!projector_ok) ++out_.counters.nullspace_unavailable;
+
+  compute_damping(Kc, projector_ok, qd);
+
+  // Disturbance direction: given, or estimated from the filtered x − x0.
+  estimator_.update(deviation_, in.dt_s);
+  if (in.disturbance_direction) {
+    const double norm = in.disturbance_direction->norm();
+    out_.has_disturbance_direction = norm > kMinDirectionNorm;
+    if (out_.has_disturbance_direction) out_.disturbance_direction = *in.disturbance_direction / norm;
+  } else {
+    out_.has_disturbance_direction = estimator_.has_estimate();
+    if (out_.has_disturbance_direction) out_.disturbance_direction = estimator_.direction();
+  }
+  if (!out_.has_disturbance_direction) out_.disturbance_direction.setZero();
+
+  compute_feasibility(Kc);
+  compute_nullspace(Kc, qd);
+
+  // eq. (6) with damping and gravity, then the torque loop eq. (12).
+  out_.tau_desired_Nm = out_.tau_stiffness_Nm + out_.tau_nullspace_Nm + out_.tau_damping_Nm + out_.tau_gravity_Nm;
+  torque_loop_.step(out_.tau_desired_Nm, in.tau_measured_Nm, in.dt_s, out_.tau_command_Nm);
+  out_.tau_rate_Nm_s = torque_loop_.torque_rate();
+
+  // Predicted SFR margin along the displacement (or, at rest, the disturbance
+  // direction). predicted_sfr_margin follows the paper's sign (τ = Jᵀ Kc δx
+  // grows as the arm is pushed along δx): ours is the negative of that, so
+  // the torque and the load term go in negated; the limits are symmetric.
+  const double dev_norm = deviation_.norm();
+  bool have_margin_dir = true;
+  if (dev_norm > kMinDirectionNorm) {
+    margin_dir_ = deviation_;
+  } else if (out_.has_disturbance_direction) {
+    margin_dir_ = out_.disturbance_direction;
+  } else {
+    have_margin_dir = false;
+  }
+  if (have_margin_dir) {
+    tau_now_paper_ = -out_.tau_desired_Nm;
+    dJtf_neg_ = -dJtf_now_;
+    out_.sfr_margin_status = predicted_sfr_margin(ws_.J, Kc, torque_limits_, tau_now_paper_, margin_dir_,
+                                                  &dJtf_neg_, projector_ok ? &nws_.J_tilde : nullptr,
+                                                  out_.sfr_margin);
+  } else {
+    out_.sfr_margin = SfrMargin{};
+    out_.sfr_margin_status = FeasibilityStatus::kZeroDirection;
+  }
+
+  if (!out_.tau_command_Nm.allFinite() || !out_.tau_desired_Nm.allFinite()) {
+    fault(ControllerStatus::kNonFiniteOutput);
+    return out_;
+  }
+
+  // State of eq. (3) for the next tick.
+  q_prev_ = q;
+  J_prev_ = ws_.J;
+  f_prev_ = f_;
+  dJtf_prev_ = dJtf_now_;
+  out_.status = projector_ok ? ControllerStatus::kOk : ControllerStatus::kNullspaceUnavailable;
+  return out_;
+}
+
+}  // namespace stiffrt::core
