@@ -322,9 +322,9 @@ const ControllerOutput& Controller::step(const ControllerInputs& in) {
   deviation_ = -e_;
 
   // Dynamics at q: M for the projector and Λ, g for compensation.
-  mass_matrix(model_, q, ws_);
+  // Reuses the kinematics linearise() left in ws_ (one pass per tick).
+  mass_matrix_and_gravity(model_, ws_);
   if (config_.gravity_compensation) {
-    gravity_torque(model_, q, ws_);
     out_.tau_gravity_Nm = ws_.g;
   } else {
     out_.tau_gravity_Nm.setZero();

@@ -61,9 +61,18 @@ ControllerConfig full_config(const RobotModel& model) {
   return c;
 }
 
+// range(0): 0 = everything (the figure to quote), 1 = without the per-tick SFE
+// eigen-decomposition, 2 = stiffness + damping + gravity + torque loop only
+// (no nullspace gradient, no SFE axes): where the time goes.
 void BM_ControllerStep7Dof(benchmark::State& state) {
   const RobotModel model = lwr4_like();
-  Controller ctl(model, full_config(model));
+  ControllerConfig cfg = full_config(model);
+  if (state.range(0) >= 1) cfg.compute_sfe_axes = false;
+  if (state.range(0) >= 2) {
+    cfg.nullspace_gain = 0.0;
+    cfg.nullspace_damping.setZero();
+  }
+  Controller ctl(model, cfg);
   JointVector q(7);
   q << 0.1, 0.6, -0.3, -1.2, 0.4, 0.8, 0.2;
   ctl.capture_equilibrium(q);
@@ -72,12 +81,9 @@ void BM_ControllerStep7Dof(benchmark::State& state) {
   in.qd_rad_s = JointVector::Constant(7, 0.05);
   in.tau_measured_Nm = JointVector::Zero(7);
   in.dt_s = 1e-3;
-  const bool given_direction = state.range(0) != 0;
-  if (given_direction) {
-    TaskVector d = TaskVector::Zero(6);
-    d(1) = 1.0;
-    in.disturbance_direction = d;
-  }
+  TaskVector d = TaskVector::Zero(6);
+  d(1) = 1.0;
+  in.disturbance_direction = d;
   int k = 0;
   for (auto _ : state) {
     // A slow push so that every tick does real work (displacement ≠ 0).
@@ -86,6 +92,6 @@ void BM_ControllerStep7Dof(benchmark::State& state) {
     benchmark::DoNotOptimize(ctl.step(in).tau_command_Nm.data());
   }
 }
-BENCHMARK(BM_ControllerStep7Dof)->Arg(1)->ArgName("given_direction")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ControllerStep7Dof)->DenseRange(0, 2)->ArgName("reduced")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
