@@ -459,6 +459,59 @@ TEST(Controller, BadInputsGiveAFaultStatusAndZeroTorque) {
   EXPECT_EQ(ctl.capture_equilibrium(JointVector::Zero(3)), ControllerStatus::kSizeMismatch);
 }
 
+// Property: inside the controller, τm follows eq. (12) evaluated by hand from
+// its own τd and the measured torques: τm = τd − Kτ (τ − τd) − Kτ̇ τ̇, with τ̇ the
+// filtered backward difference (zero on the first tick after a reset).
+TEST(Controller, CommandFollowsEquation12) {
+  const RobotModel model = make_lwr4_like();
+  std::mt19937 rng(47);
+  ControllerConfig cfg = stiffness_only(model);
+  cfg.torque_gain = test::random_joint_vector(7, 1.0, rng).cwiseAbs();
+  cfg.torque_rate_gain_s = test::random_joint_vector(7, 0.01, rng).cwiseAbs();
+  cfg.torque_rate_cutoff_Hz = 80.0;
+  Controller ctl(model, cfg);
+  const JointVector q = test::random_q(model, rng);
+  ctl.capture_equilibrium(q + test::random_joint_vector(7, 0.01, rng));
+  ctl.reset(q);
+  const double dt = 1e-3;
+  const double alpha = dt / (dt + 1.0 / (2.0 * kPi * cfg.torque_rate_cutoff_Hz));
+  JointVector rate = JointVector::Zero(7);
+  JointVector previous;
+  for (int k = 0; k < 20; ++k) {
+    ControllerInputs in = inputs_at(q);
+    in.tau_measured_Nm = test::random_joint_vector(7, 5.0, rng);
+    if (k > 0) rate += alpha * ((in.tau_measured_Nm - previous) / dt - rate);
+    previous = in.tau_measured_Nm;
+    const ControllerOutput& out = ctl.step(in);
+    const JointVector& td = out.tau_desired_Nm;
+    const JointVector expected = td - cfg.torque_gain.cwiseProduct(in.tau_measured_Nm - td) -
+                                 cfg.torque_rate_gain_s.cwiseProduct(rate);
+    EXPECT_LT((out.tau_command_Nm - expected).cwiseAbs().maxCoeff(), 1e-9) << "tick " << k;
+  }
+}
+
+// Property: reset(q) re-anchors eq. (3) at q, so the next tick at q has no
+// jump: τc equals the direct form and the difference is zero.
+TEST(Controller, ResetReanchorsWithoutAJump) {
+  const RobotModel model = make_lwr4_like();
+  std::mt19937 rng(53);
+  Controller ctl(model, stiffness_only(model));
+  const JointVector q0 = test::random_q(model, rng);
+  ctl.capture_equilibrium(q0);
+  ControllerInputs in = inputs_at(q0);
+  const JointVector q1 = q0 + test::random_joint_vector(7, 0.2, rng);
+  for (int k = 1; k <= 20; ++k) {
+    in.q_rad = q0 + (q1 - q0) * (k / 20.0);
+    ctl.step(in);
+  }
+  ASSERT_GT(ctl.output().incremental_difference_Nm, 1e-6);  // the coarse path drifted
+  ASSERT_EQ(ctl.reset(q1), ControllerStatus::kOk);
+  const ControllerOutput& out = ctl.step(in);
+  EXPECT_LT(out.incremental_difference_Nm, 1e-12);
+  EXPECT_LT((out.tau_stiffness_Nm - out.tau_stiffness_direct_Nm).norm(), 1e-12);
+  EXPECT_FALSE(out.reanchored);
+}
+
 // Property: a zero-length given disturbance direction is not a fault: there is
 // just no σ this tick.
 TEST(Controller, ZeroDisturbanceDirectionGivesNoSigma) {
