@@ -512,6 +512,35 @@ TEST(Controller, ResetReanchorsWithoutAJump) {
   EXPECT_FALSE(out.reanchored);
 }
 
+// Property: at a singular pose (arm stretched out, J loses rank, J M⁻¹ Jᵀ is
+// singular) the nullspace torque is dropped with kNullspaceUnavailable — not a
+// fault — and the rest of the command stays finite and equals the closed form.
+TEST(Controller, SingularPoseDropsOnlyTheNullspaceTorque) {
+  for (const RobotModel& model : {make_paper_4link(), make_lwr4_like()}) {
+    ControllerConfig cfg = everything_on(model);
+    cfg.torque_gain.setZero();
+    cfg.torque_rate_gain_s.setZero();
+    cfg.reanchor_bound_Nm = 1e9;
+    Controller ctl(model, cfg);
+    const JointVector q = JointVector::Zero(model.dof());  // stretched / all axes aligned
+    EquilibriumPose x0;
+    ctl.capture_equilibrium(q, &x0);
+    EquilibriumPose moved = x0;
+    moved.position_m.x() += 1e-3;
+    ControllerInputs in = inputs_at(q);
+    in.equilibrium = moved;
+    in.disturbance_direction = TaskVector::Ones(model.task_dim());
+    const ControllerOutput& out = ctl.step(in);
+    EXPECT_EQ(out.status, ControllerStatus::kNullspaceUnavailable) << model.name << ": " << to_string(out.status);
+    EXPECT_FALSE(is_fault(out.status));
+    EXPECT_EQ(out.tau_nullspace_Nm, JointVector::Zero(model.dof())) << model.name;
+    EXPECT_TRUE(out.tau_command_Nm.allFinite()) << model.name;
+    const JointVector expected = closed_form_torque(model, cfg.stiffness, moved, q, true);
+    EXPECT_LT((out.tau_command_Nm - expected).norm(), 1e-9 * (1.0 + expected.norm())) << model.name;
+    EXPECT_EQ(out.counters.nullspace_unavailable, 1u);
+  }
+}
+
 // Property: a zero-length given disturbance direction is not a fault: there is
 // just no σ this tick.
 TEST(Controller, ZeroDisturbanceDirectionGivesNoSigma) {
