@@ -1,0 +1,169 @@
+// stiffrt-sim: the simulated robot as its own process, in real time on a UDP
+// (cannelloni) or SocketCAN bus.
+//   stiffrt-sim --config FILE --bus URI [--bus URI2 ...] [--seconds S] [--rate-hz R]
+// One --bus per bus of the joint map, in its order. Absolute deadlines on
+// CLOCK_MONOTONIC; a status line about twice a second; SIGINT/SIGTERM stop it
+// cleanly (exit 0). Bad flags or config: one line on stderr, exit 2.
+#include <signal.h>
+#include <time.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/sim_bus/sim_config.hpp"
+#include "stiffrt/sim_bus/simulator.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+constexpr const char* kUsage =
+    "usage: stiffrt-sim --config FILE --bus URI [--bus URI ...] [--seconds S] [--rate-hz R]";
+
+int bad(const std::string& what) {
+  std::fprintf(stderr, "stiffrt-sim: error: %s (%s)\n", what.c_str(), kUsage);
+  return 2;
+}
+
+bool parse_double(const std::string& s, double& out) {
+  const char* end = s.data() + s.size();
+  const auto r = std::from_chars(s.data(), end, out);
+  return r.ec == std::errc() && r.ptr == end && std::isfinite(out);
+}
+
+std::int64_t now_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void sleep_until(std::int64_t t_ns) {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
+  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
+  // EINTR (a signal) returns early; the loop then sees g_stop.
+  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+}
+
+void print_status(const stiffrt::sim_bus::Simulator& sim, std::uint64_t missed) {
+  const auto& t = sim.truth();
+  const auto& c = sim.counters();
+  std::string q;
+  char buf[32];
+  for (Eigen::Index i = 0; i < t.q.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.3f", i ? " " : "", t.q[i]);
+    q += buf;
+  }
+  std::size_t motor_mode = 0;
+  for (std::size_t j = 0; j < sim.joint_count(); ++j) motor_mode += sim.drive(j).motor_mode() ? 1 : 0;
+  std::printf("stiffrt-sim: t=%.2f s tick=%llu q=[%s] |f_ext|=%.2f N enabled=%zu/%zu rx=%llu tx=%llu "
+              "dropped=%llu late=%llu corrupt=%llu missed_deadlines=%llu\n",
+              t.time_s, static_cast<unsigned long long>(t.tick), q.c_str(), t.f_ext_W.norm(), motor_mode,
+              sim.joint_count(), static_cast<unsigned long long>(c.frames_in),
+              static_cast<unsigned long long>(c.frames_out),
+              static_cast<unsigned long long>(c.dropped_in + c.dropped_out),
+              static_cast<unsigned long long>(c.late), static_cast<unsigned long long>(c.corrupted),
+              static_cast<unsigned long long>(missed));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string config_path;
+  std::vector<std::string> bus_uris;
+  double seconds = 0.0;  // 0: until a signal
+  double rate_hz = 0.0;  // 0: the config's
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&](std::string& out) {
+      if (i + 1 >= argc) return false;
+      out = argv[++i];
+      return true;
+    };
+    std::string v;
+    if (a == "--help" || a == "-h") {
+      std::printf("%s\n", kUsage);
+      return 0;
+    } else if (a == "--config") {
+      if (!value(config_path)) return bad("--config needs a FILE");
+    } else if (a == "--bus") {
+      if (!value(v)) return bad("--bus needs a URI");
+      bus_uris.push_back(v);
+    } else if (a == "--seconds") {
+      if (!value(v) || !parse_double(v, seconds) || seconds <= 0.0) {
+        return bad("--seconds: value '" + v + "': expected a number of seconds > 0");
+      }
+    } else if (a == "--rate-hz") {
+      if (!value(v) || !parse_double(v, rate_hz) || rate_hz < 1.0 || rate_hz > 100000.0) {
+        return bad("--rate-hz: value '" + v + "': expected a rate in [1, 100000] Hz");
+      }
+    } else {
+      return bad("unknown argument '" + a + "'");
+    }
+  }
+  if (config_path.empty()) return bad("missing --config FILE");
+  if (bus_uris.empty()) return bad("missing --bus URI");
+
+  std::unique_ptr<stiffrt::sim_bus::Simulator> sim;
+  std::vector<std::unique_ptr<stiffrt::drivers::CanBus>> buses;
+  try {
+    stiffrt::sim_bus::SimConfig config = stiffrt::sim_bus::load_sim_config(config_path);
+    if (rate_hz > 0.0) config.rate_hz = rate_hz;
+    sim = stiffrt::sim_bus::make_simulator(config);
+    if (bus_uris.size() != sim->joint_map().buses.size()) {
+      return bad("--bus given " + std::to_string(bus_uris.size()) + " time(s): expected " +
+                 std::to_string(sim->joint_map().buses.size()) + " (one per bus of " + sim->joint_map().source + ")");
+    }
+    std::vector<stiffrt::drivers::CanBus*> raw;
+    for (std::size_t b = 0; b < bus_uris.size(); ++b) {
+      buses.push_back(stiffrt::drivers::open_bus(bus_uris[b]));
+      buses.back()->set_bus_index(static_cast<std::uint8_t>(b));
+      raw.push_back(buses.back().get());
+    }
+    sim->attach(raw);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "stiffrt-sim: error: %s\n", e.what());
+    return 2;
+  }
+
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * sim->period_s()));
+  const auto status_every = static_cast<std::uint64_t>(std::max<std::int64_t>(1, 500'000'000 / period_ns));
+  const std::uint64_t max_ticks =
+      seconds > 0.0 ? static_cast<std::uint64_t>(std::llround(seconds / sim->period_s())) : 0;
+  std::printf("stiffrt-sim: %s, %zu joint(s), %.0f Hz, %d substeps, seed %llu, bus %s\n",
+              sim->plant().model().name.c_str(), sim->joint_count(), 1.0 / sim->period_s(), sim->config().substeps,
+              static_cast<unsigned long long>(sim->config().seed), bus_uris[0].c_str());
+  std::fflush(stdout);
+  std::uint64_t missed = 0;
+  std::int64_t deadline = now_ns();
+  while (!g_stop && (max_ticks == 0 || sim->tick() < max_ticks)) {
+    deadline += period_ns;
+    sleep_until(deadline);
+    if (g_stop) break;
+    sim->on_tick();
+    // Count every overrun; never skip ticks silently: the next deadline stays
+    // on the grid, so a late tick is followed by catch-up ticks.
+    if (now_ns() > deadline + period_ns) ++missed;
+    if (sim->tick() % status_every == 0) print_status(*sim, missed);
+  }
+  print_status(*sim, missed);
+  std::printf("stiffrt-sim: stopped after %llu ticks\n", static_cast<unsigned long long>(sim->tick()));
+  return 0;
+}
