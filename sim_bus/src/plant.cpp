@@ -50,8 +50,6 @@ void Plant::set_environment(const EnvironmentConfig& env) noexcept {
   if (env_.direction_W.norm() > 0.0) env_.direction_W.normalize();
   core::forward_kinematics(model_, q_, ws_);
   anchor_W_ = env_.anchor_from_pose ? ws_.X_W_tool.translation() : env_.anchor_W;
-  env_.anchor_W = anchor_W_;
-  env_.anchor_from_pose = false;  // captured once; a later reset keeps it
   evaluate(time_s_);
 }
 
