@@ -104,8 +104,10 @@ class Reader {
     return n.Scalar();
   }
 
-  std::vector<double> list(const YAML::Node& parent, const std::string& key, std::size_t exact = 0) const {
-    const YAML::Node n = parent[key];
+  std::vector<double> list(const YAML::Node& parent, const std::string& path, const std::string& name,
+                           std::size_t exact = 0) const {
+    const YAML::Node n = parent[name];
+    const std::string key = join(path, name);
     if (!n.IsDefined()) return {};
     const std::string what = exact ? "a list of " + std::to_string(exact) + " finite numbers" : "a list of finite numbers";
     if (!n.IsSequence() || (exact && n.size() != exact)) fail(key, show(n), what);
@@ -193,8 +195,7 @@ void read_environment(const Reader& r, const YAML::Node& env, EnvironmentConfig&
            : type == "force"      ? EnvironmentKind::kForce
                                   : EnvironmentKind::kNone;
   if (e.kind == EnvironmentKind::kNone) return;
-  const YAML::Node wrap = env;
-  std::vector<double> d = r.list(wrap, "direction", 3);
+  std::vector<double> d = r.list(env, path, "direction", 3);
   if (d.empty()) r.fail("environment.direction", "<missing>", "a list of 3 numbers (a direction, world frame)");
   e.direction_W = Eigen::Vector3d(d[0], d[1], d[2]);
   if (!(e.direction_W.norm() > 1e-12)) {
@@ -204,7 +205,7 @@ void read_environment(const Reader& r, const YAML::Node& env, EnvironmentConfig&
   read_profile(r, env, e.profile);
   e.stiffness_N_per_m = r.number(env, path, "stiffness_N_per_m", e.stiffness_N_per_m, 0.0);
   e.damping_N_s_per_m = r.number(env, path, "damping_N_s_per_m", e.damping_N_s_per_m, 0.0);
-  std::vector<double> a = r.list(wrap, "anchor_m", 3);
+  std::vector<double> a = r.list(env, path, "anchor_m", 3);
   if (!a.empty()) {
     e.anchor_from_pose = false;
     e.anchor_W = Eigen::Vector3d(a[0], a[1], a[2]);
@@ -263,8 +264,8 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
   c.rate_hz = r.number(root, "", "rate_hz", c.rate_hz, 1.0, 100000.0);
   c.substeps = static_cast<int>(r.integer(root, "", "substeps", 10, 1, 1000));
   c.seed = r.integer(root, "", "seed", 1, 0, std::numeric_limits<std::uint64_t>::max());
-  c.initial_q = r.list(root, "initial_q");
-  c.initial_qd = r.list(root, "initial_qd");
+  c.initial_q = r.list(root, "", "initial_q");
+  c.initial_qd = r.list(root, "", "initial_qd");
   if (const YAML::Node n = root["actuator"]; n.IsDefined()) {
     r.check_map(n, "actuator", {"time_constant_s"});
     c.actuator.time_constant_s = r.number(n, "actuator", "time_constant_s", 0.0, 0.0, 10.0);
