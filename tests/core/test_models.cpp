@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace stiffrt::test {
@@ -113,12 +114,12 @@ RobotModel make_lwr4_like() {
   // Joint origins in the parent link frame: shoulder (joints 1, 2) 0.31 m up,
   // elbow (joint 4) 0.40 m above the shoulder, wrist (joints 6, 7) 0.39 m
   // above the elbow, flange 0.078 m above the wrist.
-  const Eigen::Vector3d origins[7] = {{0, 0, 0.31}, {0, 0, 0}, {0, 0, 0.20}, {0, 0, 0.20},
+  const Eigen::Vector3d origins[7] = {{0, 0, 0.31}, {0, 0, 0},    {0, 0, 0.20}, {0, 0, 0.20},
                                       {0, 0, 0.20}, {0, 0, 0.19}, {0, 0, 0}};
   const Eigen::Vector3d axes[7] = {z, y, z, -y, z, y, z};
   const double limits[7] = {176, 176, 100, 100, 100, 38, 38};
   // Each link's COM sits a little off its axis so no inertia term is trivially zero.
-  const Eigen::Vector3d coms[7] = {{0, -0.01, 0.10}, {0, 0.02, 0.09}, {0.005, 0, 0.10}, {0, -0.02, 0.09},
+  const Eigen::Vector3d coms[7] = {{0, -0.01, 0.10}, {0, 0.02, 0.09},  {0.005, 0, 0.10}, {0, -0.02, 0.09},
                                    {0, 0.005, 0.10}, {0, 0.002, 0.01}, {0, 0, 0.04}};
   const double masses[7] = {2.0, 2.0, 2.0, 2.0, 2.0, 1.2, 0.3};
   const double lengths[7] = {0.2, 0.2, 0.2, 0.2, 0.19, 0.08, 0.078};
@@ -158,8 +159,8 @@ RobotModel make_random_chain(int dof, std::uint32_t seed, TaskSpace task, bool a
     // Second moments a, b, c > 0 of some mass distribution give principal
     // inertias b+c, a+c, a+b, which always satisfy the triangle inequality.
     const double mass = 0.3 + 2.7 * unit(rng);
-    const Eigen::Vector3d second = mass * Eigen::Vector3d(0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng),
-                                                          0.001 + 0.01 * unit(rng));
+    const Eigen::Vector3d second =
+        mass * Eigen::Vector3d(0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng), 0.001 + 0.01 * unit(rng));
     const Eigen::Vector3d principal(second.y() + second.z(), second.x() + second.z(), second.x() + second.y());
     const Eigen::Matrix3d R = random_rotation(rng);
     Eigen::Matrix3d I = R * principal.asDiagonal() * R.transpose();
@@ -170,18 +171,57 @@ RobotModel make_random_chain(int dof, std::uint32_t seed, TaskSpace task, bool a
   return model;
 }
 
-std::vector<RobotModel> all_test_models() {
-  std::vector<RobotModel> models = {make_paper_2link(), make_paper_4link(), make_lwr4_like()};
-  const TaskSpace tasks[3] = {TaskSpace::kPlanarXY, TaskSpace::kPosition3D, TaskSpace::kPose6D};
-  for (int dof = 1; dof <= core::kMaxDof; ++dof) {
-    for (int t = 0; t < 3; ++t) {
-      if (tasks[t] == TaskSpace::kPlanarXY && dof < 2) continue;
-      const auto seed = static_cast<std::uint32_t>(1000 * dof + 10 * t);
-      models.push_back(make_random_chain(dof, seed, tasks[t], true));
-      models.push_back(make_random_chain(dof, seed + 1, tasks[t], false));
-    }
+std::vector<RobotModel> models_of(ModelGroup group) {
+  TaskSpace task = TaskSpace::kPose6D;
+  switch (group) {
+    case ModelGroup::kPaper2Link:
+      return {make_paper_2link()};
+    case ModelGroup::kPaper4Link:
+      return {make_paper_4link()};
+    case ModelGroup::kLwr4Like:
+      return {make_lwr4_like()};
+    case ModelGroup::kRandomPlanar:
+      task = TaskSpace::kPlanarXY;
+      break;
+    case ModelGroup::kRandomPosition3D:
+      task = TaskSpace::kPosition3D;
+      break;
+    case ModelGroup::kRandomPose6D:
+      break;
+  }
+  std::vector<RobotModel> models;
+  for (int dof = task == TaskSpace::kPlanarXY ? 2 : 1; dof <= core::kMaxDof; ++dof) {
+    const auto seed = static_cast<std::uint32_t>(1000 * dof + 10 * static_cast<int>(task));
+    models.push_back(make_random_chain(dof, seed, task, true));
+    models.push_back(make_random_chain(dof, seed + 1, task, false));
   }
   return models;
+}
+
+const char* group_name(ModelGroup group) {
+  switch (group) {
+    case ModelGroup::kPaper2Link:
+      return "Paper2Link";
+    case ModelGroup::kPaper4Link:
+      return "Paper4Link";
+    case ModelGroup::kLwr4Like:
+      return "Lwr4Like";
+    case ModelGroup::kRandomPlanar:
+      return "RandomPlanar";
+    case ModelGroup::kRandomPosition3D:
+      return "RandomPosition3D";
+    case ModelGroup::kRandomPose6D:
+      return "RandomPose6D";
+  }
+  return "?";
+}
+
+std::vector<RobotModel> all_test_models() {
+  std::vector<RobotModel> all;
+  for (int g = 0; g < kModelGroupCount; ++g) {
+    for (RobotModel& m : models_of(static_cast<ModelGroup>(g))) all.push_back(std::move(m));
+  }
+  return all;
 }
 
 core::JointVector random_q(const RobotModel& model, std::mt19937& rng) {
