@@ -19,16 +19,22 @@ if(STIFFRT_FUZZ)
   endif()
 endif()
 
+if(libfuzzer)
+  # The driver sources built once more with coverage instrumentation, which
+  # libFuzzer needs to steer; sanitizers catch what a plain crash would not.
+  file(GLOB fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
+  add_library(stiffrt_drivers_fuzz STATIC ${fuzz_driver_sources})
+  target_include_directories(stiffrt_drivers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/drivers/include)
+  target_link_libraries(stiffrt_drivers_fuzz PUBLIC yaml-cpp)
+  target_compile_options(stiffrt_drivers_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
+endif()
+
 foreach(name ${STIFFRT_FUZZ_TARGETS})
   set(target fuzz_${name})
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   if(libfuzzer)
-    # The driver sources are compiled into the target so that they carry the
-    # coverage instrumentation libFuzzer needs.
-    file(GLOB fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
-    add_executable(${target} ${target}.cpp ${fuzz_driver_sources})
-    target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/drivers/include)
-    target_link_libraries(${target} PRIVATE yaml-cpp)
+    add_executable(${target} ${target}.cpp)
+    target_link_libraries(${target} PRIVATE stiffrt_drivers_fuzz)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/work_${name})
