@@ -11,9 +11,21 @@
 namespace stiffrt::drivers {
 namespace {
 
+// Joint numbers shown to people are 1-based: "joints[0].bus" also says "(joint 1)".
+std::string with_joint_number(const std::string& key) {
+  if (key.rfind("joints[", 0) != 0) return key;
+  const auto close = key.find(']');
+  if (close == std::string::npos) return key;
+  try {
+    return key + " (joint " + std::to_string(std::stoul(key.substr(7, close - 7)) + 1) + ")";
+  } catch (const std::exception&) {
+    return key;
+  }
+}
+
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& value,
                        const std::string& expected) {
-  throw std::runtime_error(source + ": " + key + ": value '" + value + "': expected " + expected);
+  throw std::runtime_error(source + ": " + with_joint_number(key) + ": value '" + value + "': expected " + expected);
 }
 
 std::string show(const YAML::Node& n) {

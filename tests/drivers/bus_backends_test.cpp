@@ -274,6 +274,13 @@ TEST(SocketCanLive, FramesCrossVcan0WithTimestamps) {
   ASSERT_EQ(b->receive(rx), 1u);
   EXPECT_TRUE(same_on_wire(rx[0], f));
   EXPECT_GT(rx[0].timestamp_ns, 0);
+  // The loop-facing calls on a real socket do not allocate either.
+  stiffrt::test::AllocationCounter counter;
+  for (int k = 0; k < 20; ++k) {
+    a->send(f);
+    b->receive(rx);
+  }
+  EXPECT_EQ(counter.count(), 0u);
 }
 
 TEST(SocketCanLive, FdFramesNeedFdAndFiltersDropOtherIds) {

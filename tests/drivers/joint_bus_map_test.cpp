@@ -62,7 +62,7 @@ TEST(JointMapConfig, ErrorsNameFileKeyValueAndExpectation) {
     std::vector<std::string> must_contain;
   };
   const std::vector<Case> cases = {
-      {minimal(", direction: 2"), {"arm.yaml", "joints[0].direction", "'2'", "+1 or -1"}},
+      {minimal(", direction: 2"), {"arm.yaml", "joints[0].direction (joint 1)", "'2'", "+1 or -1"}},
       {minimal(", gear_ratio: 0"), {"joints[0].gear_ratio", "'0'", "> 0"}},
       {minimal(", gear_ratio: abc"), {"joints[0].gear_ratio", "'abc'", "finite number"}},
       {minimal(", zero_offset_rad: .nan"), {"joints[0].zero_offset_rad", "finite"}},
@@ -78,7 +78,7 @@ TEST(JointMapConfig, ErrorsNameFileKeyValueAndExpectation) {
       {"buses:\n  - {name: a, uri: \"loopback:x\"}\njoints:\n  - {bus: a, drive_id: 200}\n",
        {"joints[0].drive_id", "'200'", "1..127"}},
       {"buses:\n  - {name: a, uri: \"loopback:x\"}\njoints:\n  - {bus: a, drive_id: 1}\n  - {bus: a, drive_id: 1}\n",
-       {"joints[1].drive_id", "'1'", "not used by another joint"}},
+       {"joints[1].drive_id (joint 2)", "'1'", "not used by another joint"}},
       {"buses:\n  - {name: a}\njoints:\n  - {bus: a, drive_id: 1}\n", {"buses[0].uri", "<missing>", "URI"}},
       {"joints:\n  - {bus: a, drive_id: 1}\n", {"buses", "<missing>", "non-empty list"}},
       {"buses: [\n", {"arm.yaml", "YAML syntax error"}},
