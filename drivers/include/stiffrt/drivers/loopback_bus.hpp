@@ -87,7 +87,9 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
 };
 
 // The process-wide named loopback buses behind `loopback:NAME` URIs: the same
-// name gives the same network. Start-up only (takes a lock, may allocate).
+// name gives the same network while any node or holder keeps it alive; the
+// options apply when a name is first used. Start-up only (takes a lock, may
+// allocate).
 std::shared_ptr<LoopbackNetwork> loopback_network(std::string_view name,
                                                   LoopbackOptions options = {});
 
