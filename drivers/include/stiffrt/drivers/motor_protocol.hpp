@@ -4,6 +4,9 @@
 // make_motor_protocol(); a second protocol (CANopen CiA 402 cyclic synchronous
 // torque) is one more subclass and one more name in the factory, nothing in
 // the loop changes. All per-tick methods are noexcept and allocation-free.
+// For CiA 402 (frames in cia402_codec.hpp) two additions are foreseen: a
+// once-per-bus-per-tick frame (SYNC) and an enable sequence that advances on
+// the statusword over several ticks instead of one enable frame.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
