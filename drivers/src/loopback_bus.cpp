@@ -107,6 +107,8 @@ void LoopbackNetwork::deliver(const LoopbackBus* from, const CanFrame& frame) no
   }
 }
 
+void LoopbackNetwork::inject(const CanFrame& frame) noexcept { deliver(nullptr, frame); }
+
 void LoopbackNetwork::advance_tick() noexcept {
   ++tick_;
   // Deliver in the order they were sent; keep the rest (stable, in place).
@@ -165,9 +167,13 @@ std::size_t LoopbackBus::receive(std::span<CanFrame> out) noexcept {
     out[n].bus = bus_index();
     head_ = (head_ + 1) % ring_.size();
     --count_;
+    if (out[n].error) {
+      apply_error_frame(out[n], stats_);
+    } else {
+      ++stats_.frames_in;
+    }
     ++n;
   }
-  stats_.frames_in += n;
   return n;
 }
 

@@ -211,3 +211,24 @@ TEST(LoopbackBus, SendReceiveAndTicksDoNotAllocate) {
   }
   EXPECT_EQ(counter.count(), 0u);
 }
+
+TEST(LoopbackBus, InjectedErrorFramesReachEveryNodeAndSetTheBusState) {
+  auto net = LoopbackNetwork::create("inject");
+  auto a = net->open_node();
+  auto b = net->open_node();
+  CanFrame bus_off;
+  bus_off.error = true;
+  bus_off.id = 0x040;  // CAN_ERR_BUSOFF
+  bus_off.len = 8;
+  net->inject(bus_off);
+  const auto ra = drain(*a);
+  const auto rb = drain(*b);
+  ASSERT_EQ(ra.size(), 1u);
+  ASSERT_EQ(rb.size(), 1u);
+  EXPECT_TRUE(ra[0].error);
+  EXPECT_EQ(a->stats().state, BusState::kBusOff);
+  EXPECT_EQ(b->stats().error_frames, 1u);
+  EXPECT_EQ(b->stats().frames_in, 0u);
+  // Nodes themselves cannot send error frames.
+  EXPECT_EQ(a->send(bus_off), SendStatus::kInvalid);
+}

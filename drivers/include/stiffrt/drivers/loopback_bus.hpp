@@ -54,6 +54,10 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
   std::unique_ptr<LoopbackBus> open_node();
 
   void set_faults(const LoopbackFaults& faults) noexcept;
+  // Put a frame on the bus from no node, e.g. a controller error frame
+  // (error = true, CAN_ERR_* class in id) to test reactions to bus-off or
+  // error-passive: every node receives it and folds it into its statistics.
+  void inject(const CanFrame& frame) noexcept;
   // Move virtual time on by one tick and deliver the delayed frames now due.
   void advance_tick() noexcept;
   std::uint64_t tick() const noexcept { return tick_; }
