@@ -68,19 +68,18 @@ int decode(const std::string& log_path, const std::string& config_path) {
       ++error_frames;
       continue;
     }
-    // Feedback: the reply id is the bus host id, the drive is named in data[0].
-    std::optional<std::size_t> any_joint;
-    for (std::size_t j = 0; j < c.joints.size(); ++j) {
-      if (c.joints[j].bus_index == *bus) {
-        any_joint = j;
-        break;
-      }
+    // Feedback: whichever protocol on this bus recognises the frame names the drive.
+    FeedbackClaim claim;
+    bool bus_has_joints = false;
+    for (std::size_t j = 0; j < c.joints.size() && !claim.is_feedback; ++j) {
+      if (c.joints[j].bus_index != *bus) continue;
+      bus_has_joints = true;
+      claim = map.protocol(j).claim(f);
     }
-    if (!any_joint) {
+    if (!bus_has_joints) {
       ++unknown;
       continue;
     }
-    const FeedbackClaim claim = map.protocol(*any_joint).claim(f);
     if (claim.is_feedback && r.direction != Direction::kTx) {
       const auto j = claim.drive_id ? joint_of(c, *bus, *claim.drive_id) : std::nullopt;
       DriveFeedback d;
@@ -89,18 +88,21 @@ int decode(const std::string& log_path, const std::string& config_path) {
         continue;
       }
       const JointFeedback q = map.to_joint(*j, d);
-      std::printf("%.6f,%s,%zu,%s,feedback,%.6g,%.6g,%.6g,,,", t, r.interface.c_str(), *j + 1,
-                  c.joints[*j].name.c_str(), q.position_rad, q.velocity_rad_s, q.torque_Nm);
+      std::printf("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
+                  q.position_rad);
+      if (q.has_velocity) std::printf("%.6g", q.velocity_rad_s);
+      std::printf(",%.6g,,,", q.torque_Nm);
       if (q.has_status) {
         std::printf("%.1f,%u\n", q.temperature_C, q.error_code);
       } else {
-        std::printf(",\n");
+        std::printf(",%u\n", q.error_code);
       }
       continue;
     }
     // Command: standard id = drive id.
+    // (MIT commands only; CiA 402 RPDOs are counted as not decoded.)
     const auto j = f.extended ? std::nullopt : joint_of(c, *bus, static_cast<std::uint8_t>(f.id & 0x7F));
-    if (!j || f.id > 0x7F) {
+    if (!j || f.id > 0x7F || c.joints[*j].protocol != "mit") {
       ++unknown;
       continue;
     }

@@ -31,9 +31,17 @@ BudgetReport check_bus_budget(const JointMapConfig& config) {
     bb.bus = bus.name;
     bb.capacity_bits_per_tick = static_cast<double>(bus.bitrate_bps) / config.tick_rate_hz;
     std::uint64_t worst_joint = 0;
+    std::vector<std::string> protocols_seen;
+    std::uint64_t bus_bits = 0;  // once-per-bus frames (CiA 402 SYNC)
     for (const JointConfig& j : config.joints) {
       if (j.bus_index != b) continue;
       const auto protocol = make_motor_protocol(j, bus);
+      if (std::find(protocols_seen.begin(), protocols_seen.end(), j.protocol) == protocols_seen.end()) {
+        protocols_seen.push_back(j.protocol);
+        std::array<MotorProtocol::WireFrame, 8> shared{};
+        const std::size_t m = protocol->bus_frames_per_tick(shared);
+        for (std::size_t k = 0; k < m; ++k) bus_bits += worst_case_frame_bits(shared[k].len, shared[k].extended);
+      }
       std::array<MotorProtocol::WireFrame, 8> frames{};
       const std::size_t n = protocol->frames_per_tick(frames);
       std::uint64_t bits = 0;
@@ -42,11 +50,13 @@ BudgetReport check_bus_budget(const JointMapConfig& config) {
       worst_joint = std::max(worst_joint, bits);
       ++bb.joints;
     }
+    bb.bits_per_tick += bus_bits;
     bb.load = static_cast<double>(bb.bits_per_tick) / bb.capacity_bits_per_tick;
     if (worst_joint > 0) {
-      bb.joints_fit = static_cast<std::size_t>(std::floor(bb.capacity_bits_per_tick / static_cast<double>(worst_joint)));
-      bb.joints_fit_headroom = static_cast<std::size_t>(
-          std::floor(kBudgetWarnLoad * bb.capacity_bits_per_tick / static_cast<double>(worst_joint)));
+      const double free100 = std::max(0.0, bb.capacity_bits_per_tick - static_cast<double>(bus_bits));
+      const double free75 = std::max(0.0, kBudgetWarnLoad * bb.capacity_bits_per_tick - static_cast<double>(bus_bits));
+      bb.joints_fit = static_cast<std::size_t>(std::floor(free100 / static_cast<double>(worst_joint)));
+      bb.joints_fit_headroom = static_cast<std::size_t>(std::floor(free75 / static_cast<double>(worst_joint)));
     }
     char line[512];
     const char* what = "ok";

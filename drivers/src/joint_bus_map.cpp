@@ -1,7 +1,10 @@
 #include "stiffrt/drivers/joint_bus_map.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
 
 namespace stiffrt::drivers {
 
@@ -25,6 +28,35 @@ JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(s
     by_bus_and_id_[jc.bus_index * 256u + jc.drive_id] = static_cast<std::uint16_t>(j);
     joints_on_bus_[jc.bus_index].push_back(j);
   }
+  // One owner per (bus, protocol) sends that protocol's per-bus frames.
+  for (std::size_t b = 0; b < joints_on_bus_.size(); ++b) {
+    std::vector<std::string_view> seen;
+    for (const std::size_t j : joints_on_bus_[b]) {
+      const std::string_view name = joints_[j].protocol->name();
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) continue;
+      seen.push_back(name);
+      bus_frame_owners_.push_back(j);
+    }
+  }
+  std::array<CanFrame, 16> scratch;
+  frames_per_tick_ = joints_.size();
+  for (const std::size_t j : bus_frame_owners_) frames_per_tick_ += joints_[j].protocol->bus_frames(scratch);
+}
+
+std::size_t JointBusMap::append_bus_frames(std::span<CanFrame> out, std::size_t n) const noexcept {
+  for (const std::size_t j : bus_frame_owners_) {
+    const std::size_t k = joints_[j].protocol->bus_frames(out.subspan(n));
+    for (std::size_t i = n; i < n + k; ++i) out[i].bus = static_cast<std::uint8_t>(joints_[j].bus);
+    n += k;
+  }
+  return n;
+}
+
+bool JointBusMap::all_operational() const noexcept {
+  for (const Joint& j : joints_) {
+    if (!j.feedback.received || !j.feedback.operational) return false;
+  }
+  return true;
 }
 
 JointFeedback JointBusMap::to_joint(std::size_t j, const DriveFeedback& d) const noexcept {
@@ -34,9 +66,12 @@ JointFeedback JointBusMap::to_joint(std::size_t j, const DriveFeedback& d) const
   f.position_rad = sign * (d.position_rad - jc.zero_offset_rad) / jc.gear_ratio;
   f.velocity_rad_s = sign * d.velocity_rad_s / jc.gear_ratio;
   f.torque_Nm = sign * d.torque_Nm * jc.gear_ratio;
+  f.has_velocity = d.has_velocity;
   f.has_status = d.has_status;
   f.temperature_C = d.temperature_C;
   f.error_code = d.error_code;
+  f.status_word = d.status_word;
+  f.operational = d.operational;
   return f;
 }
 
@@ -69,12 +104,18 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
       return;
     }
     Joint& joint = joints_[j];
+    // The drive named must speak the protocol that recognised the frame.
+    if (joint.protocol->name() != joints_[candidate].protocol->name()) {
+      ++bus.unexpected_drive_id;
+      return;
+    }
     DriveFeedback drive;
     const DecodeStatus s = joint.protocol->decode_feedback(frame, drive);
     if (s != DecodeStatus::kOk) {
       ++joint.counters.wrong_length;
       return;
     }
+    joint.drive = drive;
     joint.feedback = to_joint(j, drive);
     joint.feedback.received = true;
     joint.feedback.rx_tick = tick;
@@ -91,7 +132,7 @@ void JointBusMap::decode(std::span<const CanFrame> frames, std::uint64_t tick) n
 }
 
 std::size_t JointBusMap::encode_torques(std::span<const double> torque_Nm, std::span<CanFrame> out) noexcept {
-  if (torque_Nm.size() != joints_.size() || out.size() < joints_.size()) return 0;
+  if (torque_Nm.size() != joints_.size() || out.size() < frames_per_tick_) return 0;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     Joint& joint = joints_[j];
     const double tau = std::isfinite(torque_Nm[j]) ? drive_torque_Nm(j, torque_Nm[j]) : torque_Nm[j];
@@ -101,7 +142,7 @@ std::size_t JointBusMap::encode_torques(std::span<const double> torque_Nm, std::
     if (s == EncodeStatus::kClamped) ++joint.counters.commands_clamped;
     if (s == EncodeStatus::kNonFinite) ++joint.counters.commands_nonfinite;
   }
-  return joints_.size();
+  return append_bus_frames(out, joints_.size());
 }
 
 std::uint64_t JointBusMap::age_ticks(std::size_t j, std::uint64_t tick) const noexcept {
@@ -127,14 +168,15 @@ void JointBusMap::update_freshness(std::uint64_t tick) noexcept {
   }
 }
 
-std::size_t JointBusMap::enable_frames(std::span<CanFrame> out) const noexcept {
+std::size_t JointBusMap::enable_frames(std::span<CanFrame> out, std::uint64_t tick) const noexcept {
   std::size_t n = 0;
   for (const Joint& joint : joints_) {
-    const std::size_t k = joint.protocol->enable_frames(out.subspan(n));
+    const DriveFeedback* last = joint.feedback.received ? &joint.drive : nullptr;
+    const std::size_t k = joint.protocol->enable_frames(out.subspan(n), last, tick);
     for (std::size_t i = n; i < n + k; ++i) out[i].bus = static_cast<std::uint8_t>(joint.bus);
     n += k;
   }
-  return n;
+  return append_bus_frames(out, n);
 }
 
 std::size_t JointBusMap::disable_frames(std::span<CanFrame> out) const noexcept {
@@ -144,7 +186,7 @@ std::size_t JointBusMap::disable_frames(std::span<CanFrame> out) const noexcept 
     for (std::size_t i = n; i < n + k; ++i) out[i].bus = static_cast<std::uint8_t>(joint.bus);
     n += k;
   }
-  return n;
+  return append_bus_frames(out, n);
 }
 
 }  // namespace stiffrt::drivers

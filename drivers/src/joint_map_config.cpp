@@ -156,7 +156,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     const YAML::Node j = joints[i];
     if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
     check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
-                   "zero_offset_rad", "gear_ratio"},
+                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"},
                path, source);
     JointConfig jc;
     jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
@@ -165,7 +165,24 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     if (id < 1 || id > 127) fail(source, path + "drive_id", show(j["drive_id"]), "a drive id 1..127");
     jc.drive_id = static_cast<std::uint8_t>(id);
     jc.protocol = get_or<std::string>(j, "protocol", jc.protocol, path, source, "a protocol name");
-    if (jc.protocol != "mit") fail(source, path + "protocol", jc.protocol, "one of: mit");
+    if (jc.protocol != "mit" && jc.protocol != "cia402") fail(source, path + "protocol", jc.protocol, "one of: mit, cia402");
+    if (jc.protocol == "cia402") {
+      jc.cia402.counts_per_rad = get<double>(j, "counts_per_rad", path, source, "encoder counts per drive radian (> 0)");
+      if (!(jc.cia402.counts_per_rad > 0.0) || !std::isfinite(jc.cia402.counts_per_rad)) {
+        fail(source, path + "counts_per_rad", show(j["counts_per_rad"]), "encoder counts per drive radian (> 0)");
+      }
+      jc.cia402.rated_torque_Nm = get<double>(j, "rated_torque_Nm", path, source, "the rated torque 0x6076 in N m (> 0)");
+      if (!(jc.cia402.rated_torque_Nm > 0.0) || !std::isfinite(jc.cia402.rated_torque_Nm)) {
+        fail(source, path + "rated_torque_Nm", show(j["rated_torque_Nm"]), "the rated torque 0x6076 in N m (> 0)");
+      }
+      const auto pm = get_or<long long>(j, "max_torque_permille", 1000, path, source, "a limit in per mille 1..32767");
+      if (pm < 1 || pm > 32767) fail(source, path + "max_torque_permille", show(j["max_torque_permille"]), "a limit in per mille 1..32767");
+      jc.cia402.max_torque_permille = static_cast<std::int16_t>(pm);
+    } else {
+      for (const char* key : {"counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
+        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol mit (cia402 only)");
+      }
+    }
     jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source);
     const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6 or 8");
     if (reply != 6 && reply != 8) fail(source, path + "reply_len", show(j["reply_len"]), "6 or 8");
@@ -221,11 +238,19 @@ void validate(JointMapConfig& c) {
     if (!ids.insert({b, jc.drive_id}).second) {
       fail(c.source, path + "drive_id", std::to_string(jc.drive_id), "a drive id not used by another joint on bus " + jc.bus);
     }
-    if (jc.drive_id == c.buses[b].host_id) {
+    if (jc.protocol == "mit" && jc.drive_id == c.buses[b].host_id) {
       fail(c.source, path + "drive_id", std::to_string(jc.drive_id),
            "a drive id different from the bus host_id " + std::to_string(c.buses[b].host_id));
     }
     if (const auto why = check_ranges(jc.ranges); !why.empty()) fail(c.source, path + "ranges", "", std::string(why));
+    if (jc.protocol == "cia402" && c.buses[b].host_id == 0) {
+      for (const JointConfig& other : c.joints) {
+        if (other.bus == jc.bus && other.protocol == "mit") {
+          fail(c.source, "buses[" + std::to_string(b) + "].host_id", "0",
+               "a host_id other than 0 (the CANopen NMT id) when mit and cia402 joints share bus " + jc.bus);
+        }
+      }
+    }
     if (jc.direction != 1 && jc.direction != -1) fail(c.source, path + "direction", std::to_string(jc.direction), "+1 or -1");
     if (!(jc.gear_ratio > 0.0) || !std::isfinite(jc.gear_ratio)) {
       fail(c.source, path + "gear_ratio", std::to_string(jc.gear_ratio), "a finite ratio > 0");
@@ -238,7 +263,8 @@ std::unique_ptr<MotorProtocol> make_motor_protocol(const JointConfig& joint, con
     return std::make_unique<MitMotorProtocol>(joint.drive_id, bus.host_id, joint.ranges, joint.reply_len,
                                               joint.kd_Nm_s_per_rad);
   }
-  throw std::runtime_error("joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit");
+  if (joint.protocol == "cia402") return std::make_unique<Cia402MotorProtocol>(joint.drive_id, joint.cia402);
+  throw std::runtime_error("joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit, cia402");
 }
 
 }  // namespace stiffrt::drivers

@@ -60,7 +60,8 @@ EncodeStatus MitMotorProtocol::encode_torque(double torque_Nm, CanFrame& out) co
   return MitCodec::encode_command(c, ranges_, out);
 }
 
-std::size_t MitMotorProtocol::enable_frames(std::span<CanFrame> out) const noexcept {
+std::size_t MitMotorProtocol::enable_frames(std::span<CanFrame> out, const DriveFeedback* /*last*/,
+                                           std::uint64_t /*tick*/) const noexcept {
   if (out.empty()) return 0;
   MitCodec::encode_special(drive_id_, MitSpecial::kEnterMotorMode, out[0]);
   return 1;

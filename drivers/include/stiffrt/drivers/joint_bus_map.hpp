@@ -31,9 +31,12 @@ struct JointFeedback {
   bool received = false;              // at least one valid reply so far
   std::uint64_t rx_tick = kNeverReceived;  // tick of the last valid reply
   std::int64_t timestamp_ns = 0;      // receive timestamp of the last valid reply
+  bool has_velocity = true;           // false: the protocol reports no velocity (CiA 402 TPDO1)
   bool has_status = false;
   double temperature_C = 0.0;
   std::uint8_t error_code = 0;        // last drive error code (0 = none)
+  std::uint16_t status_word = 0;      // CiA 402 statusword (0 for MIT)
+  bool operational = false;           // the drive applies torque commands (MIT: after any reply)
 };
 
 struct JointCounters {
@@ -71,10 +74,12 @@ class JointBusMap {
   // Per tick. frame.bus selects the bus (as set by CanBus::receive).
   void decode(const CanFrame& frame, std::uint64_t tick) noexcept;
   void decode(std::span<const CanFrame> frames, std::uint64_t tick) noexcept;
-  // One command frame per joint into out (frame.bus = the joint's bus index);
-  // returns the number written (joint_count() when out is large enough and
-  // torque_Nm has one value per joint, else 0).
+  // One command frame per joint, then the once-per-bus frames (CiA 402 SYNC),
+  // into out (frame.bus = the bus index); returns the number written:
+  // frames_per_tick() when out holds that many and torque_Nm has one value
+  // per joint, else 0.
   std::size_t encode_torques(std::span<const double> joint_torque_Nm, std::span<CanFrame> out) noexcept;
+  std::size_t frames_per_tick() const noexcept { return frames_per_tick_; }
   // Counts stale joints; call once per tick after decoding.
   void update_freshness(std::uint64_t tick) noexcept;
 
@@ -85,8 +90,11 @@ class JointBusMap {
   const JointCounters& counters(std::size_t joint) const noexcept { return joints_[joint].counters; }
   const MapBusCounters& bus_counters(std::size_t bus) const noexcept { return bus_counters_[bus]; }
 
-  // Start-up / shut-down sequences for every joint (frame.bus set); return the count.
-  std::size_t enable_frames(std::span<CanFrame> out) const noexcept;
+  // Start-up / shut-down sequences for every joint (frame.bus set), plus the
+  // once-per-bus frames; return the
+  // count. Send enable_frames every tick until all_operational().
+  std::size_t enable_frames(std::span<CanFrame> out, std::uint64_t tick = 0) const noexcept;
+  bool all_operational() const noexcept;
   std::size_t disable_frames(std::span<CanFrame> out) const noexcept;
 
   // Joint <-> drive conversions (exposed for tools and tests).
@@ -94,9 +102,12 @@ class JointBusMap {
   JointFeedback to_joint(std::size_t joint, const DriveFeedback& drive) const noexcept;
 
  private:
+  std::size_t append_bus_frames(std::span<CanFrame> out, std::size_t n) const noexcept;
+
   struct Joint {
     std::unique_ptr<MotorProtocol> protocol;
     std::size_t bus = 0;
+    DriveFeedback drive;                // latest drive-side feedback
     JointFeedback feedback;
     JointCounters counters;
   };
@@ -112,6 +123,8 @@ class JointBusMap {
   std::vector<std::uint16_t> by_bus_and_id_;
   std::vector<std::vector<std::size_t>> joints_on_bus_;
   std::vector<MapBusCounters> bus_counters_;
+  std::vector<std::size_t> bus_frame_owners_;  // first joint of each protocol on each bus
+  std::size_t frames_per_tick_ = 0;
 };
 
 }  // namespace stiffrt::drivers

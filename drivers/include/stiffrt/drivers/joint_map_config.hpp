@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "stiffrt/drivers/cia402_motor_protocol.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
 #include "stiffrt/drivers/motor_protocol.hpp"
 
@@ -17,7 +18,8 @@ struct BusConfig {
   std::string name;                   // referred to by joints[].bus
   std::string uri;                    // see open_bus()
   std::uint32_t bitrate_bps = 1'000'000;
-  std::uint32_t host_id = 0;          // CAN id the drives reply on (MIT)
+  std::uint32_t host_id = 0;          // CAN id the MIT drives reply on (0 is also the
+                                      // CANopen NMT id: not with cia402 joints on the bus)
 };
 
 // joint = direction * (drive - zero_offset) / gear_ratio for position;
@@ -27,8 +29,9 @@ struct JointConfig {
   std::string bus;
   std::size_t bus_index = 0;          // filled by the loader / validate()
   std::uint8_t drive_id = 1;
-  std::string protocol = "mit";
-  MitRanges ranges;
+  std::string protocol = "mit";       // "mit" or "cia402"
+  MitRanges ranges;                   // mit only
+  Cia402Params cia402;                // cia402 only: counts_per_rad, rated_torque_Nm, max_torque_permille
   std::uint8_t reply_len = 6;         // 6 (bgkatz) or 8 (CubeMars: + temperature, error)
   double kd_Nm_s_per_rad = 0.0;       // drive-side damping sent with every torque command
   int direction = 1;                  // +1 or -1

@@ -4,9 +4,8 @@
 // make_motor_protocol(); a second protocol (CANopen CiA 402 cyclic synchronous
 // torque) is one more subclass and one more name in the factory, nothing in
 // the loop changes. All per-tick methods are noexcept and allocation-free.
-// For CiA 402 (frames in cia402_codec.hpp) two additions are foreseen: a
-// once-per-bus-per-tick frame (SYNC) and an enable sequence that advances on
-// the statusword over several ticks instead of one enable frame.
+// Per-bus frames (CiA 402 SYNC) and enable sequences that advance on the
+// drive's feedback over several ticks are part of the seam.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -25,9 +24,12 @@ struct DriveFeedback {
   double position_rad = 0.0;
   double velocity_rad_s = 0.0;
   double torque_Nm = 0.0;
+  bool has_velocity = true;     // false when the protocol's feedback carries none (CiA 402 TPDO1)
   bool has_status = false;
   double temperature_C = 0.0;
   std::uint8_t error_code = 0;  // 0 = no fault reported
+  std::uint16_t status_word = 0;  // CiA 402 statusword (0 for MIT)
+  bool operational = true;      // the drive says it applies torque commands (MIT: assumed)
 };
 
 // What a protocol makes of a received frame.
@@ -48,7 +50,10 @@ class MotorProtocol {
   virtual EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept = 0;
 
   // Start-up / shut-down sequences; return the number of frames written.
-  virtual std::size_t enable_frames(std::span<CanFrame> out) const noexcept = 0;
+  // enable_frames is sent every tick until the drive is operational: `last`
+  // is its latest feedback (nullptr before the first one), `tick` the tick.
+  virtual std::size_t enable_frames(std::span<CanFrame> out, const DriveFeedback* last,
+                                    std::uint64_t tick) const noexcept = 0;
   virtual std::size_t disable_frames(std::span<CanFrame> out) const noexcept = 0;
   virtual std::size_t set_zero_frames(std::span<CanFrame> out) const noexcept = 0;
 
@@ -56,6 +61,10 @@ class MotorProtocol {
   // the start-up bus budget: {data length, extended id} pairs.
   struct WireFrame { std::uint8_t len; bool extended; };
   virtual std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept = 0;
+  // Frames a bus needs once per tick for all drives of this protocol (CiA 402:
+  // SYNC), sent after the commands; the map sends them once per bus.
+  virtual std::size_t bus_frames(std::span<CanFrame> /*out*/) const noexcept { return 0; }
+  virtual std::size_t bus_frames_per_tick(std::span<WireFrame> /*out*/) const noexcept { return 0; }
 
   // Which drive this instance talks to, and the largest torque it can command.
   virtual std::uint8_t drive_id() const noexcept = 0;
@@ -72,7 +81,8 @@ class MitMotorProtocol final : public MotorProtocol {
   FeedbackClaim claim(const CanFrame& frame) const noexcept override;
   DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept override;
   EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept override;
-  std::size_t enable_frames(std::span<CanFrame> out) const noexcept override;
+  std::size_t enable_frames(std::span<CanFrame> out, const DriveFeedback* last,
+                            std::uint64_t tick) const noexcept override;
   std::size_t disable_frames(std::span<CanFrame> out) const noexcept override;
   std::size_t set_zero_frames(std::span<CanFrame> out) const noexcept override;
   std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept override;
