@@ -1,6 +1,6 @@
-// MIT decoder and the joint map behind it: any frame decodes to values inside
-// the configured ranges or is rejected; the map never marks a joint fresh
-// from a frame it rejected.
+// MIT decoder and the joint map behind it (MIT and CiA 402 joints): any frame
+// decodes to values inside the configured ranges or is rejected; the map
+// never marks a joint fresh from a frame it rejected.
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -16,7 +16,8 @@ JointBusMap& map() {
   static JointBusMap m(parse_joint_map(
       "buses:\n  - {name: a, uri: \"loopback:fuzz\"}\n  - {name: b, uri: \"loopback:fuzz2\", host_id: 5}\n"
       "joints:\n  - {bus: a, drive_id: 1}\n  - {bus: a, drive_id: 2, reply_len: 8, direction: -1, gear_ratio: 3}\n"
-      "  - {bus: b, drive_id: 1, ranges: {torque_min_Nm: -65, torque_max_Nm: 65}}\n",
+      "  - {bus: b, drive_id: 1, ranges: {torque_min_Nm: -65, torque_max_Nm: 65}}\n"
+      "  - {bus: b, drive_id: 2, protocol: cia402, counts_per_rad: 1000, rated_torque_Nm: 10}\n",
       "fuzz.yaml"));
   return m;
 }
@@ -32,7 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   f.error = kind & 0x04;
   f.fd = kind & 0x08;
   f.bus = (kind >> 4) & 0x3;
-  f.id = static_cast<std::uint32_t>(data[1]) & (f.extended ? kExtendedIdMask : 0x7FF);
+  // data[1] picks the id; bit 7 moves it into the TPDO1 range (0x180 + node).
+  f.id = (static_cast<std::uint32_t>(data[1] & 0x7F) + ((data[1] & 0x80) ? 0x180u : 0u)) &
+         (f.extended ? kExtendedIdMask : 0x7FF);
   f.len = static_cast<std::uint8_t>(data[2] % 65);
   const std::size_t copy = std::min<std::size_t>(size - 3, kFdMaxLen);
   std::memcpy(f.data.data(), data + 3, copy);
@@ -58,10 +61,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (std::abs(t0 - t1) > 1 && t0 <= MitCodec::kTorqueCollisionCap) std::abort();
   }
   JointBusMap& m = map();
-  std::uint64_t before[3];
-  for (std::size_t j = 0; j < 3; ++j) before[j] = m.counters(j).replies;
+  constexpr std::size_t kJoints = 4;
+  std::uint64_t before[kJoints];
+  for (std::size_t j = 0; j < kJoints; ++j) before[j] = m.counters(j).replies;
   m.decode(f, 1);
-  for (std::size_t j = 0; j < 3; ++j) {
+  for (std::size_t j = 0; j < kJoints; ++j) {
     const bool accepted = m.counters(j).replies != before[j];
     if (accepted && (f.error || f.fd || f.rtr || f.extended || (f.len != 6 && f.len != 8))) std::abort();
     const JointFeedback& fb = m.feedback(j);
