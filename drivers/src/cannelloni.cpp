@@ -54,7 +54,7 @@ CannelloniDecoded cannelloni_decode(std::span<const std::uint8_t> p, std::span<C
   if (p[1] != kCannelloniOpData) return fail("not a data packet (op code is not 0)");
   r.sequence = p[2];
   const std::size_t count = (std::size_t{p[3]} << 8) | p[4];
-  if (count > out.size()) return fail("packet holds more frames than the receive buffer");
+  if (count > out.size()) return fail(kCannelloniTooManyFrames);
   std::size_t i = kCannelloniHeaderBytes;
   for (std::size_t k = 0; k < count; ++k) {
     if (p.size() - i < 5) return fail("packet truncated inside a frame header");

@@ -32,6 +32,14 @@ UdpBus::UdpBus(UdpBusOptions options) : options_(std::move(options)) {
   remote_ = make_address(options_.remote_host, options_.remote_port, "remote address", name_);
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw BusOpenError(BusOpenFailure::kSystem, name_ + ": socket: " + std::strerror(errno));
+  const int on = 1;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0 ||
+      (options_.socket_rx_buffer_bytes > 0 &&
+       ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options_.socket_rx_buffer_bytes, sizeof(int)) != 0)) {
+    const int e = errno;
+    ::close(fd_);
+    throw BusOpenError(BusOpenFailure::kSystem, name_ + ": setsockopt: " + std::strerror(e));
+  }
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     const int e = errno;
     ::close(fd_);
@@ -98,19 +106,38 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
       ++n;
       continue;
     }
-    const ssize_t r = ::recv(fd_, packet_.data(), packet_.size(), MSG_DONTWAIT);
+    iovec iov{packet_.data(), packet_.size()};
+    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof control;
+    const ssize_t r = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (r < 0) {
       if (errno == EINTR) continue;
       if (errno == ECONNREFUSED) continue;  // ICMP from an earlier send; not data
       if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.io_errors;
       break;
     }
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        std::uint32_t drops = 0;
+        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
+        stats_.rx_overflow += drops - kernel_drops_seen_;  // cumulative in the kernel
+        kernel_drops_seen_ = drops;
+      }
+    }
     timespec now{};
     clock_gettime(CLOCK_REALTIME, &now);
     const CannelloniDecoded d =
         cannelloni_decode(std::span<const std::uint8_t>(packet_.data(), static_cast<std::size_t>(r)), pending_);
     if (!d.ok()) {
-      ++stats_.rx_malformed;
+      if (d.error == kCannelloniTooManyFrames) {
+        ++stats_.rx_overflow;
+      } else {
+        ++stats_.rx_malformed;
+      }
       continue;
     }
     if (have_rx_sequence_ && d.sequence != static_cast<std::uint8_t>(rx_sequence_ + 1)) ++sequence_gaps_;

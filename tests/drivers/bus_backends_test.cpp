@@ -161,6 +161,61 @@ TEST(UdpBus, MalformedDatagramsAreCountedNotDelivered) {
   ::close(raw);
 }
 
+// A datagram flood into a tiny socket buffer: the kernel drops, SO_RXQ_OVFL
+// reports it, and the bus counts it as rx_overflow: received + dropped = sent.
+TEST(UdpBus, KernelDropsAreCountedAsRxOverflow) {
+  UdpBusOptions o;
+  o.local_port = test_port(6);
+  o.remote_port = test_port(7);
+  o.socket_rx_buffer_bytes = 1;  // the kernel rounds up to its minimum
+  UdpBus b(o);
+  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(o.local_port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  // One frame (id 0x001, no data) per packet.
+  const std::uint8_t packet[] = {0x02, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x00};
+  constexpr std::uint64_t kSent = 500;
+  for (std::uint64_t k = 0; k < kSent; ++k) {
+    ::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  }
+  ::close(raw);
+  ASSERT_TRUE(wait_readable(b.native_handle()));
+  std::array<CanFrame, 16> rx{};
+  std::uint64_t received = 0;
+  while (const std::size_t n = b.receive(rx)) received += n;
+  EXPECT_EQ(b.stats().rx_malformed, 0u);
+  if (received < kSent && b.stats().rx_overflow == 0) {
+    GTEST_SKIP() << "this kernel dropped " << kSent - received
+                 << " datagrams without reporting them (no SO_RXQ_OVFL for UDP here)";
+  }
+  EXPECT_EQ(received + b.stats().rx_overflow, kSent);
+}
+
+TEST(UdpBus, APacketLargerThanTheReceiveBufferCountsAsOverflow) {
+  UdpBusOptions o;
+  o.local_port = test_port(8);
+  o.remote_port = test_port(9);
+  o.rx_capacity = 2;
+  UdpBus b(o);
+  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(o.local_port);
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  // Three empty frames with ids 1, 2, 3.
+  const std::uint8_t packet[] = {0x02, 0x00, 0x00, 0x00, 0x03, 0, 0, 0, 1, 0, 0, 0, 0, 2, 0, 0, 0, 0, 3, 0};
+  ASSERT_EQ(::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
+            static_cast<ssize_t>(sizeof packet));
+  ::close(raw);
+  ASSERT_TRUE(wait_readable(b.native_handle()));
+  std::array<CanFrame, 4> rx{};
+  EXPECT_EQ(b.receive(rx), 0u);
+  EXPECT_EQ(b.stats().rx_overflow, 1u);
+  EXPECT_EQ(b.stats().rx_malformed, 0u);
+}
+
 TEST(UdpBus, SendAndReceiveDoNotAllocate) {
   const auto pa = test_port(4), pb = test_port(5);
   auto a = open_bus("udp://127.0.0.1:" + std::to_string(pa) + "?remote=127.0.0.1:" + std::to_string(pb));

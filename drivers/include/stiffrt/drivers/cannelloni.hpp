@@ -29,6 +29,9 @@ std::size_t cannelloni_frame_bytes(const CanFrame& frame) noexcept;
 std::size_t cannelloni_encode(std::span<const CanFrame> frames, std::uint8_t sequence,
                               std::span<std::uint8_t> out) noexcept;
 
+// The error text for a well-formed packet that holds more frames than `out`.
+inline constexpr std::string_view kCannelloniTooManyFrames = "packet holds more frames than the receive buffer";
+
 struct CannelloniDecoded {
   std::size_t frames = 0;       // frames written to out
   std::uint8_t sequence = 0;

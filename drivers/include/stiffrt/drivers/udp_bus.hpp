@@ -2,7 +2,9 @@
 // A CAN bus carried in cannelloni packets over UDP, so that a simulator in
 // another process (or a cannelloni bridge to a real bus) is just another bus.
 // One frame per datagram on send (lowest latency); any number per datagram on
-// receive. Non-blocking; no allocation after construction.
+// receive. Non-blocking; no allocation after construction. Datagrams the
+// kernel dropped (full socket buffer, SO_RXQ_OVFL) and packets with more
+// frames than rx_capacity count as rx_overflow.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +26,7 @@ struct UdpBusOptions {
   bool fd = true;                    // accept/send CAN FD frames
   std::size_t rx_capacity = 512;     // frames decoded but not yet handed out
   std::uint32_t tx_retry_budget = 8;
+  int socket_rx_buffer_bytes = 0;    // SO_RCVBUF; 0 keeps the system default
 };
 
 class UdpBus final : public CanBus {
@@ -53,6 +56,7 @@ class UdpBus final : public CanBus {
   bool have_rx_sequence_ = false;
   std::uint8_t rx_sequence_ = 0;
   std::uint64_t sequence_gaps_ = 0;
+  std::uint32_t kernel_drops_seen_ = 0;
   std::vector<CanFrame> pending_;    // fixed capacity; frames of a decoded packet not yet read
   std::size_t pending_head_ = 0;
   std::size_t pending_count_ = 0;
