@@ -178,6 +178,9 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
       const auto pm = get_or<long long>(j, "max_torque_permille", 1000, path, source, "a limit in per mille 1..32767");
       if (pm < 1 || pm > 32767) fail(source, path + "max_torque_permille", show(j["max_torque_permille"]), "a limit in per mille 1..32767");
       jc.cia402.max_torque_permille = static_cast<std::int16_t>(pm);
+      for (const char* key : {"ranges", "reply_len", "kd_Nm_s_per_rad"}) {
+        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol cia402 (mit only)");
+      }
     } else {
       for (const char* key : {"counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
         if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol mit (cia402 only)");

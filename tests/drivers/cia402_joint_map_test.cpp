@@ -151,6 +151,8 @@ TEST(Cia402JointMap, ConfigErrorsAreClear) {
   EXPECT_NE(msg.find("rated_torque_Nm"), std::string::npos) << msg;
   msg = error_of(base + "  - {bus: a, drive_id: 1, counts_per_rad: 100}\n");
   EXPECT_NE(msg.find("cia402 only"), std::string::npos) << msg;
+  msg = error_of(base + "  - {bus: a, drive_id: 1, protocol: cia402, counts_per_rad: 100, rated_torque_Nm: 5, reply_len: 8}\n");
+  EXPECT_NE(msg.find("joints[0].reply_len (joint 1): value '8': expected no such key for protocol cia402"), std::string::npos) << msg;
   msg = error_of(base + "  - {bus: a, drive_id: 1, protocol: canopen}\n");
   EXPECT_NE(msg.find("one of: mit, cia402"), std::string::npos) << msg;
   msg = error_of("buses:\n  - {name: a, uri: \"loopback:x\"}\njoints:\n  - {bus: a, drive_id: 1}\n"
