@@ -171,6 +171,10 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     const JointVector q_next = q + dq;
     const TaskVector f_next = f + h * Kd;
     if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+    // Near a singularity (the ray leaving the reachable workspace) the
+    // resolved step stops tracking the ray: stop there and say so.
+    c.task_error(d, s_next, e);
+    if (!(e.norm() <= 0.5 * h + 1e-9)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
     if (o.torque_update == SfrTorqueUpdate::kDirect) tau_next.noalias() = c.ws.J.transpose() * f_next;
     ++ray.steps;
     // First joint to cross its limit within this step (linear in the step).

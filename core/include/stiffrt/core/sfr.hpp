@@ -58,7 +58,9 @@ struct SfrRay {
   TaskVector direction;       // unit
   double extent_m = 0.0;      // where the first joint saturates
   int saturating_joint = -1;  // 0-based (print +1); −1 if none within max_extent_m
-  FeasibilityStatus status = FeasibilityStatus::kOk;  // kUnbounded, kSingular (ray stopped there)
+  // kUnbounded: no limit within max_extent_m; kSingular: the ray left the
+  // reachable workspace / met a singularity first (extent = last tracked point).
+  FeasibilityStatus status = FeasibilityStatus::kOk;
   int steps = 0;
   JointVector q_end;          // configuration at the extent
   JointVector tau_end_Nm;     // torques at the extent (one is ±τlim)
