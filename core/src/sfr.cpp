@@ -23,6 +23,10 @@ const char* to_string(RedundancyResolution r) {
 
 namespace {
 
+// Distance from the ray (m, rad) below which a direct-torque equilibrium is
+// taken as on it.
+constexpr double kTrackTolerance = 1e-9;
+
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("SFR: " + what); }
 
 // Everything a march needs that does not change from ray to ray.
@@ -149,10 +153,15 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   if (!c.update(q, P)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
   record(0.0, q, tau);
   const bool need_dJtf = o.load_term && o.torque_update == SfrTorqueUpdate::kIncremental;
+  double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
+  int refinements = 0;
   while (true) {
     if (need_dJtf || o.adaptive) jacobian_transpose_force_derivative(c.model, f, c.ws);
     double h = o.step_m;
-    if (o.adaptive) {
+    if (forced_h > 0.0) {
+      h = forced_h;
+      forced_h = 0.0;
+    } else if (o.adaptive) {
       SfrMargin mg;
       const FeasibilityStatus st = predicted_sfr_margin(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &P, mg);
       h = st == FeasibilityStatus::kOk ? std::clamp(o.adaptive_fraction * mg.margin_m, o.step_m, o.max_step_m)
@@ -168,14 +177,23 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
       if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
     }
-    const JointVector q_next = q + dq;
+    JointVector q_next = q + dq;
     const TaskVector f_next = f + h * Kd;
     if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
     // Near a singularity (the ray leaving the reachable workspace) the
     // resolved step stops tracking the ray: stop there and say so.
     c.task_error(d, s_next, e);
     if (!(e.norm() <= 0.5 * h + 1e-9)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
-    if (o.torque_update == SfrTorqueUpdate::kDirect) tau_next.noalias() = c.ws.J.transpose() * f_next;
+    if (o.torque_update == SfrTorqueUpdate::kDirect) {
+      // The direct torque is only as good as the equilibrium it is evaluated
+      // at: a few Newton corrections put a long step's end back on the ray.
+      for (int k = 0; k < 4 && e.norm() > kTrackTolerance; ++k) {
+        q_next.noalias() += P * e;
+        if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        c.task_error(d, s_next, e);
+      }
+      tau_next.noalias() = c.ws.J.transpose() * f_next;
+    }
     ++ray.steps;
     // First joint to cross its limit within this step (linear in the step).
     double t_best = 2.0;
@@ -189,9 +207,18 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
         j_best = i;
       }
     }
+    // A long adaptive step that crosses a limit is not trusted to linear
+    // interpolation: redo it as a short step to the interpolated crossing
+    // (secant refinement, quadratic in the step), then interpolate.
+    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4) {
+      ++refinements;
+      forced_h = std::max(o.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
+      if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+      continue;
+    }
     if (j_best >= 0) {
       const double t = std::clamp(t_best, 0.0, 1.0);
-      return finish(s + t * h, q + t * dq, tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
+      return finish(s + t * h, q + t * (q_next - q), tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
     }
     tau = tau_next;
     q = q_next;

@@ -254,11 +254,11 @@ TEST(Sfr, TraceAndAdaptiveSteps) {
   SfrOptions a;
   a.adaptive = true;
   a.step_m = 1e-6;
-  a.adaptive_fraction = 0.3;
+  a.adaptive_fraction = 1.1;
   a.torque_update = SfrTorqueUpdate::kDirect;
   const SfrRay fast = sfr_march(model, q0, stiffrt::test::paper_kc(), d, a);
-  EXPECT_NEAR(fast.extent_m, ref, 1e-4 * ref);
-  EXPECT_LT(fast.steps, 60);
+  EXPECT_NEAR(fast.extent_m, ref, 1e-6 * ref);
+  EXPECT_LT(fast.steps, 20);
 }
 
 // 2-D region: the polygon area through the boundary points of a stiff
