@@ -27,6 +27,44 @@ namespace {
 // taken as on it.
 constexpr double kTrackTolerance = 1e-9;
 
+// Inverse of a small symmetric positive definite matrix (J Jᵀ or J M⁻¹ Jᵀ):
+// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — and a
+// Cholesky factorisation above. False when the matrix is (nearly) singular.
+bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
+  const int m = static_cast<int>(A.rows());
+  const double tr = A.trace();
+  if (!(tr > 0.0)) return false;
+  auto fixed = [&](auto tag) {
+    using Mat = decltype(tag);
+    const Mat Af = A;
+    const double det = Af.determinant();
+    if (!(det > 1e-12 * std::pow(tr, Mat::RowsAtCompileTime))) return false;
+    Ainv = Af.inverse();
+    return true;
+  };
+  switch (m) {
+    case 1:
+      Ainv.resize(1, 1);
+      Ainv(0, 0) = 1.0 / A(0, 0);
+      return true;
+    case 2:
+      return fixed(Eigen::Matrix2d());
+    case 3:
+      return fixed(Eigen::Matrix3d());
+    default: {
+      Eigen::LLT<TaskMatrix> llt(A);
+      if (llt.info() != Eigen::Success) return false;
+      // Cheap conditioning test from the Cholesky diagonal (rcond's L1
+      // estimate costs as much as the factorisation).
+      const TaskVector dl = llt.matrixLLT().diagonal();
+      const double ratio = dl.minCoeff() / dl.maxCoeff();
+      if (!(ratio * ratio > 1e-12)) return false;
+      Ainv = llt.solve(TaskMatrix::Identity(m, m));
+      return true;
+    }
+  }
+}
+
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("SFR: " + what); }
 
 // Everything a march needs that does not change from ray to ray.
@@ -84,24 +122,19 @@ struct MarchContext {
     if (options.resolution == RedundancyResolution::kDynamicallyConsistent) mass_matrix(model, q, ws);
     forward_kinematics(model, q, ws);
     task_jacobian(model, ws);
+    TaskMatrix G, Ginv;
     if (options.resolution == RedundancyResolution::kMoorePenrose) {
-      const TaskMatrix JJt = ws.J * ws.J.transpose();
-      Eigen::LLT<TaskMatrix> llt(JJt);
-      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
-      TaskJacobian PT = ws.J;
-      llt.solveInPlace(PT);  // (J Jᵀ)⁻¹ J
-      P = PT.transpose();    // J⁺ = Jᵀ (J Jᵀ)⁻¹
+      G.noalias() = ws.J * ws.J.transpose();
+      if (!spd_inverse(G, Ginv)) return false;
+      P.noalias() = ws.J.transpose() * Ginv;  // J⁺ = Jᵀ (J Jᵀ)⁻¹
     } else {
       Eigen::LLT<JointMatrix> Mllt(ws.M);
       if (Mllt.info() != Eigen::Success) return false;
       JointTaskMatrix MinvJt = ws.J.transpose();
       Mllt.solveInPlace(MinvJt);
-      const TaskMatrix L = ws.J * MinvJt;
-      Eigen::LLT<TaskMatrix> llt(L);
-      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
-      TaskJacobian PT = MinvJt.transpose();
-      llt.solveInPlace(PT);
-      P = PT.transpose();  // J̃ of eq. (11)
+      G.noalias() = ws.J * MinvJt;
+      if (!spd_inverse(G, Ginv)) return false;
+      P.noalias() = MinvJt * Ginv;  // J̃ of eq. (11)
     }
     return true;
   }
