@@ -25,9 +25,12 @@ FeasibilityStatus dynamically_consistent_inverse(const TaskJacobian& J, const Jo
   ws.M_llt.solveInPlace(ws.Minv_Jt);
   ws.Lambda_inv.noalias() = J * ws.Minv_Jt;
   ws.Lambda_inv_llt.compute(ws.Lambda_inv);
-  if (ws.Lambda_inv_llt.info() != Eigen::Success || !(ws.Lambda_inv_llt.rcond() > 1e-12)) {
-    return FeasibilityStatus::kSingular;
-  }
+  if (ws.Lambda_inv_llt.info() != Eigen::Success) return FeasibilityStatus::kSingular;
+  // Conditioning from the Cholesky diagonal (cheaper than rcond's estimate):
+  // the ratio² bounds how far J M⁻¹ Jᵀ is from losing rank.
+  const double ratio = ws.Lambda_inv_llt.matrixLLT().diagonal().minCoeff() /
+                       ws.Lambda_inv_llt.matrixLLT().diagonal().maxCoeff();
+  if (!(ratio * ratio > 1e-12)) return FeasibilityStatus::kSingular;
   // J̃ = M⁻¹ Jᵀ Λ, Λ = (J M⁻¹ Jᵀ)⁻¹, eq. (11); Λ symmetric so J̃ᵀ = Λ (M⁻¹ Jᵀ)ᵀ.
   TaskJacobian Jt_tilde_T = ws.Minv_Jt.transpose();
   ws.Lambda_inv_llt.solveInPlace(Jt_tilde_T);
