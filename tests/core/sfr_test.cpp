@@ -339,3 +339,29 @@ TEST(Sfr, BadInputThrowsWithAMessage) {
   EXPECT_NE(message([&] { sfr_region_plane(model, q2(10, 110), Kc, 10, {0, 2}); }).find("task axis 2"),
             std::string::npos);
 }
+
+// 6-D task, section in the x–y plane of translation (Fig. 11 style): for a
+// stiff Kc the SFR polygon area approaches the SFP section's area, and a
+// rotational plane (ωx–ωy) works the same way.
+TEST(Sfr, SixDimensionalPlaneSectionsMatchTheSfp) {
+  const RobotModel model = stiffrt::test::make_lwr4_like();
+  JointVector q0(7);
+  q0 << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
+  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
+  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
+  Kc *= 1000.0;
+  Workspace ws(model);
+  forward_kinematics(model, q0, ws);
+  task_jacobian(model, ws);
+  SfrOptions o;
+  o.adaptive = true;
+  o.step_m = 1e-10;
+  o.max_step_m = 1e-4;
+  o.adaptive_fraction = 1.1;
+  o.torque_update = SfrTorqueUpdate::kDirect;
+  for (const std::vector<int>& axes : {std::vector<int>{0, 1}, std::vector<int>{3, 4}}) {
+    const SfrRegion r = sfr_region_plane(model, q0, Kc, 360, axes, o);
+    const Polytope p = sfp_polytope(ws.J, Kc, model.torque_limits(), axes);
+    EXPECT_NEAR(r.measure, p.measure, 5e-3 * p.measure) << "axes " << axes[0] << "," << axes[1];
+  }
+}
