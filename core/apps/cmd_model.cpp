@@ -1,5 +1,6 @@
 // stiffrt-analyze model: the robot model at one pose — end-effector pose, J,
 // M, g and the torque limits — as text or as one JSON object.
+#include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -38,18 +39,21 @@ std::vector<std::string> row_names(TaskSpace task) {
   return {};
 }
 
+// Rounding noise (and -0) prints as 0 in the fixed-point text output.
+double tidy(double v) { return std::abs(v) < 1e-12 ? 0.0 : v; }
+
 template <typename Derived>
 void print_matrix(std::ostream& os, const Eigen::MatrixBase<Derived>& m, const std::vector<std::string>& rows = {}) {
   for (Eigen::Index r = 0; r < m.rows(); ++r) {
     os << "  " << std::setw(3) << (r < static_cast<Eigen::Index>(rows.size()) ? rows[r] : "") << " ";
-    for (Eigen::Index c = 0; c < m.cols(); ++c) os << std::setw(12) << m(r, c);
+    for (Eigen::Index c = 0; c < m.cols(); ++c) os << std::setw(12) << tidy(m(r, c));
     os << "\n";
   }
 }
 
 template <typename Derived>
 void print_row(std::ostream& os, const Eigen::MatrixBase<Derived>& v) {
-  for (Eigen::Index i = 0; i < v.size(); ++i) os << std::setw(12) << v[i];
+  for (Eigen::Index i = 0; i < v.size(); ++i) os << std::setw(12) << tidy(v[i]);
   os << "\n";
 }
 

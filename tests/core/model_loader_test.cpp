@@ -278,6 +278,8 @@ struct BadFile {
   std::vector<std::string> expected;  // substrings of the message: element, value, what was expected
 };
 
+void PrintTo(const BadFile& bad, std::ostream* os) { *os << bad.file; }
+
 class BadModelFile : public ::testing::TestWithParam<BadFile> {};
 
 // Property: each malformed file throws ModelError whose text names the file,
