@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
     if (now_ns() > deadline + period_ns) ++missed;
     if (sim->tick() % status_every == 0) print_status(*sim, missed);
   }
-  print_status(*sim, missed);
+  if (sim->tick() % status_every != 0) print_status(*sim, missed);
   std::printf("stiffrt-sim: stopped after %llu ticks\n", static_cast<unsigned long long>(sim->tick()));
   return 0;
 }
