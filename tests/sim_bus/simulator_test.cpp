@@ -2,7 +2,9 @@
 // will drive it: host sends → sim.on_tick() → host receives → advance_tick().
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <numbers>
 #include <memory>
 #include <vector>
 
@@ -318,6 +320,45 @@ TEST(Simulator, SensorFaultsAppearInTheReplies) {
     }
   }
   EXPECT_GT(std::abs(h.sim.truth().q[0] - stuck_position), 0.01);  // the joint did move
+}
+
+// Encoders quantise to whole counts, and the torque sensor's seeded noise has
+// the configured standard deviation (codec quantisation adds a little).
+TEST(Simulator, EncoderCountsAndTorqueNoiseAsConfigured) {
+  SimConfig c = base_config();
+  c.sensors.encoder_counts_per_rev = 64;  // 0.098 rad per count, far above the codec step
+  c.sensors.torque_noise_Nm = 0.5;
+  Harness h(c);
+  h.enable_all();
+  const double count_rad = 2.0 * std::numbers::pi / 64.0;
+  const double codec_step_rad = 25.0 / 65535.0;
+  double sum = 0.0, sum_sq = 0.0;
+  int samples = 0, off_truth = 0;
+  for (int t = 0; t < 2000; ++t) {
+    for (std::size_t j = 0; j < 4; ++j) h.command(j, 0.3 * std::sin(0.003 * t));
+    const JointVector q = h.sim.truth().q;
+    const JointVector tau = h.sim.truth().tau_applied;
+    for (const auto& r : decode(h.tick())) {
+      const auto i = static_cast<Eigen::Index>(r.drive_id - 1);
+      const double counts = r.position_rad / count_rad;
+      EXPECT_NEAR(counts, std::round(counts), codec_step_rad / count_rad) << "tick " << t;
+      EXPECT_LE(std::abs(r.position_rad - q[i]), 0.5 * count_rad + codec_step_rad);
+      off_truth += std::abs(r.position_rad - q[i]) > 2.0 * codec_step_rad;
+      const double e = r.torque_Nm - tau[i];
+      sum += e;
+      sum_sq += e * e;
+      ++samples;
+    }
+  }
+  ASSERT_EQ(samples, 2000 * 4 + 4);  // plus the answers to the four enter-motor-mode frames
+  EXPECT_GT(off_truth, samples / 2) << "positions should be visibly quantised";
+  const double mean = sum / samples;
+  const double sd = std::sqrt(sum_sq / samples - mean * mean);
+  // The codec truncates to its 12-bit torque code (MIT convention), which may
+  // bias the mean by up to one step; beyond that only 4 standard errors.
+  const double torque_step_Nm = 400.0 / 4095.0;
+  EXPECT_LE(std::abs(mean), torque_step_Nm + 4.0 * 0.5 / std::sqrt(samples));
+  EXPECT_NEAR(sd, 0.5, 0.05);
 }
 
 // Bus gone away: nothing is answered inside the window, everything after.
