@@ -1,0 +1,280 @@
+// Analysis config loading and the shared input checks of region/optimize/sweep.
+#include "analysis_setup.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <Eigen/SVD>
+#include <yaml-cpp/yaml.h>
+
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/workspace.hpp"
+
+namespace stiffrt::core::cli {
+namespace {
+
+[[noreturn]] void config_error(const std::string& file, const YAML::Node& node, const std::string& what) {
+  const int line = node.Mark().line >= 0 ? node.Mark().line + 1 : 0;
+  throw UsageError(file + (line > 0 ? ":" + std::to_string(line) : std::string()) + ": " + what);
+}
+
+double yaml_number(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsScalar()) config_error(file, node, key + ": expected a number");
+  try {
+    const double v = node.as<double>();
+    if (!std::isfinite(v)) config_error(file, node, key + ": expected a finite number, got '" + node.Scalar() + "'");
+    return v;
+  } catch (const YAML::Exception&) {
+    config_error(file, node, key + ": expected a number, got '" + node.Scalar() + "'");
+  }
+}
+
+std::vector<double> yaml_number_list(const std::string& file, const YAML::Node& node, const std::string& key) {
+  if (!node.IsSequence()) config_error(file, node, key + ": expected a list of numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    out.push_back(yaml_number(file, node[i], key + "[" + std::to_string(i) + "]"));
+  }
+  return out;
+}
+
+RedundancyResolution parse_resolution(const std::string& text, const std::string& what) {
+  if (text == "pinv") return RedundancyResolution::kMoorePenrose;
+  if (text == "dyn") return RedundancyResolution::kDynamicallyConsistent;
+  throw UsageError(what + ": expected 'pinv' (Moore-Penrose) or 'dyn' (dynamically consistent), got '" + text + "'");
+}
+
+bool looks_like_analysis_config(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".urdf" || ext == ".xml") return false;
+  std::ifstream in(path);
+  if (!in) return false;
+  try {
+    const YAML::Node root = YAML::Load(in);
+    return root.IsMap() && root["robot"];
+  } catch (const YAML::Exception&) {
+    return false;  // let the model loader report it
+  }
+}
+
+TaskMatrix stiffness_from_yaml(const std::string& file, const YAML::Node& node) {
+  const std::string key = "stiffness_N_per_m";
+  if (!node.IsSequence() || node.size() == 0) config_error(file, node, key + ": expected a list of rows [[..], [..]]");
+  const int m = static_cast<int>(node.size());
+  if (m > kMaxTaskDim) config_error(file, node, key + ": " + std::to_string(m) + " rows, at most 6 expected");
+  TaskMatrix K(m, m);
+  for (int r = 0; r < m; ++r) {
+    const std::vector<double> row = yaml_number_list(file, node[r], key + "[" + std::to_string(r) + "]");
+    if (static_cast<int>(row.size()) != m) {
+      config_error(file, node[r], key + "[" + std::to_string(r) + "]: " + std::to_string(row.size()) +
+                                      " entries, expected " + std::to_string(m) + " (a square matrix)");
+    }
+    for (int c = 0; c < m; ++c) K(r, c) = row[c];
+  }
+  return K;
+}
+
+void check_stiffness_or_throw(const TaskMatrix& K, int m, const std::string& what) {
+  if (K.rows() != m || K.cols() != m) {
+    throw UsageError(what + ": Kc is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
+                     ", the task space needs " + std::to_string(m) + "x" + std::to_string(m));
+  }
+  const FeasibilityStatus s = check_stiffness(K);
+  if (s != FeasibilityStatus::kOk) {
+    std::ostringstream os;
+    os << what << ": Kc must be symmetric positive definite (" << to_string(s) << "), got [";
+    for (int r = 0; r < m; ++r) {
+      os << (r ? "; " : "");
+      for (int c = 0; c < m; ++c) os << (c ? ", " : "") << K(r, c);
+    }
+    os << "] N/m";
+    throw UsageError(os.str());
+  }
+}
+
+}  // namespace
+
+AnalysisConfig load_analysis_config(const std::string& path) {
+  AnalysisConfig cfg;
+  cfg.source = path;
+  if (!std::ifstream(path)) throw UsageError(path + ": cannot open the config file for reading");
+  if (!looks_like_analysis_config(path)) {
+    cfg.robot_path = path;
+    cfg.model = load_robot_model(path);
+    return cfg;
+  }
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw UsageError(path + ": not valid YAML: " + e.what());
+  }
+  static const std::set<std::string> kKeys = {"robot", "stiffness_N_per_m", "direction", "resolution",
+                                              "configurations"};
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (!kKeys.count(key)) {
+      config_error(path, kv.first,
+                   "unknown key '" + key + "' (expected robot, stiffness_N_per_m, direction, resolution, configurations)");
+    }
+  }
+  const YAML::Node robot = root["robot"];
+  if (!robot.IsScalar()) config_error(path, robot, "robot: expected a model file name");
+  std::filesystem::path robot_path(robot.Scalar());
+  if (robot_path.is_relative()) robot_path = std::filesystem::path(path).parent_path() / robot_path;
+  cfg.robot_path = robot_path.lexically_normal().string();
+  if (!std::ifstream(cfg.robot_path)) config_error(path, robot, "robot: cannot open '" + cfg.robot_path + "'");
+  cfg.model = load_robot_model(cfg.robot_path);
+  const int m = cfg.model.task_dim();
+  const int n = cfg.model.dof();
+  if (const YAML::Node k = root["stiffness_N_per_m"]) {
+    cfg.Kc = stiffness_from_yaml(path, k);
+    check_stiffness_or_throw(*cfg.Kc, m, path + ": stiffness_N_per_m");
+  }
+  if (const YAML::Node d = root["direction"]) cfg.direction = yaml_number_list(path, d, "direction");
+  if (const YAML::Node r = root["resolution"]) {
+    if (!r.IsScalar()) config_error(path, r, "resolution: expected pinv or dyn");
+    cfg.resolution = parse_resolution(r.Scalar(), path + ": resolution");
+  }
+  if (const YAML::Node c = root["configurations"]) {
+    if (!c.IsMap()) config_error(path, c, "configurations: expected a map NAME: [q1, q2, ...] (degrees)");
+    for (const auto& kv : c) {
+      const std::string name = kv.first.as<std::string>();
+      std::vector<double> q = yaml_number_list(path, kv.second, "configurations." + name);
+      if (static_cast<int>(q.size()) != n) {
+        config_error(path, kv.second, "configurations." + name + ": " + std::to_string(q.size()) +
+                                          " angles, the model has " + std::to_string(n) + " joints");
+      }
+      cfg.configurations_deg[name] = std::move(q);
+    }
+  }
+  return cfg;
+}
+
+std::vector<FlagSpec> analysis_flags() {
+  return {
+      {"--config", "FILE", true, "analysis config (robot + Kc + poses) or a bare robot model (then --kc)"},
+      {"--q-deg", "a,b,...", false, "pose: joint angles in degrees (metres for prismatic), one per joint"},
+      {"--pose", "NAME", false, "pose: a named configuration of the analysis config (e.g. A)"},
+      {"--kc", "k11,k12,...", false, "Cartesian stiffness in N/m: m*m values row-major, or m values (diagonal)"},
+      {"--direction", "dx,dy[,dz]", false, "disturbance direction (any length > 0)"},
+      {"--resolution", "pinv|dyn", false, "redundancy resolution of the SFR march (default pinv)"},
+      {"--json", "", false, "print one JSON object instead of text"},
+  };
+}
+
+TaskMatrix parse_stiffness(const std::string& text, int m, const std::string& what) {
+  const std::vector<double> v = parse_number_list(text, what);
+  TaskMatrix K = TaskMatrix::Zero(m, m);
+  if (static_cast<int>(v.size()) == m * m) {
+    for (int r = 0; r < m; ++r)
+      for (int c = 0; c < m; ++c) K(r, c) = v[r * m + c];
+  } else if (static_cast<int>(v.size()) == m) {
+    for (int i = 0; i < m; ++i) K(i, i) = v[i];
+  } else {
+    throw UsageError(what + ": got " + std::to_string(v.size()) + " values, the task space (m = " +
+                     std::to_string(m) + ") needs " + std::to_string(m * m) + " (row-major) or " +
+                     std::to_string(m) + " (diagonal)");
+  }
+  return K;
+}
+
+double smallest_singular_value(const RobotModel& model, const JointVector& q) {
+  Workspace ws(model);
+  forward_kinematics(model, q, ws);
+  task_jacobian(model, ws);
+  const Eigen::MatrixXd J = ws.J;
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  const auto& s = svd.singularValues();
+  return s.size() ? s[s.size() - 1] : 0.0;
+}
+
+AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) {
+  AnalysisInputs in;
+  in.config = load_analysis_config(flags.value("--config"));
+  const RobotModel& model = in.config.model;
+  const int m = model.task_dim();
+
+  if (flags.has("--kc")) {
+    in.Kc = parse_stiffness(flags.value("--kc"), m, "--kc");
+    check_stiffness_or_throw(in.Kc, m, "--kc");
+  } else if (in.config.Kc) {
+    in.Kc = *in.config.Kc;
+  } else {
+    throw UsageError("--kc: required (the config " + in.config.source + " gives no stiffness_N_per_m)");
+  }
+
+  if (flags.has("--q-deg") == flags.has("--pose")) {
+    throw UsageError("give the pose with exactly one of --q-deg a,b,... or --pose NAME");
+  }
+  if (flags.has("--q-deg")) {
+    in.q0 = parse_q_deg(flags.value("--q-deg"), model);
+  } else {
+    in.pose_name = flags.value("--pose");
+    const auto it = in.config.configurations_deg.find(in.pose_name);
+    if (it == in.config.configurations_deg.end()) {
+      std::string known;
+      for (const auto& kv : in.config.configurations_deg) {
+        if (!known.empty()) known += ", ";
+        known += kv.first;
+      }
+      throw UsageError("--pose: no configuration '" + in.pose_name + "' in " + in.config.source +
+                       " (known: " + (known.empty() ? "none" : known) + ")");
+    }
+    std::string text;
+    for (double v : it->second) {
+      if (!text.empty()) text += ',';
+      text += std::to_string(v);
+    }
+    in.q0 = parse_q_deg(text, model, "--pose " + in.pose_name);
+  }
+
+  std::optional<std::vector<double>> dir;
+  std::string dir_what = "--direction";
+  if (flags.has("--direction")) {
+    dir = parse_number_list(flags.value("--direction"), "--direction");
+  } else if (in.config.direction) {
+    dir = in.config.direction;
+    dir_what = in.config.source + ": direction";
+  }
+  if (dir) {
+    const int k = static_cast<int>(dir->size());
+    const bool ok = k == m || (m == 6 && k == 3);
+    if (!ok) {
+      throw UsageError(dir_what + ": got " + std::to_string(k) + " components, the task space (" +
+                       task_name(model.task) + ") needs " + std::to_string(m) + (m == 6 ? " (or 3: translation)" : ""));
+    }
+    TaskVector d = TaskVector::Zero(m);
+    for (int i = 0; i < k; ++i) d[i] = (*dir)[i];
+    const double norm = d.norm();
+    if (!(norm > 1e-12) || !std::isfinite(norm)) {
+      throw UsageError(dir_what + ": the direction has zero length (expected a non-zero vector)");
+    }
+    in.direction = d / norm;
+  } else if (need_direction) {
+    throw UsageError("--direction: required (the config " + in.config.source + " gives no default direction)");
+  }
+
+  if (flags.has("--resolution")) {
+    in.resolution = parse_resolution(flags.value("--resolution"), "--resolution");
+  } else if (in.config.resolution) {
+    in.resolution = *in.config.resolution;
+  }
+
+  // A singular pose has no finite SFE/SFP and no unique joint motion.
+  const double smin = smallest_singular_value(model, in.q0);
+  if (!(smin > 1e-6)) {
+    std::ostringstream os;
+    os << "the pose is singular: the task Jacobian loses rank at q0 (smallest singular value " << smin
+       << ", expected > 1e-6); choose a pose away from the singularity";
+    throw UsageError(os.str());
+  }
+  return in;
+}
+
+}  // namespace stiffrt::core::cli

@@ -1,0 +1,141 @@
+// stiffrt-analyze optimize: the quasi-static nullspace optimisation of Sec. IV
+// (eq. 9–11) from one pose — the redundant joints turn the arm so that the
+// SFE extent σ (eq. 8) along the disturbance direction grows while the end
+// effector stays put; reports σ and the SFR extent before and after.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "analysis_setup.hpp"
+#include "region_section.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/nullspace_optimizer.hpp"
+#include "stiffrt/core/sfr.hpp"
+#include "stiffrt/core/workspace.hpp"
+#include "svg_plots.hpp"
+
+namespace stiffrt::core::cli {
+namespace {
+
+std::vector<FlagSpec> optimize_flags() {
+  auto f = analysis_flags();
+  f.push_back({"--iterations", "N", false, "largest number of optimiser iterations (default 200)"});
+  f.push_back({"--svg", "FILE", false, "write the figure (both arms | both regions)"});
+  return f;
+}
+
+std::string usage() {
+  return "usage: stiffrt-analyze optimize --config FILE (--q-deg a,b,... | --pose NAME) --direction dx,dy[,dz]\n"
+         "                                [--kc ...] [--resolution pinv|dyn] [--iterations N] [--json] [--svg FILE]\n\n"
+         "Climbs V = sigma^2 (eq. 9, sigma of eq. (8) along the direction) on the self-motion manifold\n"
+         "of a redundant arm with the dynamically consistent nullspace (eq. 10-11), holding the end\n"
+         "effector. Prints the initial and final q, sigma and the SFR extent along the direction\n"
+         "(eq. 3 march with --resolution) before and after, and the end-effector drift.\n\nflags:\n" +
+         flags_usage(optimize_flags());
+}
+
+template <typename Derived>
+std::string fmt_deg(const RobotModel& model, const Eigen::MatrixBase<Derived>& q) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(3) << "[";
+  for (int i = 0; i < q.size(); ++i) {
+    os << (i ? ", " : "") << (model.joints[i].type == JointType::kRevolute ? q[i] * 180.0 / M_PI : q[i]);
+  }
+  return os.str() + "]";
+}
+
+int run_optimize(const std::vector<std::string>& args) {
+  const std::vector<FlagSpec> spec = optimize_flags();
+  const Flags flags = parse_flags(args, spec);
+  if (flags.has("--help")) {
+    std::cout << usage();
+    return kExitOk;
+  }
+  const AnalysisInputs in = resolve_analysis_inputs(flags);
+  const RobotModel& model = in.config.model;
+  const int m = model.task_dim();
+  if (model.dof() <= m) {
+    throw UsageError("optimize needs a redundant arm: " + model.name + " has " + std::to_string(model.dof()) +
+                     " joints for a task of dimension " + std::to_string(m) + " (no nullspace)");
+  }
+  NullspaceOptimizerOptions opt;
+  if (flags.has("--iterations")) {
+    const std::vector<double> v = parse_number_list(flags.value("--iterations"), "--iterations");
+    if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 100000) {
+      throw UsageError("--iterations: expected one whole number from 1 to 100000, got '" + flags.value("--iterations") +
+                       "'");
+    }
+    opt.max_iterations = static_cast<int>(v[0]);
+  }
+  SigmaCost cost;
+  cost.count = 1;
+  cost.directions[0] = in.direction;
+  cost.weights[0] = 1.0;
+  const NullspaceOptimizerResult res = optimize_nullspace(model, in.q0, in.Kc, cost, opt);
+
+  SfrOptions sopt;
+  sopt.resolution = in.resolution;
+  const SfrRay before = sfr_march(model, res.q_initial, in.Kc, in.direction, sopt);
+  const SfrRay after = sfr_march(model, res.q_final, in.Kc, in.direction, sopt);
+
+  if (flags.has("--svg")) {
+    std::vector<PlaneSection> si, sf;
+    for (const auto& pl : section_planes(model.task)) {
+      si.push_back(compute_plane_section(model, res.q_initial, in.Kc, pl[0], pl[1], 360, sopt));
+      sf.push_back(compute_plane_section(model, res.q_final, in.Kc, pl[0], pl[1], 360, sopt));
+    }
+    std::ostringstream title;
+    title << model.name << (in.pose_name.empty() ? "" : " configuration " + in.pose_name)
+          << ": sigma " << std::setprecision(4) << res.sigma_initial_m * 1000 << " -> " << res.sigma_final_m * 1000
+          << " mm, SFR extent " << before.extent_m * 1000 << " -> " << after.extent_m * 1000 << " mm";
+    write_optimize_svg(flags.value("--svg"), title.str(), model, res.q_initial, res.q_final, in.direction, si, sf);
+  }
+
+  if (flags.has("--json")) {
+    nlohmann::json out;
+    out["command"] = "optimize";
+    out["config"] = in.config.source;
+    out["model"] = model.name;
+    if (!in.pose_name.empty()) out["pose"] = in.pose_name;
+    out["direction"] = to_json(in.direction);
+    out["resolution"] = to_string(in.resolution);
+    out["nullspace_metric"] = to_string(opt.metric);
+    out["q_initial_rad"] = to_json(res.q_initial);
+    out["q_final_rad"] = to_json(res.q_final);
+    out["sigma_initial_m"] = res.sigma_initial_m;
+    out["sigma_final_m"] = res.sigma_final_m;
+    out["V_initial_m2"] = res.V_initial_m2;
+    out["V_final_m2"] = res.V_final_m2;
+    out["sfr_extent_initial_m"] = before.extent_m;
+    out["sfr_extent_final_m"] = after.extent_m;
+    out["saturating_joint_initial"] = before.saturating_joint + 1;
+    out["saturating_joint_final"] = after.saturating_joint + 1;
+    out["ee_drift_m"] = res.ee_drift_m;
+    out["iterations"] = res.iterations;
+    out["converged"] = res.converged;
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::ostringstream os;
+  os << std::setprecision(6);
+  os << "optimize: " << model.name << " (" << model.dof() << " joints, task " << task_name(model.task) << ")"
+     << (in.pose_name.empty() ? "" : ", configuration " + in.pose_name) << "\n";
+  os << "  q initial [deg]      " << fmt_deg(model, res.q_initial) << "\n";
+  os << "  q final   [deg]      " << fmt_deg(model, res.q_final) << "\n";
+  os << "  sigma along d [m]    " << res.sigma_initial_m << " -> " << res.sigma_final_m << "  (eq. 8)\n";
+  os << "  SFR extent along d   " << before.extent_m << " -> " << after.extent_m << " m  (saturating joint "
+     << before.saturating_joint + 1 << " -> " << after.saturating_joint + 1 << ", " << to_string(in.resolution)
+     << ")\n";
+  os << "  end-effector drift   " << res.ee_drift_m << " m\n";
+  os << "  iterations           " << res.iterations << (res.converged ? " (converged)" : " (iteration limit)")
+     << ", nullspace " << to_string(opt.metric) << "\n";
+  std::cout << os.str();
+  return kExitOk;
+}
+
+const bool kRegistered = register_subcommand(
+    {"optimize", "nullspace optimisation of a redundant arm toward a disturbance (eq. 9-11)", run_optimize});
+
+}  // namespace
+}  // namespace stiffrt::core::cli
