@@ -23,6 +23,48 @@ const char* to_string(RedundancyResolution r) {
 
 namespace {
 
+// Distance from the ray (m, rad) below which a direct-torque equilibrium is
+// taken as on it.
+constexpr double kTrackTolerance = 1e-9;
+
+// Inverse of a small symmetric positive definite matrix (J Jᵀ or J M⁻¹ Jᵀ):
+// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — and a
+// Cholesky factorisation above. False when the matrix is (nearly) singular.
+bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
+  const int m = static_cast<int>(A.rows());
+  const double tr = A.trace();
+  if (!(tr > 0.0)) return false;
+  auto fixed = [&](auto tag) {
+    using Mat = decltype(tag);
+    const Mat Af = A;
+    const double det = Af.determinant();
+    if (!(det > 1e-12 * std::pow(tr, Mat::RowsAtCompileTime))) return false;
+    Ainv = Af.inverse();
+    return true;
+  };
+  switch (m) {
+    case 1:
+      Ainv.resize(1, 1);
+      Ainv(0, 0) = 1.0 / A(0, 0);
+      return true;
+    case 2:
+      return fixed(Eigen::Matrix2d());
+    case 3:
+      return fixed(Eigen::Matrix3d());
+    default: {
+      Eigen::LLT<TaskMatrix> llt(A);
+      if (llt.info() != Eigen::Success) return false;
+      // Cheap conditioning test from the Cholesky diagonal (rcond's L1
+      // estimate costs as much as the factorisation).
+      const TaskVector dl = llt.matrixLLT().diagonal();
+      const double ratio = dl.minCoeff() / dl.maxCoeff();
+      if (!(ratio * ratio > 1e-12)) return false;
+      Ainv = llt.solve(TaskMatrix::Identity(m, m));
+      return true;
+    }
+  }
+}
+
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("SFR: " + what); }
 
 // Everything a march needs that does not change from ray to ray.
@@ -80,24 +122,19 @@ struct MarchContext {
     if (options.resolution == RedundancyResolution::kDynamicallyConsistent) mass_matrix(model, q, ws);
     forward_kinematics(model, q, ws);
     task_jacobian(model, ws);
+    TaskMatrix G, Ginv;
     if (options.resolution == RedundancyResolution::kMoorePenrose) {
-      const TaskMatrix JJt = ws.J * ws.J.transpose();
-      Eigen::LLT<TaskMatrix> llt(JJt);
-      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
-      TaskJacobian PT = ws.J;
-      llt.solveInPlace(PT);  // (J Jᵀ)⁻¹ J
-      P = PT.transpose();    // J⁺ = Jᵀ (J Jᵀ)⁻¹
+      G.noalias() = ws.J * ws.J.transpose();
+      if (!spd_inverse(G, Ginv)) return false;
+      P.noalias() = ws.J.transpose() * Ginv;  // J⁺ = Jᵀ (J Jᵀ)⁻¹
     } else {
       Eigen::LLT<JointMatrix> Mllt(ws.M);
       if (Mllt.info() != Eigen::Success) return false;
       JointTaskMatrix MinvJt = ws.J.transpose();
       Mllt.solveInPlace(MinvJt);
-      const TaskMatrix L = ws.J * MinvJt;
-      Eigen::LLT<TaskMatrix> llt(L);
-      if (llt.info() != Eigen::Success || !(llt.rcond() > 1e-12)) return false;
-      TaskJacobian PT = MinvJt.transpose();
-      llt.solveInPlace(PT);
-      P = PT.transpose();  // J̃ of eq. (11)
+      G.noalias() = ws.J * MinvJt;
+      if (!spd_inverse(G, Ginv)) return false;
+      P.noalias() = MinvJt * Ginv;  // J̃ of eq. (11)
     }
     return true;
   }
@@ -149,10 +186,15 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   if (!c.update(q, P)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
   record(0.0, q, tau);
   const bool need_dJtf = o.load_term && o.torque_update == SfrTorqueUpdate::kIncremental;
+  double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
+  int refinements = 0;
   while (true) {
     if (need_dJtf || o.adaptive) jacobian_transpose_force_derivative(c.model, f, c.ws);
     double h = o.step_m;
-    if (o.adaptive) {
+    if (forced_h > 0.0) {
+      h = forced_h;
+      forced_h = 0.0;
+    } else if (o.adaptive) {
       SfrMargin mg;
       const FeasibilityStatus st = predicted_sfr_margin(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &P, mg);
       h = st == FeasibilityStatus::kOk ? std::clamp(o.adaptive_fraction * mg.margin_m, o.step_m, o.max_step_m)
@@ -168,10 +210,23 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
       if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
     }
-    const JointVector q_next = q + dq;
+    JointVector q_next = q + dq;
     const TaskVector f_next = f + h * Kd;
     if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
-    if (o.torque_update == SfrTorqueUpdate::kDirect) tau_next.noalias() = c.ws.J.transpose() * f_next;
+    // Near a singularity (the ray leaving the reachable workspace) the
+    // resolved step stops tracking the ray: stop there and say so.
+    c.task_error(d, s_next, e);
+    if (!(e.norm() <= 0.5 * h + 1e-9)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+    if (o.torque_update == SfrTorqueUpdate::kDirect) {
+      // The direct torque is only as good as the equilibrium it is evaluated
+      // at: a few Newton corrections put a long step's end back on the ray.
+      for (int k = 0; k < 4 && e.norm() > kTrackTolerance; ++k) {
+        q_next.noalias() += P * e;
+        if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        c.task_error(d, s_next, e);
+      }
+      tau_next.noalias() = c.ws.J.transpose() * f_next;
+    }
     ++ray.steps;
     // First joint to cross its limit within this step (linear in the step).
     double t_best = 2.0;
@@ -185,9 +240,18 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
         j_best = i;
       }
     }
+    // A long adaptive step that crosses a limit is not trusted to linear
+    // interpolation: redo it as a short step to the interpolated crossing
+    // (secant refinement, quadratic in the step), then interpolate.
+    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4) {
+      ++refinements;
+      forced_h = std::max(o.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
+      if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+      continue;
+    }
     if (j_best >= 0) {
       const double t = std::clamp(t_best, 0.0, 1.0);
-      return finish(s + t * h, q + t * dq, tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
+      return finish(s + t * h, q + t * (q_next - q), tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
     }
     tau = tau_next;
     q = q_next;

@@ -54,6 +54,10 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
   std::unique_ptr<LoopbackBus> open_node();
 
   void set_faults(const LoopbackFaults& faults) noexcept;
+  // Put a frame on the bus from no node, e.g. a controller error frame
+  // (error = true, CAN_ERR_* class in id) to test reactions to bus-off or
+  // error-passive: every node receives it and folds it into its statistics.
+  void inject(const CanFrame& frame) noexcept;
   // Move virtual time on by one tick and deliver the delayed frames now due.
   void advance_tick() noexcept;
   std::uint64_t tick() const noexcept { return tick_; }
@@ -87,7 +91,9 @@ class LoopbackNetwork : public std::enable_shared_from_this<LoopbackNetwork> {
 };
 
 // The process-wide named loopback buses behind `loopback:NAME` URIs: the same
-// name gives the same network. Start-up only (takes a lock, may allocate).
+// name gives the same network while any node or holder keeps it alive; the
+// options apply when a name is first used. Start-up only (takes a lock, may
+// allocate).
 std::shared_ptr<LoopbackNetwork> loopback_network(std::string_view name,
                                                   LoopbackOptions options = {});
 
