@@ -114,7 +114,7 @@ int run_sweep(const std::vector<std::string>& args) {
       c["tau_end_Nm"] = to_json(r.tau_end_Nm);
       c["q_end_rad"] = to_json(r.q_end);
       nlohmann::json tr = nlohmann::json::array();
-      for (const auto& p : r.trace) tr.push_back({{"s_m", p.s_m}, {"tau_Nm", to_json(p.tau_Nm)}});
+      for (const auto& p : r.trace) tr.push_back({{"s_m", p.s_m}, {"q_rad", to_json(p.q)}, {"tau_Nm", to_json(p.tau_Nm)}});
       c["trace"] = tr;
       out["curves"].push_back(c);
     }

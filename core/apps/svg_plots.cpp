@@ -135,7 +135,7 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
                         const std::vector<PlaneSection>& initial, const std::vector<PlaneSection>& final_sections) {
   const bool planar = model.task == TaskSpace::kPlanarXY;
   const int rows = static_cast<int>(initial.size());
-  const double pw = 360, ph = 320, mx = 80, my = 60;
+  const double pw = 360, ph = 320, mx = 90, my = 60;
   SvgWriter w(2 * (pw + mx) + 20, rows * (ph + my + 20) + 40);
   w.text({20, 24}, title, 15);
   const SvgStyle init_s{"#1f4fd1", 1.8, "none", "6,4", 1}, fin_s{"black", 2.2, "none", "", 1},
@@ -156,7 +156,7 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
       p.axes(w, "arms: initial (dashed) and optimised (solid)", "x [m]", "y [m]");
       draw_arm(w, p, a, "arm-initial", init_s);
       draw_arm(w, p, b, "arm-final", fin_s);
-      const double L = 0.2 * (hi - lo).norm();
+      const double L = 0.12 * (hi - lo).norm();
       p.arrow(w, a.back(), a.back() + L * dir2(direction, si.axes), arrow);
       p.legend(w, {{"initial", init_s}, {"optimised", fin_s}, {"disturbance", arrow}});
       w.close_group();
@@ -195,7 +195,7 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
 void write_sweep_svg(const std::string& path, const std::string& title, const RobotModel& model,
                      const TaskMatrix& Kc, const TaskVector& direction, const std::vector<SweepCurve>& curves) {
   const double pw = 620, ph = 250, mx = 80;
-  SvgWriter w(pw + 2 * mx + 120, 2 * ph + 170);
+  SvgWriter w(pw + 2 * mx + 120, 2 * ph + 200);
   w.text({20, 24}, title, 15);
   double s_max = 0;
   for (const auto& c : curves) s_max = std::max(s_max, c.ray.extent_m);

@@ -1,63 +1,16 @@
 // stiffrt-analyze model, run as a program: bad input gives one line on stderr
 // and exit 2; the JSON output matches closed forms of the paper's 2-link arm.
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <array>
-#include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
-#include <string>
+
+#include "cli_test_support.hpp"
 
 namespace {
 
-const std::string kExe = STIFFRT_ANALYZE_EXE;
+using stiffrt::test_cli::expect_bad_input;
+using stiffrt::test_cli::RunResult;
+const auto& run = stiffrt::test_cli::run_cli;
 const std::string kConfig = STIFFRT_CONFIG_DIR "/robots/";
 const std::string kData = STIFFRT_TEST_DATA_DIR "/";
-
-struct RunResult {
-  int exit_code = -1;
-  std::string out;
-  std::string err;
-};
-
-// Runs stiffrt-analyze with `args` (already shell-quoted where needed).
-RunResult run(const std::string& args) {
-  const std::string err_path =
-      (std::filesystem::temp_directory_path() / ("stiffrt_analyze_test_" + std::to_string(::getpid()) + ".err")).string();
-  const std::string cmd = "'" + kExe + "' " + args + " 2>'" + err_path + "'";
-  RunResult r;
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  std::filesystem::remove(err_path);
-  return r;
-}
-
-int count_lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
-
-// Bad input: exit 2, exactly one line on stderr containing `expected`, nothing on stdout.
-void expect_bad_input(const std::string& args, const std::string& expected) {
-  const RunResult r = run(args);
-  EXPECT_EQ(r.exit_code, 2) << args << "\nstderr: " << r.err;
-  EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(expected), std::string::npos) << "want '" << expected << "' in: " << r.err;
-  EXPECT_TRUE(r.out.empty()) << r.out;
-}
 
 const std::string k2Link = "--config '" + kConfig + "paper_2link.yaml'";
 

@@ -1,0 +1,119 @@
+#pragma once
+// Shared by the CLI tests: run the built stiffrt-analyze, capture stdout,
+// stderr and the exit code; closed-form kinematics of the paper's planar arms.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <tinyxml2.h>
+
+namespace stiffrt::test_cli {
+
+inline const std::string kExe = STIFFRT_ANALYZE_EXE;
+inline const std::string kConfigDir = STIFFRT_CONFIG_DIR "/";
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+inline std::string temp_path(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("stiffrt_cli_" + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+// Runs stiffrt-analyze with `args` (already shell-quoted where needed).
+inline RunResult run_cli(const std::string& args) {
+  const std::string err_path = temp_path("stderr.txt");
+  const std::string cmd = "'" + kExe + "' " + args + " 2>'" + err_path + "'";
+  RunResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n = 0;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.out.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  std::filesystem::remove(err_path);
+  return r;
+}
+
+// Bad input: exit 2, exactly one line on stderr containing `expected`, nothing on stdout.
+inline void expect_bad_input(const std::string& args, const std::string& expected) {
+  const RunResult r = run_cli(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\nstderr: " << r.err;
+  int lines = 0;
+  for (char c : r.err) lines += c == '\n';
+  EXPECT_EQ(lines, 1) << r.err;
+  EXPECT_NE(r.err.find(expected), std::string::npos) << "want '" << expected << "' in: " << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+inline void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// Planar serial arm with link lengths L (all joints about z, base at origin):
+// closed-form tool position and 2 x n Jacobian.
+inline Eigen::Vector2d planar_fk(const std::vector<double>& L, const Eigen::VectorXd& q) {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  double a = 0;
+  for (std::size_t i = 0; i < L.size(); ++i) {
+    a += q[i];
+    p += L[i] * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  return p;
+}
+
+inline Eigen::MatrixXd planar_jacobian(const std::vector<double>& L, const Eigen::VectorXd& q) {
+  const int n = static_cast<int>(L.size());
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(2, n);
+  for (int k = 0; k < n; ++k) {
+    double a = 0;
+    for (int i = 0; i < n; ++i) {
+      a += q[i];
+      if (i >= k) {
+        J(0, k) -= L[i] * std::sin(a);
+        J(1, k) += L[i] * std::cos(a);
+      }
+    }
+  }
+  return J;
+}
+
+// Well-formed XML whose root is <svg>; the ids of every <g>.
+inline std::vector<std::string> svg_group_ids(const std::string& path, bool& well_formed) {
+  tinyxml2::XMLDocument doc;
+  well_formed = doc.LoadFile(path.c_str()) == tinyxml2::XML_SUCCESS && doc.RootElement() != nullptr &&
+                std::string(doc.RootElement()->Name()) == "svg";
+  std::vector<std::string> ids;
+  if (!well_formed) return ids;
+  std::vector<const tinyxml2::XMLElement*> stack = {doc.RootElement()};
+  while (!stack.empty()) {
+    const auto* e = stack.back();
+    stack.pop_back();
+    if (std::string(e->Name()) == "g" && e->Attribute("id")) ids.emplace_back(e->Attribute("id"));
+    for (const auto* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) stack.push_back(c);
+  }
+  return ids;
+}
+
+inline bool contains(const std::vector<std::string>& v, const std::string& s) {
+  for (const auto& x : v)
+    if (x == s) return true;
+  return false;
+}
+
+}  // namespace stiffrt::test_cli

@@ -1,0 +1,99 @@
+// stiffrt-analyze optimize, run as a program, on the paper's 4-link arm:
+// σ (eq. 8, evaluated here from the closed-form planar Jacobian at the
+// reported poses) grows, the end effector stays put (closed-form FK), the
+// SFR along the disturbance grows; SVG structure; bad input is exit 2.
+#include <nlohmann/json.hpp>
+
+#include "cli_test_support.hpp"
+
+namespace stiffrt::test_cli {
+namespace {
+
+const std::vector<double> kL = {0.2, 0.2, 0.2, 0.2};  // Sec. V-A
+const std::string k4Link = "--config '" + kConfigDir + "paper_4link.yaml'";
+
+double sigma_eq8(const Eigen::VectorXd& q, const Eigen::Vector2d& d) {
+  Eigen::Matrix2d K;
+  K << 1000, 200, 200, 2000;
+  const Eigen::Vector4d lim(5, 4, 3, 2);
+  const Eigen::MatrixXd J = planar_jacobian(kL, q);
+  const Eigen::MatrixXd W = lim.cwiseInverse().asDiagonal();
+  const Eigen::Matrix2d A = K * J * W * W * J.transpose() * K;  // eq. (5)
+  const Eigen::Vector2d u = d.normalized();
+  return 1.0 / std::sqrt(u.dot(A * u));
+}
+
+Eigen::VectorXd vec(const nlohmann::json& a) {
+  Eigen::VectorXd v(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) v[i] = a[i].get<double>();
+  return v;
+}
+
+// For both named poses and a disturbance along x (Fig. 7) and along y.
+TEST(OptimizeCli, RaisesSigmaAndKeepsTheEndEffector) {
+  for (const char* pose : {"A", "D"}) {
+    for (const Eigen::Vector2d& d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
+      const RunResult r = run_cli("optimize " + k4Link + " --pose " + pose + " --direction " + std::to_string(d.x()) +
+                                  "," + std::to_string(d.y()) + " --json");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      const auto j = nlohmann::json::parse(r.out);
+      const Eigen::VectorXd qi = vec(j["q_initial_rad"]), qf = vec(j["q_final_rad"]);
+      ASSERT_EQ(qi.size(), 4);
+      ASSERT_EQ(qf.size(), 4);
+      const double si = sigma_eq8(qi, d), sf = sigma_eq8(qf, d);
+      EXPECT_NEAR(j["sigma_initial_m"].get<double>(), si, 1e-9 * si);
+      EXPECT_NEAR(j["sigma_final_m"].get<double>(), sf, 1e-9 * sf);
+      EXPECT_GT(sf, 1.2 * si) << pose << " d=" << d.transpose();  // a real improvement, not noise
+      const double drift = (planar_fk(kL, qf) - planar_fk(kL, qi)).norm();
+      EXPECT_LT(drift, 1e-6) << pose;
+      EXPECT_LT(j["ee_drift_m"].get<double>(), 1e-6);
+      EXPECT_GT(j["sfr_extent_final_m"].get<double>(), j["sfr_extent_initial_m"].get<double>()) << pose;
+    }
+  }
+}
+
+// The initial configuration is the one asked for.
+TEST(OptimizeCli, InitialConfigurationIsTheGivenPose) {
+  const RunResult r = run_cli("optimize " + k4Link + " --q-deg 60,-30,-40,-50 --direction 1,0 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const Eigen::VectorXd qi = vec(j["q_initial_rad"]);
+  const double deg[] = {60, -30, -40, -50};
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(qi[i], deg[i] * M_PI / 180.0, 1e-12);
+}
+
+TEST(OptimizeCli, SvgIsWellFormedWithBothArmsAndRegions) {
+  const std::string svg = temp_path("optimize.svg");
+  const RunResult r = run_cli("optimize " + k4Link + " --pose A --svg '" + svg + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  bool ok = false;
+  const auto ids = svg_group_ids(svg, ok);
+  EXPECT_TRUE(ok);
+  for (const char* id : {"arm-initial", "arm-final", "sfr-initial-xy", "sfr-final-xy", "sfe-initial-xy",
+                         "sfe-final-xy", "legend"}) {
+    EXPECT_TRUE(contains(ids, id)) << id;
+  }
+  std::filesystem::remove(svg);
+}
+
+TEST(OptimizeCliErrors, NonRedundantArm) {
+  expect_bad_input("optimize --config '" + kConfigDir + "paper_2link.yaml' --pose A", "needs a redundant arm");
+}
+
+TEST(OptimizeCliErrors, WrongNumberOfJointAngles) {
+  expect_bad_input("optimize " + k4Link + " --q-deg 10,20", "got 2 angles, the model has 4 joints");
+}
+
+TEST(OptimizeCliErrors, UnknownFlagAndBadIterations) {
+  expect_bad_input("optimize " + k4Link + " --pose A --fast", "--fast");
+  expect_bad_input("optimize " + k4Link + " --pose A --iterations 0", "--iterations");
+}
+
+TEST(OptimizeCliErrors, SingularPoseAndBadKc) {
+  expect_bad_input("optimize " + k4Link + " --q-deg 0,0,0,0", "singular");
+  expect_bad_input("optimize " + k4Link + " --pose A --kc 1000,2000,3000", "got 3 values");
+  expect_bad_input("optimize " + k4Link + " --pose A --kc -1000,-2000", "symmetric positive definite");
+}
+
+}  // namespace
+}  // namespace stiffrt::test_cli
