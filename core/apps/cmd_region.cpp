@@ -166,7 +166,8 @@ int run_region(const std::vector<std::string>& args) {
   os << "SFE semi-axes [m] and axes (columns, major first):\n  " << fmt_vec(axes.semi_axes_m) << "\n";
   for (int r = 0; r < m; ++r) {
     os << "   ";
-    for (int c = 0; c < m; ++c) os << std::setw(12) << axes.axes(r, c);
+    for (int c = 0; c < m; ++c) os << std::fixed << std::setprecision(6) << std::setw(11) << axes.axes(r, c) << " ";
+    os << std::defaultfloat << std::setprecision(6);
     os << "\n";
   }
   const char* unit = planar_region ? " m^2" : " m^3";

@@ -90,7 +90,15 @@ int run_sweep(const std::vector<std::string>& args) {
   const TaskVector& d = inputs[0].direction;
   if (flags.has("--svg")) {
     std::ostringstream title;
-    title << model.name << ": push along " << "[" << d.transpose() << "], Kc = " << Kc(0, 0) << "..N/m; saturation at ";
+    title << model.name << ": push along [";
+    for (int r = 0; r < d.size(); ++r) title << (r ? ", " : "") << d[r];
+    title << "], Kc = [";  // rows in kN/m, as the paper writes it
+    for (int r = 0; r < Kc.rows(); ++r) {
+      title << (r ? ", [" : "[");
+      for (int c = 0; c < Kc.cols(); ++c) title << (c ? ", " : "") << Kc(r, c) / 1000.0;
+      title << "]";
+    }
+    title << "] kN/m; saturation at ";
     for (std::size_t i = 0; i < curves.size(); ++i)
       title << (i ? ", " : "") << curves[i].name << " " << std::setprecision(4) << curves[i].ray.extent_m * 1000 << " mm";
     write_sweep_svg(flags.value("--svg"), title.str(), model, Kc, d, curves);

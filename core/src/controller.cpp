@@ -272,7 +272,7 @@ void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& qd) 
 void Controller::compute_feasibility(const TaskMatrix& Kc) {
   // SFE of eq. (5); its A is reused for σ of eq. (8).
   if (config_.compute_sfe_axes) {
-    out_.sfe_status = sfe_axes(ws_.J, Kc, w_tau_, sfe_ws_, out_.sfe);
+    out_.sfe_status = sfe_axes_tracking(ws_.J, Kc, w_tau_, sfe_ws_, out_.sfe);  // warm-started from the last tick
   } else {
     out_.sfe_status = sfe_matrix(ws_.J, Kc, w_tau_, sfe_ws_.A);
   }

@@ -47,7 +47,8 @@ FeasibilityStatus nullspace_projector(const TaskJacobian& J, const JointMatrix& 
     return st;
   }
   N.setIdentity(n, n);
-  N.noalias() -= J.transpose() * ws.J_tilde.transpose();  // eq. (10)
+  // lazyProduct: at n ≈ 7 the coefficient loop beats Eigen's GEMM path.
+  N.noalias() -= J.transpose().lazyProduct(ws.J_tilde.transpose());  // eq. (10)
   return FeasibilityStatus::kOk;
 }
 

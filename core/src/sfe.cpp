@@ -5,9 +5,12 @@
 
 #include <Eigen/Cholesky>
 
+#include "jacobi_eigen.hpp"
+
 namespace stiffrt::core {
 
-SfeWorkspace::SfeWorkspace(int n, int m) : KJW(TaskJacobian::Zero(m, n)), A(TaskMatrix::Zero(m, m)), eig(m) {}
+SfeWorkspace::SfeWorkspace(int n, int m)
+    : KJW(TaskJacobian::Zero(m, n)), A(TaskMatrix::Zero(m, m)), eig(m), V_warm(TaskMatrix::Identity(m, m)) {}
 
 JointVector torque_scaling(const JointVector& torque_limits_Nm) {
   JointVector w(torque_limits_Nm.size());
@@ -44,8 +47,11 @@ FeasibilityStatus sfe_matrix(const TaskJacobian& J, const TaskMatrix& Kc, const 
   return FeasibilityStatus::kOk;
 }
 
-FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
-                           SfeWorkspace& ws, SfeAxes& out) {
+namespace {
+
+// A = Kc J Wτ Wτ Jᵀ Kc into ws.A, eq. (5).
+FeasibilityStatus sfe_matrix_into(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
+                                  SfeWorkspace& ws) {
   const int m = static_cast<int>(J.rows());
   if (!sizes_ok(J, Kc, w_tau)) return FeasibilityStatus::kSizeMismatch;
   if (!J.allFinite() || !Kc.allFinite() || !w_tau.allFinite()) return FeasibilityStatus::kNonFinite;
@@ -53,12 +59,13 @@ FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const Jo
   ws.KJW = ws.KJW * w_tau.asDiagonal();
   ws.A.resize(m, m);
   ws.A.noalias() = ws.KJW * ws.KJW.transpose();  // eq. (5)
-  ws.eig.compute(ws.A);
-  if (ws.eig.info() != Eigen::Success) return FeasibilityStatus::kNonFinite;
-  out.eigenvalues = ws.eig.eigenvalues();
-  out.axes = ws.eig.eigenvectors();
+  return FeasibilityStatus::kOk;
+}
+
+// Semi-axes 1/sqrt(λ) from the ascending eigenvalues in out (major first).
+void fill_semi_axes(SfeAxes& out) {
+  const int m = static_cast<int>(out.eigenvalues.size());
   out.semi_axes_m.resize(m);
-  // Eigenvalues come ascending, so the semi-axes come major first.
   const double lambda_max = out.eigenvalues[m - 1];
   const double tol = 1e-14 * lambda_max;
   for (int i = 0; i < m; ++i) {
@@ -66,7 +73,48 @@ FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const Jo
     out.semi_axes_m[i] = lambda > tol && lambda > 0.0 ? 1.0 / std::sqrt(lambda)
                                                      : std::numeric_limits<double>::infinity();
   }
+}
+
+FeasibilityStatus full_decomposition(SfeWorkspace& ws, SfeAxes& out) {
+  ws.eig.compute(ws.A);
+  if (ws.eig.info() != Eigen::Success) return FeasibilityStatus::kNonFinite;
+  out.eigenvalues = ws.eig.eigenvalues();
+  out.axes = ws.eig.eigenvectors();
+  fill_semi_axes(out);
   return FeasibilityStatus::kOk;
+}
+
+}  // namespace
+
+FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
+                           SfeWorkspace& ws, SfeAxes& out) {
+  const FeasibilityStatus st = sfe_matrix_into(J, Kc, w_tau, ws);
+  if (st != FeasibilityStatus::kOk) return st;
+  return full_decomposition(ws, out);
+}
+
+FeasibilityStatus sfe_axes_tracking(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
+                                    SfeWorkspace& ws, SfeAxes& out) {
+  constexpr int kRefreshEvery = 1024;
+  const FeasibilityStatus st = sfe_matrix_into(J, Kc, w_tau, ws);
+  if (st != FeasibilityStatus::kOk) {
+    ws.warm = false;
+    return st;
+  }
+  const int m = static_cast<int>(ws.A.rows());
+  if (ws.warm && ws.V_warm.rows() == m && ++ws.warm_calls < kRefreshEvery) {
+    out.axes = ws.V_warm;
+    if (detail::jacobi_eigen_warm(ws.A, out.axes, out.eigenvalues)) {
+      fill_semi_axes(out);
+      ws.V_warm = out.axes;
+      return FeasibilityStatus::kOk;
+    }
+  }
+  const FeasibilityStatus full = full_decomposition(ws, out);
+  ws.warm = full == FeasibilityStatus::kOk;
+  ws.warm_calls = 0;
+  if (ws.warm) ws.V_warm = out.axes;
+  return full;
 }
 
 FeasibilityStatus sfe_sigma(const TaskMatrix& A, const TaskVector& direction, double& sigma_m) {

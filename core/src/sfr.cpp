@@ -1,5 +1,6 @@
 #include "stiffrt/core/sfr.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -164,7 +165,10 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   const TaskVector& d = ray.direction;
   const TaskVector Kd = c.Kc * d;
 
-  JointVector q = c.q0, tau = c.tau0, tau_next(n), dq(n);
+  // q, tau, f, s: the last accepted point of the march. q_ws: the
+  // configuration c.ws and P describe (q, except while a direct-torque
+  // crossing is refined from the far end of the bracket).
+  JointVector q = c.q0, q_ws = c.q0, tau = c.tau0, tau_next(n), dq(n);
   TaskVector f = c.f0, e(m);
   JointTaskMatrix P(n, m);
   double s = 0.0;
@@ -189,7 +193,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
   int refinements = 0;
   while (true) {
-    if (need_dJtf || o.adaptive) jacobian_transpose_force_derivative(c.model, f, c.ws);
+    if (need_dJtf || (o.adaptive && forced_h == 0.0)) jacobian_transpose_force_derivative(c.model, f, c.ws);
     double h = o.step_m;
     if (forced_h > 0.0) {
       h = forced_h;
@@ -210,7 +214,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
       if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
     }
-    JointVector q_next = q + dq;
+    JointVector q_next = q_ws + dq;
     const TaskVector f_next = f + h * Kd;
     if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
     // Near a singularity (the ray leaving the reachable workspace) the
@@ -243,10 +247,21 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     // A long adaptive step that crosses a limit is not trusted to linear
     // interpolation: redo it as a short step to the interpolated crossing
     // (secant refinement, quadratic in the step), then interpolate.
-    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4) {
+    // Done refining once the crossing lies within the last step_m of the
+    // step: the interpolation error is then of the order of that span.
+    const bool crossing_at_end = (1.0 - std::clamp(t_best, 0.0, 1.0)) * h <= o.step_m;
+    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4 && !crossing_at_end) {
       ++refinements;
       forced_h = std::max(o.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
-      if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+      if (o.torque_update == SfrTorqueUpdate::kDirect) {
+        // The direct torque depends only on the equilibrium on the ray, not
+        // on the path to it: track back from the step's end (already close)
+        // instead of re-evaluating the kinematics at q.
+        q_ws = q_next;
+      } else {
+        if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        q_ws = q;
+      }
       continue;
     }
     if (j_best >= 0) {
@@ -255,6 +270,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     }
     tau = tau_next;
     q = q_next;
+    q_ws = q_next;
     f = f_next;
     s = s_next;
     record(s, q, tau);
@@ -305,7 +321,9 @@ SfrRegion sfr_region_plane(const RobotModel& model, const JointVector& q0, const
   SfrRegion r;
   r.dim = 2;
   r.axes = axes;
+  r.rays.reserve(static_cast<std::size_t>(std::max(count, 0)));
   std::vector<Eigen::Vector2d> boundary;
+  boundary.reserve(r.rays.capacity());
   for (const Eigen::Vector2d& u : circle_directions(count)) {
     TaskVector d = TaskVector::Zero(model.task_dim());
     d[axes[0]] = u.x();
@@ -325,7 +343,9 @@ SfrRegion sfr_region_3d(const RobotModel& model, const JointVector& q0, const Ta
   SfrRegion r;
   r.dim = 3;
   r.axes = axes;
+  r.rays.reserve(static_cast<std::size_t>(std::max(count, 0)));
   std::vector<double> radii;
+  radii.reserve(r.rays.capacity());
   for (const Eigen::Vector3d& u : fibonacci_sphere(count)) {
     TaskVector d = TaskVector::Zero(model.task_dim());
     for (int k = 0; k < 3; ++k) d[axes[k]] = u[k];

@@ -89,6 +89,10 @@ TEST(OptimizeCliErrors, UnknownFlagAndBadIterations) {
   expect_bad_input("optimize " + k4Link + " --pose A --iterations 0", "--iterations");
 }
 
+TEST(OptimizeCliErrors, ZeroLengthDirection) {
+  expect_bad_input("optimize " + k4Link + " --pose A --direction 0,0", "zero length");
+}
+
 TEST(OptimizeCliErrors, SingularPoseAndBadKc) {
   expect_bad_input("optimize " + k4Link + " --q-deg 0,0,0,0", "singular");
   expect_bad_input("optimize " + k4Link + " --pose A --kc 1000,2000,3000", "got 3 values");

@@ -211,6 +211,39 @@ TEST(SweepCli, TracePointsAreOnTheRayAndTorquesMatchDirectForm) {
   }
 }
 
+// A 6-D task (LWR 4 model file): the regions are the translational 3-D
+// section, reported as volumes. The SFP extent along x is min_i 1/|(Wτ Jᵀ Kc e_x)_i|
+// from the model's own Jacobian (stiffrt-analyze model), and the SFR volume
+// lies between the balls of its smallest and largest extents.
+TEST(RegionCli, SixDimensionalTaskReportsTranslationalVolumes) {
+  const std::string lwr = "--config '" + kConfigDir + "robots/kuka_lwr4.yaml'";
+  const std::string q = " --q-deg 0,30,0,-60,0,45,0";
+  const auto j = region_json(lwr + " --kc 2500,2500,2500,250,250,250" + q + " --direction 1,0,0,0,0,0 --directions 200");
+  ASSERT_TRUE(j["sfr"].contains("volume_m3")) << j.dump();
+  ASSERT_TRUE(j["sfp"].contains("volume_m3")) << j.dump();
+  EXPECT_FALSE(j["sfr"].contains("area_m2"));
+  const RunResult mr = run_cli("model " + lwr + q + " --json");
+  ASSERT_EQ(mr.exit_code, 0) << mr.err;
+  const auto mj = nlohmann::json::parse(mr.out);
+  Eigen::MatrixXd J(6, 7);
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 7; ++c) J(r, c) = mj["jacobian"][r][c].get<double>();
+  Eigen::VectorXd lim(7);
+  for (int i = 0; i < 7; ++i) lim[i] = mj["torque_limits_Nm"][i].get<double>();
+  Eigen::VectorXd kc(6);
+  kc << 2500, 2500, 2500, 250, 250, 250;
+  Eigen::VectorXd ex = Eigen::VectorXd::Zero(6);
+  ex[0] = 1.0;
+  const Eigen::VectorXd t = (J.transpose() * kc.asDiagonal() * ex).cwiseQuotient(lim).cwiseAbs();
+  const double sfp = 1.0 / t.maxCoeff();
+  EXPECT_NEAR(j["extent_m"]["sfp"].get<double>(), sfp, 1e-9 * sfp);
+  const double rmin = j["sfr"]["min_extent_m"], rmax = j["sfr"]["max_extent_m"], vol = j["sfr"]["volume_m3"];
+  EXPECT_GT(rmin, 0.0);
+  EXPECT_GE(vol, 4.0 / 3.0 * M_PI * rmin * rmin * rmin);
+  EXPECT_LE(vol, 4.0 / 3.0 * M_PI * rmax * rmax * rmax);
+  EXPECT_EQ(j["sfe"]["semi_axes_m"].size(), 6u);
+}
+
 TEST(RegionCliErrors, UnknownFlag) { expect_bad_input("region " + k2Link + " --pose A --bogus 1", "--bogus"); }
 
 TEST(RegionCliErrors, WrongNumberOfJointAngles) {

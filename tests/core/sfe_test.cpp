@@ -168,3 +168,43 @@ TEST(Sfe, PerTickFunctionsDoNotAllocate) {
   EXPECT_EQ(check_stiffness(Kc), FeasibilityStatus::kOk);
   EXPECT_EQ(counter.count(), 0u);
 }
+
+// sfe_axes_tracking (the controller's per-tick form, Jacobi sweeps warm-
+// started from the last call): along a slowly changing J, and after a jump
+// to an unrelated J, it gives the eigenvalues and axes of an independent
+// SVD of Kc J Wτ; each axis keeps its sign between calls (no flips while A
+// changes little); repeated calls do not allocate.
+TEST(Sfe, TrackingAxesMatchAnIndependentSvdAndKeepTheirSign) {
+  for (int m : {2, 3, 6}) {
+    const int n = 7;
+    const TaskJacobian J0 = random_jacobian(m, n, 40u + m);
+    const TaskJacobian dJ = random_jacobian(m, n, 50u + m);
+    TaskMatrix Kc = TaskMatrix::Random(m, m);
+    Kc = Kc * Kc.transpose() + 2.0 * TaskMatrix::Identity(m, m);
+    const JointVector w = torque_scaling((JointVector::Random(n).array() + 2.0).matrix());
+    SfeWorkspace ws(n, m);
+    SfeAxes ax, prev;
+    for (int k = 0; k < 60; ++k) {
+      // A slow drift, then (k = 40) a jump to an unrelated Jacobian.
+      const TaskJacobian J = k < 40 ? TaskJacobian(J0 + 1e-3 * k * dJ) : TaskJacobian(dJ + 1e-3 * k * J0);
+      ASSERT_EQ(sfe_axes_tracking(J, Kc, w, ws, ax), FeasibilityStatus::kOk);
+      const Eigen::MatrixXd B = Eigen::MatrixXd(Kc) * Eigen::MatrixXd(J) * Eigen::VectorXd(w).asDiagonal();
+      Eigen::JacobiSVD<Eigen::MatrixXd> svd(B, Eigen::ComputeFullU);
+      for (int i = 0; i < m; ++i) {
+        const double sv = svd.singularValues()[m - 1 - i];
+        EXPECT_NEAR(ax.eigenvalues[i] / (sv * sv), 1.0, 1e-10) << "m=" << m << " k=" << k << " i=" << i;
+        EXPECT_NEAR(ax.semi_axes_m[i] * sv, 1.0, 1e-10);
+        EXPECT_NEAR(std::abs(ax.axes.col(i).dot(svd.matrixU().col(m - 1 - i))), 1.0, 1e-8);
+        if (k > 0 && k != 40) {
+          EXPECT_GT(ax.axes.col(i).dot(prev.axes.col(i)), 0.99) << "sign flip m=" << m << " k=" << k;
+        }
+      }
+      EXPECT_LT((ax.axes.transpose() * ax.axes - TaskMatrix::Identity(m, m)).cwiseAbs().maxCoeff(), 1e-12);
+      prev = ax;
+    }
+    stiffrt::test::AllocationCounter counter;
+    for (int k = 0; k < 10; ++k) sfe_axes_tracking(TaskJacobian(J0 + 1e-4 * k * dJ), Kc, w, ws, ax);
+    EXPECT_EQ(counter.count(), 0u);
+    EXPECT_GE(ws.warm_calls, 10) << "the warm-started sweeps ran (no fallback to the full solver)";
+  }
+}

@@ -18,6 +18,11 @@ struct SfeWorkspace {
   TaskJacobian KJW;  // m x n: Kc J Wτ
   TaskMatrix A;      // m x m: eq. (5)
   Eigen::SelfAdjointEigenSolver<TaskMatrix> eig;  // m x m
+  // sfe_axes_tracking: the previous call's axes (m x m) as the warm start,
+  // whether they are valid, and calls since the last full decomposition.
+  TaskMatrix V_warm;
+  bool warm = false;
+  int warm_calls = 0;
 };
 
 // Principal axes of the SFE, major first.
@@ -41,6 +46,15 @@ FeasibilityStatus sfe_matrix(const TaskJacobian& J, const TaskMatrix& Kc, const 
 // symmetric A instead of an SVD of Kc J Wτ: same axes, cheaper). ws.A holds A.
 FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
                            SfeWorkspace& ws, SfeAxes& out);
+
+// As sfe_axes, for a per-tick caller whose A changes little from call to
+// call: Jacobi sweeps warm-started from the previous call's axes (kept in
+// ws), with the full decomposition on the first call, every 1024th call (so
+// rounding in the carried basis cannot build up), and whenever the sweeps do
+// not converge. Same axes and semi-axes as sfe_axes to rounding; an axis
+// keeps its sign from call to call instead of following the solver's.
+FeasibilityStatus sfe_axes_tracking(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
+                                    SfeWorkspace& ws, SfeAxes& out);
 
 // σ along a direction (need not be unit; it is normalised), eq. (8):
 //   σ = (dᵀ A d)^(-1/2), d = δx/‖δx‖.
