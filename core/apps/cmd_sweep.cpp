@@ -130,7 +130,9 @@ int run_sweep(const std::vector<std::string>& args) {
     return kExitOk;
   }
   std::ostringstream os;
-  os << std::setprecision(6) << "sweep: " << model.name << " pushed along [" << d.transpose() << "]\n";
+  os << std::setprecision(6) << "sweep: " << model.name << " pushed along [";
+  for (int r = 0; r < d.size(); ++r) os << (r ? ", " : "") << d[r];
+  os << "]\n";
   for (std::size_t i = 0; i < curves.size(); ++i) {
     const SfrRay& r = curves[i].ray;
     const TaskVector f = Kc * (r.extent_m * d);
