@@ -28,9 +28,46 @@ namespace {
 // taken as on it.
 constexpr double kTrackTolerance = 1e-9;
 
+// The 6-D task's J Jᵀ / J M⁻¹ Jᵀ: fixed-size Cholesky and substitution loops
+// the compiler unrolls (Eigen's solve with a matrix right-hand side takes its
+// blocked path, which at 6 x 6 costs several times the arithmetic).
+bool spd_inverse_6(const TaskMatrix& A, TaskMatrix& Ainv) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  const Mat6 A6 = A;
+  const Eigen::LLT<Mat6> llt(A6);
+  if (llt.info() != Eigen::Success) return false;
+  const Mat6& L = llt.matrixLLT();  // lower triangle
+  double dmin = L(0, 0), dmax = L(0, 0);
+  for (int i = 1; i < 6; ++i) {
+    dmin = std::min(dmin, L(i, i));
+    dmax = std::max(dmax, L(i, i));
+  }
+  if (!((dmin / dmax) * (dmin / dmax) > 1e-12)) return false;  // as the default branch
+  // Six divisions up front: a division inside the substitution chains would
+  // sit on the critical path of every element.
+  Eigen::Matrix<double, 6, 1> inv_diag;
+  for (int i = 0; i < 6; ++i) inv_diag[i] = 1.0 / L(i, i);
+  Mat6 X = Mat6::Identity();
+  for (int c = 0; c < 6; ++c) {
+    for (int i = c; i < 6; ++i) {  // L y = e_c (y_i = 0 for i < c)
+      double v = X(i, c);
+      for (int j = c; j < i; ++j) v -= L(i, j) * X(j, c);
+      X(i, c) = v * inv_diag[i];
+    }
+    for (int i = 5; i >= 0; --i) {  // Lᵀ x = y
+      double v = X(i, c);
+      for (int j = i + 1; j < 6; ++j) v -= L(j, i) * X(j, c);
+      X(i, c) = v * inv_diag[i];
+    }
+  }
+  Ainv = X;
+  return true;
+}
+
 // Inverse of a small symmetric positive definite matrix (J Jᵀ or J M⁻¹ Jᵀ):
-// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — and a
-// Cholesky factorisation above. False when the matrix is (nearly) singular.
+// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — a
+// fixed-size Cholesky for m = 6 and a dynamic one otherwise. False when the
+// matrix is (nearly) singular.
 bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
   const int m = static_cast<int>(A.rows());
   const double tr = A.trace();
@@ -52,6 +89,8 @@ bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
       return fixed(Eigen::Matrix2d());
     case 3:
       return fixed(Eigen::Matrix3d());
+    case 6:
+      return spd_inverse_6(A, Ainv);
     default: {
       Eigen::LLT<TaskMatrix> llt(A);
       if (llt.info() != Eigen::Success) return false;
