@@ -244,6 +244,33 @@ TEST(RegionCli, SixDimensionalTaskReportsTranslationalVolumes) {
   EXPECT_EQ(j["sfe"]["semi_axes_m"].size(), 6u);
 }
 
+// A 6-D task's figure shows the SFR, SFP, SFE and force regions in each
+// coordinate plane of translation (xy, xz, yz), as the paper's Fig. 11.
+TEST(RegionCli, SixDimensionalSvgHasThreePlaneSections) {
+  const std::string svg = temp_path("region6d.svg");
+  const RunResult r = run_cli("region --config '" + kConfigDir +
+                              "robots/kuka_lwr4.yaml' --kc 2500,2500,2500,250,250,250 --q-deg 0,30,0,-60,0,45,0"
+                              " --direction 1,0,0,0,0,0 --directions 50 --svg '" + svg + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  bool ok = false;
+  const auto ids = svg_group_ids(svg, ok);
+  EXPECT_TRUE(ok);
+  for (const char* plane : {"xy", "xz", "yz"}) {
+    for (const std::string g : {"sfr-", "sfp-", "sfe-", "sfr-force-", "force-polytope-", "force-ellipsoid-"}) {
+      EXPECT_TRUE(contains(ids, g + plane)) << g + plane;
+    }
+  }
+  std::filesystem::remove(svg);
+}
+
+TEST(SweepCliErrors, BadInputIsOneLineAndExit2) {
+  expect_bad_input("sweep " + k2Link + " --poses A,Q", "no configuration 'Q'");
+  expect_bad_input("sweep " + k2Link + " --pose A --direction 0,0", "zero length");
+  expect_bad_input("sweep " + k2Link + " --pose A --bogus", "unknown flag --bogus");
+  expect_bad_input("sweep " + k2Link + " --q-deg 1,2,3", "got 3 angles, the model has 2 joints");
+  expect_bad_input("sweep " + k2Link + " --pose A --kc 1000,0,0,-1", "symmetric positive definite");
+}
+
 TEST(RegionCliErrors, UnknownFlag) { expect_bad_input("region " + k2Link + " --pose A --bogus 1", "--bogus"); }
 
 TEST(RegionCliErrors, WrongNumberOfJointAngles) {
