@@ -28,9 +28,18 @@ bool sweeps(Mat& B, Mat& V, int max_sweeps) {
         rotated = true;
         // Rotation that zeroes B(p, q) (Golub & Van Loan, Alg. 8.5.1).
         const double theta = (B(q, q) - B(p, p)) / (2.0 * bpq);
-        const double t = (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0);
-        const double s = t * c;
+        double t = 0.0, c = 1.0, s = 0.0;
+        if (std::abs(theta) > 1e8) {
+          // Warm-started sweeps mostly see tiny couplings: t = 1/(2θ) and
+          // c = 1 − t²/2 are then exact in double precision, without the sqrts.
+          t = 0.5 / theta;
+          c = 1.0 - 0.5 * t * t;
+          s = t * c;
+        } else {
+          t = (theta >= 0.0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
+          c = 1.0 / std::sqrt(t * t + 1.0);
+          s = t * c;
+        }
         for (int k = 0; k < m; ++k) {  // B ← B P
           const double bkp = B(k, p), bkq = B(k, q);
           B(k, p) = c * bkp - s * bkq;
