@@ -1,5 +1,6 @@
 #include "stiffrt/core/sfr.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -27,9 +28,46 @@ namespace {
 // taken as on it.
 constexpr double kTrackTolerance = 1e-9;
 
+// The 6-D task's J Jᵀ / J M⁻¹ Jᵀ: fixed-size Cholesky and substitution loops
+// the compiler unrolls (Eigen's solve with a matrix right-hand side takes its
+// blocked path, which at 6 x 6 costs several times the arithmetic).
+bool spd_inverse_6(const TaskMatrix& A, TaskMatrix& Ainv) {
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  const Mat6 A6 = A;
+  const Eigen::LLT<Mat6> llt(A6);
+  if (llt.info() != Eigen::Success) return false;
+  const Mat6& L = llt.matrixLLT();  // lower triangle
+  double dmin = L(0, 0), dmax = L(0, 0);
+  for (int i = 1; i < 6; ++i) {
+    dmin = std::min(dmin, L(i, i));
+    dmax = std::max(dmax, L(i, i));
+  }
+  if (!((dmin / dmax) * (dmin / dmax) > 1e-12)) return false;  // as the default branch
+  // Six divisions up front: a division inside the substitution chains would
+  // sit on the critical path of every element.
+  Eigen::Matrix<double, 6, 1> inv_diag;
+  for (int i = 0; i < 6; ++i) inv_diag[i] = 1.0 / L(i, i);
+  Mat6 X = Mat6::Identity();
+  for (int c = 0; c < 6; ++c) {
+    for (int i = c; i < 6; ++i) {  // L y = e_c (y_i = 0 for i < c)
+      double v = X(i, c);
+      for (int j = c; j < i; ++j) v -= L(i, j) * X(j, c);
+      X(i, c) = v * inv_diag[i];
+    }
+    for (int i = 5; i >= 0; --i) {  // Lᵀ x = y
+      double v = X(i, c);
+      for (int j = i + 1; j < 6; ++j) v -= L(j, i) * X(j, c);
+      X(i, c) = v * inv_diag[i];
+    }
+  }
+  Ainv = X;
+  return true;
+}
+
 // Inverse of a small symmetric positive definite matrix (J Jᵀ or J M⁻¹ Jᵀ):
-// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — and a
-// Cholesky factorisation above. False when the matrix is (nearly) singular.
+// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — a
+// fixed-size Cholesky for m = 6 and a dynamic one otherwise. False when the
+// matrix is (nearly) singular.
 bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
   const int m = static_cast<int>(A.rows());
   const double tr = A.trace();
@@ -51,6 +89,8 @@ bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
       return fixed(Eigen::Matrix2d());
     case 3:
       return fixed(Eigen::Matrix3d());
+    case 6:
+      return spd_inverse_6(A, Ainv);
     default: {
       Eigen::LLT<TaskMatrix> llt(A);
       if (llt.info() != Eigen::Success) return false;
@@ -164,7 +204,10 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   const TaskVector& d = ray.direction;
   const TaskVector Kd = c.Kc * d;
 
-  JointVector q = c.q0, tau = c.tau0, tau_next(n), dq(n);
+  // q, tau, f, s: the last accepted point of the march. q_ws: the
+  // configuration c.ws and P describe (q, except while a direct-torque
+  // crossing is refined from the far end of the bracket).
+  JointVector q = c.q0, q_ws = c.q0, tau = c.tau0, tau_next(n), dq(n);
   TaskVector f = c.f0, e(m);
   JointTaskMatrix P(n, m);
   double s = 0.0;
@@ -189,7 +232,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
   int refinements = 0;
   while (true) {
-    if (need_dJtf || o.adaptive) jacobian_transpose_force_derivative(c.model, f, c.ws);
+    if (need_dJtf || (o.adaptive && forced_h == 0.0)) jacobian_transpose_force_derivative(c.model, f, c.ws);
     double h = o.step_m;
     if (forced_h > 0.0) {
       h = forced_h;
@@ -210,7 +253,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
       if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
     }
-    JointVector q_next = q + dq;
+    JointVector q_next = q_ws + dq;
     const TaskVector f_next = f + h * Kd;
     if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
     // Near a singularity (the ray leaving the reachable workspace) the
@@ -243,10 +286,21 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     // A long adaptive step that crosses a limit is not trusted to linear
     // interpolation: redo it as a short step to the interpolated crossing
     // (secant refinement, quadratic in the step), then interpolate.
-    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4) {
+    // Done refining once the crossing lies within the last step_m of the
+    // step: the interpolation error is then of the order of that span.
+    const bool crossing_at_end = (1.0 - std::clamp(t_best, 0.0, 1.0)) * h <= o.step_m;
+    if (j_best >= 0 && o.adaptive && h > 2.0 * o.step_m && refinements < 4 && !crossing_at_end) {
       ++refinements;
       forced_h = std::max(o.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
-      if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+      if (o.torque_update == SfrTorqueUpdate::kDirect) {
+        // The direct torque depends only on the equilibrium on the ray, not
+        // on the path to it: track back from the step's end (already close)
+        // instead of re-evaluating the kinematics at q.
+        q_ws = q_next;
+      } else {
+        if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        q_ws = q;
+      }
       continue;
     }
     if (j_best >= 0) {
@@ -255,6 +309,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     }
     tau = tau_next;
     q = q_next;
+    q_ws = q_next;
     f = f_next;
     s = s_next;
     record(s, q, tau);
@@ -305,7 +360,9 @@ SfrRegion sfr_region_plane(const RobotModel& model, const JointVector& q0, const
   SfrRegion r;
   r.dim = 2;
   r.axes = axes;
+  r.rays.reserve(static_cast<std::size_t>(std::max(count, 0)));
   std::vector<Eigen::Vector2d> boundary;
+  boundary.reserve(r.rays.capacity());
   for (const Eigen::Vector2d& u : circle_directions(count)) {
     TaskVector d = TaskVector::Zero(model.task_dim());
     d[axes[0]] = u.x();
@@ -325,7 +382,9 @@ SfrRegion sfr_region_3d(const RobotModel& model, const JointVector& q0, const Ta
   SfrRegion r;
   r.dim = 3;
   r.axes = axes;
+  r.rays.reserve(static_cast<std::size_t>(std::max(count, 0)));
   std::vector<double> radii;
+  radii.reserve(r.rays.capacity());
   for (const Eigen::Vector3d& u : fibonacci_sphere(count)) {
     TaskVector d = TaskVector::Zero(model.task_dim());
     for (int k = 0; k < 3; ++k) d[axes[k]] = u[k];
