@@ -65,3 +65,15 @@ target_include_directories(stiffrt_firmware_rt_lib PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(stiffrt_firmware_rt_lib
   PUBLIC Eigen3::Eigen Threads::Threads stiffrt::lcm_types
   PRIVATE yaml-cpp)
+
+# The loop composes core (controller), drivers (buses, codecs) and, for the
+# in-process simulated robot, sim_bus.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers stiffrt::sim_bus
+                      PRIVATE nlohmann_json::nlohmann_json)
+
+# --- The executable. Every apps/*.cpp joins it, so a subcommand file
+# (apps/cmd_<name>.cpp) registers itself just by existing.
+file(GLOB STIFFRT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(stiffrt ${STIFFRT_APP_SOURCES})
+target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib)

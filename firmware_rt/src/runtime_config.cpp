@@ -72,13 +72,27 @@ void read_controller(const ConfigReader& r, const YAML::Node& root, RuntimeConfi
   const YAML::Node node = root[p];
   if (!node.IsDefined()) r.fail(p, "missing required section", "a mapping with at least `stiffness`");
   r.require_map(node, p);
-  r.only_keys(node, p, {"stiffness", "damping_ratio", "nullspace", "torque_loop"});
+  r.only_keys(node, p, {"stiffness", "damping_ratio", "nullspace", "torque_loop", "disturbance_direction",
+                        "gravity_compensation"});
   auto& ctl = c.controller;
   ctl.stiffness = read_stiffness(r, node["stiffness"], "controller.stiffness", c.limits.stiffness);
   ctl.damping_ratio = r.number(node, p, "damping_ratio", 0.7, {0.0, 2.0});
 
   const int m = ctl.task_dim();
-  ctl.nullspace.axis_weights.assign(static_cast<std::size_t>(m), 1.0);
+  ctl.gravity_compensation = r.boolean(node, p, "gravity_compensation", true);
+  if (const YAML::Node d = node["disturbance_direction"]; d.IsDefined()) {
+    const std::string dp = "controller.disturbance_direction";
+    const auto values = r.number_list(d, dp, {-1e6, 1e6}, false);
+    double norm2 = 0.0;
+    for (double v : values) norm2 += v * v;
+    if (static_cast<int>(values.size()) != m || !(norm2 > 0.0)) {
+      r.fail(dp, "got " + ConfigReader::show(d),
+             "a non-zero list of " + std::to_string(m) + " numbers (the task dimension of controller.stiffness)");
+    }
+    ctl.disturbance_direction = values;
+  }
+  // Only the disturbance term by default: V = σ² along the push (eq. 9 with one term).
+  ctl.nullspace.axis_weights.assign(1, 1.0);
   if (const YAML::Node ns = node["nullspace"]; ns.IsDefined()) {
     const std::string np = "controller.nullspace";
     r.require_map(ns, np);
@@ -130,7 +144,8 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   if (!node.IsDefined()) return;
   r.require_map(node, p);
   r.only_keys(node, p, {"stale_feedback_ticks", "missed_deadline_burst", "fault_action", "fault_damping_Nms_rad",
-                        "fault_torque_fraction"});
+                        "fault_torque_fraction", "fault_action_s", "connect_timeout_s", "hold_damping_Nms_rad",
+                        "shutdown_ramp_s"});
   c.safety.stale_feedback_ticks = static_cast<int>(r.integer(node, p, "stale_feedback_ticks", 5, 1, 1000));
   c.safety.missed_deadline_burst = static_cast<int>(r.integer(node, p, "missed_deadline_burst", 10, 1, 100000));
   c.safety.fault.action = r.choice(node, p, "fault_action", "damping_only", {"damping_only", "zero_torque"}) ==
@@ -139,6 +154,10 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
                               : FaultAction::kDampingOnly;
   c.safety.fault.damping_Nms_rad = r.number(node, p, "fault_damping_Nms_rad", 2.0, {0.0, 1000.0});
   c.safety.fault.torque_fraction = r.number(node, p, "fault_torque_fraction", 0.2, {0.0, 1.0, false, true});
+  c.safety.fault_action_s = r.number(node, p, "fault_action_s", 0.5, {0.0, 60.0});
+  c.safety.connect_timeout_s = r.number(node, p, "connect_timeout_s", 2.0, {0.0, 600.0, false, true});
+  c.safety.hold_damping_Nms_rad = r.number(node, p, "hold_damping_Nms_rad", 1.0, {0.0, 1000.0});
+  c.safety.shutdown_ramp_s = r.number(node, p, "shutdown_ramp_s", 0.2, {0.0, 10.0});
 }
 
 void read_rt(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
@@ -162,8 +181,9 @@ void read_loop(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) 
   const YAML::Node node = root[p];
   if (!node.IsDefined()) return;
   r.require_map(node, p);
-  r.only_keys(node, p, {"rate_hz"});
+  r.only_keys(node, p, {"rate_hz", "activate_after_s"});
   c.loop.rate_hz = r.number(node, p, "rate_hz", 1000.0, {1.0, 10000.0});
+  c.loop.activate_after_s = r.number(node, p, "activate_after_s", 0.5, {-1.0, 3600.0});
 }
 
 void read_lcm(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

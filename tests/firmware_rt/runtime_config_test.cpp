@@ -107,7 +107,7 @@ TEST(RuntimeConfig, MinimalConfigTakesDocumentedDefaults) {
   EXPECT_EQ(c.controller.stiffness(0, 1), 0.0);
   EXPECT_EQ(c.controller.damping_ratio, 0.7);
   EXPECT_EQ(c.controller.nullspace.gain, 1.0);
-  EXPECT_EQ(c.controller.nullspace.axis_weights, (std::vector<double>{1.0, 1.0, 1.0}));
+  EXPECT_EQ(c.controller.nullspace.axis_weights, (std::vector<double>{1.0}));  // only the disturbance term
   EXPECT_EQ(c.controller.torque_loop.k_tau, (std::vector<double>{0.0}));
   EXPECT_EQ(c.controller.torque_loop.derivative_filter_hz, 100.0);
   EXPECT_EQ(c.limits.torque_rate_Nm_s, 500.0);

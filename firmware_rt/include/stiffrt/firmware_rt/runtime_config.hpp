@@ -22,7 +22,9 @@ class ConfigError : public std::runtime_error {
 struct NullspaceConfig {
   double gain = 1.0;                 // scale of the nullspace gradient step, eq. (10)
   double damping_Nms_rad = 0.5;      // joint damping inside the nullspace
-  std::vector<double> axis_weights;  // w_i of eq. (9), one per SFE axis (l <= m); default all 1
+  // w_i of eq. (9) (l <= m entries, default {1}): w_1 weighs σ along the
+  // disturbance direction; w_2..w_l add fixed terms along task axes 1..l-1.
+  std::vector<double> axis_weights;
 };
 
 struct TorqueLoopConfig {
@@ -39,6 +41,10 @@ struct ControllerConfig {
   double damping_ratio = 0.7;
   NullspaceConfig nullspace;
   TorqueLoopConfig torque_loop;
+  // Fixed disturbance direction (m entries, any non-zero length); empty: the
+  // controller estimates it from the deviation x - x0.
+  std::vector<double> disturbance_direction;
+  bool gravity_compensation = true;
   int task_dim() const { return static_cast<int>(stiffness.rows()); }
 };
 
@@ -51,10 +57,17 @@ struct SafetyConfig {
   int stale_feedback_ticks = 5;     // a joint may miss this many ticks of feedback, then fault
   int missed_deadline_burst = 10;   // this many consecutive missed deadlines fault
   FaultActionConfig fault;
+  double fault_action_s = 0.5;        // fault torque this long, then the drives leave motor mode
+  double connect_timeout_s = 2.0;     // connect must see every joint fresh within this, else fault
+  double hold_damping_Nms_rad = 1.0;  // hold: tau = g(q) - d * qd
+  double shutdown_ramp_s = 0.2;       // stop: torque ramps to zero over this, then drives disabled
 };
 
 struct LoopConfig {
   double rate_hz = 1000.0;
+  // hold -> active this long after hold is entered; negative: only on a
+  // request_mode(active) command.
+  double activate_after_s = 0.5;
   std::int64_t period_ns() const { return static_cast<std::int64_t>(1e9 / rate_hz + 0.5); }
 };
 

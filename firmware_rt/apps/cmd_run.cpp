@@ -1,0 +1,177 @@
+// `stiffrt [run] --config FILE ...`: start-up, the RT thread, the status line
+// and signals on the main thread, the summary at the end.
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "flags.hpp"
+#include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/robot_link.hpp"
+#include "stiffrt/firmware_rt/rt_setup.hpp"
+#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/firmware_rt/telemetry_services.hpp"
+#include "subcommands.hpp"
+
+namespace stiffrt::firmware_rt::app {
+namespace {
+
+const std::vector<FlagSpec>& run_flags() {
+  static const std::vector<FlagSpec> spec = {
+      {"--config", "FILE", "runtime config (YAML, firmware_rt/CONFIG.md); required"},
+      {"--seconds", "S", "stop after S seconds of loop time (default: until SIGINT/SIGTERM)"},
+      {"--lockstep", "", "virtual time: the simulated robot is advanced by the loop, as fast as the CPU allows"},
+      {"--summary-json", "PATH", "write the run summary as JSON"},
+      {"--record-can", "PATH", "write every frame sent and received in candump log format"},
+      {"--lcm-url", "URL", "LCM URL (overrides lcm.url)"},
+      {"--help", "", "this text"},
+  };
+  return spec;
+}
+
+std::string usage() {
+  return "usage: stiffrt [run] --config FILE [--seconds S] [--lockstep] [--summary-json PATH]\n"
+         "               [--record-can PATH] [--lcm-url URL]\n\n"
+         "Runs the 1 kHz stiffness-control loop on the config's buses, or on the in-process\n"
+         "simulated robot when the config has a `simulation` section. SIGINT/SIGTERM ramp the\n"
+         "torque down, disable the drives, write the summary and exit 0.\n\nflags:\n" +
+         flags_usage(run_flags()) + "\nexit codes: 0 run completed, 2 bad flag, config or start-up failure\n";
+}
+
+// The RT thread's setup (policy from the config) and loop. In lockstep the
+// loop never sleeps, so SCHED_FIFO and pinning are skipped: a busy FIFO
+// thread would starve the machine.
+void rt_thread(Runtime& runtime, RtSetupOptions rt, bool lockstep, std::promise<RtSetupReport> setup,
+               std::atomic<bool>& done) {
+  if (lockstep) {
+    rt.priority = 0;
+    rt.cpu = -1;
+  }
+  try {
+    setup.set_value(apply_rt_setup(rt));
+  } catch (...) {
+    setup.set_exception(std::current_exception());
+    done.store(true);
+    return;
+  }
+  runtime.run();
+  done.store(true, std::memory_order_release);
+}
+
+// Status about twice a second and signals, until the RT thread is done.
+void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& signals) {
+  using clock = std::chrono::steady_clock;
+  auto last_print = clock::now();
+  std::int64_t last_tick = 0;
+  std::optional<StatusSnapshot> latest;
+  bool told = false;
+  while (!done.load(std::memory_order_acquire)) {
+    const timespec wait{0, 50'000'000};
+    siginfo_t info;
+    if (sigtimedwait(&signals, &info, &wait) > 0 && !told) {
+      told = true;
+      std::cout << "stiffrt: " << (info.si_signo == SIGINT ? "SIGINT" : "SIGTERM")
+                << ": stopping (torque ramp-down, drives disabled)" << std::endl;
+      runtime.request_stop();
+    }
+    StatusSnapshot s;
+    while (runtime.status_ring().try_pop(s)) latest = s;
+    const auto now = clock::now();
+    const double dt = std::chrono::duration<double>(now - last_print).count();
+    if (latest && dt >= 0.5) {
+      const double rate = static_cast<double>(latest->tick - last_tick) / dt;
+      std::cout << format_status_line(*latest, rate) << std::endl;
+      last_tick = latest->tick;
+      last_print = now;
+    }
+  }
+}
+
+int run(const std::vector<std::string>& args) {
+  Flags flags;
+  try {
+    flags = parse_flags(args, run_flags());
+    if (flags.has("--help")) {
+      std::cout << usage();
+      return kExitOk;
+    }
+    if (!flags.has("--config")) throw UsageError("missing required flag --config FILE");
+  } catch (const UsageError& e) {
+    std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
+    return kExitUsage;
+  }
+
+  // Block the stop signals in every thread; the main thread takes them with sigtimedwait.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  try {
+    const RuntimeConfig config = load_runtime_config(flags.value("--config"));
+    RuntimeOptions options;
+    options.lockstep = flags.has("--lockstep");
+    if (flags.has("--seconds")) {
+      const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
+      options.max_ticks = static_cast<std::uint64_t>(std::llround(s * config.loop.rate_hz));
+    }
+    std::unique_ptr<CanRecorder> recorder;
+    if (flags.has("--record-can")) {
+      std::vector<std::string> bus_names;
+      for (const auto& b : load_joint_map_config(config).buses) bus_names.push_back(b.name);
+      recorder = std::make_unique<CanRecorder>(flags.value("--record-can"), bus_names);
+      options.recorder = recorder.get();
+    }
+    auto runtime = std::make_unique<Runtime>(config, options);
+    TelemetryServices telemetry(config.lcm, flags.get("--lcm-url").value_or(""), runtime->telemetry_rings(),
+                                runtime->command_ring(), runtime->command_limits());
+    if (!telemetry.warning().empty()) std::cerr << "stiffrt: warning: " << telemetry.warning() << "\n";
+    std::cout << "stiffrt: " << config.source_file << ": " << runtime->model().dof() << " joints, "
+              << config.loop.rate_hz << " Hz, " << (options.lockstep ? "lockstep (virtual time)" : "real time")
+              << (runtime->link().simulated() ? ", in-process simulated robot" : ", hardware buses")
+              << ", LCM " << (telemetry.warning().empty() ? telemetry.url() : std::string("off")) << std::endl;
+    telemetry.start();
+    if (recorder) recorder->start();
+
+    std::atomic<bool> done{false};
+    std::promise<RtSetupReport> setup;
+    std::future<RtSetupReport> setup_result = setup.get_future();
+    std::thread loop(rt_thread, std::ref(*runtime), config.rt, options.lockstep, std::move(setup), std::ref(done));
+    try {
+      const RtSetupReport report = setup_result.get();
+      for (const auto& w : report.warnings) std::cerr << "stiffrt: warning: rt setup: " << w << "\n";
+    } catch (...) {
+      loop.join();
+      throw;
+    }
+    supervise(*runtime, done, signals);
+    loop.join();
+    if (recorder) recorder->stop();
+    telemetry.stop();
+
+    RunSummary summary = runtime->summary();
+    summary.telemetry_published = telemetry.published();
+    summary.telemetry_dropped = telemetry.dropped();
+    std::cout << format_summary_text(summary);
+    if (flags.has("--summary-json")) write_summary_json(summary, flags.value("--summary-json"));
+    return kExitOk;
+  } catch (const UsageError& e) {
+    std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
+    return kExitUsage;
+  } catch (const std::exception& e) {
+    std::cerr << "stiffrt: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+}
+
+const bool kRegistered = register_subcommand({"run", "run the control loop (the default)", run});
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt::app

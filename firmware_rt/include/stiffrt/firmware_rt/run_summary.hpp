@@ -1,0 +1,67 @@
+#pragma once
+// What a run did, for people (the final summary text) and tools
+// (--summary-json). Built once after the loop stopped; may allocate.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "stiffrt/firmware_rt/events.hpp"
+
+namespace stiffrt::firmware_rt {
+
+struct PercentilesUs {
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+
+struct FaultEntry {
+  std::int64_t tick = 0;
+  std::string reason;
+};
+
+// Torque saturation of the paper's kind (a joint clamped at its limit while
+// tracking the stiffness): reported, not a fault.
+struct JointSaturation {
+  int joint = 0;                        // 1-based
+  std::uint64_t ticks = 0;              // ticks the joint was clamped
+  std::int64_t first_tick = -1;         // first clamped tick (-1: never)
+  double predicted_margin_m = 0.0;      // SFR margin the controller predicted the tick before
+  int predicted_joint = 0;              // the joint that margin said saturates first (1-based, 0 = none)
+};
+
+struct RunSummary {
+  std::string config;
+  bool lockstep = false;
+  bool simulated = false;
+  double rate_hz = 0.0;
+  std::uint64_t ticks = 0;
+  std::uint64_t deadline_misses = 0;
+  std::vector<FaultEntry> faults;     // every transition into fault, in order
+  std::uint64_t faults_not_listed = 0;  // beyond the fixed list capacity
+  Mode final_mode = Mode::kBoot;
+  std::string final_reason;           // reason of the last transition
+  PercentilesUs wake_latency_us;      // wake-up latency (0 in lockstep: virtual time)
+  PercentilesUs step_us;              // compute time per tick, measured on CLOCK_MONOTONIC
+  std::uint64_t telemetry_published = 0;
+  std::uint64_t telemetry_dropped = 0;
+  double sigma_initial_m = 0.0;       // σ along the disturbance (eq. 8) at the first active tick
+  double sigma_final_m = 0.0;         // ... at the last active tick before the stop ramp
+  double sfr_margin_initial_m = 0.0;  // predicted SFR margin at the first / last active tick
+  double sfr_margin_final_m = 0.0;
+  double ee_error_max_m = 0.0;        // max |x0 - x| (translation) over active ticks
+  std::vector<double> q_initial_rad;  // at activation (empty if never active)
+  std::vector<double> q_final_rad;    // at the last active tick before the stop ramp
+  std::vector<double> disturbance_direction;  // the last direction used (task coordinates)
+  std::vector<JointSaturation> saturations;   // one per joint
+  std::uint64_t active_ticks = 0;
+  std::uint64_t can_frames_recorded = 0;
+  std::uint64_t can_frames_dropped = 0;
+};
+
+// Multi-line human summary (ends with a newline).
+std::string format_summary_text(const RunSummary& s);
+// The --summary-json object (keys in README "Running the runtime").
+std::string summary_json(const RunSummary& s);
+// Writes summary_json to path; throws std::runtime_error naming the path.
+void write_summary_json(const RunSummary& s, const std::string& path);
+
+}  // namespace stiffrt::firmware_rt

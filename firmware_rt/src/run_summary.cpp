@@ -1,0 +1,105 @@
+#include "stiffrt/firmware_rt/run_summary.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+// JSON has no infinity: an unbounded margin is written as null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json percentiles(const PercentilesUs& p) {
+  return {{"p50", number(p.p50)}, {"p99", number(p.p99)}, {"max", number(p.max)}};
+}
+
+std::string mm(double m) {
+  if (!std::isfinite(m)) return "inf";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2) << m * 1e3 << " mm";
+  return os.str();
+}
+
+}  // namespace
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (const auto& f : s.faults) faults.push_back({{"tick", f.tick}, {"reason", f.reason}});
+  nlohmann::json saturations = nlohmann::json::array();
+  for (const auto& j : s.saturations) {
+    saturations.push_back({{"joint", j.joint},
+                           {"ticks", j.ticks},
+                           {"first_tick", j.first_tick},
+                           {"predicted_sfr_margin_m", number(j.predicted_margin_m)},
+                           {"predicted_joint", j.predicted_joint}});
+  }
+  const nlohmann::json out = {
+      {"config", s.config},
+      {"lockstep", s.lockstep},
+      {"simulated", s.simulated},
+      {"rate_hz", s.rate_hz},
+      {"ticks", s.ticks},
+      {"active_ticks", s.active_ticks},
+      {"deadline_misses", s.deadline_misses},
+      {"faults", faults},
+      {"faults_not_listed", s.faults_not_listed},
+      {"final_mode", to_string(s.final_mode)},
+      {"final_reason", s.final_reason},
+      {"timing", {{"wake_latency_us", percentiles(s.wake_latency_us)}, {"step_us", percentiles(s.step_us)}}},
+      {"telemetry", {{"published", s.telemetry_published}, {"dropped", s.telemetry_dropped}}},
+      {"feasibility",
+       {{"sigma_initial_m", number(s.sigma_initial_m)},
+        {"sigma_final_m", number(s.sigma_final_m)},
+        {"sfr_margin_initial_m", number(s.sfr_margin_initial_m)},
+        {"sfr_margin_final_m", number(s.sfr_margin_final_m)},
+        {"disturbance_direction", s.disturbance_direction}}},
+      {"ee_error_max_m", number(s.ee_error_max_m)},
+      {"q_initial_rad", s.q_initial_rad},
+      {"q_final_rad", s.q_final_rad},
+      {"saturations", saturations},
+      {"can_record", {{"written", s.can_frames_recorded}, {"dropped", s.can_frames_dropped}}},
+  };
+  return out.dump(2) + "\n";
+}
+
+void write_summary_json(const RunSummary& s, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw std::runtime_error("--summary-json " + path + ": cannot open for writing");
+  f << summary_json(s);
+  f.close();
+  if (!f) throw std::runtime_error("--summary-json " + path + ": write failed");
+}
+
+std::string format_summary_text(const RunSummary& s) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1);
+  os << "== stiffrt summary (" << s.config << (s.lockstep ? ", lockstep" : ", real time")
+     << (s.simulated ? ", simulated robot" : "") << ")\n";
+  os << "ticks " << s.ticks << " at " << s.rate_hz << " Hz (" << s.active_ticks << " active), deadline misses "
+     << s.deadline_misses << "\n";
+  os << "final mode " << to_string(s.final_mode) << ": " << s.final_reason << "\n";
+  os << "wake-up latency us: p50 " << s.wake_latency_us.p50 << ", p99 " << s.wake_latency_us.p99 << ", max "
+     << s.wake_latency_us.max << "\n";
+  os << "compute us:         p50 " << s.step_us.p50 << ", p99 " << s.step_us.p99 << ", max " << s.step_us.max << "\n";
+  os << "sigma along the disturbance: " << mm(s.sigma_initial_m) << " -> " << mm(s.sigma_final_m)
+     << "; predicted SFR margin: " << mm(s.sfr_margin_initial_m) << " -> " << mm(s.sfr_margin_final_m) << "\n";
+  os << "largest end-effector displacement from x0: " << mm(s.ee_error_max_m) << "\n";
+  os << "telemetry: " << s.telemetry_published << " published, " << s.telemetry_dropped << " dropped\n";
+  if (s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
+    os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped\n";
+  }
+  for (const auto& j : s.saturations) {
+    if (j.ticks == 0) continue;
+    os << "joint " << j.joint << " saturated " << j.ticks << " ticks (first at tick " << j.first_tick
+       << ", predicted SFR margin " << mm(j.predicted_margin_m) << ", joint " << j.predicted_joint << " first)\n";
+  }
+  os << "faults: " << s.faults.size() + s.faults_not_listed << "\n";
+  for (const auto& f : s.faults) os << "  tick " << f.tick << ": " << f.reason << "\n";
+  return os.str();
+}
+
+}  // namespace stiffrt::firmware_rt
