@@ -22,7 +22,6 @@ loop:
 safety:
   # Light links (|I| ~ 1e-3 kg·m²): joint damping must stay far below I/T
   # (T = 1 ms, plus one tick of bus latency) or it destabilises the arm.
-  hold_damping_Nms_rad: 0.02
   fault_damping_Nms_rad: 0.02
 lcm:
   allow_without_telemetry: true

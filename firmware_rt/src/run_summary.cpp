@@ -48,6 +48,7 @@ std::string summary_json(const RunSummary& s) {
       {"faults", faults},
       {"faults_not_listed", s.faults_not_listed},
       {"final_mode", to_string(s.final_mode)},
+      {"end_mode", to_string(s.end_mode)},
       {"final_reason", s.final_reason},
       {"timing", {{"wake_latency_us", percentiles(s.wake_latency_us)}, {"step_us", percentiles(s.step_us)}}},
       {"telemetry", {{"published", s.telemetry_published}, {"dropped", s.telemetry_dropped}}},
@@ -81,7 +82,8 @@ std::string format_summary_text(const RunSummary& s) {
      << (s.simulated ? ", simulated robot" : "") << ")\n";
   os << "ticks " << s.ticks << " at " << s.rate_hz << " Hz (" << s.active_ticks << " active), deadline misses "
      << s.deadline_misses << "\n";
-  os << "final mode " << to_string(s.final_mode) << ": " << s.final_reason << "\n";
+  os << "mode at the stop " << to_string(s.final_mode) << "; ended in " << to_string(s.end_mode) << ": "
+     << s.final_reason << "\n";
   os << "wake-up latency us: p50 " << s.wake_latency_us.p50 << ", p99 " << s.wake_latency_us.p99 << ", max "
      << s.wake_latency_us.max << "\n";
   os << "compute us:         p50 " << s.step_us.p50 << ", p99 " << s.step_us.p99 << ", max " << s.step_us.max << "\n";

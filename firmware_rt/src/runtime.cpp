@@ -80,7 +80,9 @@ Runtime::Impl::Impl(const RuntimeConfig& cfg, const RuntimeOptions& opt)
       safety(&rings->events),
       watchdog(watchdog_limits(cfg, model)),
       limiter(limits_of(model), cfg.limits.torque_rate_Nm_s, static_cast<double>(cfg.loop.period_ns()) * 1e-9),
-      hold_ws(model) {
+      hold_ws(model),
+      hold_ldlt(model.dof()),
+      hold_minv(core::JointMatrix::Identity(model.dof(), model.dof())) {
   link = std::make_unique<RobotLink>(config, map.config(), period_ns);
   for (int i = 0; i < n; ++i) tau_limit_Nm[static_cast<std::size_t>(i)] = model.joints[static_cast<std::size_t>(i)].limits.torque_max_Nm;
   connect_timeout_ticks = std::max<std::int64_t>(1, seconds_to_ticks(cfg.safety.connect_timeout_s, period_s));
@@ -164,7 +166,8 @@ RunSummary Runtime::summary() const {
     r.faults.push_back({s.faults[i].tick, std::string(s.faults[i].reason.view())});
   }
   r.faults_not_listed = s.faults_not_listed;
-  r.final_mode = s.safety.mode();
+  r.final_mode = s.have_mode_at_stop ? s.mode_at_stop : s.safety.mode();
+  r.end_mode = s.safety.mode();
   r.final_reason = std::string(s.last_reason.view());
   const auto pct = [](const TimingHistogram& h) {
     return PercentilesUs{h.percentile(50.0), h.percentile(99.0), h.max_us()};

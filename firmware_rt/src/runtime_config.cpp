@@ -144,7 +144,7 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   if (!node.IsDefined()) return;
   r.require_map(node, p);
   r.only_keys(node, p, {"stale_feedback_ticks", "missed_deadline_burst", "fault_action", "fault_damping_Nms_rad",
-                        "fault_torque_fraction", "fault_action_s", "connect_timeout_s", "hold_damping_Nms_rad",
+                        "fault_torque_fraction", "fault_action_s", "connect_timeout_s", "hold_damping_per_s",
                         "shutdown_ramp_s"});
   c.safety.stale_feedback_ticks = static_cast<int>(r.integer(node, p, "stale_feedback_ticks", 5, 1, 1000));
   c.safety.missed_deadline_burst = static_cast<int>(r.integer(node, p, "missed_deadline_burst", 10, 1, 100000));
@@ -156,7 +156,7 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   c.safety.fault.torque_fraction = r.number(node, p, "fault_torque_fraction", 0.2, {0.0, 1.0, false, true});
   c.safety.fault_action_s = r.number(node, p, "fault_action_s", 0.5, {0.0, 60.0});
   c.safety.connect_timeout_s = r.number(node, p, "connect_timeout_s", 2.0, {0.0, 600.0, false, true});
-  c.safety.hold_damping_Nms_rad = r.number(node, p, "hold_damping_Nms_rad", 1.0, {0.0, 1000.0});
+  c.safety.hold_damping_per_s = r.number(node, p, "hold_damping_per_s", 20.0, {0.0, 200.0});
   c.safety.shutdown_ramp_s = r.number(node, p, "shutdown_ramp_s", 0.2, {0.0, 10.0});
 }
 

@@ -7,6 +7,8 @@
 #include <memory>
 #include <optional>
 
+#include <Eigen/Cholesky>
+
 #include "stiffrt/core/controller.hpp"
 #include "stiffrt/core/workspace.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
@@ -73,7 +75,9 @@ struct Runtime::Impl {
   SafetyStateMachine safety;
   Watchdog watchdog;
   TorqueLimiter limiter;
-  core::Workspace hold_ws;  // g(q) in hold
+  core::Workspace hold_ws;  // g(q), M(q) in hold
+  Eigen::LDLT<core::JointMatrix> hold_ldlt;
+  core::JointMatrix hold_minv;
 
   // --- per-tick buffers
   std::array<drivers::CanFrame, kRxFramesPerDrain> rx{};
@@ -91,6 +95,8 @@ struct Runtime::Impl {
   std::int64_t mode_entered_tick = 0;
   std::atomic<bool> stop_requested{false};
   StopPhase stop_phase = StopPhase::kNone;
+  Mode mode_at_stop = Mode::kBoot;  // the operating mode when the stop began
+  bool have_mode_at_stop = false;
   std::int64_t stop_phase_tick = 0;
   double stop_scale = 1.0;
   int disable_sent = 0;

@@ -155,6 +155,8 @@ void Runtime::Impl::take_commands() noexcept {
 void Runtime::Impl::handle_stop_request() noexcept {
   if (stop_phase != StopPhase::kNone || !stop_requested.load(std::memory_order_relaxed)) return;
   const Mode mode = safety.mode();
+  mode_at_stop = mode;
+  have_mode_at_stop = true;
   stop_phase_tick = static_cast<std::int64_t>(tick);
   stop_phase = (mode == Mode::kHold || mode == Mode::kActive) && ramp_ticks > 0 ? StopPhase::kRamp : StopPhase::kDisable;
   disable_sent = 0;
@@ -241,13 +243,21 @@ std::size_t Runtime::Impl::connect_frames() noexcept {
 }
 
 void Runtime::Impl::hold_torque() noexcept {
-  // Gravity compensation + joint damping; the arm holds still where it is.
-  core::gravity_torque(model, inputs.q_rad, hold_ws);
-  const double d = config.safety.hold_damping_Nms_rad;
+  // Gravity compensation + joint damping scaled by the inertia each joint
+  // sees with the others free, 1 / (M⁻¹)_ii: light wrist joints, whose
+  // effective inertia is far below M_ii, get little damping (stable at the
+  // loop rate), heavy joints firm damping.
+  core::forward_kinematics(model, inputs.q_rad, hold_ws);
+  core::mass_matrix_and_gravity(model, hold_ws);
+  hold_ldlt.compute(hold_ws.M);
+  hold_minv.setIdentity(n, n);
+  hold_ldlt.solveInPlace(hold_minv);
+  const double rate = config.safety.hold_damping_per_s;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double g = config.controller.gravity_compensation ? hold_ws.g[i] : 0.0;
-    tau_cmd[k] = g - d * qd[k];
+    const double inertia = hold_minv(i, i) > 0.0 ? 1.0 / hold_minv(i, i) : 0.0;
+    tau_cmd[k] = g - rate * inertia * qd[k];
   }
 }
 

@@ -37,7 +37,8 @@ struct RunSummary {
   std::uint64_t deadline_misses = 0;
   std::vector<FaultEntry> faults;     // every transition into fault, in order
   std::uint64_t faults_not_listed = 0;  // beyond the fixed list capacity
-  Mode final_mode = Mode::kBoot;
+  Mode final_mode = Mode::kBoot;      // the operating mode when the stop began (active = a healthy run)
+  Mode end_mode = Mode::kBoot;        // the mode the loop ended in (shutdown after a completed stop)
   std::string final_reason;           // reason of the last transition
   PercentilesUs wake_latency_us;      // wake-up latency (0 in lockstep: virtual time)
   PercentilesUs step_us;              // compute time per tick, measured on CLOCK_MONOTONIC

@@ -59,7 +59,10 @@ struct SafetyConfig {
   FaultActionConfig fault;
   double fault_action_s = 0.5;        // fault torque this long, then the drives leave motor mode
   double connect_timeout_s = 2.0;     // connect must see every joint fresh within this, else fault
-  double hold_damping_Nms_rad = 1.0;  // hold: tau = g(q) - d * qd
+  // hold: tau_i = g_i(q) - rate * qd_i / (M(q)^-1)_ii. Scaling by the inertia
+  // the joint sees keeps the damping below the discrete-time stability limit
+  // (rate * period << 1) on light wrist joints and still firm on heavy ones.
+  double hold_damping_per_s = 20.0;
   double shutdown_ramp_s = 0.2;       // stop: torque ramps to zero over this, then drives disabled
 };
 

@@ -1,0 +1,146 @@
+// The full loop (Runtime::tick) in lockstep against the in-process simulated
+// 4-link arm of config/demo_4link_sim.yaml: it reaches active, never touches
+// the heap once started, activates without a jump, is bit-for-bit
+// reproducible, and a stop ramps the torque down and ends in shutdown.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "alloc_counter.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/firmware_rt/robot_link.hpp"
+#include "stiffrt/firmware_rt/runtime.hpp"
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+const std::string kDemo4Link = std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_sim.yaml";
+
+RuntimeOptions lockstep() {
+  RuntimeOptions o;
+  o.lockstep = true;
+  return o;
+}
+
+// Ticks until the mode is `target` (bounded); returns whether it got there.
+bool run_until(Runtime& rt, Mode target, int max_ticks) {
+  for (int i = 0; i < max_ticks && rt.mode() != target; ++i) {
+    if (!rt.tick()) return false;
+  }
+  return rt.mode() == target;
+}
+
+TEST(RuntimeLoop, ReachesActiveThroughConnectAndHold) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  EXPECT_EQ(rt.mode(), Mode::kConnect);
+  ASSERT_TRUE(run_until(rt, Mode::kHold, 50));
+  // loop.activate_after_s = 0.5 s in hold.
+  const std::uint64_t hold_tick = rt.ticks();
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 1000));
+  EXPECT_NEAR(static_cast<double>(rt.ticks() - hold_tick) * rt.period_s(), 0.5, 2 * rt.period_s());
+}
+
+TEST(RuntimeLoop, FullTickNeverAllocatesAfterStartUp) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  // 3000 ticks: active control, the push of the environment (from t = 1 s),
+  // telemetry samples into the rings, status snapshots.
+  test::AllocationCounter counter;
+  for (int i = 0; i < 3000; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(rt.mode(), Mode::kActive);
+}
+
+TEST(RuntimeLoop, ActivationCapturesTheEquilibriumAtTheMeasuredPose) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  // x0 is the tool position at the joint positions measured in the tick
+  // that entered active (independent forward kinematics).
+  core::JointVector q(rt.model().dof());
+  for (int i = 0; i < q.size(); ++i) q[i] = rt.measured_q_rad()[static_cast<std::size_t>(i)];
+  core::Workspace ws(rt.model());
+  core::forward_kinematics(rt.model(), q, ws);
+  EXPECT_LT((rt.controller().equilibrium().position_m - ws.X_W_tool.translation()).norm(), 1e-12);
+}
+
+TEST(RuntimeLoop, LockstepRunsAreBitForBitReproducible) {
+  const RuntimeConfig config = load_runtime_config(kDemo4Link);
+  std::vector<double> first, second;
+  for (auto* out : {&first, &second}) {
+    Runtime rt(config, lockstep());
+    for (int i = 0; i < 1500; ++i) ASSERT_TRUE(rt.tick());
+    const auto tau = rt.last_command_Nm();
+    out->assign(tau.begin(), tau.end());
+    const auto q = rt.measured_q_rad();
+    out->insert(out->end(), q.begin(), q.end());
+  }
+  EXPECT_EQ(first, second);
+}
+
+TEST(RuntimeLoop, StopRampsTorqueDownDisablesDrivesAndEndsInShutdown) {
+  const RuntimeConfig config = load_runtime_config(kDemo4Link);
+  Runtime rt(config, lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  for (int i = 0; i < 1000; ++i) ASSERT_TRUE(rt.tick());
+  rt.request_stop();
+  const auto ramp_ticks = static_cast<int>(std::lround(config.safety.shutdown_ramp_s / rt.period_s()));
+  double previous_peak = 1e9;
+  int ticks = 0;
+  while (rt.tick()) {
+    ++ticks;
+    ASSERT_LT(ticks, ramp_ticks + 10);
+    const auto tau = rt.last_command_Nm();
+    double peak = 0.0;
+    for (double t : tau) peak = std::max(peak, std::abs(t));
+    if (ticks <= ramp_ticks) {
+      // The ramp scale falls linearly; the arm's own torque need not, so
+      // allow the rate limiter's step on top of the falling bound.
+      EXPECT_LE(peak, previous_peak + 1e-9 + config.limits.torque_rate_Nm_s * rt.period_s());
+      previous_peak = peak;
+    }
+  }
+  EXPECT_EQ(rt.mode(), Mode::kShutdown);
+  const auto tau = rt.last_command_Nm();
+  for (double t : tau) EXPECT_EQ(t, 0.0);
+  const RunSummary s = rt.summary();
+  EXPECT_EQ(s.final_mode, Mode::kActive);
+  EXPECT_EQ(s.end_mode, Mode::kShutdown);
+  EXPECT_TRUE(s.faults.empty());
+}
+
+TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
+  const RuntimeConfig config = load_runtime_config(kDemo4Link);
+  Runtime rt(config, lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  sim_bus::FaultConfig faults;
+  faults.silent.joint = 2;  // 0-based: joint 3
+  faults.silent.window.enabled = true;
+  faults.silent.window.start_tick = rt.link().simulator()->tick();
+  rt.link().simulator()->set_faults(faults);
+  // Feedback is fresh for stale_after_ticks of the joint map, then the
+  // watchdog allows safety.stale_feedback_ticks more (+1 tick of bus latency).
+  const int allowance = static_cast<int>(rt.joint_map().config().stale_after_ticks) +
+                        config.safety.stale_feedback_ticks + 2;
+  int ticks = 0;
+  while (rt.mode() == Mode::kActive && ticks < allowance + 5) {
+    ASSERT_TRUE(rt.tick());
+    ++ticks;
+  }
+  EXPECT_EQ(rt.mode(), Mode::kFault);
+  EXPECT_LE(ticks, allowance);
+  const RunSummary s = rt.summary();
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_NE(s.faults[0].reason.find("joint 3"), std::string::npos) << s.faults[0].reason;
+  EXPECT_NE(s.faults[0].reason.find("stale"), std::string::npos) << s.faults[0].reason;
+  // Latched: the joint answering again does not leave fault.
+  rt.link().simulator()->set_faults(sim_bus::FaultConfig{});
+  for (int i = 0; i < 2000; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kFault);
+}
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt
