@@ -99,6 +99,15 @@ std::string format_summary_text(const RunSummary& s) {
     os << "joint " << j.joint << " saturated " << j.ticks << " ticks (first at tick " << j.first_tick
        << ", predicted SFR margin " << mm(j.predicted_margin_m) << ", joint " << j.predicted_joint << " first)\n";
   }
+  // One line each, comma separated, so scripts (scripts/demo) can hand them to stiffrt-analyze --q-deg.
+  const auto degrees = [](const std::vector<double>& q) {
+    std::ostringstream d;
+    d << std::setprecision(6);
+    for (std::size_t i = 0; i < q.size(); ++i) d << (i ? "," : "") << q[i] * 180.0 / 3.14159265358979323846;
+    return d.str();
+  };
+  if (!s.q_initial_rad.empty()) os << "q at activation (deg): " << degrees(s.q_initial_rad) << "\n";
+  if (!s.q_final_rad.empty()) os << "q at the stop (deg): " << degrees(s.q_final_rad) << "\n";
   os << "faults: " << s.faults.size() + s.faults_not_listed << "\n";
   for (const auto& f : s.faults) os << "  tick " << f.tick << ": " << f.reason << "\n";
   return os.str();
