@@ -32,6 +32,12 @@ bool Runtime::Impl::tick_once() noexcept {
 
   std::size_t frames = 0;
   const Mode mode = safety.mode();
+  // A ramp only makes sense while torque is being controlled: a fault (or a
+  // reset to connect) during the ramp goes straight to disabling the drives.
+  if (stop_phase == StopPhase::kRamp && mode != Mode::kHold && mode != Mode::kActive) {
+    stop_phase = StopPhase::kDisable;
+    disable_sent = 0;
+  }
   if (stop_phase == StopPhase::kDisable) {
     // Drives leave motor mode, then the run ends in shutdown.
     frames = map.disable_frames(tx);

@@ -144,3 +144,28 @@ TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
 
 }  // namespace
 }  // namespace stiffrt::firmware_rt
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+// A fault during the stop ramp must not leave the loop ramping for ever.
+TEST(RuntimeLoop, AFaultDuringTheStopRampStillEndsInShutdown) {
+  const RuntimeConfig config = load_runtime_config(kDemo4Link);
+  Runtime rt(config, lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  rt.request_stop();
+  ASSERT_TRUE(rt.tick());  // the ramp has begun
+  sim_bus::FaultConfig faults;
+  faults.bus_down.enabled = true;
+  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  rt.link().simulator()->set_faults(faults);
+  int ticks = 0;
+  while (rt.tick()) ASSERT_LT(++ticks, 1000);
+  EXPECT_EQ(rt.mode(), Mode::kShutdown);
+  const RunSummary s = rt.summary();
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_NE(s.faults[0].reason.find("stale"), std::string::npos) << s.faults[0].reason;
+}
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt
