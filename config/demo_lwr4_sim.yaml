@@ -1,21 +1,28 @@
-# The README's main demo: the 7-DOF KUKA LWR 4-like arm holding a Cartesian
+# The README's LWR demo: the 7-DOF KUKA LWR 4-like arm holding a Cartesian
 # stiffness at its flange, against the in-process simulated robot (sim_bus) on
 # three loopback buses. From t = 2 s the environment pushes the flange down
-# (a force along -z that ramps to 40 N); the nullspace optimisation (eq. 9-10)
-# turns the redundant joint so the stiffness feasibility ellipsoid stretches
-# along the push: σ and the predicted SFR margin along -z grow while the
-# flange stays on the stiffness law.
+# (a force along -z ramping to 20 N at 5 N/s); the nullspace optimisation
+# (eq. 9-10) turns the redundant elbow so the stiffness feasibility ellipsoid
+# stretches along the push: σ along -z grows (about 112 -> 131 mm in 20 s in
+# lockstep) while the flange stays on the stiffness law (20 N / 1500 N/m).
 #   stiffrt --config config/demo_lwr4_sim.yaml --seconds 20
+#
+# Why the gains are what they are: the model's wrist is very light (link 7:
+# ~3e-4 kg·m² about its axis, and no rotor inertia), so at 1 kHz with one tick
+# of bus latency any damping above ~0.1 N·m·s/rad on it is unstable. Hence the
+# soft rotational stiffness (5 N·m/rad) and damping ratio (0.3), the small
+# nullspace and fault damping, and hold damping scaled by each joint's
+# effective inertia (safety.hold_damping_per_s).
 robot:
   model: robots/kuka_lwr4.yaml
 joint_bus_map: sim/kuka_lwr4_joints.yaml   # its URIs are not opened: the simulation section replaces the buses
 controller:
-  stiffness: [1500, 1500, 1500, 150, 150, 150]   # N/m, N·m/rad
-  damping_ratio: 0.7
+  stiffness: [1500, 1500, 1500, 5, 5, 5]   # N/m, N·m/rad
+  damping_ratio: 0.3
   disturbance_direction: [0, 0, -1, 0, 0, 0]     # the push, task coordinates
   nullspace:
-    gain: 200.0
-    damping_Nms_rad: 2.0
+    gain: 10.0
+    damping_Nms_rad: 0.05
 limits:
   torque_rate_Nm_s: 2000
 loop:
@@ -25,6 +32,8 @@ safety:
   stale_feedback_ticks: 5
   missed_deadline_burst: 50
   fault_action: damping_only
+  fault_damping_Nms_rad: 0.1
+  hold_damping_per_s: 100
 lcm:
   allow_without_telemetry: true
 simulation:
@@ -42,6 +51,6 @@ simulation:
     type: force
     direction: [0.0, 0.0, -1.0]
     profile: ramp
-    amplitude: 40.0     # N
-    rate: 10.0          # N/s
+    amplitude: 20.0     # N
+    rate: 5.0           # N/s
     start_s: 2.0

@@ -27,6 +27,7 @@ inline constexpr std::size_t kRxFramesPerDrain = 256;
 inline constexpr std::size_t kTxFramesMax = 64;
 inline constexpr std::size_t kFaultListCapacity = 64;
 inline constexpr int kDisableRepeats = 3;  // exit-motor-mode frames are sent this many ticks
+inline constexpr double kMarginDisplacement_m = 1e-3;  // see RunSummary::sfr_margin_initial_m
 
 // How a stop request is carried out, tick by tick.
 enum class StopPhase : std::uint8_t { kNone, kRamp, kDisable, kDone };
@@ -84,6 +85,7 @@ struct Runtime::Impl {
   std::array<drivers::CanFrame, kTxFramesMax> tx{};
   std::array<bool, kMaxJoints> fresh{};
   std::array<double, kMaxJoints> q{}, qd{}, tau_meas{}, tau_cmd{}, tau_prev{};
+  std::array<double, kMaxJoints> tau_gravity{};  // g(q) of this tick (hold and active)
   core::ControllerInputs inputs;
   core::TaskMatrix stiffness_override;
   bool have_stiffness_override = false;
@@ -112,6 +114,7 @@ struct Runtime::Impl {
   ReasonText last_reason;
   bool was_active = false;
   std::uint64_t active_ticks = 0;
+  bool have_margin_initial = false;
   double sigma_initial = 0.0, sigma_final = 0.0, margin_initial = 0.0, margin_final = 0.0;
   double ee_error_max = 0.0;
   std::array<double, kMaxJoints> q_initial{}, q_final{};

@@ -41,6 +41,7 @@ bool Runtime::Impl::tick_once() noexcept {
   if (stop_phase == StopPhase::kDisable) {
     // Drives leave motor mode, then the run ends in shutdown.
     frames = map.disable_frames(tx);
+    tau_prev.fill(0.0);  // the drives apply no torque outside motor mode
     if (++disable_sent >= kDisableRepeats) {
       transition(Trigger::kShutdown, "stop requested: torque ramped down, drives told to exit motor mode");
       stop_phase = StopPhase::kDone;
@@ -264,6 +265,7 @@ void Runtime::Impl::hold_torque() noexcept {
     const double g = config.controller.gravity_compensation ? hold_ws.g[i] : 0.0;
     const double inertia = hold_minv(i, i) > 0.0 ? 1.0 / hold_minv(i, i) : 0.0;
     tau_cmd[k] = g - rate * inertia * qd[k];
+    tau_gravity[k] = g;
   }
 }
 
@@ -290,17 +292,34 @@ bool Runtime::Impl::active_torque() noexcept {
   }
   for (int i = 0; i < n; ++i) tau_cmd[static_cast<std::size_t>(i)] = out.tau_command_Nm[i];
 
+  for (int i = 0; i < n; ++i) tau_gravity[static_cast<std::size_t>(i)] = out.tau_gravity_Nm[i];
   const double margin = out.sfr_margin.margin_m;
   const int margin_joint = out.sfr_margin.joint + 1;
+  const int rows = std::min(3, m);
+  const double displacement = out.error.head(rows).norm();
   if (!was_active) {
     was_active = true;
     sigma_initial = out.sigma_m;
+  }
+  // The margin is predicted along the displacement x - x0 = -e, which has no
+  // meaningful direction before the push: the initial margin is the first
+  // one with a displacement of at least kMarginDisplacement_m, and (when the
+  // disturbance direction is known) within ~30° of it.
+  bool along_push = true;
+  if (out.has_disturbance_direction && displacement > 0.0) {
+    const double d_norm = out.disturbance_direction.head(rows).norm();
+    along_push = d_norm > 0.0 && -out.error.head(rows).dot(out.disturbance_direction.head(rows)) >=
+                                     0.866 * displacement * d_norm;
+  }
+  if (!have_margin_initial && displacement >= kMarginDisplacement_m && along_push) {
+    have_margin_initial = true;
     margin_initial = margin;
   }
   ++active_ticks;
   if (stop_phase == StopPhase::kNone) {  // "final" = before the stop ramp unloads the arm
     sigma_final = out.sigma_m;
     margin_final = margin;
+    ee_error_max = std::max(ee_error_max, displacement);
     for (int i = 0; i < n; ++i) q_final[static_cast<std::size_t>(i)] = q[static_cast<std::size_t>(i)];
   }
   margin_before_tick_m = last_margin_m;
@@ -308,8 +327,6 @@ bool Runtime::Impl::active_torque() noexcept {
   last_margin_m = margin;
   last_margin_joint = margin_joint;
   last_sigma_m = out.sigma_m;
-  const int rows = std::min(3, m);
-  ee_error_max = std::max(ee_error_max, out.error.head(rows).norm());
   return true;
 }
 
@@ -318,7 +335,13 @@ std::size_t Runtime::Impl::torque_frames(bool rate_limit) noexcept {
   if (stop_phase == StopPhase::kRamp) {
     const double done = static_cast<double>(static_cast<std::int64_t>(tick) - stop_phase_tick);
     stop_scale = std::max(0.0, 1.0 - done / static_cast<double>(ramp_ticks));
-    for (int i = 0; i < n; ++i) tau_cmd[static_cast<std::size_t>(i)] *= stop_scale;
+    // The control torque ramps to zero; gravity compensation stays until the
+    // drives are disabled (real drives then hold with their brakes), so the
+    // ramp itself never drops the arm.
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      tau_cmd[k] = tau_gravity[k] + stop_scale * (tau_cmd[k] - tau_gravity[k]);
+    }
     if (stop_scale <= 0.0) {
       stop_phase = StopPhase::kDisable;
       disable_sent = 0;

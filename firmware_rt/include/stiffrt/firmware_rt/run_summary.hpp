@@ -46,9 +46,13 @@ struct RunSummary {
   std::uint64_t telemetry_dropped = 0;
   double sigma_initial_m = 0.0;       // σ along the disturbance (eq. 8) at the first active tick
   double sigma_final_m = 0.0;         // ... at the last active tick before the stop ramp
-  double sfr_margin_initial_m = 0.0;  // predicted SFR margin at the first / last active tick
+  // Predicted SFR margin along the displacement: initial = the first active
+  // tick with a displacement of at least 1 mm within ~30° of the disturbance
+  // direction (before the push the displacement has no meaningful
+  // direction), final = the last active tick before the stop ramp.
+  double sfr_margin_initial_m = 0.0;
   double sfr_margin_final_m = 0.0;
-  double ee_error_max_m = 0.0;        // max |x0 - x| (translation) over active ticks
+  double ee_error_max_m = 0.0;        // max |x0 - x| (translation) over active ticks before the stop
   std::vector<double> q_initial_rad;  // at activation (empty if never active)
   std::vector<double> q_final_rad;    // at the last active tick before the stop ramp
   std::vector<double> disturbance_direction;  // the last direction used (task coordinates)
