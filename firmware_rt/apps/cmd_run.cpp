@@ -118,6 +118,9 @@ int run(const std::vector<std::string>& args) {
     const RuntimeConfig config = load_runtime_config(flags.value("--config"));
     RuntimeOptions options;
     options.lockstep = flags.has("--lockstep");
+    if (options.lockstep && config.simulation_yaml.empty()) {
+      throw UsageError("--lockstep needs a config with a `simulation` section (virtual time cannot drive real buses)");
+    }
     if (flags.has("--seconds")) {
       const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
       options.max_ticks = static_cast<std::uint64_t>(std::llround(s * config.loop.rate_hz));

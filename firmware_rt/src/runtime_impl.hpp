@@ -138,7 +138,7 @@ struct Runtime::Impl {
   void on_enter(Mode from, Mode to, std::string_view reason) noexcept;
   std::size_t fault_frames() noexcept;
   std::size_t connect_frames() noexcept;
-  std::size_t torque_frames(bool rate_limit) noexcept;
+  std::size_t torque_frames() noexcept;  // stop ramp, clamp, rate limit, encode
   void hold_torque() noexcept;
   bool active_torque() noexcept;
   void note_saturation(std::uint32_t mask) noexcept;

@@ -73,7 +73,7 @@ bool Runtime::Impl::tick_once() noexcept {
         for (int i = 0; i < n; ++i) {
           if (verdict.stale_mask & bit(i)) tau_cmd[static_cast<std::size_t>(i)] = tau_prev[static_cast<std::size_t>(i)];
         }
-        frames = torque_frames(true);
+        frames = torque_frames();
       }
     }
     // Hold waits activate_after_s, then asks for active (once per hold entered from connect).
@@ -228,7 +228,7 @@ std::size_t Runtime::Impl::connect_frames() noexcept {
   if (all_fresh && map.all_operational()) {
     transition(Trigger::kFeedbackFresh, "fresh feedback from every joint");
     hold_torque();
-    return torque_frames(true);
+    return torque_frames();
   }
   if (static_cast<std::int64_t>(tick) - mode_entered_tick >= connect_timeout_ticks) {
     ReasonText r;
@@ -330,8 +330,7 @@ bool Runtime::Impl::active_torque() noexcept {
   return true;
 }
 
-std::size_t Runtime::Impl::torque_frames(bool rate_limit) noexcept {
-  (void)rate_limit;
+std::size_t Runtime::Impl::torque_frames() noexcept {
   if (stop_phase == StopPhase::kRamp) {
     const double done = static_cast<double>(static_cast<std::int64_t>(tick) - stop_phase_tick);
     stop_scale = std::max(0.0, 1.0 - done / static_cast<double>(ramp_ticks));

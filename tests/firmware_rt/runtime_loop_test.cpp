@@ -55,6 +55,17 @@ TEST(RuntimeLoop, FullTickNeverAllocatesAfterStartUp) {
   EXPECT_EQ(rt.mode(), Mode::kActive);
 }
 
+// The 7-joint arm with a 6-D task on three buses: orientation error, the
+// larger nullspace and SFE paths, three loopback buses.
+TEST(RuntimeLoop, FullTickNeverAllocatesOnTheSevenJointArmEither) {
+  Runtime rt(load_runtime_config(std::string(STIFFRT_CONFIG_DIR) + "/demo_lwr4_sim.yaml"), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  test::AllocationCounter counter;
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(rt.mode(), Mode::kActive);
+}
+
 TEST(RuntimeLoop, ActivationCapturesTheEquilibriumAtTheMeasuredPose) {
   Runtime rt(load_runtime_config(kDemo4Link), lockstep());
   ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));

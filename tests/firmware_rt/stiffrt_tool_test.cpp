@@ -104,6 +104,12 @@ TEST(StiffrtTool, BadConfigExits2WithTheLoadersLine) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
 }
 
+TEST(StiffrtTool, LockstepWithoutASimulatedRobotExits2) {
+  const Result r = run("--config " + kData + "/minimal_config.yaml --lockstep --seconds 1", "lockstep_hw");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--lockstep needs a config with a `simulation` section"), std::string::npos) << r.err;
+}
+
 TEST(StiffrtTool, UnknownSubcommandExits2) {
   const Result r = run("frobnicate", "subcommand");
   EXPECT_EQ(r.exit_code, 2);
