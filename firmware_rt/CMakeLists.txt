@@ -1,6 +1,7 @@
-# firmware_rt: the pieces of the `stiffrt` runtime (rings, timing, RT setup,
-# safety state machine, config, LCM telemetry and commands). The executable's
-# loop joins later; everything here is a library so tests can use it.
+# firmware_rt: the `stiffrt` runtime — its pieces (rings, timing, RT setup,
+# safety state machine, config, LCM telemetry and commands) and the loop that
+# composes them (Runtime) are a library so tests and replay can use them; the
+# executable is apps/.
 find_package(PkgConfig REQUIRED)
 # Debian ships only lcm.pc (which pulls in glib); there is no CMake config.
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)

@@ -180,3 +180,54 @@ TEST(RuntimeLoop, AFaultDuringTheStopRampStillEndsInShutdown) {
 
 }  // namespace
 }  // namespace stiffrt::firmware_rt
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+// Only an explicit reset leaves a latched fault, and it goes through connect
+// and hold (fresh feedback, new equilibrium) before active again.
+TEST(RuntimeLoop, ResetCommandLeavesFaultThroughConnectAndHold) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  sim_bus::FaultConfig faults;
+  faults.bus_down.enabled = true;
+  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  faults.bus_down.duration_ticks = 50;
+  rt.link().simulator()->set_faults(faults);
+  ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
+  // Past safety.fault_action_s (0.5 s): the drives have been told to leave
+  // motor mode, the bus is back, the fault is still latched.
+  for (int i = 0; i < 700; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kFault);
+
+  ValidatedCommand reset;
+  reset.kind = CommandKind::kReset;
+  reset.seq = 7;
+  ASSERT_TRUE(rt.command_ring().try_push(reset));
+  ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kConnect);
+  ASSERT_TRUE(run_until(rt, Mode::kHold, 100));
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 1000));
+  EXPECT_EQ(rt.summary().faults.size(), 1u);
+}
+
+// A mode request that the table forbids (active straight from fault) is
+// rejected and changes nothing.
+TEST(RuntimeLoop, RequestActiveWhileFaultedIsRejected) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  sim_bus::FaultConfig faults;
+  faults.bus_down.enabled = true;
+  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  rt.link().simulator()->set_faults(faults);
+  ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
+  ValidatedCommand request;
+  request.kind = CommandKind::kRequestMode;
+  request.mode = Mode::kActive;
+  ASSERT_TRUE(rt.command_ring().try_push(request));
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kFault);
+}
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt
