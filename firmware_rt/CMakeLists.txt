@@ -1,6 +1,7 @@
-# firmware_rt: the pieces of the `stiffrt` runtime (rings, timing, RT setup,
-# safety state machine, config, LCM telemetry and commands). The executable's
-# loop joins later; everything here is a library so tests can use it.
+# firmware_rt: the `stiffrt` runtime — its pieces (rings, timing, RT setup,
+# safety state machine, config, LCM telemetry and commands) and the loop that
+# composes them (Runtime) are a library so tests and replay can use them; the
+# executable is apps/.
 find_package(PkgConfig REQUIRED)
 # Debian ships only lcm.pc (which pulls in glib); there is no CMake config.
 pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
@@ -65,3 +66,15 @@ target_include_directories(stiffrt_firmware_rt_lib PUBLIC ${CMAKE_CURRENT_SOURCE
 target_link_libraries(stiffrt_firmware_rt_lib
   PUBLIC Eigen3::Eigen Threads::Threads stiffrt::lcm_types
   PRIVATE yaml-cpp)
+
+# The loop composes core (controller), drivers (buses, codecs) and, for the
+# in-process simulated robot, sim_bus.
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers stiffrt::sim_bus
+                      PRIVATE nlohmann_json::nlohmann_json)
+
+# --- The executable. Every apps/*.cpp joins it, so a subcommand file
+# (apps/cmd_<name>.cpp) registers itself just by existing.
+file(GLOB STIFFRT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
+add_executable(stiffrt ${STIFFRT_APP_SOURCES})
+target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib)
