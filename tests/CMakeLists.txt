@@ -2,13 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Shared test helpers: the heap-allocation counter used by every "the 1 kHz
-# path does not allocate" test.
-add_library(stiffrt_test_support STATIC support/alloc_counter.cpp)
+# path does not allocate" test; running other programs; re-running a test in
+# a private network namespace (scripts/netns-run) for LCM multicast.
+add_library(stiffrt_test_support STATIC support/alloc_counter.cpp support/subprocess.cpp support/private_netns.cpp)
 target_include_directories(stiffrt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(stiffrt_test_support PUBLIC GTest::gtest)
 
-add_executable(test_support support/alloc_counter_test.cpp)
+add_executable(test_support support/alloc_counter_test.cpp support/private_netns_test.cpp)
 target_link_libraries(test_support PRIVATE stiffrt_test_support GTest::gtest_main)
+target_compile_definitions(test_support PRIVATE STIFFRT_NETNS_RUN="${PROJECT_SOURCE_DIR}/scripts/netns-run")
 gtest_discover_tests(test_support)
 
 # One folder of tests per area; each joins once it exists.
