@@ -1,0 +1,4 @@
+# expect: controller.stiffness: wrong shape: got []
+robot: {model: ../models/planar_2link.urdf}
+joint_bus_map: {joints: []}
+controller: {stiffness: []}
