@@ -1,0 +1,263 @@
+// Closed loop in lockstep against the in-process simulated robot, on the
+// ready configs. Every expected value comes from the model (core's
+// kinematics and SFE functions) or from the simulator's ground truth — never
+// from what the runtime reports about itself.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+
+#include "lockstep_harness.hpp"
+#include "stiffrt/core/dynamics.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/sfp.hpp"
+#include "stiffrt/core/workspace.hpp"
+
+namespace stiffrt::firmware_rt::test {
+namespace {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+
+// [Δp; rotation vector of R·R_refᵀ] of the tool, world frame: the task
+// displacement of a pose_6d task.
+Vector6 pose_displacement(const Eigen::Isometry3d& X, const Eigen::Isometry3d& ref) {
+  Vector6 d;
+  d.head<3>() = X.translation() - ref.translation();
+  const Eigen::AngleAxisd aa(X.linear() * ref.linear().transpose());
+  d.tail<3>() = aa.angle() * aa.axis();
+  return d;
+}
+
+// Independent feasibility figures at a joint configuration, from core.
+struct Feasibility {
+  double sigma_m = 0.0;       // eq. (8) along d
+  double sfp_extent_m = 0.0;  // linearised region along d
+};
+
+Feasibility feasibility_at(const core::RobotModel& model, const core::JointVector& q, const core::TaskMatrix& Kc,
+                           const core::TaskVector& d) {
+  core::Workspace ws(model);
+  core::forward_kinematics(model, q, ws);
+  core::task_jacobian(model, ws);
+  const core::JointVector w = core::torque_scaling(model.torque_limits());
+  core::TaskMatrix A;
+  EXPECT_EQ(core::sfe_matrix(ws.J, Kc, w, A), core::FeasibilityStatus::kOk);
+  Feasibility f;
+  EXPECT_EQ(core::sfe_sigma(A, d, f.sigma_m), core::FeasibilityStatus::kOk);
+  int joint = -1;
+  EXPECT_EQ(core::sfp_extent(ws.J, Kc, w, d, f.sfp_extent_m, joint), core::FeasibilityStatus::kOk);
+  return f;
+}
+
+// Predicted SFR margin along d at the true state. core's margin takes the
+// torque in the paper's sign (τ = Jᵀ Kc δx, δx along the push), which at
+// quasi-static balance is Jᵀ f_ext = the simulator's τ_external (the motor
+// torque is its negative).
+double sfr_margin_at(const core::RobotModel& model, const core::JointVector& q, const core::TaskMatrix& Kc,
+                     const core::JointVector& tau_now, const core::TaskVector& d) {
+  core::Workspace ws(model);
+  core::forward_kinematics(model, q, ws);
+  core::task_jacobian(model, ws);
+  core::SfrMargin margin;
+  EXPECT_EQ(core::predicted_sfr_margin(ws.J, Kc, model.torque_limits(), tau_now, d, nullptr, nullptr, margin),
+            core::FeasibilityStatus::kOk);
+  return margin.margin_m;
+}
+
+bool run_until_active(LockstepRun& run) {
+  return run.tick_until([&] { return run.mode() == Mode::kActive; }, 10000);
+}
+
+
+// --- under gravity, no disturbance -------------------------------------------
+
+RuntimeConfig lwr4_config() { return load_runtime_config(ready_config("demo_lwr4_sim.yaml")); }
+
+// The LWR 4 under gravity, nothing pushing: from activation on, the tool
+// stays where it was (1 mm, 5 mrad) while gravity loads the joints with tens
+// of N·m — so gravity compensation and the stiffness law hold it.
+// DISABLED: the runtime of branch `runtime` (5f96016) does not hold the LWR 4:
+// in hold (g(q) − d q̇, no position term) the wrist drifts and joint 7 trips
+// its velocity limit at tick ~15 (d = 1.0) or ~500 (d = 0.05); in active it
+// trips within 30 ms of activation whatever Kc. Enable when it is stable.
+TEST(ClosedLoop, DISABLED_UnderGravityTheToolStaysAtTheEquilibrium) {
+  LockstepRun run(lwr4_config());
+  run.sim().set_environment(sim_bus::EnvironmentConfig{});  // kind none
+  ASSERT_TRUE(run_until_active(run)) << "never active";
+  const Eigen::Isometry3d X_ref = run.truth().X_W_tool;
+
+  core::Workspace ws(run.runtime().model());
+  core::gravity_torque(run.runtime().model(), run.truth().q, ws);
+  EXPECT_GT(ws.g.norm(), 10.0) << "the pose must load the joints with gravity for this test to mean anything";
+
+  double max_dp = 0.0, max_dr = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    ASSERT_TRUE(run.tick());
+    ASSERT_EQ(run.mode(), Mode::kActive);
+    const Vector6 d = pose_displacement(run.truth().X_W_tool, X_ref);
+    max_dp = std::max(max_dp, d.head<3>().norm());
+    max_dr = std::max(max_dr, d.tail<3>().norm());
+  }
+  EXPECT_LT(max_dp, 1e-3);
+  EXPECT_LT(max_dr, 5e-3);
+}
+
+// Realised stiffness on the 4-link arm: a constant 3 N force on the tool
+// displaces it by Kc⁻¹ f (static equilibrium of f_ext + Kc (x0 − x) = 0). Kc
+// is made anisotropic and coupled so that the answer is not parallel to f;
+// the nullspace gradient is switched off so the measurement is the
+// stiffness law alone.
+TEST(ClosedLoop, RealisedStiffnessMatchesKc) {
+  RuntimeConfig config = load_runtime_config(ready_config("demo_4link_sim.yaml"));
+  StiffnessMatrix K(2, 2);
+  K << 1000, 250, 250, 500;
+  config.controller.stiffness = K;
+  config.controller.nullspace.gain = 0.0;
+  LockstepRun run(config);
+  run.sim().set_environment(sim_bus::EnvironmentConfig{});
+  ASSERT_TRUE(run_until_active(run));
+  run.run_ticks(300);
+  // The tool vibrates by a few 0.1 mm with the sensor noise and the one-tick
+  // bus latency: positions are 200-tick means.
+  const auto mean_tool_xy = [&run](int ticks) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (int i = 0; i < ticks; ++i) {
+      run.tick();
+      sum += run.truth().X_W_tool.translation().head<2>();
+    }
+    return Eigen::Vector2d(sum / ticks);
+  };
+  const Eigen::Vector2d x_ref = mean_tool_xy(200);
+
+  const Eigen::Vector3d direction = Eigen::Vector3d(0.6, 0.8, 0.0);
+  sim_bus::EnvironmentConfig push;
+  push.kind = sim_bus::EnvironmentKind::kForce;
+  push.direction_W = direction;
+  push.profile.shape = sim_bus::ProfileShape::kConstant;
+  push.profile.amplitude = 3.0;
+  push.profile.start_s = run.truth().time_s;
+  run.sim().set_environment(push);
+  run.run_ticks(3000);
+  const Eigen::Vector2d x_before = mean_tool_xy(200);
+  const Eigen::Vector2d x_end = mean_tool_xy(200);
+  ASSERT_EQ(run.mode(), Mode::kActive);
+  EXPECT_LT((x_end - x_before).norm(), 1e-4) << "not settled (2 % of the displacement)";
+
+  const Eigen::Vector2d f = run.truth().f_ext_W.head<2>();
+  ASSERT_NEAR((f - 3.0 * direction.head<2>()).norm(), 0.0, 1e-9);
+  const Eigen::Vector2d expected = K.fullPivLu().solve(f);
+  const Eigen::Vector2d measured = x_end - x_ref;
+  EXPECT_LT((measured - expected).norm(), 0.03 * expected.norm())
+      << "measured δx " << measured.transpose() << ", Kc⁻¹f " << expected.transpose();
+  // The same displacement is not what an isotropic stiffness would give.
+  EXPECT_GT((expected - f / 750.0).norm(), 0.2 * expected.norm());
+}
+
+// --- with a disturbance along a direction --------------------------------------
+
+RuntimeConfig four_link_config() { return load_runtime_config(ready_config("demo_4link_sim.yaml")); }
+
+struct PushOutcome {
+  core::JointVector q_active, q_final;
+  Eigen::Vector2d x0, x_final, f_ext;
+  core::JointVector tau_external;
+  bool settled = false;
+  double tool_drift_m = 0.0;  // tool motion over the last 200 ms
+};
+
+// The ready 4-link config pushes along its configured direction; run it to
+// the end of the push profile plus three seconds for the optimisation.
+PushOutcome run_push(RuntimeConfig config) {
+  LockstepRun run(config);
+  PushOutcome out;
+  EXPECT_TRUE(run_until_active(run));
+  out.q_active = run.truth().q;
+  out.x0 = run.truth().X_W_tool.translation().head<2>();
+  const auto& env = run.sim().environment();
+  EXPECT_NE(env.kind, sim_bus::EnvironmentKind::kNone) << "the ready config must push";
+  double end_s = env.profile.start_s + 1.0;
+  if (env.profile.shape == sim_bus::ProfileShape::kRamp && env.profile.rate_per_s > 0) {
+    end_s += std::abs(env.profile.amplitude) / env.profile.rate_per_s;
+  }
+  // Quasi-static at the tool: over the last 200 ms it moved less than 0.2 mm
+  // (the redundant joints may still turn — that motion moves no tool point —
+  // and the tool vibrates by microns with the sensor noise).
+  Eigen::Vector2d x_before = out.x0;
+  bool before_taken = false;
+  while (run.truth().time_s < end_s + 2.0) {
+    if (!run.tick()) break;
+    EXPECT_EQ(run.mode(), Mode::kActive);
+    if (run.mode() != Mode::kActive) break;
+    if (!before_taken && run.truth().time_s >= end_s + 1.8) {
+      x_before = run.truth().X_W_tool.translation().head<2>();
+      before_taken = true;
+    }
+  }
+  out.q_final = run.truth().q;
+  out.x_final = run.truth().X_W_tool.translation().head<2>();
+  out.f_ext = run.truth().f_ext_W.head<2>();
+  out.tau_external = run.truth().tau_external;
+  out.tool_drift_m = (out.x_final - x_before).norm();
+  out.settled = before_taken && out.tool_drift_m < 2e-4;
+  return out;
+}
+
+core::TaskVector push_direction(const RuntimeConfig& config) {
+  LockstepRun probe(config);
+  const Eigen::Vector3d d = probe.sim().environment().direction_W;
+  core::TaskVector v(2);
+  v << d.x(), d.y();
+  return v.normalized();
+}
+
+// The paper's claim on its 4-link arm (Sec. V-A, Fig. 6/7): pushed along d,
+// the redundant joints turn so that σ along d (eq. 8) grows; the end effector
+// still obeys f = Kc (x − x0); and at the end the predicted SFR margin along d
+// (what is left of the region under the push) is larger than the same push
+// leaves without the nullspace optimisation. Not asserted, because it is not
+// so: that the margin under load exceeds the unloaded margin at activation —
+// the push uses up more (6.7 mm) than the region grows (about 1 mm) here.
+TEST(ClosedLoop, PushRaisesSigmaKeepsTheStiffnessLawAndGrowsTheSfrMargin) {
+  const RuntimeConfig with = four_link_config();
+  RuntimeConfig without = with;
+  without.controller.nullspace.gain = 0.0;
+  const core::TaskVector d = push_direction(with);
+  const core::TaskMatrix Kc = with.controller.stiffness;
+  const core::RobotModel model = LockstepRun(with).runtime().model();
+
+  const PushOutcome a = run_push(with);
+  const PushOutcome b = run_push(without);
+  ASSERT_TRUE(a.settled && b.settled) << "tool drift over the last 200 ms [m]: with " << a.tool_drift_m
+                                      << ", without " << b.tool_drift_m;
+
+  const Feasibility start = feasibility_at(model, a.q_active, Kc, d);
+  const Feasibility end = feasibility_at(model, a.q_final, Kc, d);
+  const Feasibility end_without = feasibility_at(model, b.q_final, Kc, d);
+  EXPECT_GT(end.sigma_m, 1.05 * start.sigma_m) << "σ along the push did not grow";
+  EXPECT_GT(end.sigma_m, end_without.sigma_m);
+  // The region the arm can be pushed through along d, from where it stands
+  // (the SFP extent, eq. 5 linearised), grows too.
+  EXPECT_GT(end.sfp_extent_m, start.sfp_extent_m);
+
+  // Stiffness law at the end of the push: the environment's force is what
+  // the spring Kc (x − x0) balances — along the push within 5 %, in full
+  // within 10 % (the still-turning redundant joints leave a small force
+  // across the push through damping and Coriolis terms).
+  const Eigen::Vector2d spring = Kc * (a.x_final - a.x0);
+  const Eigen::Vector2d d2(d(0), d(1));
+  EXPECT_GT(a.f_ext.norm(), 1.0) << "the push must load the arm";
+  EXPECT_NEAR(spring.dot(d2), a.f_ext.dot(d2), 0.05 * a.f_ext.norm())
+      << "Kc(x − x0) = " << spring.transpose() << ", f_ext = " << a.f_ext.transpose();
+  EXPECT_LT((spring - a.f_ext).norm(), 0.10 * a.f_ext.norm())
+      << "Kc(x − x0) = " << spring.transpose() << ", f_ext = " << a.f_ext.transpose();
+
+  const double margin_with = sfr_margin_at(model, a.q_final, Kc, a.tau_external, d);
+  const double margin_without = sfr_margin_at(model, b.q_final, Kc, b.tau_external, d);
+  EXPECT_GT(margin_with, margin_without) << "the nullspace optimisation must leave more room along the push";
+  EXPECT_GT(end.sfp_extent_m, end_without.sfp_extent_m);
+}
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt::test

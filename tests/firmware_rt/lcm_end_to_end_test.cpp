@@ -1,0 +1,128 @@
+// LCM end to end, inside a private network namespace (scripts/netns-run):
+// lcm-logger records a short real-time run of the `stiffrt` executable on
+// udpm://; the log, read back with LCM's C eventlog API, holds every
+// telemetry channel with contiguous sequence numbers from the first sample
+// on, and the EVENT channel runs from the first transition to shutdown.
+#include <gtest/gtest.h>
+#include <lcm/eventlog.h>
+#include <signal.h>
+#include <sys/inotify.h>
+#include <poll.h>
+#include <unistd.h>
+
+#include <lcm/lcm-cpp.hpp>
+#include <map>
+#include <stiffrt_lcm/cartesian_state.hpp>
+#include <stiffrt_lcm/event.hpp>
+#include <stiffrt_lcm/joint_state.hpp>
+#include <stiffrt_lcm/timing_stats.hpp>
+#include <string>
+#include <vector>
+
+#include "private_netns.hpp"
+#include "subprocess.hpp"
+
+namespace {
+
+const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
+// The logger gets a 4 MiB socket buffer and, where allowed, SCHED_FIFO 50
+// (below the runtime's RT thread): on a loaded machine (load 5-9 on 2 cores
+// while this was written) a normal-priority lcm-logger loses bursts of 5-50
+// messages inside liblcm 1.3 — its socket shows no kernel drops and the
+// runtime's ring none — which is the recorder's failure, not the runtime's.
+const std::string kLoggerUrl = kUrl + "&recv_buf_size=4194304";
+const std::string kPrefix = "STIFFRT_";  // the ready config's lcm.channel_prefix (the default)
+
+template <class Message>
+std::int64_t decode_seq(const lcm_eventlog_event_t& e) {
+  Message m;
+  EXPECT_GE(m.decode(e.data, 0, e.datalen), 0) << "undecodable " << e.channel;
+  return m.seq;
+}
+
+// Publishes probes until lcm-logger has written one to disk (it flushes every
+// 10 ms here): from then on it is subscribed, so nothing of the run is lost.
+// Waits on inotify events, bounded by a count, not on a clock.
+bool wait_until_logger_records(lcm::LCM& lcm, const std::string& dir) {
+  const int in = inotify_init1(IN_CLOEXEC);
+  if (in < 0) return false;
+  inotify_add_watch(in, dir.c_str(), IN_MODIFY);
+  const char probe[] = "probe";
+  bool seen = false;
+  for (int attempt = 0; attempt < 500 && !seen; ++attempt) {
+    lcm.publish("E2E_PROBE", probe, sizeof(probe));
+    pollfd p{in, POLLIN, 0};
+    seen = poll(&p, 1, 20) == 1;
+  }
+  close(in);
+  return seen;
+}
+
+TEST(LcmEndToEnd, LoggerRecordsEveryChannelWithContiguousSequenceNumbers) {
+  const auto netns = stiffrt::test::run_current_test_in_private_netns(STIFFRT_NETNS_RUN);
+  if (netns.where == stiffrt::test::NetnsOutcome::kSkipped) GTEST_SKIP() << netns.reason;
+  if (netns.where == stiffrt::test::NetnsOutcome::kOutside) {
+    ASSERT_EQ(netns.exit_code, 0) << netns.output;
+    return;
+  }
+  if (access("/usr/bin/lcm-logger", X_OK) != 0) GTEST_SKIP() << "lcm-logger not installed (Debian liblcm-bin)";
+
+  const std::string dir = ::testing::TempDir() + "lcm_e2e_" + std::to_string(getpid());
+  ASSERT_EQ(system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str()), 0);
+  const std::string log_path = dir + "/run.lcmlog";
+
+  std::vector<std::string> logger_argv = {"/usr/bin/lcm-logger", "--quiet", "--force", "--flush-interval=10",
+                                         "--lcm-url=" + kLoggerUrl, log_path};
+  if (access("/usr/bin/chrt", X_OK) == 0 && system("/usr/bin/chrt -f 50 /bin/true") == 0) {
+    logger_argv.insert(logger_argv.begin(), {"/usr/bin/chrt", "-f", "50"});
+  }
+  const auto logger = stiffrt::test::spawn(logger_argv, "lcm_e2e_logger");
+  lcm::LCM probe_lcm(kUrl);
+  ASSERT_TRUE(probe_lcm.good()) << "LCM cannot start inside the namespace";
+  ASSERT_TRUE(wait_until_logger_records(probe_lcm, dir)) << "lcm-logger never recorded a probe";
+
+  const std::string summary = dir + "/summary.json";
+  const auto run = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_sim.yaml",
+                                       "--seconds", "1.5", "--lcm-url", kUrl, "--summary-json", summary},
+                                      "lcm_e2e_stiffrt");
+  kill(logger.pid, SIGINT);  // lcm-logger flushes and closes the log on SIGINT
+  EXPECT_EQ(stiffrt::test::wait_exit(logger), 0) << stiffrt::test::read_file(logger.err_path);
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+
+  lcm_eventlog_t* log = lcm_eventlog_create(log_path.c_str(), "r");
+  ASSERT_NE(log, nullptr) << log_path;
+  std::map<std::string, std::vector<std::int64_t>> seqs;
+  std::vector<stiffrt_lcm::event> events;
+  while (lcm_eventlog_event_t* e = lcm_eventlog_read_next_event(log)) {
+    const std::string channel(e->channel, static_cast<std::size_t>(e->channellen));
+    if (channel == kPrefix + "JOINT_STATE") seqs[channel].push_back(decode_seq<stiffrt_lcm::joint_state>(*e));
+    if (channel == kPrefix + "CARTESIAN_STATE") seqs[channel].push_back(decode_seq<stiffrt_lcm::cartesian_state>(*e));
+    if (channel == kPrefix + "TIMING") seqs[channel].push_back(decode_seq<stiffrt_lcm::timing_stats>(*e));
+    if (channel == kPrefix + "EVENT") {
+      stiffrt_lcm::event ev;
+      EXPECT_GE(ev.decode(e->data, 0, e->datalen), 0);
+      seqs[channel].push_back(ev.seq);
+      events.push_back(ev);
+    }
+    lcm_eventlog_free_event(e);
+  }
+  lcm_eventlog_destroy(log);
+
+  // Where a gap came from, if there is one: the runtime counts what its ring
+  // dropped before publishing; anything else was lost on the way to the logger.
+  const std::string dropped_note = "(the runtime's summary: " + stiffrt::test::read_file(summary) + ")";
+  for (const char* name : {"JOINT_STATE", "CARTESIAN_STATE", "TIMING", "EVENT"}) {
+    const auto& s = seqs[kPrefix + name];
+    ASSERT_FALSE(s.empty()) << "no " << kPrefix << name << " in the log";
+    EXPECT_EQ(s.front(), 0) << name << ": the first sample is missing";
+    for (std::size_t i = 1; i < s.size(); ++i) {
+      ASSERT_EQ(s[i], s[i - 1] + 1) << name << ": gap after seq " << s[i - 1] << " " << dropped_note;
+    }
+  }
+  EXPECT_GT(seqs[kPrefix + "JOINT_STATE"].size(), 1u) << "too few samples for contiguity to mean anything";
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.front().from_mode, stiffrt_lcm::event::MODE_BOOT) << events.front().reason;
+  EXPECT_EQ(events.back().mode, stiffrt_lcm::event::MODE_SHUTDOWN) << events.back().reason;
+}
+
+}  // namespace
