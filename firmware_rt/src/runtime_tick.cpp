@@ -32,9 +32,16 @@ bool Runtime::Impl::tick_once() noexcept {
 
   std::size_t frames = 0;
   const Mode mode = safety.mode();
+  // A ramp only makes sense while torque is being controlled: a fault (or a
+  // reset to connect) during the ramp goes straight to disabling the drives.
+  if (stop_phase == StopPhase::kRamp && mode != Mode::kHold && mode != Mode::kActive) {
+    stop_phase = StopPhase::kDisable;
+    disable_sent = 0;
+  }
   if (stop_phase == StopPhase::kDisable) {
     // Drives leave motor mode, then the run ends in shutdown.
     frames = map.disable_frames(tx);
+    tau_prev.fill(0.0);  // the drives apply no torque outside motor mode
     if (++disable_sent >= kDisableRepeats) {
       transition(Trigger::kShutdown, "stop requested: torque ramped down, drives told to exit motor mode");
       stop_phase = StopPhase::kDone;
@@ -155,6 +162,8 @@ void Runtime::Impl::take_commands() noexcept {
 void Runtime::Impl::handle_stop_request() noexcept {
   if (stop_phase != StopPhase::kNone || !stop_requested.load(std::memory_order_relaxed)) return;
   const Mode mode = safety.mode();
+  mode_at_stop = mode;
+  have_mode_at_stop = true;
   stop_phase_tick = static_cast<std::int64_t>(tick);
   stop_phase = (mode == Mode::kHold || mode == Mode::kActive) && ramp_ticks > 0 ? StopPhase::kRamp : StopPhase::kDisable;
   disable_sent = 0;
@@ -241,13 +250,22 @@ std::size_t Runtime::Impl::connect_frames() noexcept {
 }
 
 void Runtime::Impl::hold_torque() noexcept {
-  // Gravity compensation + joint damping; the arm holds still where it is.
-  core::gravity_torque(model, inputs.q_rad, hold_ws);
-  const double d = config.safety.hold_damping_Nms_rad;
+  // Gravity compensation + joint damping scaled by the inertia each joint
+  // sees with the others free, 1 / (M⁻¹)_ii: light wrist joints, whose
+  // effective inertia is far below M_ii, get little damping (stable at the
+  // loop rate), heavy joints firm damping.
+  core::forward_kinematics(model, inputs.q_rad, hold_ws);
+  core::mass_matrix_and_gravity(model, hold_ws);
+  hold_ldlt.compute(hold_ws.M);
+  hold_minv.setIdentity(n, n);
+  hold_ldlt.solveInPlace(hold_minv);
+  const double rate = config.safety.hold_damping_per_s;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double g = config.controller.gravity_compensation ? hold_ws.g[i] : 0.0;
-    tau_cmd[k] = g - d * qd[k];
+    const double inertia = hold_minv(i, i) > 0.0 ? 1.0 / hold_minv(i, i) : 0.0;
+    tau_cmd[k] = g - rate * inertia * qd[k];
+    tau_gravity[k] = g;
   }
 }
 
@@ -274,17 +292,34 @@ bool Runtime::Impl::active_torque() noexcept {
   }
   for (int i = 0; i < n; ++i) tau_cmd[static_cast<std::size_t>(i)] = out.tau_command_Nm[i];
 
+  for (int i = 0; i < n; ++i) tau_gravity[static_cast<std::size_t>(i)] = out.tau_gravity_Nm[i];
   const double margin = out.sfr_margin.margin_m;
   const int margin_joint = out.sfr_margin.joint + 1;
+  const int rows = std::min(3, m);
+  const double displacement = out.error.head(rows).norm();
   if (!was_active) {
     was_active = true;
     sigma_initial = out.sigma_m;
+  }
+  // The margin is predicted along the displacement x - x0 = -e, which has no
+  // meaningful direction before the push: the initial margin is the first
+  // one with a displacement of at least kMarginDisplacement_m, and (when the
+  // disturbance direction is known) within ~30° of it.
+  bool along_push = true;
+  if (out.has_disturbance_direction && displacement > 0.0) {
+    const double d_norm = out.disturbance_direction.head(rows).norm();
+    along_push = d_norm > 0.0 && -out.error.head(rows).dot(out.disturbance_direction.head(rows)) >=
+                                     0.866 * displacement * d_norm;
+  }
+  if (!have_margin_initial && displacement >= kMarginDisplacement_m && along_push) {
+    have_margin_initial = true;
     margin_initial = margin;
   }
   ++active_ticks;
   if (stop_phase == StopPhase::kNone) {  // "final" = before the stop ramp unloads the arm
     sigma_final = out.sigma_m;
     margin_final = margin;
+    ee_error_max = std::max(ee_error_max, displacement);
     for (int i = 0; i < n; ++i) q_final[static_cast<std::size_t>(i)] = q[static_cast<std::size_t>(i)];
   }
   margin_before_tick_m = last_margin_m;
@@ -292,8 +327,6 @@ bool Runtime::Impl::active_torque() noexcept {
   last_margin_m = margin;
   last_margin_joint = margin_joint;
   last_sigma_m = out.sigma_m;
-  const int rows = std::min(3, m);
-  ee_error_max = std::max(ee_error_max, out.error.head(rows).norm());
   return true;
 }
 
@@ -302,7 +335,13 @@ std::size_t Runtime::Impl::torque_frames(bool rate_limit) noexcept {
   if (stop_phase == StopPhase::kRamp) {
     const double done = static_cast<double>(static_cast<std::int64_t>(tick) - stop_phase_tick);
     stop_scale = std::max(0.0, 1.0 - done / static_cast<double>(ramp_ticks));
-    for (int i = 0; i < n; ++i) tau_cmd[static_cast<std::size_t>(i)] *= stop_scale;
+    // The control torque ramps to zero; gravity compensation stays until the
+    // drives are disabled (real drives then hold with their brakes), so the
+    // ramp itself never drops the arm.
+    for (int i = 0; i < n; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      tau_cmd[k] = tau_gravity[k] + stop_scale * (tau_cmd[k] - tau_gravity[k]);
+    }
     if (stop_scale <= 0.0) {
       stop_phase = StopPhase::kDisable;
       disable_sent = 0;

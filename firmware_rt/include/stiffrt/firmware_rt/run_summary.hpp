@@ -37,7 +37,8 @@ struct RunSummary {
   std::uint64_t deadline_misses = 0;
   std::vector<FaultEntry> faults;     // every transition into fault, in order
   std::uint64_t faults_not_listed = 0;  // beyond the fixed list capacity
-  Mode final_mode = Mode::kBoot;
+  Mode final_mode = Mode::kBoot;      // the operating mode when the stop began (active = a healthy run)
+  Mode end_mode = Mode::kBoot;        // the mode the loop ended in (shutdown after a completed stop)
   std::string final_reason;           // reason of the last transition
   PercentilesUs wake_latency_us;      // wake-up latency (0 in lockstep: virtual time)
   PercentilesUs step_us;              // compute time per tick, measured on CLOCK_MONOTONIC
@@ -45,9 +46,13 @@ struct RunSummary {
   std::uint64_t telemetry_dropped = 0;
   double sigma_initial_m = 0.0;       // σ along the disturbance (eq. 8) at the first active tick
   double sigma_final_m = 0.0;         // ... at the last active tick before the stop ramp
-  double sfr_margin_initial_m = 0.0;  // predicted SFR margin at the first / last active tick
+  // Predicted SFR margin along the displacement: initial = the first active
+  // tick with a displacement of at least 1 mm within ~30° of the disturbance
+  // direction (before the push the displacement has no meaningful
+  // direction), final = the last active tick before the stop ramp.
+  double sfr_margin_initial_m = 0.0;
   double sfr_margin_final_m = 0.0;
-  double ee_error_max_m = 0.0;        // max |x0 - x| (translation) over active ticks
+  double ee_error_max_m = 0.0;        // max |x0 - x| (translation) over active ticks before the stop
   std::vector<double> q_initial_rad;  // at activation (empty if never active)
   std::vector<double> q_final_rad;    // at the last active tick before the stop ramp
   std::vector<double> disturbance_direction;  // the last direction used (task coordinates)
