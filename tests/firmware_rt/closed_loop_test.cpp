@@ -8,6 +8,7 @@
 #include <cmath>
 
 
+#include "bus_log.hpp"
 #include "lockstep_harness.hpp"
 #include "stiffrt/core/dynamics.hpp"
 #include "stiffrt/core/kinematics.hpp"
@@ -76,13 +77,12 @@ bool run_until_active(LockstepRun& run) {
 RuntimeConfig lwr4_config() { return load_runtime_config(ready_config("demo_lwr4_sim.yaml")); }
 
 // The LWR 4 under gravity, nothing pushing: from activation on, the tool
-// stays where it was (1 mm, 5 mrad) while gravity loads the joints with tens
-// of N·m — so gravity compensation and the stiffness law hold it.
-// DISABLED: the runtime of branch `runtime` (5f96016) does not hold the LWR 4:
-// in hold (g(q) − d q̇, no position term) the wrist drifts and joint 7 trips
-// its velocity limit at tick ~15 (d = 1.0) or ~500 (d = 0.05); in active it
-// trips within 30 ms of activation whatever Kc. Enable when it is stable.
-TEST(ClosedLoop, DISABLED_UnderGravityTheToolStaysAtTheEquilibrium) {
+// stays where it was while gravity loads the joints with tens of N·m — so
+// gravity compensation and the stiffness law hold it. Position within 1 mm;
+// orientation within the static error the MIT codec allows: its truncating
+// 12-bit torque field biases each joint by up to one LSB, which the (soft)
+// rotational stiffness turns into 2·LSB_max / Kc_rot,min at most.
+TEST(ClosedLoop, UnderGravityTheToolStaysAtTheEquilibrium) {
   LockstepRun run(lwr4_config());
   run.sim().set_environment(sim_bus::EnvironmentConfig{});  // kind none
   ASSERT_TRUE(run_until_active(run)) << "never active";
@@ -100,8 +100,14 @@ TEST(ClosedLoop, DISABLED_UnderGravityTheToolStaysAtTheEquilibrium) {
     max_dp = std::max(max_dp, d.head<3>().norm());
     max_dr = std::max(max_dr, d.tail<3>().norm());
   }
+  double lsb_max = 0.0;
+  for (const auto& joint : load_joint_map_config(run.runtime().config()).joints) {
+    lsb_max = std::max(lsb_max, torque_lsb_Nm(joint));
+  }
+  const auto& K = run.runtime().config().controller.stiffness;
+  const double k_rot_min = K.diagonal().tail<3>().minCoeff();
   EXPECT_LT(max_dp, 1e-3);
-  EXPECT_LT(max_dr, 5e-3);
+  EXPECT_LT(max_dr, 2.0 * lsb_max / k_rot_min) << "LSB " << lsb_max << " N·m, Kc_rot " << k_rot_min << " N·m/rad";
 }
 
 // Realised stiffness on the 4-link arm: a constant 3 N force on the tool
