@@ -8,5 +8,7 @@ target_link_libraries(test_firmware_rt PRIVATE stiffrt::firmware_rt_lib stiffrt_
 add_dependencies(test_firmware_rt stiffrt)
 target_compile_definitions(test_firmware_rt PRIVATE STIFFRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                            STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
-                           STIFFRT_TOOL="$<TARGET_FILE:stiffrt>")
+                           STIFFRT_TOOL="$<TARGET_FILE:stiffrt>"
+                           STIFFRT_BIN="$<TARGET_FILE:stiffrt>"
+                           STIFFRT_NETNS_RUN="${PROJECT_SOURCE_DIR}/scripts/netns-run")
 gtest_discover_tests(test_firmware_rt DISCOVERY_TIMEOUT 60)
