@@ -6,13 +6,16 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "stiffrt/drivers/bus_split.hpp"
+
 namespace stiffrt::drivers {
 
 JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(std::move(config)) {
   validate(config_);
   budget_ = check_bus_budget(config_);
   if (policy == BudgetPolicy::kRefuse && budget_.refused()) {
-    throw std::runtime_error(config_.source + ": bus budget exceeded:\n" + budget_.summary());
+    throw std::runtime_error(config_.source + ": bus budget exceeded:\n" + budget_.summary() +
+                             suggest_bus_split(config_).message);
   }
   if (config_.joints.size() >= kNoJoint) throw std::runtime_error(config_.source + ": too many joints");
   by_bus_and_id_.assign(config_.buses.size() * 256u, kNoJoint);
