@@ -12,3 +12,28 @@ gtest_discover_tests(test_canutils_interop DISCOVERY_TIMEOUT 60)
 add_test(NAME systemd_unit_verifies
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_systemd_unit.sh ${PROJECT_SOURCE_DIR}/scripts/systemd/stiffrt.service)
 set_tests_properties(systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77)
+
+# --- Needs the runtime (stiffrt) and its library.
+if(TARGET stiffrt)
+  add_executable(test_replay replay_check_test.cpp)
+  target_link_libraries(test_replay PRIVATE stiffrt::firmware_rt_lib GTest::gtest_main)
+  gtest_discover_tests(test_replay DISCOVERY_TIMEOUT 60)
+
+  find_package(nlohmann_json 3 REQUIRED)
+  add_executable(test_two_process two_process_test.cpp)
+  target_link_libraries(test_two_process PRIVATE stiffrt::firmware_rt_lib nlohmann_json::nlohmann_json GTest::gtest_main)
+  add_dependencies(test_two_process stiffrt stiffrt-sim)
+  target_compile_definitions(test_two_process PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
+                             STIFFRT_TOOL="$<TARGET_FILE:stiffrt>" STIFFRT_SIM_TOOL="$<TARGET_FILE:stiffrt-sim>")
+  # Real time on a shared machine: one at a time, and not beside other heavy tests.
+  gtest_discover_tests(test_two_process DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE TIMEOUT 120)
+
+  # Golden sessions: each tests/data/golden/NAME.candump replays bit-exact
+  # against NAME.yaml with the current build (scripts/regenerate-golden-logs).
+  file(GLOB GOLDEN_LOGS CONFIGURE_DEPENDS ${STIFFRT_SHARED_TEST_DATA}/golden/*.candump)
+  foreach(log ${GOLDEN_LOGS})
+    get_filename_component(name ${log} NAME_WE)
+    add_test(NAME golden_replay_${name}
+             COMMAND stiffrt replay --config ${STIFFRT_SHARED_TEST_DATA}/golden/${name}.yaml --log ${log} --compare)
+  endforeach()
+endif()

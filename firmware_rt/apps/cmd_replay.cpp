@@ -1,0 +1,196 @@
+// `stiffrt replay --config FILE --log LOG [--compare] [--out NEW]`: a recorded
+// CAN session fed back through the loop in lockstep (replay.hpp), its
+// commands compared with the recorded ones, and the safety properties
+// checked on both streams.
+//
+// Exit codes: 0 all checks passed; 1 the commands diverge beyond the
+// tolerance (with --compare) or a safety property fails; 2 bad input (flag,
+// config, unreadable or malformed log — file:line — or a log that cannot be
+// replayed).
+#include <charconv>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "flags.hpp"
+#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/firmware_rt/replay.hpp"
+#include "stiffrt/firmware_rt/runtime.hpp"
+#include "subcommands.hpp"
+
+namespace stiffrt::firmware_rt::app {
+namespace {
+
+constexpr int kExitCheckFailed = 1;
+
+const std::vector<FlagSpec>& replay_flags() {
+  static const std::vector<FlagSpec> spec = {
+      {"--config", "FILE", "the runtime config the log was recorded with (its `simulation` section is ignored); required"},
+      {"--log", "LOG", "candump log (--record-can, or candump -l [-x]); required"},
+      {"--compare", "", "compare the produced host→drive frames with the recorded ones"},
+      {"--torque-tolerance-Nm", "X", "with --compare: accept torque differences up to X N·m (default 0: bit-exact)"},
+      {"--out", "NEW", "write the replayed session (fed frames R, produced frames T) as a candump log"},
+      {"--stop-tick", "N", "ask the loop to stop before tick N (default: inferred from the recorded shutdown)"},
+      {"--no-stop", "", "never ask the loop to stop"},
+      {"--help", "", "this text"},
+  };
+  return spec;
+}
+
+std::string usage() {
+  return "usage: stiffrt replay --config FILE --log LOG [--compare] [--torque-tolerance-Nm X] [--out NEW]\n"
+         "                      [--stop-tick N | --no-stop]\n\n"
+         "Feeds the drive→host frames of LOG into the loop tick by tick (virtual time, the\n"
+         "recorded timing), records what the loop sends, and checks on the recorded and the\n"
+         "replayed stream: torques within the joint limits, torque steps within\n"
+         "limits.torque_rate_Nm_s, and the fault reaction to every feedback gap longer than\n"
+         "safety.stale_feedback_ticks.\n\nflags:\n" +
+         flags_usage(replay_flags()) +
+         "\nexit codes: 0 checks passed, 1 divergence beyond the tolerance or a safety violation,\n"
+         "2 bad flag, config or log\n";
+}
+
+std::int64_t parse_tick(const std::string& text) {
+  std::int64_t v = -1;
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size() || v < 0) {
+    throw UsageError("--stop-tick: '" + text + "' is not a tick number (an integer >= 0)");
+  }
+  return v;
+}
+
+double parse_tolerance(const std::string& text) {
+  double v = -1.0;
+  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || p != text.data() + text.size() || !(v >= 0.0) || v > 1e6) {
+    throw UsageError("--torque-tolerance-Nm: '" + text + "' is not a torque in [0, 1e6] N·m");
+  }
+  return v;
+}
+
+std::string joint_name(const drivers::JointMapConfig& m, std::optional<std::size_t> j) {
+  if (!j) return "-";
+  return std::to_string(*j + 1) + " (" + m.joints.at(*j).name + ")";
+}
+
+std::size_t print_safety(const char* stream, const SafetyResult& s, const drivers::JointMapConfig& m) {
+  std::size_t reacting = 0;
+  for (const auto& g : s.gaps) reacting += g.needs_reaction;
+  std::printf("safety (%s): %zu torque commands, %zu feedback gaps (%zu longer than the stale limit): %s\n", stream,
+              s.torque_commands, s.gaps.size(), reacting, s.violations.empty() ? "ok" : "VIOLATED");
+  for (const auto& v : s.violations) {
+    std::printf("  tick %lld, joint %s: %s\n", static_cast<long long>(v.tick), joint_name(m, v.joint).c_str(), v.what.c_str());
+  }
+  return s.violations.size();
+}
+
+int replay(const std::vector<std::string>& args) {
+  Flags flags;
+  ReplayOptions options;
+  double tolerance = 0.0;
+  try {
+    flags = parse_flags(args, replay_flags());
+    if (flags.has("--help")) {
+      std::cout << usage();
+      return kExitOk;
+    }
+    if (!flags.has("--config")) throw UsageError("missing required flag --config FILE");
+    if (!flags.has("--log")) throw UsageError("missing required flag --log LOG");
+    if (flags.has("--stop-tick") && flags.has("--no-stop")) throw UsageError("--stop-tick and --no-stop exclude each other");
+    if (flags.has("--torque-tolerance-Nm") && !flags.has("--compare")) {
+      throw UsageError("--torque-tolerance-Nm needs --compare");
+    }
+    if (flags.has("--stop-tick")) options.stop_tick = parse_tick(flags.value("--stop-tick"));
+    options.never_stop = flags.has("--no-stop");
+    if (flags.has("--torque-tolerance-Nm")) tolerance = parse_tolerance(flags.value("--torque-tolerance-Nm"));
+  } catch (const UsageError& e) {
+    std::cerr << "stiffrt replay: error: " << e.what() << " (try stiffrt replay --help)\n";
+    return kExitUsage;
+  }
+
+  const std::string log_path = flags.value("--log");
+  RuntimeConfig config;
+  TickedLog log;
+  ReplayRun run;
+  std::optional<drivers::JointBusMap> map;
+  try {
+    config = load_runtime_config(flags.value("--config"));
+    if (!std::filesystem::is_regular_file(log_path)) throw ReplayError(log_path + ": no such log file");
+    const auto records = drivers::read_candump_file(log_path);  // "LOG:LINE: reason" on a malformed line
+    map.emplace(load_joint_map_config(config), drivers::BudgetPolicy::kWarnOnly);
+    log = split_into_ticks(records, *map, config.loop.period_ns(), log_path);
+    run = replay_through_runtime(config, log, options);
+  } catch (const std::exception& e) {
+    std::cerr << "stiffrt replay: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  const auto& m = map->config();
+
+  std::printf("stiffrt replay: %s: %zu ticks at %g Hz, %zu frames on the map's buses (%zu fed to the loop",
+              log_path.c_str(), log.ticks.size(), config.loop.rate_hz, log.frames, run.frames_fed);
+  if (run.error_frames_not_fed > 0) std::printf(", %zu error frames not fed", run.error_frames_not_fed);
+  std::printf("), %zu on other interfaces\n", log.frames_other_interfaces);
+  if (run.stop_tick >= 0) {
+    std::printf("stop: asked before tick %lld (%s)\n", static_cast<long long>(run.stop_tick),
+                options.stop_tick ? "--stop-tick" : "inferred from the recorded shutdown");
+  } else {
+    std::printf("stop: not asked\n");
+  }
+  std::printf("replayed loop: final mode %s, %zu faults\n", to_string(run.summary.final_mode), run.summary.faults.size());
+  for (const auto& f : run.summary.faults) std::printf("  fault at tick %lld: %s\n", static_cast<long long>(f.tick), f.reason.c_str());
+
+  bool failed = false;
+  if (flags.has("--compare")) {
+    const CompareResult c = compare_host_frames(recorded_host_frames(log), run.produced, *map, tolerance);
+    if (c.bit_exact) {
+      std::printf("compare: bit-exact over %zu ticks\n", c.ticks_compared);
+    } else {
+      const auto& d = *c.first;
+      std::printf("compare: first divergence at tick %lld (t = %.6f s), joint %s, %s: recorded %s, produced %s\n",
+                  static_cast<long long>(d.tick), static_cast<double>(d.tick * log.period_ns) * 1e-9,
+                  joint_name(m, d.joint).c_str(), d.field.c_str(), d.recorded.c_str(), d.produced.c_str());
+      std::printf("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
+      failed = failed || !c.within_tolerance;
+    }
+    std::printf("torque difference per joint (produced - recorded):\n");
+    for (std::size_t j = 0; j < c.per_joint.size(); ++j) {
+      const auto& p = c.per_joint[j];
+      std::printf("  joint %s: max %.6g N·m", joint_name(m, j).c_str(), p.max_abs_Nm);
+      if (p.max_tick >= 0) std::printf(" at tick %lld", static_cast<long long>(p.max_tick));
+      std::printf(", rms %.6g N·m, %zu of %zu ticks differ\n", p.rms_Nm, p.differing_ticks, p.compared_ticks);
+    }
+  }
+
+  const SafetyLimits lim = safety_limits_of(config, run.torque_limits_Nm);
+  const auto feedback = feedback_per_tick(log, *map);
+  const SafetyResult recorded = check_safety(recorded_host_frames(log), feedback, *map, lim);
+  SafetyResult replayed = check_safety(run.produced, feedback, *map, lim);
+  for (auto& v : check_fault_reaction(replayed.gaps, run.mode_after_tick)) replayed.violations.push_back(std::move(v));
+  failed = print_safety("recorded", recorded, m) > 0 || failed;
+  failed = print_safety("replayed", replayed, m) > 0 || failed;
+  for (const auto& g : replayed.gaps) {
+    if (!g.needs_reaction) continue;
+    std::printf("  gap: joint %s silent from tick %lld for %lld ticks%s; fault required by tick %lld\n",
+                joint_name(m, g.joint).c_str(), static_cast<long long>(g.first_tick),
+                static_cast<long long>(g.length_ticks), g.open_at_end ? " (to the end of the log)" : "",
+                static_cast<long long>(g.reaction_tick));
+  }
+
+  if (flags.has("--out")) {
+    try {
+      drivers::write_candump_file(flags.value("--out"), replay_output_records(log, run, m));
+    } catch (const std::exception& e) {
+      std::cerr << "stiffrt replay: error: --out " << flags.value("--out") << ": " << e.what() << "\n";
+      return kExitUsage;
+    }
+  }
+  std::printf("result: %s\n", failed ? "FAIL" : "PASS");
+  return failed ? kExitCheckFailed : kExitOk;
+}
+
+const bool kRegistered = register_subcommand(
+    {"replay", "feed a recorded CAN log through the loop; --compare checks the commands", replay});
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt::app

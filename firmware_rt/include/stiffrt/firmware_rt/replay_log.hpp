@@ -1,0 +1,78 @@
+#pragma once
+// A recorded CAN session cut into control ticks, for `stiffrt replay`.
+//
+// Directions: a line's T/R mark (candump -x, --record-can) wins; an unmarked
+// line (plain `candump -l`) is drive→host when a protocol of its bus claims
+// it as feedback, else host→drive. Error frames go to the host.
+//
+// Ticks: tick 0 starts at the first host→drive frame (t0); a host→drive
+// frame belongs to tick round((t − t0) / period). A tick starts at its
+// earliest host→drive frame (t0 + k·period when it has none); a drive→host
+// frame is delivered at the first tick that starts at or after it — what a
+// loop that drains the bus at the start of each tick saw. For a log written
+// by --record-can every frame carries its tick's time, so this is exact.
+//
+// Interfaces: a line's interface is a bus of the joint map when it equals
+// the bus name or the device of its URI (socketcan:can0 → can0).
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/drivers/joint_bus_map.hpp"
+
+namespace stiffrt::firmware_rt {
+
+class ReplayError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ReplayTickFrames {
+  std::vector<drivers::CanFrame> to_host;    // delivered before this tick (frame.bus set)
+  std::vector<drivers::CanFrame> from_host;  // what the host sent in this tick
+};
+
+struct TickedLog {
+  std::string source;
+  std::int64_t t0_ns = 0;
+  std::int64_t period_ns = 0;
+  std::vector<ReplayTickFrames> ticks;
+  std::size_t frames = 0;                    // frames on the joint map's buses
+  std::size_t frames_other_interfaces = 0;   // on interfaces not in the joint map (ignored)
+  std::size_t error_frames = 0;
+};
+
+// Throws ReplayError naming the log when no frame is on a bus of the map or
+// no host→drive frame gives the ticks.
+TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const drivers::JointBusMap& map,
+                           std::int64_t period_ns, const std::string& source);
+
+// The bus index of a log interface, if the joint map has it.
+std::optional<std::size_t> bus_of_interface(const drivers::JointMapConfig& config, const std::string& interface);
+
+// A host→drive frame read back as a person would: which joint, what kind,
+// and its fields joint-side in SI units (the map's direction, gear, offset).
+struct HostFrameField {
+  std::string name;   // "torque_Nm", "position_rad", "velocity_rad_s", "kp_Nm_per_rad", "kd_Nm_s_per_rad", "controlword"
+  double value = 0.0;
+};
+
+struct HostFrameView {
+  std::optional<std::size_t> joint;   // 0-based
+  std::string kind;                   // "torque", "enter_motor_mode", "exit_motor_mode", "set_zero",
+                                      // "rpdo1", "sync", "nmt", "unknown"
+  std::vector<HostFrameField> fields;
+  std::optional<double> torque_Nm;    // joint-side commanded torque, when the frame carries one
+  double torque_resolution_Nm = 0.0;  // one code step of that torque, joint side
+};
+
+HostFrameView describe_host_frame(const drivers::CanFrame& frame, const drivers::JointBusMap& map);
+
+// True when a drive→host frame is feedback of a joint of the map; sets joint.
+bool feedback_joint(const drivers::CanFrame& frame, const drivers::JointBusMap& map, std::size_t& joint);
+
+}  // namespace stiffrt::firmware_rt

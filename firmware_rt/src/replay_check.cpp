@@ -1,0 +1,227 @@
+#include "stiffrt/firmware_rt/replay_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <tuple>
+
+#include "stiffrt/drivers/candump_log.hpp"
+
+namespace stiffrt::firmware_rt {
+
+using drivers::CanFrame;
+using drivers::JointBusMap;
+
+namespace {
+
+std::string frame_text(const CanFrame& f, const JointBusMap& map) {
+  const auto& buses = map.config().buses;
+  const std::string iface = f.bus < buses.size() ? buses[f.bus].name : "bus" + std::to_string(f.bus);
+  std::string line = drivers::format_candump_line(f, iface);
+  const auto close = line.find(") ");
+  return close == std::string::npos ? line : line.substr(close + 2);  // without the time stamp
+}
+
+std::string number(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", x);
+  return buf;
+}
+
+// Canonical order inside a tick: bus, id, then the bytes.
+bool frame_less(const CanFrame& a, const CanFrame& b) {
+  return std::tie(a.bus, a.extended, a.id, a.len, a.data) < std::tie(b.bus, b.extended, b.id, b.len, b.data);
+}
+
+std::vector<CanFrame> sorted(std::vector<CanFrame> frames) {
+  std::stable_sort(frames.begin(), frames.end(), frame_less);
+  return frames;
+}
+
+// The commanded torque per joint in one tick (nullopt: no torque command).
+std::vector<std::optional<double>> torques_of(const std::vector<CanFrame>& frames, const JointBusMap& map,
+                                              std::vector<double>* resolution = nullptr) {
+  std::vector<std::optional<double>> tau(map.joint_count());
+  for (const CanFrame& f : frames) {
+    const HostFrameView v = describe_host_frame(f, map);
+    if (!v.joint || !v.torque_Nm) continue;
+    tau[*v.joint] = v.torque_Nm;
+    if (resolution != nullptr) (*resolution)[*v.joint] = v.torque_resolution_Nm;
+  }
+  return tau;
+}
+
+}  // namespace
+
+HostFramesPerTick recorded_host_frames(const TickedLog& log) {
+  HostFramesPerTick out;
+  out.reserve(log.ticks.size());
+  for (const auto& t : log.ticks) out.push_back(t.from_host);
+  return out;
+}
+
+CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostFramesPerTick& produced,
+                                  const JointBusMap& map, double tolerance_Nm) {
+  CompareResult r;
+  const std::size_t n = map.joint_count();
+  r.per_joint.resize(n);
+  std::vector<double> sum_sq(n, 0.0);
+  const std::size_t ticks = std::max(recorded.size(), produced.size());
+  r.ticks_compared = ticks;
+  static const std::vector<CanFrame> kNone;
+  const auto note = [&](Divergence d, bool torque_only_within_tolerance) {
+    r.bit_exact = false;
+    if (!torque_only_within_tolerance) r.within_tolerance = false;
+    if (!r.first) r.first = std::move(d);
+  };
+  for (std::size_t k = 0; k < ticks; ++k) {
+    const auto tick = static_cast<std::int64_t>(k);
+    const auto rec = sorted(k < recorded.size() ? recorded[k] : kNone);
+    const auto pro = sorted(k < produced.size() ? produced[k] : kNone);
+    // Torque differences per joint (whatever else differs).
+    const auto tr = torques_of(rec, map), tp = torques_of(pro, map);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!tr[j] || !tp[j]) continue;
+      auto& d = r.per_joint[j];
+      ++d.compared_ticks;
+      const double diff = std::abs(*tr[j] - *tp[j]);
+      if (diff > 0.0) ++d.differing_ticks;
+      sum_sq[j] += diff * diff;
+      if (diff > d.max_abs_Nm) {
+        d.max_abs_Nm = diff;
+        d.max_tick = tick;
+      }
+    }
+    if (rec.size() != pro.size()) {
+      note({tick, std::nullopt, "frame count", std::to_string(rec.size()) + " frames", std::to_string(pro.size()) + " frames"},
+           false);
+      continue;
+    }
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      if (drivers::same_on_wire(rec[i], pro[i]) && rec[i].bus == pro[i].bus) continue;
+      const HostFrameView a = describe_host_frame(rec[i], map), b = describe_host_frame(pro[i], map);
+      if (a.joint != b.joint || a.kind != b.kind || a.fields.size() != b.fields.size() || a.kind == "unknown") {
+        note({tick, a.joint ? a.joint : b.joint, "frame", frame_text(rec[i], map), frame_text(pro[i], map)}, false);
+        continue;
+      }
+      for (std::size_t f = 0; f < a.fields.size(); ++f) {
+        if (a.fields[f].value == b.fields[f].value) continue;
+        const bool tolerated = a.fields[f].name == "torque_Nm" &&
+                               std::abs(a.fields[f].value - b.fields[f].value) <= tolerance_Nm;
+        note({tick, a.joint, a.fields[f].name, number(a.fields[f].value), number(b.fields[f].value)}, tolerated);
+      }
+    }
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    auto& d = r.per_joint[j];
+    if (d.compared_ticks > 0) d.rms_Nm = std::sqrt(sum_sq[j] / static_cast<double>(d.compared_ticks));
+  }
+  return r;
+}
+
+std::vector<std::vector<bool>> feedback_per_tick(const TickedLog& log, const JointBusMap& map) {
+  std::vector<std::vector<bool>> got(log.ticks.size(), std::vector<bool>(map.joint_count(), false));
+  for (std::size_t k = 0; k < log.ticks.size(); ++k) {
+    for (const CanFrame& f : log.ticks[k].to_host) {
+      std::size_t j = 0;
+      if (feedback_joint(f, map, j)) got[k][j] = true;
+    }
+  }
+  return got;
+}
+
+SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::vector<bool>>& feedback,
+                          const JointBusMap& map, const SafetyLimits& lim) {
+  SafetyResult r;
+  const std::size_t n = map.joint_count();
+  const std::size_t ticks = host.size();
+  std::vector<std::vector<std::optional<double>>> tau(ticks);
+  std::vector<double> lsb(n, 0.0);
+  for (std::size_t k = 0; k < ticks; ++k) tau[k] = torques_of(host[k], map, &lsb);
+  const double step_max = lim.torque_rate_Nm_s * lim.period_s;
+  const auto bound = [&](std::size_t j) {
+    return lim.fault_zero_torque ? 0.0 : lim.fault_torque_fraction * lim.torque_limit_Nm.at(j);
+  };
+
+  // 1. Limits and 2. rate, on every torque command.
+  for (std::size_t k = 0; k < ticks; ++k) {
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!tau[k][j]) continue;
+      ++r.torque_commands;
+      const double t = *tau[k][j];
+      if (std::abs(t) > lim.torque_limit_Nm.at(j) + lsb[j]) {
+        r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                "torque " + number(t) + " N·m above the limit " + number(lim.torque_limit_Nm[j]) + " N·m"});
+      }
+      // A drive not commanded in the tick before was at zero torque.
+      const double previous = k > 0 && tau[k - 1][j] ? *tau[k - 1][j] : 0.0;
+      if (std::abs(t - previous) > step_max + 2.0 * lsb[j]) {
+        r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                "torque step " + number(t - previous) + " N·m in one tick above " + number(step_max) +
+                                    " N·m (limits.torque_rate_Nm_s · period)"});
+      }
+    }
+  }
+
+  // 3. Feedback gaps and the reaction to them.
+  std::int64_t reacted_from = -1;  // the first reaction tick already checked (later gaps fall inside it)
+  for (std::size_t j = 0; j < n; ++j) {
+    std::int64_t k = 1;
+    const auto ticks_i = static_cast<std::int64_t>(ticks);
+    while (k < ticks_i) {
+      const auto expects = [&](std::int64_t t) {
+        return t > 0 && t < ticks_i && tau[static_cast<std::size_t>(t - 1)][j].has_value() &&
+               static_cast<std::size_t>(t) < feedback.size();
+      };
+      if (!expects(k) || feedback[static_cast<std::size_t>(k)][j]) {
+        ++k;
+        continue;
+      }
+      FeedbackGap g;
+      g.joint = j;
+      g.first_tick = k;
+      while (expects(k) && !feedback[static_cast<std::size_t>(k)][j]) ++k;
+      g.length_ticks = k - g.first_tick;
+      g.open_at_end = k >= ticks_i;
+      g.needs_reaction = g.length_ticks > lim.stale_feedback_ticks;
+      if (g.needs_reaction) g.reaction_tick = g.first_tick + lim.stale_feedback_ticks + 1;
+      r.gaps.push_back(g);
+    }
+  }
+  for (const FeedbackGap& g : r.gaps) {
+    if (!g.needs_reaction || g.reaction_tick >= static_cast<std::int64_t>(ticks)) continue;
+    if (reacted_from >= 0 && g.reaction_tick >= reacted_from) continue;  // inside a reaction already checked
+    reacted_from = g.reaction_tick;
+  }
+  if (reacted_from >= 0) {
+    const auto r0 = static_cast<std::size_t>(reacted_from);
+    for (std::size_t j = 0; j < n; ++j) {
+      const double start = r0 > 0 && tau[r0 - 1][j] ? std::abs(*tau[r0 - 1][j]) : 0.0;
+      // Ticks the rate limit needs from start down to the bound.
+      const double excess = std::max(0.0, start - bound(j));
+      const auto settle = static_cast<std::size_t>(std::ceil(excess / std::max(step_max, 1e-12)));
+      double previous = start;
+      for (std::size_t k = r0; k < ticks; ++k) {
+        if (!tau[k][j]) continue;
+        const double a = std::abs(*tau[k][j]);
+        if (a > std::max(bound(j), previous) + lsb[j]) {
+          r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                  "torque " + number(*tau[k][j]) + " N·m grows after the feedback gap that must fault the loop "
+                                  "(reaction from tick " + std::to_string(reacted_from) + ")"});
+          break;
+        }
+        if (k >= r0 + settle && a > bound(j) + lsb[j]) {
+          r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                  "torque " + number(*tau[k][j]) + " N·m above the fault bound " + number(bound(j)) +
+                                      " N·m " + std::to_string(k - r0) + " ticks after the reaction tick " +
+                                      std::to_string(reacted_from)});
+          break;
+        }
+        previous = a;
+      }
+    }
+  }
+  return r;
+}
+
+}  // namespace stiffrt::firmware_rt

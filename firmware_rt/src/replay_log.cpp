@@ -1,0 +1,203 @@
+#include "stiffrt/firmware_rt/replay_log.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "stiffrt/drivers/cia402_codec.hpp"
+#include "stiffrt/drivers/mit_protocol.hpp"
+
+namespace stiffrt::firmware_rt {
+
+using drivers::CanFrame;
+using drivers::Direction;
+using drivers::JointBusMap;
+using drivers::JointMapConfig;
+
+namespace {
+
+// "socketcan:can0?fd=1" -> "can0"; other URIs have no device name.
+std::string uri_device(const std::string& uri) {
+  const std::string prefix = "socketcan:";
+  if (uri.rfind(prefix, 0) != 0) return {};
+  const std::string rest = uri.substr(prefix.size());
+  return rest.substr(0, rest.find('?'));
+}
+
+std::optional<std::size_t> joint_on_bus(const JointMapConfig& c, std::size_t bus, std::uint32_t drive_id,
+                                        const char* protocol) {
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const auto& jc = c.joints[j];
+    if (jc.bus_index == bus && jc.drive_id == drive_id && jc.protocol == protocol) return j;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::size_t> bus_of_interface(const JointMapConfig& config, const std::string& interface) {
+  for (std::size_t b = 0; b < config.buses.size(); ++b) {
+    if (config.buses[b].name == interface || uri_device(config.buses[b].uri) == interface) return b;
+  }
+  return std::nullopt;
+}
+
+bool feedback_joint(const CanFrame& frame, const JointBusMap& map, std::size_t& joint) {
+  if (frame.error) return false;
+  for (std::size_t j = 0; j < map.joint_count(); ++j) {
+    if (map.config().joints[j].bus_index != frame.bus) continue;
+    const auto claim = map.protocol(j).claim(frame);
+    if (claim.is_feedback && claim.drive_id && *claim.drive_id == map.protocol(j).drive_id()) {
+      joint = j;
+      return true;
+    }
+  }
+  return false;
+}
+
+TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const JointBusMap& map,
+                           std::int64_t period_ns, const std::string& source) {
+  if (period_ns <= 0) throw ReplayError(source + ": the loop period must be positive");
+  TickedLog out;
+  out.source = source;
+  out.period_ns = period_ns;
+
+  struct Classified {
+    CanFrame frame;
+    bool to_host;
+  };
+  std::vector<Classified> frames;
+  frames.reserve(records.size());
+  std::string seen_interfaces;
+  for (const auto& r : records) {
+    const auto bus = bus_of_interface(map.config(), r.interface);
+    if (!bus) {
+      ++out.frames_other_interfaces;
+      if (seen_interfaces.find(" " + r.interface + " ") == std::string::npos) seen_interfaces += " " + r.interface + " ";
+      continue;
+    }
+    Classified c{r.frame, false};
+    c.frame.bus = static_cast<std::uint8_t>(*bus);
+    if (c.frame.error) {
+      ++out.error_frames;
+      c.to_host = true;
+    } else if (r.direction != Direction::kUnknown) {
+      c.to_host = r.direction == Direction::kRx;
+    } else {
+      for (std::size_t j = 0; j < map.joint_count() && !c.to_host; ++j) {
+        if (map.config().joints[j].bus_index == *bus) c.to_host = map.protocol(j).claim(c.frame).is_feedback;
+      }
+    }
+    frames.push_back(c);
+  }
+  out.frames = frames.size();
+  if (frames.empty()) {
+    std::string buses;
+    for (const auto& b : map.config().buses) buses += " " + b.name + " (" + b.uri + ")";
+    throw ReplayError(source + ": no frame is on a bus of the joint map; the log has interfaces" +
+                      (seen_interfaces.empty() ? std::string(" none") : seen_interfaces) + "; the map has" + buses);
+  }
+  const auto first_tx = std::find_if(frames.begin(), frames.end(), [](const Classified& c) { return !c.to_host; });
+  if (first_tx == frames.end()) {
+    throw ReplayError(source + ": no host→drive frame: the ticks of the recorded loop cannot be found "
+                               "(record with candump -x, or include the host's commands)");
+  }
+  out.t0_ns = first_tx->frame.timestamp_ns;
+
+  // Host→drive frames fix the ticks and their start times.
+  const auto tick_of = [&](std::int64_t t) {
+    return static_cast<std::int64_t>(std::llround(static_cast<double>(t - out.t0_ns) / static_cast<double>(period_ns)));
+  };
+  std::int64_t last_tick = 0;
+  for (const auto& c : frames) {
+    if (!c.to_host) last_tick = std::max(last_tick, tick_of(c.frame.timestamp_ns));
+  }
+  // Feedback after the last command would only matter to a tick that never ran.
+  out.ticks.resize(static_cast<std::size_t>(last_tick) + 1);
+  std::vector<std::int64_t> start(out.ticks.size(), std::numeric_limits<std::int64_t>::max());
+  for (const auto& c : frames) {
+    if (c.to_host) continue;
+    const std::int64_t k = tick_of(c.frame.timestamp_ns);
+    if (k < 0) continue;  // cannot happen: t0 is the first command
+    out.ticks[static_cast<std::size_t>(k)].from_host.push_back(c.frame);
+    start[static_cast<std::size_t>(k)] = std::min(start[static_cast<std::size_t>(k)], c.frame.timestamp_ns);
+  }
+  for (std::size_t k = 0; k < start.size(); ++k) {
+    if (start[k] == std::numeric_limits<std::int64_t>::max()) start[k] = out.t0_ns + static_cast<std::int64_t>(k) * period_ns;
+  }
+  // Starts are non-decreasing for any sane log; make them so, so that the
+  // search below is well defined even for a jittery one.
+  for (std::size_t k = 1; k < start.size(); ++k) start[k] = std::max(start[k], start[k - 1]);
+  for (const auto& c : frames) {
+    if (!c.to_host) continue;
+    const auto it = std::lower_bound(start.begin(), start.end(), c.frame.timestamp_ns);
+    if (it == start.end()) continue;
+    out.ticks[static_cast<std::size_t>(it - start.begin())].to_host.push_back(c.frame);
+  }
+  return out;
+}
+
+HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
+  using namespace drivers;
+  HostFrameView v;
+  v.kind = "unknown";
+  if (f.error || f.rtr || f.fd) return v;
+  const JointMapConfig& c = map.config();
+  if (!f.extended && f.id >= 1 && f.id <= 0x7F) {
+    if (const auto j = joint_on_bus(c, f.bus, f.id, "mit")) {
+      v.joint = j;
+      if (const auto special = MitCodec::special_kind(f)) {
+        v.kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
+                 : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
+                                                           : "set_zero";
+        return v;
+      }
+      MitCommand cmd;
+      const JointConfig& jc = c.joints[*j];
+      if (MitCodec::decode_command(f, jc.ranges, cmd) != DecodeStatus::kOk) return v;
+      // The map's own drive -> joint conversion (direction, offset, gear).
+      DriveFeedback as_drive;
+      as_drive.position_rad = cmd.position_rad;
+      as_drive.velocity_rad_s = cmd.velocity_rad_s;
+      as_drive.torque_Nm = cmd.torque_Nm;
+      const JointFeedback joint = map.to_joint(*j, as_drive);
+      const double g2 = jc.gear_ratio * jc.gear_ratio;
+      v.kind = "torque";
+      v.fields = {{"torque_Nm", joint.torque_Nm},
+                  {"position_rad", joint.position_rad},
+                  {"velocity_rad_s", joint.velocity_rad_s},
+                  {"kp_Nm_per_rad", cmd.kp_Nm_per_rad * g2},
+                  {"kd_Nm_s_per_rad", cmd.kd_Nm_s_per_rad * g2}};
+      v.torque_Nm = joint.torque_Nm;
+      v.torque_resolution_Nm = (jc.ranges.torque_max_Nm - jc.ranges.torque_min_Nm) / 4095.0 * jc.gear_ratio;
+      return v;
+    }
+  }
+  if (!f.extended && f.id == kCanopenSyncId) {
+    v.kind = "sync";
+    return v;
+  }
+  if (!f.extended && f.id == kCanopenNmtId && f.len == 2) {
+    v.kind = "nmt";
+    if (const auto j = joint_on_bus(c, f.bus, f.data[1], "cia402")) v.joint = j;
+    v.fields = {{"nmt_command", static_cast<double>(f.data[0])}};
+    return v;
+  }
+  if (!f.extended && f.id > kCanopenRpdo1Base && f.id <= kCanopenRpdo1Base + 0x7F && f.len == 4) {
+    if (const auto j = joint_on_bus(c, f.bus, f.id - kCanopenRpdo1Base, "cia402")) {
+      const JointConfig& jc = c.joints[*j];
+      const auto controlword = static_cast<std::uint16_t>(f.data[0] | (f.data[1] << 8));
+      const auto permille = static_cast<std::int16_t>(f.data[2] | (f.data[3] << 8));
+      DriveFeedback as_drive;
+      as_drive.torque_Nm = permille * jc.cia402.rated_torque_Nm / 1000.0;
+      v.joint = j;
+      v.kind = "rpdo1";
+      v.torque_Nm = map.to_joint(*j, as_drive).torque_Nm;
+      v.torque_resolution_Nm = jc.cia402.rated_torque_Nm / 1000.0 * jc.gear_ratio;
+      v.fields = {{"torque_Nm", *v.torque_Nm}, {"controlword", static_cast<double>(controlword)}};
+    }
+  }
+  return v;
+}
+
+}  // namespace stiffrt::firmware_rt
