@@ -45,7 +45,7 @@ std::string usage() {
          "recorded timing), records what the loop sends, and checks on the recorded and the\n"
          "replayed stream: torques within the joint limits, torque steps within\n"
          "limits.torque_rate_Nm_s, and the fault reaction to every feedback gap longer than\n"
-         "safety.stale_feedback_ticks.\n\nflags:\n" +
+         "the joint map's stale_after_ticks + safety.stale_feedback_ticks.\n\nflags:\n" +
          flags_usage(replay_flags()) +
          "\nexit codes: 0 checks passed, 1 divergence beyond the tolerance or a safety violation,\n"
          "2 bad flag, config or log\n";
@@ -162,7 +162,7 @@ int replay(const std::vector<std::string>& args) {
     }
   }
 
-  const SafetyLimits lim = safety_limits_of(config, run.torque_limits_Nm);
+  const SafetyLimits lim = safety_limits_of(config, m, run.torque_limits_Nm);
   const auto feedback = feedback_per_tick(log, *map);
   const SafetyResult recorded = check_safety(recorded_host_frames(log), feedback, *map, lim);
   SafetyResult replayed = check_safety(run.produced, feedback, *map, lim);

@@ -155,7 +155,10 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
       }
       // A drive not commanded in the tick before was at zero torque.
       const double previous = k > 0 && tau[k - 1][j] ? *tau[k - 1][j] : 0.0;
-      if (std::abs(t - previous) > step_max + 2.0 * lsb[j]) {
+      // A step down into the fault bound is the fault action itself (it is
+      // not rate limited: the safe torque applies at once).
+      const bool into_fault_bound = std::abs(t) <= bound(j) + lsb[j] && std::abs(t) <= std::abs(previous);
+      if (std::abs(t - previous) > step_max + 2.0 * lsb[j] && !into_fault_bound) {
         r.violations.push_back({static_cast<std::int64_t>(k), j,
                                 "torque step " + number(t - previous) + " N·m in one tick above " + number(step_max) +
                                     " N·m (limits.torque_rate_Nm_s · period)"});
@@ -183,8 +186,9 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
       while (expects(k) && !feedback[static_cast<std::size_t>(k)][j]) ++k;
       g.length_ticks = k - g.first_tick;
       g.open_at_end = k >= ticks_i;
-      g.needs_reaction = g.length_ticks > lim.stale_feedback_ticks;
-      if (g.needs_reaction) g.reaction_tick = g.first_tick + lim.stale_feedback_ticks + 1;
+      const std::int64_t allowed = lim.stale_after_ticks + lim.stale_feedback_ticks;
+      g.needs_reaction = g.length_ticks > allowed;
+      if (g.needs_reaction) g.reaction_tick = g.first_tick + allowed;
       r.gaps.push_back(g);
     }
   }

@@ -58,19 +58,21 @@ RuntimeConfig replay_config(const RuntimeConfig& config, const std::string& bus_
   return out;
 }
 
-SafetyLimits safety_limits_of(const RuntimeConfig& config, const std::vector<double>& torque_limits_Nm) {
+SafetyLimits safety_limits_of(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map,
+                              const std::vector<double>& torque_limits_Nm) {
   SafetyLimits l;
   l.torque_limit_Nm = torque_limits_Nm;
   l.torque_rate_Nm_s = config.limits.torque_rate_Nm_s;
   l.period_s = static_cast<double>(config.loop.period_ns()) * 1e-9;
+  l.stale_after_ticks = static_cast<int>(joint_map.stale_after_ticks);
   l.stale_feedback_ticks = config.safety.stale_feedback_ticks;
   l.fault_zero_torque = config.safety.fault.action == FaultAction::kZeroTorque;
   l.fault_torque_fraction = config.safety.fault.torque_fraction;
   return l;
 }
 
-std::optional<std::int64_t> infer_stop_tick(const HostFramesPerTick& recorded, const drivers::JointBusMap& map,
-                                            std::int64_t ramp_ticks) {
+std::optional<InferredStop> infer_stop(const HostFramesPerTick& recorded, const drivers::JointBusMap& map,
+                                       std::int64_t ramp_ticks) {
   // The last tick with frames, then the run of disable-only ticks ending there.
   auto last = static_cast<std::int64_t>(recorded.size()) - 1;
   while (last >= 0 && recorded[static_cast<std::size_t>(last)].empty()) --last;
@@ -84,7 +86,7 @@ std::optional<std::int64_t> infer_stop_tick(const HostFramesPerTick& recorded, c
     first_disable = k;
   }
   if (first_disable > last) return std::nullopt;
-  return std::max<std::int64_t>(0, first_disable - ramp_ticks);
+  return InferredStop{first_disable, std::max<std::int64_t>(0, first_disable - ramp_ticks - 1)};
 }
 
 ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& log, const ReplayOptions& options) {
@@ -105,8 +107,16 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
   run.produced.resize(log.ticks.size());
   run.mode_after_tick.resize(log.ticks.size(), Mode::kShutdown);
   const auto ramp_ticks = static_cast<std::int64_t>(std::llround(config.safety.shutdown_ramp_s * config.loop.rate_hz));
-  std::optional<std::int64_t> stop_at = options.stop_tick;
-  if (!stop_at && !options.never_stop) stop_at = infer_stop_tick(recorded_host_frames(log), runtime.joint_map(), ramp_ticks);
+  std::optional<InferredStop> inferred;
+  if (!options.stop_tick && !options.never_stop) inferred = infer_stop(recorded_host_frames(log), runtime.joint_map(), ramp_ticks);
+  const auto stop_now = [&](std::int64_t k) {
+    if (options.never_stop || run.stop_tick >= 0) return false;
+    if (options.stop_tick) return k == *options.stop_tick;
+    if (!inferred) return false;
+    const Mode m = runtime.mode();
+    const bool ramps = m == Mode::kHold || m == Mode::kActive;
+    return ramps ? k == inferred->ramp_start_tick : k == inferred->disable_tick;
+  };
 
   std::array<CanFrame, 256> rx{};
   bool running = true;
@@ -120,9 +130,9 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
       far_side.at(f.bus)->send(copy);
       ++run.frames_fed;
     }
-    if (stop_at && static_cast<std::int64_t>(k) == *stop_at && !options.never_stop && runtime.mode() != Mode::kFault) {
+    if (stop_now(static_cast<std::int64_t>(k))) {
       runtime.request_stop();
-      run.stop_tick = *stop_at;
+      run.stop_tick = static_cast<std::int64_t>(k);
     }
     running = runtime.tick();
     run.mode_after_tick[k] = runtime.mode();

@@ -221,7 +221,8 @@ SafetyLimits limits_for_test() {
   l.torque_limit_Nm = {5.0, 4.0};
   l.torque_rate_Nm_s = 500.0;  // 0.5 N·m per tick at 1 kHz
   l.period_s = 1e-3;
-  l.stale_feedback_ticks = 3;
+  l.stale_after_ticks = 1;
+  l.stale_feedback_ticks = 2;  // a gap may last 1 + 2 = 3 ticks
   l.fault_torque_fraction = 0.2;  // bounds 1.0 and 0.8 N·m
   return l;
 }
@@ -246,8 +247,8 @@ TEST(ReplaySafety, TorqueAboveLimitAndStepAboveRateAreFound) {
   EXPECT_EQ(r.torque_commands, 20u);
 }
 
-// Joint 2 falls silent from tick 2: with 3 stale ticks the torques must stop
-// growing from tick 2 + 3 + 1 = 6 and reach the fault bound as fast as the
+// Joint 2 falls silent from tick 2: with 1 + 2 stale ticks the torques must stop
+// growing from tick 2 + 3 = 5 and reach the fault bound as fast as the
 // rate limit allows. A stream that does so passes; one that goes on does not.
 TEST(ReplaySafety, LongFeedbackGapNeedsTheFaultReaction) {
   const JointBusMap map = two_joint_map();
@@ -272,7 +273,7 @@ TEST(ReplaySafety, LongFeedbackGapNeedsTheFaultReaction) {
   EXPECT_EQ(ok.gaps[0].length_ticks, 10);
   EXPECT_TRUE(ok.gaps[0].open_at_end);
   EXPECT_TRUE(ok.gaps[0].needs_reaction);
-  EXPECT_EQ(ok.gaps[0].reaction_tick, 6);
+  EXPECT_EQ(ok.gaps[0].reaction_tick, 5);
   EXPECT_TRUE(ok.violations.empty()) << ok.violations[0].what;
 
   const SafetyResult bad = check_safety(stream(map, ignoring), fb, map, limits_for_test());
@@ -285,7 +286,7 @@ TEST(ReplaySafety, LongFeedbackGapNeedsTheFaultReaction) {
 TEST(ReplaySafety, ShortGapNeedsNoReaction) {
   const JointBusMap map = two_joint_map();
   auto fb = all_feedback(10);
-  fb[4][0] = fb[5][0] = fb[6][0] = false;  // 3 ticks = stale_feedback_ticks
+  fb[4][0] = fb[5][0] = fb[6][0] = false;  // 3 ticks = stale_after_ticks + stale_feedback_ticks
   const std::vector<std::vector<double>> steady(10, {0.5, 0.5});
   const SafetyResult r = check_safety(stream(map, steady), fb, map, limits_for_test());
   ASSERT_EQ(r.gaps.size(), 1u);

@@ -6,7 +6,7 @@
 //     environment's spring as springs in series do), and every command
 //     obeyed the safety properties;
 //  2. the simulator is killed mid-run: the loop faults within
-//     safety.stale_feedback_ticks of the last feedback — counted in ticks
+//     stale_after_ticks + safety.stale_feedback_ticks of the last feedback — counted in ticks
 //     from the recorded log and the summary, not in wall time — and its
 //     commands after that are the bounded fault torque.
 // Waiting is reading the loop's status lines from a pipe with a bounded
@@ -248,7 +248,7 @@ TEST_F(TwoProcessTest, RunOverUdpHoldsStiffnessWithoutFault) {
   const Session ses = session();
   EXPECT_GE(ses.log.ticks.size(), 2500u);
   const auto feedback = firmware_rt::feedback_per_tick(ses.log, *ses.map);
-  const auto lim = firmware_rt::safety_limits_of(ses.config, torque_limits());
+  const auto lim = firmware_rt::safety_limits_of(ses.config, ses.map->config(), torque_limits());
   const auto safety = firmware_rt::check_safety(firmware_rt::recorded_host_frames(ses.log), feedback, *ses.map, lim);
   EXPECT_TRUE(safety.violations.empty()) << safety.violations.front().what;
   for (const auto& g : safety.gaps) EXPECT_FALSE(g.needs_reaction) << "joint " << g.joint + 1 << " tick " << g.first_tick;
@@ -290,11 +290,13 @@ TEST_F(TwoProcessTest, KilledSimulatorFaultsTheLoopWithinTheStaleTicks) {
     }
   }
   ASSERT_GE(last_feedback, 1000);
-  const int stale = ses.config.safety.stale_feedback_ticks;
+  // Feedback stays fresh for the map's stale_after_ticks, then the watchdog
+  // allows safety.stale_feedback_ticks more: the configured budget.
+  const int stale = static_cast<int>(ses.map->config().stale_after_ticks) + ses.config.safety.stale_feedback_ticks;
   EXPECT_GT(fault_tick, last_feedback);
   EXPECT_LE(fault_tick, last_feedback + stale + 1) << "last feedback at tick " << last_feedback;
   // After it, the commands are the bounded fault torque (and never grow).
-  const auto lim = firmware_rt::safety_limits_of(ses.config, torque_limits());
+  const auto lim = firmware_rt::safety_limits_of(ses.config, ses.map->config(), torque_limits());
   const auto safety = firmware_rt::check_safety(firmware_rt::recorded_host_frames(ses.log), feedback, *ses.map, lim);
   bool reacted = false;
   for (const auto& g : safety.gaps) reacted = reacted || (g.needs_reaction && g.first_tick == last_feedback + 1);

@@ -9,12 +9,14 @@
 // but the log reaches the loop, so with the same config and code the
 // produced stream is the recorded one bit for bit.
 //
-// A run that was stopped (SIGTERM, --seconds) ramped its torque down and
-// disabled the drives; that stop is not on the bus, so it is inferred: the
-// recorded stream ends with D ticks of disable frames after the ramp of
-// safety.shutdown_ramp_s, and the replay asks for the stop at the tick that
-// puts its ramp in the same place (unless the replayed loop is already in
-// fault there, which disables the drives by itself). `stop_tick` overrides.
+// A run that was stopped (SIGTERM, --seconds) is not stopped on the bus, so
+// the stop is inferred from the recorded stream's tail: it ends with a run
+// of disable-only ticks starting at tick D. A loop in hold or active ramps
+// its torque to zero over R = safety.shutdown_ramp_s · rate ticks first (the
+// ramp's last tick sends zero), so its stop came at D − R − 1; a loop in
+// fault or connect disables at once, so its stop came at D. The replay asks
+// for the stop at whichever of the two fits the replayed loop's mode then.
+// `stop_tick` overrides.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -50,13 +52,19 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
 // `loopback:<prefix><bus index>` (unique per process and call).
 RuntimeConfig replay_config(const RuntimeConfig& config, const std::string& bus_prefix);
 
-// The safety limits the config and model imply (torque limits from the model).
-SafetyLimits safety_limits_of(const RuntimeConfig& config, const std::vector<double>& torque_limits_Nm);
+// The safety limits the config, its joint map and the model imply.
+SafetyLimits safety_limits_of(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map,
+                              const std::vector<double>& torque_limits_Nm);
 
-// Where a recorded stop began, from the tail of the recorded stream; nullopt
-// when the stream does not end with disable frames.
-std::optional<std::int64_t> infer_stop_tick(const HostFramesPerTick& recorded, const drivers::JointBusMap& map,
-                                            std::int64_t ramp_ticks);
+struct InferredStop {
+  std::int64_t disable_tick = 0;      // D: first of the trailing disable-only ticks
+  std::int64_t ramp_start_tick = 0;   // D − R − 1 (clamped at 0)
+};
+
+// From the tail of the recorded stream; nullopt when it does not end with
+// disable frames (a log cut while the loop ran).
+std::optional<InferredStop> infer_stop(const HostFramesPerTick& recorded, const drivers::JointBusMap& map,
+                                       std::int64_t ramp_ticks);
 
 // The replayed loop's state machine against every feedback gap that needs a
 // reaction: in fault no later than the gap's reaction tick.

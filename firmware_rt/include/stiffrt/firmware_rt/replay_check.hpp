@@ -10,9 +10,12 @@
 //
 // check_safety — properties any host→drive stream must have, checked on the
 //   recorded stream and on the replayed one: no commanded torque above the
-//   joint's limit, no step between ticks above limits.torque_rate_Nm_s · period,
-//   and a reaction to every feedback gap longer than safety.stale_feedback_ticks:
-//   from stale + 1 ticks after the last feedback on, torques never grow again
+//   joint's limit, no step between ticks above limits.torque_rate_Nm_s · period
+//   (except a step down into the fault bound: the fault action applies at once),
+//   and a reaction to every feedback gap longer than S ticks, S = the joint
+//   map's stale_after_ticks (feedback counts as fresh that long) + the
+//   config's safety.stale_feedback_ticks (then the watchdog faults): from the
+//   gap's first tick + S on, torques never grow again
 //   and reach the fault bound (damping_only: fault_torque_fraction · limit;
 //   zero_torque: 0) no later than the rate limit allows. One code step of the
 //   drive's torque field is allowed everywhere (quantisation).
@@ -60,7 +63,8 @@ struct SafetyLimits {
   std::vector<double> torque_limit_Nm;   // per joint
   double torque_rate_Nm_s = 0.0;
   double period_s = 0.0;
-  int stale_feedback_ticks = 0;
+  int stale_after_ticks = 0;             // joint map: feedback this old is still fresh
+  int stale_feedback_ticks = 0;          // safety: this many non-fresh ticks, then fault
   bool fault_zero_torque = false;        // zero_torque, else damping_only
   double fault_torque_fraction = 0.0;
 };
@@ -70,8 +74,8 @@ struct FeedbackGap {
   std::int64_t first_tick = 0;           // first tick without feedback
   std::int64_t length_ticks = 0;
   bool open_at_end = false;              // the log ends inside the gap
-  bool needs_reaction = false;           // longer than stale_feedback_ticks
-  std::int64_t reaction_tick = -1;       // first tick the fault bound must hold by (needs_reaction)
+  bool needs_reaction = false;           // longer than stale_after_ticks + stale_feedback_ticks
+  std::int64_t reaction_tick = -1;       // first_tick + that sum: in fault, fault torque, from here on
 };
 
 struct SafetyViolation {
