@@ -39,11 +39,16 @@ std::vector<CanFrame> sorted(std::vector<CanFrame> frames) {
 }
 
 // The commanded torque per joint in one tick (nullopt: no torque command).
+// other_command (optional): the joint got a command that is not a torque
+// (enter/exit motor mode, …) in this tick.
 std::vector<std::optional<double>> torques_of(const std::vector<CanFrame>& frames, const JointBusMap& map,
-                                              std::vector<double>* resolution = nullptr) {
+                                              std::vector<double>* resolution = nullptr,
+                                              std::vector<bool>* other_command = nullptr) {
   std::vector<std::optional<double>> tau(map.joint_count());
+  if (other_command != nullptr) other_command->assign(map.joint_count(), false);
   for (const CanFrame& f : frames) {
     const HostFrameView v = describe_host_frame(f, map);
+    if (v.joint && !v.torque_Nm && other_command != nullptr) (*other_command)[*v.joint] = true;
     if (!v.joint || !v.torque_Nm) continue;
     tau[*v.joint] = v.torque_Nm;
     if (resolution != nullptr) (*resolution)[*v.joint] = v.torque_resolution_Nm;
@@ -136,16 +141,22 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
   const std::size_t n = map.joint_count();
   const std::size_t ticks = host.size();
   std::vector<std::vector<std::optional<double>>> tau(ticks);
+  std::vector<std::vector<bool>> other(ticks);
   std::vector<double> lsb(n, 0.0);
-  for (std::size_t k = 0; k < ticks; ++k) tau[k] = torques_of(host[k], map, &lsb);
+  for (std::size_t k = 0; k < ticks; ++k) tau[k] = torques_of(host[k], map, &lsb, &other[k]);
   const double step_max = lim.torque_rate_Nm_s * lim.period_s;
   const auto bound = [&](std::size_t j) {
     return lim.fault_zero_torque ? 0.0 : lim.fault_torque_fraction * lim.torque_limit_Nm.at(j);
   };
 
-  // 1. Limits and 2. rate, on every torque command.
+  // 1. Limits and 2. rate, on every torque command. The step is taken from
+  // the joint's previous torque command, however many ticks back (a real-time
+  // log may have a tick without one); a drive told anything else in between
+  // (enter/exit motor mode) starts again from zero torque.
+  std::vector<double> last_torque(n, 0.0);
   for (std::size_t k = 0; k < ticks; ++k) {
     for (std::size_t j = 0; j < n; ++j) {
+      if (other[k][j]) last_torque[j] = 0.0;
       if (!tau[k][j]) continue;
       ++r.torque_commands;
       const double t = *tau[k][j];
@@ -153,8 +164,8 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
         r.violations.push_back({static_cast<std::int64_t>(k), j,
                                 "torque " + number(t) + " N·m above the limit " + number(lim.torque_limit_Nm[j]) + " N·m"});
       }
-      // A drive not commanded in the tick before was at zero torque.
-      const double previous = k > 0 && tau[k - 1][j] ? *tau[k - 1][j] : 0.0;
+      const double previous = last_torque[j];
+      last_torque[j] = t;
       // A step down into the fault bound is the fault action itself (it is
       // not rate limited: the safe torque applies at once).
       const bool into_fault_bound = std::abs(t) <= bound(j) + lsb[j] && std::abs(t) <= std::abs(previous);

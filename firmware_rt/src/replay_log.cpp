@@ -104,23 +104,36 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   }
   out.t0_ns = first_tx->frame.timestamp_ns;
 
-  // Host→drive frames fix the ticks and their start times.
-  const auto tick_of = [&](std::int64_t t) {
-    return static_cast<std::int64_t>(std::llround(static_cast<double>(t - out.t0_ns) / static_cast<double>(period_ns)));
+  // Host→drive frames fix the ticks and their start times. A loop wakes on
+  // time or late, never early: a frame up to 3/4 of a period after t0 + k·P
+  // belongs to tick k. A frame whose (bus, id) the current tick already
+  // carries starts the next tick (a late wake followed by an on-time one),
+  // so every loop iteration keeps its own tick.
+  const auto nominal_tick = [&](std::int64_t t) {
+    return static_cast<std::int64_t>(std::floor(static_cast<double>(t - out.t0_ns) / static_cast<double>(period_ns) + 0.25));
   };
-  std::int64_t last_tick = 0;
-  for (const auto& c : frames) {
-    if (!c.to_host) last_tick = std::max(last_tick, tick_of(c.frame.timestamp_ns));
+  std::vector<std::int64_t> tick_of_frame(frames.size(), -1);
+  std::int64_t current = -1;
+  std::vector<std::pair<std::uint8_t, std::uint32_t>> in_current;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].to_host) continue;
+    const CanFrame& f = frames[i].frame;
+    std::int64_t k = std::max<std::int64_t>(nominal_tick(f.timestamp_ns), current);
+    const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
+    if (k == current && std::find(in_current.begin(), in_current.end(), key) != in_current.end()) ++k;
+    if (k != current) in_current.clear();
+    in_current.push_back(key);
+    current = k;
+    tick_of_frame[i] = k;
   }
   // Feedback after the last command would only matter to a tick that never ran.
-  out.ticks.resize(static_cast<std::size_t>(last_tick) + 1);
+  out.ticks.resize(static_cast<std::size_t>(current) + 1);
   std::vector<std::int64_t> start(out.ticks.size(), std::numeric_limits<std::int64_t>::max());
-  for (const auto& c : frames) {
-    if (c.to_host) continue;
-    const std::int64_t k = tick_of(c.frame.timestamp_ns);
-    if (k < 0) continue;  // cannot happen: t0 is the first command
-    out.ticks[static_cast<std::size_t>(k)].from_host.push_back(c.frame);
-    start[static_cast<std::size_t>(k)] = std::min(start[static_cast<std::size_t>(k)], c.frame.timestamp_ns);
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (frames[i].to_host) continue;
+    const auto k = static_cast<std::size_t>(tick_of_frame[i]);
+    out.ticks[k].from_host.push_back(frames[i].frame);
+    start[k] = std::min(start[k], frames[i].frame.timestamp_ns);
   }
   for (std::size_t k = 0; k < start.size(); ++k) {
     if (start[k] == std::numeric_limits<std::int64_t>::max()) start[k] = out.t0_ns + static_cast<std::int64_t>(k) * period_ns;

@@ -6,7 +6,9 @@
 // it as feedback, else host→drive. Error frames go to the host.
 //
 // Ticks: tick 0 starts at the first host→drive frame (t0); a host→drive
-// frame belongs to tick round((t − t0) / period). A tick starts at its
+// frame belongs to tick floor((t − t0) / period + 1/4) (loops wake late, not
+// early), or to the next tick when its (bus, id) is already in that one (a
+// late iteration followed by an on-time one). A tick starts at its
 // earliest host→drive frame (t0 + k·period when it has none); a drive→host
 // frame is delivered at the first tick that starts at or after it — what a
 // loop that drains the bus at the start of each tick saw. For a log written
