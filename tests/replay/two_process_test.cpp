@@ -32,6 +32,9 @@
 #include <string>
 #include <vector>
 
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/workspace.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
 #include "stiffrt/firmware_rt/replay.hpp"
@@ -249,13 +252,24 @@ TEST_F(TwoProcessTest, RunOverUdpHoldsStiffnessWithoutFault) {
   EXPECT_EQ(s["final_mode"], "shutdown");
   EXPECT_GE(s["ticks"].get<double>(), 2500.0);
   EXPECT_GE(s["active_ticks"].get<double>(), 1500.0);
-  // Springs in series: the environment (k_env = 2000 N/m) pulls its anchor
-  // along +y, the controller holds Kc = 1000 N/m, so the tool gives way by
-  // e = a · k_env / (k_env + Kc) = 2/3 a with the anchor's travel a between
-  // 0.01·(2.5 − 1) = 1.5 cm (simulator time ≥ loop time) and its 2 cm cap.
-  const double e = s["ee_error_max_m"].get<double>();
-  EXPECT_GE(e, 0.8 * (2.0 / 3.0) * 0.015) << s.dump(2);
-  EXPECT_LE(e, 1.2 * (2.0 / 3.0) * 0.02) << s.dump(2);
+  // Springs in series, at the end of the run (before the stop ramp): the
+  // environment (k_env = 2000 N/m) pulls its anchor along +y, the controller
+  // holds Kc = 1000 N/m about x0 (the tool at activation), so the tool has
+  // given way by e_y = a · k_env / (k_env + Kc) = 2/3 a, with the anchor's
+  // travel a between 0.01·(2.5 − 1) = 1.5 cm (simulator time ≥ loop time) and
+  // its 2 cm cap; and not at all along x. Positions from core's kinematics.
+  const core::RobotModel model = core::load_robot_model(kConfigDir + "/robots/paper_4link.yaml");
+  core::Workspace ws(model);
+  const auto tool_at = [&](const nlohmann::json& q_json) {
+    core::JointVector q(model.dof());
+    for (int i = 0; i < model.dof(); ++i) q[i] = q_json.at(static_cast<std::size_t>(i)).get<double>();
+    core::forward_kinematics(model, q, ws);
+    return Eigen::Vector3d(ws.X_W_tool.translation());
+  };
+  const Eigen::Vector3d e = tool_at(s["q_final_rad"]) - tool_at(s["q_initial_rad"]);
+  EXPECT_GE(e.y(), 0.9 * (2.0 / 3.0) * 0.015) << s.dump(2);
+  EXPECT_LE(e.y(), 1.1 * (2.0 / 3.0) * 0.02) << s.dump(2);
+  EXPECT_LE(std::abs(e.x()), 0.1 * (2.0 / 3.0) * 0.02) << s.dump(2);
 
   const Session ses = session();
   EXPECT_GE(ses.log.ticks.size(), 2500u);
