@@ -26,7 +26,6 @@ loop:
 safety:
   stale_feedback_ticks: 5     # the robot process gone for 5 ticks → fault
   missed_deadline_burst: 50   # a shared, non-RT machine misses the odd deadline
-  hold_damping_Nms_rad: 0.02
   fault_damping_Nms_rad: 0.02
 lcm:
   allow_without_telemetry: true

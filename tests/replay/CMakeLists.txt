@@ -34,9 +34,14 @@ if(TARGET stiffrt)
   # Golden sessions: each tests/data/golden/NAME.candump replays bit-exact
   # against NAME.yaml with the current build (scripts/regenerate-golden-logs).
   file(GLOB GOLDEN_LOGS CONFIGURE_DEPENDS ${STIFFRT_SHARED_TEST_DATA}/golden/*.candump)
+  # The stop is not on the bus: the config's second line names the tick the
+  # recorded run was told to stop (inference fails when a fault cuts the ramp).
   foreach(log ${GOLDEN_LOGS})
     get_filename_component(name ${log} NAME_WE)
+    set(cfg ${STIFFRT_SHARED_TEST_DATA}/golden/${name}.yaml)
+    file(STRINGS ${cfg} stop_line REGEX "^# golden-stop-tick: [0-9]+" LIMIT_COUNT 1)
+    string(REGEX REPLACE "^# golden-stop-tick: ([0-9]+).*" "\\1" stop_tick "${stop_line}")
     add_test(NAME golden_replay_${name}
-             COMMAND stiffrt replay --config ${STIFFRT_SHARED_TEST_DATA}/golden/${name}.yaml --log ${log} --compare)
+             COMMAND stiffrt replay --config ${cfg} --log ${log} --compare --stop-tick ${stop_tick})
   endforeach()
 endif()

@@ -1,21 +1,20 @@
 # golden-seconds: 1.5
+# golden-stop-tick: 1500   (golden-seconds · loop.rate_hz: the tick the recorded run was told to stop; ctest passes it as --stop-tick)
 # Golden session: the KUKA LWR 4 (config/demo_lwr4_sim.yaml, shortened) on
-# three buses against the in-process simulated robot, held in hold (gravity
-# compensation + joint damping; activation waits for a command, because the
-# loop is not yet stable in active on this arm) while a force pushes the
-# flange down from 0.5 s (ramp 40 N/s to 20 N).
+# three buses against the in-process simulated robot; active from 0.3 s, a
+# force pushes the flange down from 0.5 s (ramp 40 N/s to 20 N).
 # Regenerate with scripts/regenerate-golden-logs (see there when).
 robot:
   model: ../../../config/robots/kuka_lwr4.yaml
 joint_bus_map: ../../../config/sim/kuka_lwr4_joints.yaml
 controller:
-  stiffness: [1500, 1500, 1500, 150, 150, 150]
-  damping_ratio: 0.7
+  stiffness: [1500, 1500, 1500, 5, 5, 5]
+  damping_ratio: 0.3
   disturbance_direction: [0, 0, -1, 0, 0, 0]
-  nullspace: {gain: 200.0, damping_Nms_rad: 2.0}
+  nullspace: {gain: 10.0, damping_Nms_rad: 0.05}
 limits: {torque_rate_Nm_s: 2000}
-loop: {rate_hz: 1000, activate_after_s: -1}   # hold only: active is not yet stable on the LWR 4
-safety: {stale_feedback_ticks: 5, missed_deadline_burst: 50, fault_action: damping_only, hold_damping_Nms_rad: 0.05, fault_damping_Nms_rad: 0.05}
+loop: {rate_hz: 1000, activate_after_s: 0.3}
+safety: {stale_feedback_ticks: 5, missed_deadline_burst: 50, fault_action: damping_only, fault_damping_Nms_rad: 0.1, hold_damping_per_s: 100}
 lcm: {url: "memq://", allow_without_telemetry: true}
 simulation:
   model: ../../../config/robots/kuka_lwr4.yaml

@@ -1,4 +1,5 @@
 # golden-seconds: 1.6
+# golden-stop-tick: 1600   (golden-seconds · loop.rate_hz: the tick the recorded run was told to stop; ctest passes it as --stop-tick)
 # Golden session: the LWR 4 push of kuka_lwr4_push.yaml, and joint 4 falls
 # silent at tick 700 (its drive stops answering): the loop must fault within
 # safety.stale_feedback_ticks (5) ticks, hold the damping-only torque, then disable.
@@ -7,13 +8,13 @@ robot:
   model: ../../../config/robots/kuka_lwr4.yaml
 joint_bus_map: ../../../config/sim/kuka_lwr4_joints.yaml
 controller:
-  stiffness: [1500, 1500, 1500, 150, 150, 150]
-  damping_ratio: 0.7
+  stiffness: [1500, 1500, 1500, 5, 5, 5]
+  damping_ratio: 0.3
   disturbance_direction: [0, 0, -1, 0, 0, 0]
-  nullspace: {gain: 200.0, damping_Nms_rad: 2.0}
+  nullspace: {gain: 10.0, damping_Nms_rad: 0.05}
 limits: {torque_rate_Nm_s: 2000}
-loop: {rate_hz: 1000, activate_after_s: -1}   # hold only: active is not yet stable on the LWR 4
-safety: {stale_feedback_ticks: 5, missed_deadline_burst: 50, fault_action: damping_only, hold_damping_Nms_rad: 0.05, fault_damping_Nms_rad: 0.05}
+loop: {rate_hz: 1000, activate_after_s: 0.3}
+safety: {stale_feedback_ticks: 5, missed_deadline_burst: 50, fault_action: damping_only, fault_damping_Nms_rad: 0.1, hold_damping_per_s: 100}
 lcm: {url: "memq://", allow_without_telemetry: true}
 simulation:
   model: ../../../config/robots/kuka_lwr4.yaml

@@ -1,4 +1,5 @@
 # golden-seconds: 1.2
+# golden-stop-tick: 1200   (golden-seconds · loop.rate_hz: the tick the recorded run was told to stop; ctest passes it as --stop-tick)
 # Golden session: the 4-link push of paper_4link_push.yaml with frames dropped
 # on the bus: 1 % of commands and replies vanish, 2 frames per event — gaps
 # shorter than safety.stale_feedback_ticks (5), so the loop rides them out.
@@ -13,7 +14,7 @@ controller:
   nullspace: {gain: 20.0, damping_Nms_rad: 0.01}
 limits: {torque_rate_Nm_s: 200}
 loop: {rate_hz: 1000, activate_after_s: 0.3}
-safety: {hold_damping_Nms_rad: 0.02, fault_damping_Nms_rad: 0.02}
+safety: {fault_damping_Nms_rad: 0.02}
 lcm: {url: "memq://", allow_without_telemetry: true}
 simulation:
   model: ../../../config/robots/paper_4link.yaml

@@ -1,4 +1,5 @@
 # golden-seconds: 1.5
+# golden-stop-tick: 1500   (golden-seconds · loop.rate_hz: the tick the recorded run was told to stop; ctest passes it as --stop-tick)
 # Golden session: the paper's 4-link arm (config/demo_4link_sim.yaml, shortened)
 # against the in-process simulated robot; active from 0.3 s, the environment
 # pushes the tool point along +y from 0.5 s (spring anchor ramp, 2 cm/s).
@@ -13,7 +14,7 @@ controller:
   nullspace: {gain: 20.0, damping_Nms_rad: 0.01}
 limits: {torque_rate_Nm_s: 200}
 loop: {rate_hz: 1000, activate_after_s: 0.3}
-safety: {hold_damping_Nms_rad: 0.02, fault_damping_Nms_rad: 0.02}
+safety: {fault_damping_Nms_rad: 0.02}
 lcm: {url: "memq://", allow_without_telemetry: true}
 simulation:
   model: ../../../config/robots/paper_4link.yaml
