@@ -116,4 +116,17 @@ inline bool contains(const std::vector<std::string>& v, const std::string& s) {
   return false;
 }
 
+// Runs stiffrt-analyze `args` --svg <temp file>: exit 0, well-formed SVG,
+// and a <g> with each of the ids in `groups`.
+inline void expect_svg_groups(const std::string& args, const std::vector<std::string>& groups) {
+  const std::string svg = temp_path("figure.svg");
+  const RunResult r = run_cli(args + " --svg '" + svg + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  bool ok = false;
+  const auto ids = svg_group_ids(svg, ok);
+  EXPECT_TRUE(ok) << svg << " is not well-formed SVG";
+  for (const auto& id : groups) EXPECT_TRUE(contains(ids, id)) << id;
+  std::filesystem::remove(svg);
+}
+
 }  // namespace stiffrt::test_cli

@@ -63,17 +63,9 @@ TEST(OptimizeCli, InitialConfigurationIsTheGivenPose) {
 }
 
 TEST(OptimizeCli, SvgIsWellFormedWithBothArmsAndRegions) {
-  const std::string svg = temp_path("optimize.svg");
-  const RunResult r = run_cli("optimize " + k4Link + " --pose A --svg '" + svg + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  bool ok = false;
-  const auto ids = svg_group_ids(svg, ok);
-  EXPECT_TRUE(ok);
-  for (const char* id : {"arm-initial", "arm-final", "sfr-initial-xy", "sfr-final-xy", "sfe-initial-xy",
-                         "sfe-final-xy", "legend"}) {
-    EXPECT_TRUE(contains(ids, id)) << id;
-  }
-  std::filesystem::remove(svg);
+  expect_svg_groups("optimize " + k4Link + " --pose A",
+                    {"arm-initial", "arm-final", "sfr-initial-xy", "sfr-final-xy", "sfe-initial-xy", "sfe-final-xy",
+                     "legend"});
 }
 
 TEST(OptimizeCliErrors, NonRedundantArm) {

@@ -171,17 +171,9 @@ TEST(RegionCli, BareModelWithKcEqualsAnalysisConfig) {
 
 // --svg writes well-formed XML with the arm, SFR, SFP, SFE and force groups.
 TEST(RegionCli, SvgIsWellFormedWithExpectedGroups) {
-  const std::string svg = temp_path("region.svg");
-  const RunResult r = run_cli("region " + k2Link + " --pose A --directions 72 --svg '" + svg + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  bool ok = false;
-  const auto ids = svg_group_ids(svg, ok);
-  EXPECT_TRUE(ok);
-  for (const char* id : {"arm-q0", "sfr-xy", "sfp-xy", "sfe-xy", "sfr-force-xy", "force-polytope-xy",
-                         "force-ellipsoid-xy", "legend", "axes"}) {
-    EXPECT_TRUE(contains(ids, id)) << id;
-  }
-  std::filesystem::remove(svg);
+  expect_svg_groups("region " + k2Link + " --pose A --directions 72",
+                    {"arm-q0", "sfr-xy", "sfp-xy", "sfe-xy", "sfr-force-xy", "force-polytope-xy", "force-ellipsoid-xy",
+                     "legend", "axes"});
 }
 
 // Sweep (Fig. 2): each trace point lies on the ray (FK(q) = x0 + s d) and its
@@ -247,20 +239,16 @@ TEST(RegionCli, SixDimensionalTaskReportsTranslationalVolumes) {
 // A 6-D task's figure shows the SFR, SFP, SFE and force regions in each
 // coordinate plane of translation (xy, xz, yz), as the paper's Fig. 11.
 TEST(RegionCli, SixDimensionalSvgHasThreePlaneSections) {
-  const std::string svg = temp_path("region6d.svg");
-  const RunResult r = run_cli("region --config '" + kConfigDir +
-                              "robots/kuka_lwr4.yaml' --kc 2500,2500,2500,250,250,250 --q-deg 0,30,0,-60,0,45,0"
-                              " --direction 1,0,0,0,0,0 --directions 50 --svg '" + svg + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  bool ok = false;
-  const auto ids = svg_group_ids(svg, ok);
-  EXPECT_TRUE(ok);
-  for (const char* plane : {"xy", "xz", "yz"}) {
+  std::vector<std::string> groups;
+  for (const std::string plane : {"xy", "xz", "yz"}) {
     for (const std::string g : {"sfr-", "sfp-", "sfe-", "sfr-force-", "force-polytope-", "force-ellipsoid-"}) {
-      EXPECT_TRUE(contains(ids, g + plane)) << g + plane;
+      groups.push_back(g + plane);
     }
   }
-  std::filesystem::remove(svg);
+  expect_svg_groups("region --config '" + kConfigDir +
+                        "robots/kuka_lwr4.yaml' --kc 2500,2500,2500,250,250,250 --q-deg 0,30,0,-60,0,45,0"
+                        " --direction 1,0,0,0,0,0 --directions 50",
+                    groups);
 }
 
 TEST(SweepCliErrors, BadInputIsOneLineAndExit2) {
