@@ -20,6 +20,12 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 bool Runtime::Impl::tick_once() noexcept {
   if (finished) return false;
+  if (tick == 0) {
+    // The schedule starts with the first tick, not at construction: the
+    // start-up between the two (LCM, threads, RT setup) is not a missed deadline.
+    start_ns = clock->now_ns();
+    schedule.emplace(*clock, period_ns, start_ns);
+  }
   const PeriodicSchedule::Wake wake = schedule->wait_next();
   const std::int64_t cpu_start_ns = real_clock.now_ns();
   const std::int64_t now_ns = wake.woke_ns;
