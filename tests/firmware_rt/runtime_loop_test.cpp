@@ -137,10 +137,22 @@ TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
   const int allowance = static_cast<int>(rt.joint_map().config().stale_after_ticks) +
                         config.safety.stale_feedback_ticks + 2;
   int ticks = 0;
+  double held = 0.0;
+  bool was_stale = false;
   while (rt.mode() == Mode::kActive && ticks < allowance + 5) {
+    const double before = rt.last_command_Nm()[2];
     ASSERT_TRUE(rt.tick());
     ++ticks;
+    if (rt.mode() != Mode::kActive) break;
+    // While joint 3 is stale it keeps the torque it had when it went stale.
+    const bool stale = !rt.joint_map().fresh(2, rt.ticks() - 1);
+    if (stale && !was_stale) held = before;
+    if (stale) {
+      EXPECT_EQ(rt.last_command_Nm()[2], held) << "tick " << rt.ticks();
+    }
+    was_stale = stale;
   }
+  EXPECT_TRUE(was_stale);
   EXPECT_EQ(rt.mode(), Mode::kFault);
   EXPECT_LE(ticks, allowance);
   const RunSummary s = rt.summary();
