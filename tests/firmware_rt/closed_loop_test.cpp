@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
-
 
 #include "bus_log.hpp"
 #include "lockstep_harness.hpp"

@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-
 #include <string>
 
 #include "bus_log.hpp"
@@ -22,10 +21,7 @@
 namespace stiffrt::firmware_rt::test {
 namespace {
 
-RuntimeConfig four_link_config() {
-  RuntimeConfig c = load_runtime_config(ready_config("demo_4link_sim.yaml"));
-  return c;
-}
+RuntimeConfig four_link_config() { return load_runtime_config(ready_config("demo_4link_sim.yaml")); }
 
 struct FaultRun {
   RuntimeConfig config;
