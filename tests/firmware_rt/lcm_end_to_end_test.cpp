@@ -1,6 +1,7 @@
 // LCM end to end, inside a private network namespace (scripts/netns-run):
 // lcm-logger records a short real-time run of the `stiffrt` executable on
-// udpm://; the log, read back with LCM's C eventlog API, holds every
+// udpm:// (data/lcm_e2e_4link.yaml: the ready 4-link config made immune to a
+// loaded machine); the log, read back with LCM's C eventlog API, holds every
 // telemetry channel with contiguous sequence numbers from the first sample
 // on, and the EVENT channel runs from the first transition to shutdown.
 #include <gtest/gtest.h>
@@ -31,7 +32,7 @@ const std::string kUrl = "udpm://239.255.76.67:7667?ttl=0";
 // messages inside liblcm 1.3 — its socket shows no kernel drops and the
 // runtime's ring none — which is the recorder's failure, not the runtime's.
 const std::string kLoggerUrl = kUrl + "&recv_buf_size=4194304";
-const std::string kPrefix = "STIFFRT_";  // the ready config's lcm.channel_prefix (the default)
+const std::string kPrefix = "STIFFRT_";  // lcm.channel_prefix of data/lcm_e2e_4link.yaml (the default)
 
 template <class Message>
 std::int64_t decode_seq(const lcm_eventlog_event_t& e) {
@@ -82,7 +83,7 @@ TEST(LcmEndToEnd, LoggerRecordsEveryChannelWithContiguousSequenceNumbers) {
   ASSERT_TRUE(wait_until_logger_records(probe_lcm, dir)) << "lcm-logger never recorded a probe";
 
   const std::string summary = dir + "/summary.json";
-  const auto run = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_sim.yaml",
+  const auto run = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_TEST_DATA_DIR) + "/lcm_e2e_4link.yaml",
                                        "--seconds", "1.5", "--lcm-url", kUrl, "--summary-json", summary},
                                       "lcm_e2e_stiffrt");
   kill(logger.pid, SIGINT);  // lcm-logger flushes and closes the log on SIGINT

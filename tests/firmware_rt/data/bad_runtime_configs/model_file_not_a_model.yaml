@@ -4,3 +4,7 @@ robot: {model: ../bad_configs/not_yaml.yaml}
 joint_bus_map: ../../../../config/sim/paper_4link_joints.yaml
 controller: {stiffness: [300, 300]}
 lcm: {url: 'memq://'}
+simulation:
+  model: ../../../../config/robots/paper_4link.yaml
+  joint_map: ../../../../config/sim/paper_4link_joints.yaml
+  rate_hz: 1000
