@@ -10,3 +10,7 @@ joint_bus_map:
     - {name: joint4, bus: a, drive_id: 4}
 controller: {stiffness: [300, 300]}
 lcm: {url: 'memq://'}
+simulation:
+  model: ../../../../config/robots/paper_4link.yaml
+  joint_map: ../../../../config/sim/paper_4link_joints.yaml
+  rate_hz: 1000
