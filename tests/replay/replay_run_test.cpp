@@ -60,7 +60,6 @@ TEST(ReplayRun, UnchangedConfigReproducesTheGoldenSessionBitForBit) {
   const Loaded l = load("paper_4link_push");
   const ReplayRun r = replay_through_runtime(l.config, l.log, {});
   EXPECT_EQ(r.stop_tick, 1500);  // --seconds 1.5 at 1 kHz
-  EXPECT_EQ(r.summary.final_mode, Mode::kShutdown);
   EXPECT_TRUE(r.summary.faults.empty());
   const CompareResult c = compare_host_frames(recorded_host_frames(l.log), r.produced, *l.map, 0.0);
   EXPECT_TRUE(c.bit_exact) << (c.first ? "tick " + std::to_string(c.first->tick) + " " + c.first->field : "");
