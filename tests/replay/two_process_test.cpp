@@ -326,8 +326,18 @@ TEST_F(TwoProcessTest, KilledSimulatorFaultsTheLoopWithinTheStaleTicks) {
   // After it, the commands are the bounded fault torque (and never grow).
   const auto lim = firmware_rt::safety_limits_of(ses.config, ses.map->config(), torque_limits());
   const auto safety = firmware_rt::check_safety(firmware_rt::recorded_host_frames(ses.log), feedback, *ses.map, lim);
-  bool reacted = false;
-  for (const auto& g : safety.gaps) reacted = reacted || (g.needs_reaction && g.first_tick == last_feedback + 1);
-  EXPECT_TRUE(reacted);
+  // From the fault tick on, every torque command is within the damping-only
+  // bound (safety.fault_torque_fraction of each joint's limit, one code step).
+  std::size_t fault_commands = 0;
+  for (std::size_t k = static_cast<std::size_t>(fault_tick); k < ses.log.ticks.size(); ++k) {
+    for (const auto& f : ses.log.ticks[k].from_host) {
+      const auto v = firmware_rt::describe_host_frame(f, *ses.map);
+      if (!v.joint || !v.torque_Nm) continue;
+      ++fault_commands;
+      EXPECT_LE(std::abs(*v.torque_Nm), lim.fault_torque_fraction * lim.torque_limit_Nm[*v.joint] + v.torque_resolution_Nm)
+          << "tick " << k << " joint " << *v.joint + 1;
+    }
+  }
+  EXPECT_GT(fault_commands, 0u);
   EXPECT_TRUE(safety.violations.empty()) << safety.violations.front().what;
 }
