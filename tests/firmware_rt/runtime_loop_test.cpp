@@ -55,6 +55,17 @@ TEST(RuntimeLoop, FullTickNeverAllocatesAfterStartUp) {
   EXPECT_EQ(rt.mode(), Mode::kActive);
 }
 
+// The 7-joint arm with a 6-D task on three buses: orientation error, the
+// larger nullspace and SFE paths, three loopback buses.
+TEST(RuntimeLoop, FullTickNeverAllocatesOnTheSevenJointArmEither) {
+  Runtime rt(load_runtime_config(std::string(STIFFRT_CONFIG_DIR) + "/demo_lwr4_sim.yaml"), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  test::AllocationCounter counter;
+  for (int i = 0; i < 2500; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(rt.mode(), Mode::kActive);
+}
+
 TEST(RuntimeLoop, ActivationCapturesTheEquilibriumAtTheMeasuredPose) {
   Runtime rt(load_runtime_config(kDemo4Link), lockstep());
   ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
@@ -126,10 +137,22 @@ TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
   const int allowance = static_cast<int>(rt.joint_map().config().stale_after_ticks) +
                         config.safety.stale_feedback_ticks + 2;
   int ticks = 0;
+  double held = 0.0;
+  bool was_stale = false;
   while (rt.mode() == Mode::kActive && ticks < allowance + 5) {
+    const double before = rt.last_command_Nm()[2];
     ASSERT_TRUE(rt.tick());
     ++ticks;
+    if (rt.mode() != Mode::kActive) break;
+    // While joint 3 is stale it keeps the torque it had when it went stale.
+    const bool stale = !rt.joint_map().fresh(2, rt.ticks() - 1);
+    if (stale && !was_stale) held = before;
+    if (stale) {
+      EXPECT_EQ(rt.last_command_Nm()[2], held) << "tick " << rt.ticks();
+    }
+    was_stale = stale;
   }
+  EXPECT_TRUE(was_stale);
   EXPECT_EQ(rt.mode(), Mode::kFault);
   EXPECT_LE(ticks, allowance);
   const RunSummary s = rt.summary();
@@ -165,6 +188,57 @@ TEST(RuntimeLoop, AFaultDuringTheStopRampStillEndsInShutdown) {
   const RunSummary s = rt.summary();
   ASSERT_EQ(s.faults.size(), 1u);
   EXPECT_NE(s.faults[0].reason.find("stale"), std::string::npos) << s.faults[0].reason;
+}
+
+}  // namespace
+}  // namespace stiffrt::firmware_rt
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+// Only an explicit reset leaves a latched fault, and it goes through connect
+// and hold (fresh feedback, new equilibrium) before active again.
+TEST(RuntimeLoop, ResetCommandLeavesFaultThroughConnectAndHold) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  sim_bus::FaultConfig faults;
+  faults.bus_down.enabled = true;
+  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  faults.bus_down.duration_ticks = 50;
+  rt.link().simulator()->set_faults(faults);
+  ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
+  // Past safety.fault_action_s (0.5 s): the drives have been told to leave
+  // motor mode, the bus is back, the fault is still latched.
+  for (int i = 0; i < 700; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kFault);
+
+  ValidatedCommand reset;
+  reset.kind = CommandKind::kReset;
+  reset.seq = 7;
+  ASSERT_TRUE(rt.command_ring().try_push(reset));
+  ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kConnect);
+  ASSERT_TRUE(run_until(rt, Mode::kHold, 100));
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 1000));
+  EXPECT_EQ(rt.summary().faults.size(), 1u);
+}
+
+// A mode request that the table forbids (active straight from fault) is
+// rejected and changes nothing.
+TEST(RuntimeLoop, RequestActiveWhileFaultedIsRejected) {
+  Runtime rt(load_runtime_config(kDemo4Link), lockstep());
+  ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
+  sim_bus::FaultConfig faults;
+  faults.bus_down.enabled = true;
+  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  rt.link().simulator()->set_faults(faults);
+  ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
+  ValidatedCommand request;
+  request.kind = CommandKind::kRequestMode;
+  request.mode = Mode::kActive;
+  ASSERT_TRUE(rt.command_ring().try_push(request));
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(rt.tick());
+  EXPECT_EQ(rt.mode(), Mode::kFault);
 }
 
 }  // namespace
