@@ -9,10 +9,13 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
+#include <string>
 #include <thread>
 
 #include "flags.hpp"
 #include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/kernel_check.hpp"
 #include "stiffrt/firmware_rt/robot_link.hpp"
 #include "stiffrt/firmware_rt/rt_setup.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
@@ -140,6 +143,12 @@ int run(const std::vector<std::string>& args) {
               << config.loop.rate_hz << " Hz, " << (options.lockstep ? "lockstep (virtual time)" : "real time")
               << (runtime->link().simulated() ? ", in-process simulated robot" : ", hardware buses")
               << ", LCM " << (telemetry.warning().empty() ? telemetry.url() : std::string("off")) << std::endl;
+    // Real time only: the kernel decides the wake-up latency (PREEMPT_RT,
+    // isolation, throttling); lockstep never sleeps, so it does not matter there.
+    if (!options.lockstep) {
+      std::istringstream report(format_kernel_report(inspect_kernel("/", config.rt.cpu)));
+      for (std::string line; std::getline(report, line);) std::cout << "stiffrt: " << line << "\n";
+    }
     telemetry.start();
     if (recorder) recorder->start();
 

@@ -110,6 +110,22 @@ TEST(StiffrtTool, LockstepWithoutASimulatedRobotExits2) {
   EXPECT_NE(r.err.find("--lockstep needs a config with a `simulation` section"), std::string::npos) << r.err;
 }
 
+// A real-time run reports the kernel at start-up; whether it says PREEMPT_RT
+// is checked against /sys/kernel/realtime read here.
+TEST(StiffrtTool, RealTimeRunReportsTheKernelAtStartUp) {
+  const Result r = run("--config " + kConfigDir + "/demo_4link_sim.yaml --seconds 0.05 --lcm-url memq://", "kernel");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const bool rt = slurp("/sys/kernel/realtime").rfind("1", 0) == 0;
+  EXPECT_NE(r.out.find(rt ? "stiffrt: kernel: PREEMPT_RT (" : "stiffrt: kernel: not PREEMPT_RT ("), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("stiffrt: isolated cpus: "), std::string::npos) << r.out;
+  // Lockstep never sleeps, so it does not report the kernel.
+  const Result l = run("--config " + kConfigDir + "/demo_4link_sim.yaml --lockstep --seconds 0.05 --lcm-url memq://",
+                       "kernel_lockstep");
+  ASSERT_EQ(l.exit_code, 0) << l.err;
+  EXPECT_EQ(l.out.find("stiffrt: kernel:"), std::string::npos) << l.out;
+}
+
 TEST(StiffrtTool, UnknownSubcommandExits2) {
   const Result r = run("frobnicate", "subcommand");
   EXPECT_EQ(r.exit_code, 2);
