@@ -4,7 +4,8 @@ include(GoogleTest)
 # Shared test helpers: the heap-allocation counter used by every "the 1 kHz
 # path does not allocate" test; running other programs; re-running a test in
 # a private network namespace (scripts/netns-run) for LCM multicast.
-add_library(stiffrt_test_support STATIC support/alloc_counter.cpp support/subprocess.cpp support/private_netns.cpp)
+add_library(stiffrt_test_support STATIC support/alloc_counter.cpp support/subprocess.cpp support/private_netns.cpp
+            support/free_udp_port.cpp)
 target_include_directories(stiffrt_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(stiffrt_test_support PUBLIC GTest::gtest)
 

@@ -24,7 +24,7 @@ if(TARGET stiffrt)
 
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(test_two_process two_process_test.cpp)
-  target_link_libraries(test_two_process PRIVATE stiffrt::firmware_rt_lib nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(test_two_process PRIVATE stiffrt::firmware_rt_lib stiffrt_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(test_two_process stiffrt stiffrt-sim)
   target_compile_definitions(test_two_process PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              STIFFRT_TOOL="$<TARGET_FILE:stiffrt>" STIFFRT_SIM_TOOL="$<TARGET_FILE:stiffrt-sim>")

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "free_udp_port.hpp"
 #include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
 #include "stiffrt/core/workspace.hpp"
@@ -59,18 +60,6 @@ std::string slurp(const fs::path& p) {
 
 void replace_all(std::string& s, const std::string& from, const std::string& to) {
   for (std::size_t pos = 0; (pos = s.find(from, pos)) != std::string::npos; pos += to.size()) s.replace(pos, from.size(), to);
-}
-
-std::uint16_t free_udp_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
 }
 
 struct Process {
@@ -157,7 +146,7 @@ class TwoProcessTest : public ::testing::Test {
     // Mirror the joint map's UDP ports onto free ones (runtime side p+1, simulator side p).
     std::string map = slurp(kConfigDir + "/sim/paper_4link_joints.yaml");
     for (const int port : {21000, 21001, 21002, 21003}) {
-      const std::uint16_t fresh = free_udp_port();
+      const std::uint16_t fresh = test::free_udp_port();
       replace_all(map, "127.0.0.1:" + std::to_string(port), "127.0.0.1:" + std::to_string(fresh));
       ports_.push_back(fresh);
     }

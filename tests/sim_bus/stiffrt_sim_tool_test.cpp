@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "free_udp_port.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
 #include "stiffrt/drivers/udp_bus.hpp"
 
@@ -89,21 +90,8 @@ TEST(StiffrtSimTool, BadFlagsAndConfigsExitTwoWithOneLine) {
   }
 }
 
-// A free UDP port on 127.0.0.1 for the simulator (bound and released here).
-std::uint16_t free_port() {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  close(fd);
-  return ntohs(a.sin_port);
-}
-
 TEST(StiffrtSimTool, AnswersACommandOnUdpAndStopsOnSigterm) {
-  const std::uint16_t sim_port = free_port();
+  const std::uint16_t sim_port = stiffrt::test::free_udp_port();
   stiffrt::drivers::UdpBusOptions o;
   o.local_port = 0;
   o.remote_port = sim_port;
