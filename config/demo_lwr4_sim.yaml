@@ -1,10 +1,15 @@
 # The README's LWR demo: the 7-DOF KUKA LWR 4-like arm holding a Cartesian
 # stiffness at its flange, against the in-process simulated robot (sim_bus) on
 # three loopback buses. From t = 2 s the environment pushes the flange down
-# (a force along -z ramping to 20 N at 5 N/s); the nullspace optimisation
-# (eq. 9-10) turns the redundant elbow so the stiffness feasibility ellipsoid
-# stretches along the push: σ along -z grows (about 112 -> 131 mm in 20 s in
-# lockstep) while the flange stays on the stiffness law (20 N / 1500 N/m).
+# (a force along -z ramping to 20 N in 1 s). The controller is not told where
+# the push comes from: it estimates the direction from the deviation x - x0
+# (controller.disturbance_direction absent), and the nullspace optimisation
+# (eq. 9-10) then turns the redundant elbow so the stiffness feasibility
+# ellipsoid stretches along the push. In lockstep: σ along -z grows from
+# about 113 to 131 mm and the predicted SFR margin (how much further the
+# flange can be pushed before a joint saturates, gravity included) from
+# about 115 to 155 mm, while the flange stays on the stiffness law
+# (20 N / 1500 N/m = 13.3 mm).
 #   stiffrt --config config/demo_lwr4_sim.yaml --seconds 20
 #
 # Why the gains are what they are: the model's wrist is very light (link 7:
@@ -19,7 +24,6 @@ joint_bus_map: sim/kuka_lwr4_joints.yaml   # its URIs are not opened: the simula
 controller:
   stiffness: [1500, 1500, 1500, 5, 5, 5]   # N/m, N·m/rad
   damping_ratio: 0.3
-  disturbance_direction: [0, 0, -1, 0, 0, 0]     # the push, task coordinates
   nullspace:
     gain: 10.0
     damping_Nms_rad: 0.05
@@ -52,5 +56,5 @@ simulation:
     direction: [0.0, 0.0, -1.0]
     profile: ramp
     amplitude: 20.0     # N
-    rate: 5.0           # N/s
+    rate: 20.0          # N/s
     start_s: 2.0

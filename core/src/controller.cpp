@@ -83,6 +83,7 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   tau_now_paper_ = JointVector::Zero(n_);
   tmp_m_ = TaskVector::Zero(m_);
   margin_dir_ = TaskVector::Zero(m_);
+  push_deviation_ = TaskVector::Zero(m_);
 
   out_.tau_command_Nm = JointVector::Zero(n_);
   out_.tau_desired_Nm = JointVector::Zero(n_);
@@ -336,7 +337,13 @@ const ControllerOutput& Controller::step(const ControllerInputs& in) {
   compute_damping(Kc, projector_ok, qd);
 
   // Disturbance direction: given, or estimated from the filtered x − x0.
-  estimator_.update(deviation_, in.dt_s);
+  // The push is a force at the tool point: for a 6-D task only the
+  // translational part of x − x0 says where it comes from (the rotational
+  // error under a soft rotational stiffness is torque ripple in rad, and a
+  // direction made of it sends the σ gradient of eq. 10 chasing noise).
+  push_deviation_ = deviation_;
+  if (model_.task == TaskSpace::kPose6D) push_deviation_.tail(3).setZero();
+  estimator_.update(push_deviation_, in.dt_s);
   if (in.disturbance_direction) {
     const double norm = in.disturbance_direction->norm();
     out_.has_disturbance_direction = norm > kMinDirectionNorm;
@@ -355,21 +362,29 @@ const ControllerOutput& Controller::step(const ControllerInputs& in) {
   torque_loop_.step(out_.tau_desired_Nm, in.tau_measured_Nm, in.dt_s, out_.tau_command_Nm);
   out_.tau_rate_Nm_s = torque_loop_.torque_rate();
 
-  // Predicted SFR margin along the displacement (or, at rest, the disturbance
-  // direction). predicted_sfr_margin follows the paper's sign (τ = Jᵀ Kc δx
-  // grows as the arm is pushed along δx): ours is the negative of that, so
-  // the torque and the load term go in negated; the limits are symmetric.
-  const double dev_norm = deviation_.norm();
+  // Predicted SFR margin: how much further the tool can be pushed before a
+  // joint saturates. Three choices keep it the paper's quantity, not noise:
+  //  - along the translational part of x − x0 (see the estimator above): a
+  //    6-D direction mixing rad and m would swing with every torque ripple;
+  //  - below the estimator's threshold that displacement is sensor noise, so
+  //    the disturbance direction (given or last estimated) is used if known;
+  //  - on the quasi-static load the spring law and gravity hold, τK + g:
+  //    damping and the nullspace torque are transients (zero at rest), while
+  //    the SFR of eq. (3) bounds the static spring torque.
+  // predicted_sfr_margin follows the paper's sign (τ = Jᵀ Kc δx grows as the
+  // arm is pushed along δx): ours is the negative of that, so the torque and
+  // the load term go in negated; the limits are symmetric.
+  const double push_norm = push_deviation_.norm();
   bool have_margin_dir = true;
-  if (dev_norm > kMinDirectionNorm) {
-    margin_dir_ = deviation_;
+  if (push_norm > config_.disturbance_threshold || (!out_.has_disturbance_direction && push_norm > kMinDirectionNorm)) {
+    margin_dir_ = push_deviation_;
   } else if (out_.has_disturbance_direction) {
     margin_dir_ = out_.disturbance_direction;
   } else {
     have_margin_dir = false;
   }
   if (have_margin_dir) {
-    tau_now_paper_ = -out_.tau_desired_Nm;
+    tau_now_paper_ = -(out_.tau_stiffness_Nm + out_.tau_gravity_Nm);
     dJtf_neg_ = -dJtf_now_;
     out_.sfr_margin_status = predicted_sfr_margin(ws_.J, Kc, torque_limits_, tau_now_paper_, margin_dir_,
                                                   &dJtf_neg_, projector_ok ? &nws_.J_tilde : nullptr,

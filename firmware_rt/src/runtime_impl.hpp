@@ -114,6 +114,7 @@ struct Runtime::Impl {
   ReasonText last_reason;
   bool was_active = false;
   std::uint64_t active_ticks = 0;
+  bool have_sigma_initial = false;
   bool have_margin_initial = false;
   double sigma_initial = 0.0, sigma_final = 0.0, margin_initial = 0.0, margin_final = 0.0;
   double ee_error_max = 0.0;

@@ -303,14 +303,18 @@ bool Runtime::Impl::active_torque() noexcept {
   const int margin_joint = out.sfr_margin.joint + 1;
   const int rows = std::min(3, m);
   const double displacement = out.error.head(rows).norm();
-  if (!was_active) {
-    was_active = true;
+  was_active = true;
+  // σ is measured along the disturbance direction, which an estimating
+  // controller only knows once the push has moved the tool past its
+  // threshold: the initial σ is the first one with a direction.
+  if (!have_sigma_initial && out.has_disturbance_direction) {
+    have_sigma_initial = true;
     sigma_initial = out.sigma_m;
   }
-  // The margin is predicted along the displacement x - x0 = -e, which has no
+  // The margin is predicted along the displacement x − x0 = −e, which has no
   // meaningful direction before the push: the initial margin is the first
-  // one with a displacement of at least kMarginDisplacement_m, and (when the
-  // disturbance direction is known) within ~30° of it.
+  // one with a displacement of at least kMarginDisplacement_m and, when the
+  // disturbance direction is known, within ~30° of it.
   bool along_push = true;
   if (out.has_disturbance_direction && displacement > 0.0) {
     const double d_norm = out.disturbance_direction.head(rows).norm();

@@ -397,6 +397,108 @@ TEST(Controller, PredictedMarginIsTheRemainingExtent) {
   EXPECT_NEAR(out.sfr_margin.margin_m, extent - push_m, 0.01 * extent);
 }
 
+// Property: on a 6-D task the margin is taken along the translational part of
+// x − x0 and on the quasi-static torque τK + g — the rotational error, the
+// damping and the nullspace torque do not enter. Expected value: the
+// linearised margin min_i (τlim,i ∓ τi)/rate_i with τ = −(Jᵀ Kc e + g) (the
+// paper's sign) and rate = Jᵀ Kc d + ∂(Jᵀ f)/∂q J̃ d, where ∂(Jᵀ f)/∂q comes
+// from central differences and J̃ = M⁻¹Jᵀ(J M⁻¹ Jᵀ)⁻¹ from Eigen.
+TEST(Controller, PredictedMarginOfA6DTaskUsesTheTranslationalPushAndTheStaticLoad) {
+  const RobotModel model = make_lwr4_like();
+  ControllerConfig cfg = everything_on(model);
+  cfg.reanchor_bound_Nm = 1e9;
+  Controller ctl(model, cfg);
+  JointVector q(7);
+  q << 0.1, 0.5, -0.2, -1.2, 0.3, 0.6, 0.1;
+  EquilibriumPose x0;
+  ctl.capture_equilibrium(q, &x0);
+  x0.position_m.z() += 0.02;  // x − x0 = −20 mm along z: the push is along −z
+  x0.rotation = Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()).toRotationMatrix() * x0.rotation;
+  ControllerInputs in = inputs_at(q);
+  in.equilibrium = x0;
+  in.qd_rad_s << 0.3, -0.2, 0.4, 0.1, -0.3, 0.2, 0.5;  // damping and nullspace torques are non-zero
+  ctl.reset(q);
+  const ControllerOutput& out = ctl.step(in);
+  ASSERT_EQ(out.sfr_margin_status, FeasibilityStatus::kOk);
+  ASSERT_GT(out.tau_damping_Nm.norm(), 1e-3);
+
+  const TaskMatrix& Kc = cfg.stiffness;
+  const JointVector tau = -closed_form_torque(model, Kc, x0, q, true);
+  Workspace ws(model);
+  forward_kinematics(model, q, ws);
+  task_jacobian(model, ws);
+  const Eigen::MatrixXd J = ws.J;
+  mass_matrix_and_gravity(model, ws);
+  const Eigen::MatrixXd Minv_Jt = ws.M.llt().solve(J.transpose());
+  const Eigen::MatrixXd J_tilde = Minv_Jt * (J * Minv_Jt).inverse();
+  // The error e = x0 − x (translation, rotation vector); f in the paper's sign is Kc (x − x0).
+  Eigen::VectorXd e(6);
+  {
+    Workspace w(model);
+    forward_kinematics(model, q, w);
+    e.head<3>() = x0.position_m - w.x.head(3);
+    const Eigen::AngleAxisd aa(x0.rotation * w.X_W_tool.linear().transpose());
+    e.tail<3>() = aa.angle() * aa.axis();
+  }
+  const Eigen::VectorXd f_paper = -Kc * e;
+  const double h = 1e-6;
+  Eigen::MatrixXd dJtf(7, 7);
+  for (int k = 0; k < 7; ++k) {
+    JointVector qp = q, qm = q;
+    qp(k) += h;
+    qm(k) -= h;
+    Workspace wp(model), wm(model);
+    forward_kinematics(model, qp, wp);
+    task_jacobian(model, wp);
+    forward_kinematics(model, qm, wm);
+    task_jacobian(model, wm);
+    dJtf.col(k) = (wp.J.transpose() * f_paper - wm.J.transpose() * f_paper) / (2.0 * h);
+  }
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
+  d(2) = -1.0;
+  const Eigen::VectorXd rate = J.transpose() * (Kc * d) + dJtf * (J_tilde * d);
+  const JointVector lim = model.torque_limits();
+  double expected = std::numeric_limits<double>::infinity();
+  int joint = -1;
+  for (int i = 0; i < 7; ++i) {
+    if (std::abs(rate(i)) < 1e-9) continue;  // e.g. joint 1 (vertical axis) under a vertical push
+    const double s = rate(i) > 0.0 ? (lim(i) - tau(i)) / rate(i) : (-lim(i) - tau(i)) / rate(i);
+    if (s < expected) {
+      expected = s;
+      joint = i;
+    }
+  }
+  EXPECT_NEAR(out.sfr_margin.margin_m, expected, 1e-6 * expected);
+  EXPECT_EQ(out.sfr_margin.joint, joint);
+}
+
+// Property: on a 6-D task the disturbance estimate comes from the
+// translational part of x − x0 only. A rotation error alone (soft rotational
+// stiffness turns torque ripple into one) yields no direction; with a
+// translation beside it the direction is that translation, nothing rotational.
+TEST(Controller, EstimatedDirectionOfA6DTaskIgnoresTheRotationError) {
+  const RobotModel model = make_lwr4_like();
+  ControllerConfig cfg = stiffness_only(model);  // threshold: the default 5 mm
+  Controller ctl(model, cfg);
+  JointVector q(7);
+  q << 0.1, 0.5, -0.2, -1.2, 0.3, 0.6, 0.1;
+  EquilibriumPose x0;
+  ctl.capture_equilibrium(q, &x0);
+  x0.rotation = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitY()).toRotationMatrix() * x0.rotation;
+  ControllerInputs in = inputs_at(q);
+  in.equilibrium = x0;
+  ctl.reset(q);
+  for (int k = 0; k < 500; ++k) ctl.step(in);
+  EXPECT_FALSE(ctl.output().has_disturbance_direction) << "0.2 rad of rotation error is not a push";
+
+  in.equilibrium->position_m.y() += 0.02;  // x − x0 = −20 mm along y
+  for (int k = 0; k < 500; ++k) ctl.step(in);
+  ASSERT_TRUE(ctl.output().has_disturbance_direction);
+  Eigen::VectorXd expected = Eigen::VectorXd::Zero(6);
+  expected(1) = -1.0;
+  EXPECT_LT((ctl.output().disturbance_direction - expected).norm(), 1e-9);
+}
+
 // Property: any non-finite input, a bad dt, a wrong size or a bad Kc override
 // gives its fault status, zero torques (the documented safe output), a counted
 // fault — and the next good tick recovers without a jump.

@@ -265,5 +265,104 @@ TEST(ClosedLoop, PushRaisesSigmaKeepsTheStiffnessLawAndGrowsTheSfrMargin) {
   EXPECT_GT(end.sfp_extent_m, end_without.sfp_extent_m);
 }
 
+// --- the README's LWR 4 demo: the direction is estimated, the load constant --
+
+// Margin along d at the true state, counted as the runtime counts it: on the
+// quasi-static joint torque the motors hold — the push (τ_external = Jᵀ f_ext,
+// from the simulator) and gravity, in the paper's sign Jᵀ f_ext − g(q).
+double loaded_margin_at(const core::RobotModel& model, const core::JointVector& q, const core::TaskMatrix& Kc,
+                        const core::JointVector& tau_external, const core::TaskVector& d) {
+  core::Workspace ws(model);
+  core::gravity_torque(model, q, ws);
+  return sfr_margin_at(model, q, Kc, tau_external - ws.g, d);
+}
+
+struct Lwr4Push {
+  core::JointVector q_loaded, q_final;  // when the push reached its plateau; at the end
+  core::JointVector tau_ext_loaded, tau_ext_final;
+  Eigen::Vector3d x0, x_final, f_loaded, f_final;
+  core::TaskVector estimated_direction;
+  bool stayed_active = true;
+};
+
+// The demo as configured: the push ramps to its plateau, then the
+// optimisation has until t = 20 s at that constant load.
+Lwr4Push run_lwr4_push(const RuntimeConfig& config) {
+  LockstepRun run(config);
+  Lwr4Push out;
+  EXPECT_TRUE(run_until_active(run));
+  out.x0 = run.truth().X_W_tool.translation();
+  const auto& env = run.sim().environment();
+  const double plateau_s = env.profile.start_s + std::abs(env.profile.amplitude) / env.profile.rate_per_s;
+  bool loaded = false;
+  while (run.truth().time_s < 20.0) {
+    if (!run.tick() || run.mode() != Mode::kActive) {
+      out.stayed_active = false;
+      break;
+    }
+    if (!loaded && run.truth().time_s >= plateau_s) {
+      loaded = true;
+      out.q_loaded = run.truth().q;
+      out.tau_ext_loaded = run.truth().tau_external;
+      out.f_loaded = run.truth().f_ext_W;
+    }
+  }
+  out.q_final = run.truth().q;
+  out.tau_ext_final = run.truth().tau_external;
+  out.x_final = run.truth().X_W_tool.translation();
+  out.f_final = run.truth().f_ext_W;
+  out.estimated_direction = run.runtime().controller().output().disturbance_direction;
+  return out;
+}
+
+// Issue 6's main claim on the README's demo: the LWR 4 is pushed down; with
+// no direction configured, the controller finds it from the deviation
+// (translation only, though the soft rotational stiffness lets the flange
+// turn), the nullspace optimisation raises σ along it, the flange stays on
+// the stiffness law, and the predicted SFR margin along the push — at the
+// same constant load, gravity included — grows, more than it does without
+// the optimisation.
+TEST(ClosedLoop, Lwr4DemoEstimatesThePushAndGrowsSigmaAndTheSfrMarginAtConstantLoad) {
+  const RuntimeConfig with = lwr4_config();
+  ASSERT_TRUE(with.controller.disturbance_direction.empty()) << "the demo must estimate the direction";
+  RuntimeConfig without = with;
+  without.controller.nullspace.gain = 0.0;
+  const core::RobotModel model = LockstepRun(with).runtime().model();
+  const core::TaskMatrix Kc = with.controller.stiffness;
+  core::TaskVector d = core::TaskVector::Zero(6);
+  {
+    LockstepRun probe(with);
+    d.head<3>() = probe.sim().environment().direction_W.normalized();
+  }
+
+  const Lwr4Push a = run_lwr4_push(with);
+  const Lwr4Push b = run_lwr4_push(without);
+  ASSERT_TRUE(a.stayed_active && b.stayed_active);
+  ASSERT_EQ(a.q_loaded.size(), 7);
+
+  EXPECT_LT((a.estimated_direction - d).norm(), 0.05) << "estimated " << a.estimated_direction.transpose();
+
+  const Feasibility loaded = feasibility_at(model, a.q_loaded, Kc, d);
+  const Feasibility end = feasibility_at(model, a.q_final, Kc, d);
+  const Feasibility end_without = feasibility_at(model, b.q_final, Kc, d);
+  EXPECT_GT(end.sigma_m, 1.1 * loaded.sigma_m) << "σ along the push did not grow";
+  EXPECT_GT(end.sigma_m, 1.1 * end_without.sigma_m);
+
+  // Same load at both instants (the plateau), so the margins compare poses.
+  ASSERT_LT((a.f_loaded - a.f_final).norm(), 1e-9 * a.f_final.norm());
+  const double margin_loaded = loaded_margin_at(model, a.q_loaded, Kc, a.tau_ext_loaded, d);
+  const double margin_end = loaded_margin_at(model, a.q_final, Kc, a.tau_ext_final, d);
+  const double margin_end_without = loaded_margin_at(model, b.q_final, Kc, b.tau_ext_final, d);
+  EXPECT_GT(margin_end, 1.15 * margin_loaded) << "margin at the plateau " << margin_loaded << " m, at the end "
+                                              << margin_end << " m";
+  EXPECT_GT(margin_end, margin_end_without);
+
+  // Stiffness law: the push displaces the flange by Kc_pos⁻¹ f, within 5 %.
+  const Eigen::Vector3d spring = Kc.topLeftCorner<3, 3>() * (a.x_final - a.x0);
+  EXPECT_GT(a.f_final.norm(), 10.0);
+  EXPECT_LT((spring - a.f_final).norm(), 0.05 * a.f_final.norm())
+      << "Kc(x − x0) = " << spring.transpose() << ", f_ext = " << a.f_final.transpose();
+}
+
 }  // namespace
 }  // namespace stiffrt::firmware_rt::test

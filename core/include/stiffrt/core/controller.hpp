@@ -114,9 +114,11 @@ struct ControllerOutput {
   double cost_V = 0.0;                 // V of eq. (9) (m²)
   SfeAxes sfe;                         // axes (m x m), semi_axes_m (m), eigenvalues
   FeasibilityStatus sfe_status = FeasibilityStatus::kOk;
-  // Predicted SFR margin along the current displacement direction (x − x0; the
-  // disturbance direction while the displacement is ~0), counted on the total
-  // desired torque τd against the model's torque limits.
+  // Predicted SFR margin along the current displacement direction (the
+  // translational part of x − x0; the disturbance direction while that is
+  // ~0), counted on the quasi-static torque τK + g (spring law and gravity,
+  // not the transient damping and nullspace torques) against the model's
+  // torque limits.
   SfrMargin sfr_margin;
   FeasibilityStatus sfr_margin_status = FeasibilityStatus::kZeroDirection;
   FeasibilityStatus nullspace_status = FeasibilityStatus::kOk;
@@ -210,6 +212,7 @@ class Controller {
   JointVector tau_now_paper_;
   TaskVector tmp_m_;
   TaskVector margin_dir_;
+  TaskVector push_deviation_;  // translational part of x − x0 (all of it for position tasks)
 
   ControllerOutput out_;
 };

@@ -8,8 +8,9 @@
 // and, once ‖d_k‖ exceeds the threshold, the direction d_k/‖d_k‖. Below the
 // threshold the last estimate is held (a push that is released must not make
 // the nullspace chase sensor noise); before the first crossing there is none.
-// For 6-D tasks the deviation mixes metres and radians, exactly as the SFE
-// of eq. (5) does. Pure, allocation-free after construction.
+// The controller feeds it the translational part of the deviation for 6-D
+// tasks (a push is a force at the tool point); the filter itself takes any
+// task vector. Pure, allocation-free after construction.
 #include "stiffrt/core/types.hpp"
 
 namespace stiffrt::core {

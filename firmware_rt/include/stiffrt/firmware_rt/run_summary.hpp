@@ -44,7 +44,10 @@ struct RunSummary {
   PercentilesUs step_us;              // compute time per tick, measured on CLOCK_MONOTONIC
   std::uint64_t telemetry_published = 0;
   std::uint64_t telemetry_dropped = 0;
-  double sigma_initial_m = 0.0;       // σ along the disturbance (eq. 8) at the first active tick
+  // σ along the disturbance (eq. 8) at the first active tick that has a
+  // disturbance direction (given: activation; estimated: once the push
+  // passed the estimator's threshold).
+  double sigma_initial_m = 0.0;
   double sigma_final_m = 0.0;         // ... at the last active tick before the stop ramp
   // Predicted SFR margin along the displacement: initial = the first active
   // tick with a displacement of at least 1 mm within ~30° of the disturbance
