@@ -1,4 +1,5 @@
-// Every fault the simulated robot can inject, in lockstep on the ready 4-link
+// Every fault the simulated robot can inject, and overrunning ticks (the
+// virtual clock made to jump past deadlines), in lockstep on the ready 4-link
 // config: the runtime reacts as configured within the configured number of
 // ticks, and — checked frame by frame on the recorded bus log, decoded with
 // the drivers' MIT codec — no torque above a joint's limit, and no torque step
@@ -28,18 +29,25 @@ struct FaultRun {
   drivers::JointMapConfig map;
   core::JointVector limits;
   std::int64_t injected_tick = -1;     // first runtime tick after the fault was set
-  std::int64_t fault_tick = -1;        // runtime tick that entered fault (-1: never)
+  // The tick that entered fault (-1: never), on the log's time axis (loop
+  // clock / period); the same as the runtime's tick count unless deadlines
+  // were missed. ticks_to_fault counts runtime ticks from injected_tick.
+  std::int64_t fault_tick = -1;
+  std::int64_t ticks_to_fault = -1;
   std::string fault_reason;
   BusLog log;
   std::uint64_t frames_dropped = 0;
+  std::uint64_t deadline_misses = 0;  // the runtime's count (a stall test checks it saw them)
 };
 
 // Active for 300 ticks, then inject(sim, k) runs before each of the next
-// `after_ticks` ticks (k = 0, 1, ...) to change the simulator's faults; then
-// the run stops. The log's ticks are runtime ticks.
+// `after_ticks` ticks (k = 0, 1, ...) to change the simulator's faults, and
+// stall(clock, k), if given, to move the loop's virtual clock (a tick that
+// overran); then the run stops. The log's ticks are runtime ticks.
 using Injector = std::function<void(sim_bus::Simulator&, int)>;
+using Staller = std::function<void(VirtualClock&, int)>;
 FaultRun run_with_fault(const std::string& tag, const Injector& inject, std::uint64_t after_ticks = 1500,
-                        const std::function<void(RuntimeConfig&)>& tweak = {}) {
+                        const std::function<void(RuntimeConfig&)>& tweak = {}, const Staller& stall = {}) {
   FaultRun out;
   out.config = four_link_config();
   if (tweak) tweak(out.config);
@@ -55,13 +63,17 @@ FaultRun run_with_fault(const std::string& tag, const Injector& inject, std::uin
   out.injected_tick = tick_ref + 1;
   for (std::uint64_t i = 0; i < after_ticks; ++i) {
     inject(run.sim(), static_cast<int>(i));
+    if (stall) stall(dynamic_cast<VirtualClock&>(run.runtime().clock()), static_cast<int>(i));
     run.tick();
     if (out.fault_tick < 0 && run.mode() == Mode::kFault) {
-      out.fault_tick = static_cast<std::int64_t>(run.ticks()) - 1;
+      const std::int64_t period_ns = std::llround(run.runtime().period_s() * 1e9);
+      out.fault_tick = tick_ref + (run.runtime().clock().now_ns() - t_ref) / period_ns;
+      out.ticks_to_fault = static_cast<std::int64_t>(run.ticks()) - 1 - out.injected_tick;
     }
   }
   const auto summary = run.runtime().summary();
   if (!summary.faults.empty()) out.fault_reason = summary.faults.front().reason;
+  out.deadline_misses = summary.deadline_misses;
   run.stop();
   out.frames_dropped = run.frames_dropped();
   out.log = decode_bus_log(run.log_path(), out.map, t_ref, tick_ref,
@@ -294,6 +306,69 @@ TEST(FaultReaction, ZeroTorqueActionSendsZero) {
   }, 1500, [](RuntimeConfig& c) { c.safety.fault.action = FaultAction::kZeroTorque; });
   ASSERT_GE(r.fault_tick, 0);
   expect_configured_fault_action(r);
+  expect_every_sent_torque_within_limits(r);
+}
+
+// Overruns, modelled on the virtual clock: before a stalled tick the clock
+// jumps to 1.5 periods past the next deadline, so that tick's wake-up finds
+// exactly one deadline lost (it serves the one after, half a period late) —
+// one missed deadline per stalled tick. The first call (k = 0) comes right
+// after an on-time tick, so the clock then sits on the deadline grid.
+class Stall {
+ public:
+  explicit Stall(double rate_hz) : period_ns_(std::llround(1e9 / rate_hz)) {}
+  void operator()(VirtualClock& clock, int k) {
+    if (k == 0) grid_ns_ = clock.now_ns();
+    const std::int64_t served = grid_ns_ + (clock.now_ns() - grid_ns_) / period_ns_ * period_ns_;
+    clock.advance_ns(served + 2 * period_ns_ + period_ns_ / 2 - clock.now_ns());
+  }
+
+ private:
+  std::int64_t period_ns_;
+  std::int64_t grid_ns_ = 0;
+};
+
+// safety.missed_deadline_burst missed deadlines in a row fault, with the
+// configured action; the stalls end with the burst, so what follows is the
+// fault action at the normal rate.
+TEST(FaultReaction, MissedDeadlineBurstFaultsWhenTheBurstIsComplete) {
+  const RuntimeConfig cfg = four_link_config();
+  const int burst = cfg.safety.missed_deadline_burst;
+  ASSERT_GE(burst, 2);
+  Stall stall(cfg.loop.rate_hz);
+  const auto r = run_with_fault("deadline_burst", [](sim_bus::Simulator&, int) {}, 1500, {},
+                                [&](VirtualClock& clock, int k) {
+                                  if (k < burst) stall(clock, k);
+                                });
+  ASSERT_GE(r.fault_tick, 0) << "a burst of missed deadlines must fault (misses seen: " << r.deadline_misses << ")";
+  EXPECT_EQ(r.deadline_misses, static_cast<std::uint64_t>(burst));
+  // The burst is complete on the burst-th stalled tick (injected_tick + burst − 1);
+  // the watchdog may see it on that tick or the next.
+  EXPECT_GE(r.ticks_to_fault, burst - 1);
+  EXPECT_LE(r.ticks_to_fault, burst);
+  EXPECT_NE(r.fault_reason.find("missed deadline burst"), std::string::npos) << r.fault_reason;
+  expect_configured_fault_action(r);
+  expect_every_sent_torque_within_limits(r);
+}
+
+// A burst one short of the limit, then a tick on time, again and again: the
+// count restarts on every on-time tick, so there is no fault.
+TEST(FaultReaction, MissedDeadlinesShortOfTheBurstAreRiddenThrough) {
+  const RuntimeConfig cfg = four_link_config();
+  const int burst = cfg.safety.missed_deadline_burst;
+  const int rounds = 10;
+  Stall stall(cfg.loop.rate_hz);
+  int stalled = 0;
+  const auto r = run_with_fault("deadline_short", [](sim_bus::Simulator&, int) {}, rounds * burst, {},
+                                [&](VirtualClock& clock, int k) {
+                                  if (k % burst == burst - 1) return;  // burst − 1 late, then 1 on time
+                                  // The grid restarts after each on-time tick: rebase there.
+                                  stall(clock, k % burst);
+                                  ++stalled;
+                                });
+  EXPECT_LT(r.fault_tick, 0) << "faulted: " << r.fault_reason;
+  EXPECT_EQ(r.deadline_misses, static_cast<std::uint64_t>(stalled)) << "each stall must be seen as one miss";
+  EXPECT_EQ(stalled, rounds * (burst - 1));
   expect_every_sent_torque_within_limits(r);
 }
 
