@@ -128,6 +128,10 @@ int run(const std::vector<std::string>& args) {
       const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
       options.max_ticks = static_cast<std::uint64_t>(std::llround(s * config.loop.rate_hz));
     }
+    // Before any other thread exists: they inherit this mask (rt.cpu pinned only).
+    if (!options.lockstep) {
+      if (const std::string w = keep_off_cpu(config.rt.cpu); !w.empty()) std::cerr << "stiffrt: warning: " << w << "\n";
+    }
     std::unique_ptr<CanRecorder> recorder;
     if (flags.has("--record-can")) {
       std::vector<std::string> bus_names;

@@ -49,6 +49,15 @@ int RtSyscalls::set_cpu_affinity(int cpu) {
   return pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
 }
 
+int RtSyscalls::exclude_cpu_from_affinity(int cpu) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (const int err = pthread_getaffinity_np(pthread_self(), sizeof(set), &set); err != 0) return err;
+  CPU_CLR(static_cast<std::size_t>(cpu), &set);
+  if (CPU_COUNT(&set) == 0) return EINVAL;
+  return pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+}
+
 int RtSyscalls::online_cpu_count() { return static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN)); }
 
 std::optional<std::string> RtSyscalls::read_file(const std::string& path) {
@@ -165,6 +174,20 @@ RtSetupReport apply_rt_setup(const RtSetupOptions& options, RtSyscalls& sys) {
 RtSetupReport apply_rt_setup(const RtSetupOptions& options) {
   RtSyscalls real;
   return apply_rt_setup(options, real);
+}
+
+std::string keep_off_cpu(int cpu, RtSyscalls& sys) {
+  if (cpu < 0) return {};
+  if (const int err = sys.exclude_cpu_from_affinity(cpu); err != 0) {
+    return "non-RT threads share cpu " + std::to_string(cpu) + " with the RT thread (" +
+           (err == EINVAL ? std::string("no other CPU is allowed") : errno_text(err)) + ")";
+  }
+  return {};
+}
+
+std::string keep_off_cpu(int cpu) {
+  RtSyscalls sys;
+  return keep_off_cpu(cpu, sys);
 }
 
 }  // namespace stiffrt::firmware_rt

@@ -1,6 +1,8 @@
 #include "stiffrt/firmware_rt/rt_setup.hpp"
 
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 #include <sys/mman.h>
 
 #include <cerrno>
@@ -18,7 +20,7 @@ class FakeSyscalls : public RtSyscalls {
   int cpus = 4;
   std::optional<std::string> realtime_flag;
   std::string version = "#1 SMP PREEMPT_DYNAMIC Debian";
-  int fifo_priority_seen = -1, cpu_seen = -1;
+  int fifo_priority_seen = -1, cpu_seen = -1, excluded_seen = -1, exclude_err = 0;
 
   int lock_all_memory() override { return mlock_err; }
   int stack_limit_bytes(std::size_t& out) override {
@@ -32,6 +34,10 @@ class FakeSyscalls : public RtSyscalls {
   int set_cpu_affinity(int cpu) override {
     cpu_seen = cpu;
     return affinity_err;
+  }
+  int exclude_cpu_from_affinity(int cpu) override {
+    excluded_seen = cpu;
+    return exclude_err;
   }
   int online_cpu_count() override { return cpus; }
   std::optional<std::string> read_file(const std::string& path) override {
@@ -191,6 +197,57 @@ TEST(RtSetup, RealPrefaultLargerThanThreadStackIsRefused) {
   EXPECT_FALSE(best.stack_prefaulted);
   ASSERT_EQ(best.warnings.size(), 1u);
   EXPECT_NE(best.warnings[0].find("bytes of stack are free"), std::string::npos) << best.warnings[0];
+}
+
+// keep_off_cpu: no RT CPU, nothing done; otherwise the non-RT mask loses it,
+// and a failure is a warning naming the CPU (never an exception: it only
+// moves non-RT work).
+TEST(KeepOffCpu, DoesNothingWithoutAnRtCpu) {
+  FakeSyscalls sys;
+  EXPECT_EQ(keep_off_cpu(-1, sys), "");
+  EXPECT_EQ(sys.excluded_seen, -1);
+}
+
+TEST(KeepOffCpu, ExcludesTheRtCpuOrWarns) {
+  FakeSyscalls sys;
+  EXPECT_EQ(keep_off_cpu(1, sys), "");
+  EXPECT_EQ(sys.excluded_seen, 1);
+  sys.exclude_err = EINVAL;
+  EXPECT_EQ(keep_off_cpu(0, sys), "non-RT threads share cpu 0 with the RT thread (no other CPU is allowed)");
+  sys.exclude_err = EPERM;
+  EXPECT_NE(keep_off_cpu(0, sys).find("cpu 0"), std::string::npos);
+}
+
+// The real call, on a thread of its own (its mask dies with it): the CPU
+// leaves the mask and every other CPU stays; with one CPU allowed, EINVAL and
+// the mask unchanged.
+TEST(KeepOffCpu, RealAffinityLosesExactlyThatCpu) {
+  std::thread([] {
+    cpu_set_t before;
+    CPU_ZERO(&before);
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(before), &before), 0);
+    int cpu = -1;
+    for (int c = 0; c < CPU_SETSIZE && cpu < 0; ++c) {
+      if (CPU_ISSET(c, &before)) cpu = c;
+    }
+    ASSERT_GE(cpu, 0);
+    const std::string warning = keep_off_cpu(cpu);
+    cpu_set_t after;
+    CPU_ZERO(&after);
+    ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof(after), &after), 0);
+    if (CPU_COUNT(&before) == 1) {
+      EXPECT_NE(warning, "");
+      EXPECT_TRUE(CPU_EQUAL(&before, &after));
+      return;
+    }
+    EXPECT_EQ(warning, "");
+    EXPECT_FALSE(CPU_ISSET(cpu, &after));
+    EXPECT_EQ(CPU_COUNT(&after), CPU_COUNT(&before) - 1);
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (c == cpu) continue;
+      EXPECT_EQ(CPU_ISSET(c, &after) != 0, CPU_ISSET(c, &before) != 0) << "cpu " << c;
+    }
+  }).join();
 }
 
 }  // namespace

@@ -34,6 +34,7 @@ class RtSyscalls {
   virtual int stack_limit_bytes(std::size_t& out);      // free stack of this thread (pthread_getattr_np)
   virtual int set_fifo_priority(int priority);          // pthread_setschedparam(self, SCHED_FIFO)
   virtual int set_cpu_affinity(int cpu);                // pthread_setaffinity_np(self, {cpu})
+  virtual int exclude_cpu_from_affinity(int cpu);       // self's affinity minus {cpu}; EINVAL if none left
   virtual int online_cpu_count();                       // sysconf(_SC_NPROCESSORS_ONLN)
   virtual std::optional<std::string> read_file(const std::string& path);
   virtual std::string kernel_version();                 // uname().version
@@ -57,6 +58,15 @@ class RtSetupError : public std::runtime_error {
 // Runs the steps on the calling thread. Start-up only (allocates, may throw).
 RtSetupReport apply_rt_setup(const RtSetupOptions& options, RtSyscalls& syscalls);
 RtSetupReport apply_rt_setup(const RtSetupOptions& options);  // real syscalls
+
+// Start-up, on the main thread before the non-RT threads (telemetry,
+// commands, recorder) start, so that they inherit it: keeps this thread and
+// its future children off `cpu`, the RT thread's CPU (which pins itself there
+// afterwards, explicitly). Their wake-ups then never queue behind, or evict
+// the caches of, the 1 kHz loop. cpu < 0: nothing to do. Returns a warning
+// line, empty on success (never fatal: it only moves non-RT work).
+std::string keep_off_cpu(int cpu, RtSyscalls& syscalls);
+std::string keep_off_cpu(int cpu);  // real syscalls
 
 // PREEMPT_RT detection alone (also used by the summary).
 bool kernel_is_preempt_rt(RtSyscalls& syscalls);
