@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <future>
 #include <iostream>
 #include <memory>
@@ -127,6 +128,12 @@ int run(const std::vector<std::string>& args) {
     if (flags.has("--seconds")) {
       const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
       options.max_ticks = static_cast<std::uint64_t>(std::llround(s * config.loop.rate_hz));
+    }
+    // An unwritable --summary-json must fail now, not after the run it was to record.
+    if (flags.has("--summary-json")) {
+      const std::string path = flags.value("--summary-json");
+      std::ofstream probe(path, std::ios::app);  // creates, never truncates: the run overwrites it at the end
+      if (!probe) throw UsageError("--summary-json " + path + ": cannot open for writing");
     }
     // Before any other thread exists: they inherit this mask (rt.cpu pinned only).
     if (!options.lockstep) {

@@ -100,6 +100,8 @@ TEST(StiffrtCli, BadFlagsAreRefusedNamingTheFlag) {
     EXPECT_NE(r.exit_code, 0) << "accepted: " << shown;
     EXPECT_NE(r.exit_code, 139) << "crashed: " << shown;
     EXPECT_NE(r.err.find(c.mentions), std::string::npos) << shown << "→ stderr: " << r.err;
+    // Refused at start-up: no loop ran whose results the bad flag would then lose.
+    EXPECT_EQ(r.out.find("== stiffrt summary"), std::string::npos) << shown << "ran before failing";
   }
 }
 
