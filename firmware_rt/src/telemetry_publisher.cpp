@@ -6,10 +6,6 @@
 
 namespace stiffrt::firmware_rt {
 
-namespace {
-constexpr int kPublishPeriodMs = 5;
-}  // namespace
-
 TelemetryPublisher::TelemetryPublisher(lcm::LCM* lcm, TelemetryRings& rings, ChannelNames channels)
     : lcm_(lcm), rings_(rings), channels_(std::move(channels)) {}
 
@@ -60,11 +56,7 @@ void TelemetryPublisher::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] {
     while (running_.load(std::memory_order_acquire)) {
-      // Batches of a few ms: a 1 ms poll would wake this thread in step with
-      // the 1 kHz loop; the rings hold far more than one batch (the smallest,
-      // cartesian_state, 256 ticks), and lcm-spy needs no better latency.
-      drain_once();
-      std::this_thread::sleep_for(std::chrono::milliseconds(kPublishPeriodMs));
+      if (drain_once() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     drain_once();
   });
