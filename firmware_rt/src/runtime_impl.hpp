@@ -86,6 +86,7 @@ struct Runtime::Impl {
   std::array<bool, kMaxJoints> fresh{};
   std::array<double, kMaxJoints> q{}, qd{}, tau_meas{}, tau_cmd{}, tau_prev{};
   std::array<double, kMaxJoints> tau_gravity{};  // g(q) of this tick (hold and active)
+  std::array<double, kMaxJoints> tau_ramp_from{};  // stop ramp: this tick's control torque before blending
   core::ControllerInputs inputs;
   core::TaskMatrix stiffness_override;
   bool have_stiffness_override = false;

@@ -344,12 +344,19 @@ std::size_t Runtime::Impl::torque_frames() noexcept {
   if (stop_phase == StopPhase::kRamp) {
     const double done = static_cast<double>(static_cast<std::int64_t>(tick) - stop_phase_tick);
     stop_scale = std::max(0.0, 1.0 - done / static_cast<double>(ramp_ticks));
-    // The control torque ramps to zero; gravity compensation stays until the
-    // drives are disabled (real drives then hold with their brakes), so the
-    // ramp itself never drops the arm.
+    // The control torque ramps into the hold torque (gravity compensation
+    // and joint damping), which stays until the drives are disabled (real
+    // drives then hold with their brakes): the ramp never drops the arm, and
+    // an arm the environment still pushes yields slowly instead of spinning
+    // up its light wrist once the stiffness is gone.
+    const bool from_active = safety.mode() == Mode::kActive;
+    if (from_active) {
+      tau_ramp_from = tau_cmd;
+      hold_torque();  // tau_cmd := g − D q̇
+    }
     for (int i = 0; i < n; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      tau_cmd[k] = tau_gravity[k] + stop_scale * (tau_cmd[k] - tau_gravity[k]);
+      if (from_active) tau_cmd[k] += stop_scale * (tau_ramp_from[k] - tau_cmd[k]);
     }
     if (stop_scale <= 0.0) {
       stop_phase = StopPhase::kDisable;

@@ -14,6 +14,7 @@
 #include "stiffrt/core/workspace.hpp"
 #include "stiffrt/firmware_rt/robot_link.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/sim_bus/simulator.hpp"
 
 namespace stiffrt::firmware_rt {
 namespace {
@@ -121,6 +122,36 @@ TEST(RuntimeLoop, StopRampsTorqueDownDisablesDrivesAndEndsInShutdown) {
   EXPECT_EQ(s.final_mode, Mode::kActive);
   EXPECT_EQ(s.end_mode, Mode::kShutdown);
   EXPECT_TRUE(s.faults.empty());
+}
+
+// A stop while the environment still pushes (the LWR demo's 20 N, the
+// nullspace still turning the arm): the control torque ramps into the hold
+// torque (gravity + joint damping), so the arm yields to the push slowly —
+// no joint reaches its velocity limit (the simulator's truth) and the run
+// ends in shutdown without a fault, whenever the stop comes. (Ramping to bare
+// gravity compensation let the light wrist spin past its limit.)
+TEST(RuntimeLoop, StopUnderAPushYieldsWithoutAFault) {
+  const RuntimeConfig config = load_runtime_config(std::string(STIFFRT_CONFIG_DIR) + "/demo_lwr4_sim.yaml");
+  for (const double stop_s : {3.0, 4.0, 6.0, 8.0}) {
+    Runtime rt(config, lockstep());
+    const sim_bus::Simulator& sim = *rt.link().simulator();
+    while (sim.truth().time_s < stop_s) ASSERT_TRUE(rt.tick());
+    ASSERT_EQ(rt.mode(), Mode::kActive) << "stop at " << stop_s << " s";
+    ASSERT_GT(sim.truth().f_ext_W.norm(), 1.0) << "the push must be on";
+    rt.request_stop();
+    const core::JointVector limits = [&] {
+      core::JointVector v(rt.model().dof());
+      for (int i = 0; i < v.size(); ++i) v[i] = rt.model().joints[static_cast<std::size_t>(i)].limits.velocity_max;
+      return v;
+    }();
+    double worst = 0.0;  // max |q̇ᵢ| / limitᵢ during the stop
+    for (int k = 0; k < 1000 && rt.tick(); ++k) {
+      worst = std::max(worst, (sim.truth().qd.cwiseAbs().array() / limits.array()).maxCoeff());
+    }
+    EXPECT_EQ(rt.mode(), Mode::kShutdown) << "stop at " << stop_s << " s";
+    EXPECT_TRUE(rt.summary().faults.empty()) << "stop at " << stop_s << " s: " << rt.summary().faults.front().reason;
+    EXPECT_LT(worst, 0.8) << "stop at " << stop_s << " s";
+  }
 }
 
 TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
