@@ -1,5 +1,7 @@
 #include "stiffrt/core/sfp.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -38,39 +40,42 @@ FeasibilityStatus sfp_extent(const TaskJacobian& J, const TaskMatrix& Kc, const 
   return FeasibilityStatus::kOk;
 }
 
-FeasibilityStatus predicted_sfr_margin(const TaskJacobian& J, const TaskMatrix& Kc,
-                                       const JointVector& torque_limits_Nm, const JointVector& tau_now_Nm,
-                                       const TaskVector& direction, const JointMatrix* dJtf_dq,
-                                       const JointTaskMatrix* dq_dx, SfrMargin& out) {
-  out = SfrMargin{};
+namespace {
+
+// The margin from the torque rate along the unit direction d (shared by both
+// entry points once their inputs are checked). Plain loops: at n ≤ 8, m ≤ 6
+// Eigen's dynamic-size matrix-vector kernels cost more in set-up than in
+// arithmetic, and this runs every control tick and every SFR step.
+FeasibilityStatus margin_from_rate(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& torque_limits_Nm,
+                                   const JointVector& tau_now_Nm, const TaskVector& d, const JointMatrix* dJtf_dq,
+                                   const JointVector* dq_ds, SfrMargin& out) {
   const int m = static_cast<int>(J.rows());
   const int n = static_cast<int>(J.cols());
-  if (Kc.rows() != m || Kc.cols() != m || direction.size() != m || torque_limits_Nm.size() != n ||
-      tau_now_Nm.size() != n || m == 0) {
-    return FeasibilityStatus::kSizeMismatch;
-  }
-  const bool load = dJtf_dq != nullptr && dq_dx != nullptr;
-  if (load && (dJtf_dq->rows() != n || dJtf_dq->cols() != n || dq_dx->rows() != n || dq_dx->cols() != m)) {
-    return FeasibilityStatus::kSizeMismatch;
-  }
-  if (!J.allFinite() || !Kc.allFinite() || !torque_limits_Nm.allFinite() || !tau_now_Nm.allFinite() ||
-      !direction.allFinite() || (load && (!dJtf_dq->allFinite() || !dq_dx->allFinite()))) {
-    return FeasibilityStatus::kNonFinite;
-  }
-  const double norm = direction.norm();
-  if (!(norm > 1e-12)) return FeasibilityStatus::kZeroDirection;
-  TaskVector d = direction / norm;
   TaskVector f;
-  f.noalias() = Kc * d;
-  JointVector rate;
-  rate.noalias() = J.transpose() * f;  // Jᵀ Kc d, eq. (3) first term
-  if (load) {
-    JointVector dq;
-    dq.noalias() = (*dq_dx) * d;
-    rate.noalias() += (*dJtf_dq) * dq;  // ∂(Jᵀ f)/∂q δq, eq. (3) second term
+  f.noalias() = Kc.lazyProduct(d);
+  double f_sq = 0.0;
+  for (int r = 0; r < m; ++r) f_sq += f[r] * f[r];
+  // rate = Jᵀ Kc d (eq. (3) first term) + ∂(Jᵀ f)/∂q δq (second term).
+  std::array<double, kMaxDof> rate{};
+  double J_abs_max = 0.0;
+  for (int i = 0; i < n; ++i) {
+    double a = 0.0;
+    for (int r = 0; r < m; ++r) {
+      a += J(r, i) * f[r];
+      J_abs_max = std::max(J_abs_max, std::abs(J(r, i)));
+    }
+    rate[i] = a;
   }
+  if (dJtf_dq != nullptr && dq_ds != nullptr) {
+    for (int k = 0; k < n; ++k) {
+      const double dqk = (*dq_ds)[k];
+      for (int i = 0; i < n; ++i) rate[i] += (*dJtf_dq)(i, k) * dqk;
+    }
+  }
+  double rate_abs_max = 0.0;
+  for (int i = 0; i < n; ++i) rate_abs_max = std::max(rate_abs_max, std::abs(rate[i]));
   // Rates at rounding level (direction in the kernel of Jᵀ Kc) approach no limit.
-  const double rate_floor = 1e-12 * rate.cwiseAbs().maxCoeff() + 1e-12 * f.norm() * J.cwiseAbs().maxCoeff();
+  const double rate_floor = 1e-12 * rate_abs_max + 1e-12 * std::sqrt(f_sq) * J_abs_max;
   double best = std::numeric_limits<double>::infinity();
   int best_joint = -1;
   for (int i = 0; i < n; ++i) {
@@ -92,6 +97,76 @@ FeasibilityStatus predicted_sfr_margin(const TaskJacobian& J, const TaskMatrix& 
   out.margin_m = best;
   out.joint = best_joint;
   return best_joint < 0 ? FeasibilityStatus::kUnbounded : FeasibilityStatus::kOk;
+}
+
+// The checks both entry points share, in their order: sizes, finiteness, a
+// usable direction (normalised into d).
+bool margin_sizes_ok(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& torque_limits_Nm,
+                     const JointVector& tau_now_Nm, const TaskVector& direction) {
+  const int m = static_cast<int>(J.rows());
+  const int n = static_cast<int>(J.cols());
+  return Kc.rows() == m && Kc.cols() == m && direction.size() == m && torque_limits_Nm.size() == n &&
+         tau_now_Nm.size() == n && m != 0;
+}
+
+bool margin_inputs_finite(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& torque_limits_Nm,
+                          const JointVector& tau_now_Nm, const TaskVector& direction) {
+  return J.allFinite() && Kc.allFinite() && torque_limits_Nm.allFinite() && tau_now_Nm.allFinite() &&
+         direction.allFinite();
+}
+
+bool unit_direction(const TaskVector& direction, TaskVector& d) {
+  const double norm = direction.norm();
+  if (!(norm > 1e-12)) return false;
+  d = direction / norm;
+  return true;
+}
+
+}  // namespace
+
+FeasibilityStatus predicted_sfr_margin(const TaskJacobian& J, const TaskMatrix& Kc,
+                                       const JointVector& torque_limits_Nm, const JointVector& tau_now_Nm,
+                                       const TaskVector& direction, const JointMatrix* dJtf_dq,
+                                       const JointTaskMatrix* dq_dx, SfrMargin& out) {
+  out = SfrMargin{};
+  const int m = static_cast<int>(J.rows());
+  const int n = static_cast<int>(J.cols());
+  const bool load = dJtf_dq != nullptr && dq_dx != nullptr;
+  if (!margin_sizes_ok(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
+      (load && (dJtf_dq->rows() != n || dJtf_dq->cols() != n || dq_dx->rows() != n || dq_dx->cols() != m))) {
+    return FeasibilityStatus::kSizeMismatch;
+  }
+  if (!margin_inputs_finite(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
+      (load && (!dJtf_dq->allFinite() || !dq_dx->allFinite()))) {
+    return FeasibilityStatus::kNonFinite;
+  }
+  TaskVector d;
+  if (!unit_direction(direction, d)) return FeasibilityStatus::kZeroDirection;
+  if (!load) return margin_from_rate(J, Kc, torque_limits_Nm, tau_now_Nm, d, nullptr, nullptr, out);
+  JointVector dq;
+  dq.noalias() = dq_dx->lazyProduct(d);
+  return margin_from_rate(J, Kc, torque_limits_Nm, tau_now_Nm, d, dJtf_dq, &dq, out);
+}
+
+FeasibilityStatus predicted_sfr_margin_for_motion(const TaskJacobian& J, const TaskMatrix& Kc,
+                                                  const JointVector& torque_limits_Nm, const JointVector& tau_now_Nm,
+                                                  const TaskVector& direction, const JointMatrix* dJtf_dq,
+                                                  const JointVector* dq_ds, SfrMargin& out) {
+  out = SfrMargin{};
+  const int n = static_cast<int>(J.cols());
+  const bool load = dJtf_dq != nullptr && dq_ds != nullptr;
+  if (!margin_sizes_ok(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
+      (load && (dJtf_dq->rows() != n || dJtf_dq->cols() != n || dq_ds->size() != n))) {
+    return FeasibilityStatus::kSizeMismatch;
+  }
+  if (!margin_inputs_finite(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
+      (load && (!dJtf_dq->allFinite() || !dq_ds->allFinite()))) {
+    return FeasibilityStatus::kNonFinite;
+  }
+  TaskVector d;
+  if (!unit_direction(direction, d)) return FeasibilityStatus::kZeroDirection;
+  return margin_from_rate(J, Kc, torque_limits_Nm, tau_now_Nm, d, load ? dJtf_dq : nullptr, load ? dq_ds : nullptr,
+                          out);
 }
 
 }  // namespace stiffrt::core

@@ -28,82 +28,137 @@ namespace {
 // taken as on it.
 constexpr double kTrackTolerance = 1e-9;
 
-// The 6-D task's J Jᵀ / J M⁻¹ Jᵀ: fixed-size Cholesky and substitution loops
-// the compiler unrolls (Eigen's solve with a matrix right-hand side takes its
-// blocked path, which at 6 x 6 costs several times the arithmetic).
-bool spd_inverse_6(const TaskMatrix& A, TaskMatrix& Ainv) {
-  using Mat6 = Eigen::Matrix<double, 6, 6>;
-  const Mat6 A6 = A;
-  const Eigen::LLT<Mat6> llt(A6);
-  if (llt.info() != Eigen::Success) return false;
-  const Mat6& L = llt.matrixLLT();  // lower triangle
-  double dmin = L(0, 0), dmax = L(0, 0);
-  for (int i = 1; i < 6; ++i) {
-    dmin = std::min(dmin, L(i, i));
-    dmax = std::max(dmax, L(i, i));
-  }
-  if (!((dmin / dmax) * (dmin / dmax) > 1e-12)) return false;  // as the default branch
-  // Six divisions up front: a division inside the substitution chains would
-  // sit on the critical path of every element.
-  Eigen::Matrix<double, 6, 1> inv_diag;
-  for (int i = 0; i < 6; ++i) inv_diag[i] = 1.0 / L(i, i);
-  Mat6 X = Mat6::Identity();
-  for (int c = 0; c < 6; ++c) {
-    for (int i = c; i < 6; ++i) {  // L y = e_c (y_i = 0 for i < c)
-      double v = X(i, c);
-      for (int j = c; j < i; ++j) v -= L(i, j) * X(j, c);
-      X(i, c) = v * inv_diag[i];
+// The resolution matrix P (n x m) of a march step, kept factored: P = B G⁻¹
+// with B = Jᵀ, G = J Jᵀ (Moore–Penrose, J⁺) or B = M⁻¹ Jᵀ, G = J M⁻¹ Jᵀ
+// (dynamically consistent, J̃ of eq. (11)). The march only ever applies P to
+// a vector (a step's task error, the margin's direction), so G is factored
+// once per configuration and each P v is a solve with G plus B y, instead of
+// forming G⁻¹ and P = B G⁻¹ (for the 6-D task that was most of the march).
+class Resolution {
+ public:
+  // B (n x m) and the factored G = J B for the configuration of J; false
+  // when G is (nearly) singular (J loses rank).
+  bool factor(const TaskJacobian& J, const JointTaskMatrix& B) {
+    B_ = B;
+    m_ = static_cast<int>(J.rows());
+    if (m_ == 6) return cholesky6(J);
+    const TaskMatrix G = J * B;
+    const double tr = G.trace();
+    if (!(tr > 0.0)) return false;
+    switch (m_) {
+      case 1:
+        Ginv_.resize(1, 1);
+        Ginv_(0, 0) = 1.0 / G(0, 0);
+        return true;
+      case 2:
+        return closed_form_inverse<Eigen::Matrix2d>(G, tr);
+      case 3:
+        return closed_form_inverse<Eigen::Matrix3d>(G, tr);
+      default:
+        llt_.compute(G);
+        if (llt_.info() != Eigen::Success) return false;
+        return well_conditioned(llt_.matrixLLT().diagonal());
     }
-    for (int i = 5; i >= 0; --i) {  // Lᵀ x = y
-      double v = X(i, c);
-      for (int j = i + 1; j < 6; ++j) v -= L(j, i) * X(j, c);
-      X(i, c) = v * inv_diag[i];
-    }
   }
-  Ainv = X;
-  return true;
-}
 
-// Inverse of a small symmetric positive definite matrix (J Jᵀ or J M⁻¹ Jᵀ):
-// closed-form fixed-size inverses for m ≤ 3 — the march's hot path — a
-// fixed-size Cholesky for m = 6 and a dynamic one otherwise. False when the
-// matrix is (nearly) singular.
-bool spd_inverse(const TaskMatrix& A, TaskMatrix& Ainv) {
-  const int m = static_cast<int>(A.rows());
-  const double tr = A.trace();
-  if (!(tr > 0.0)) return false;
-  auto fixed = [&](auto tag) {
-    using Mat = decltype(tag);
-    const Mat Af = A;
-    const double det = Af.determinant();
+  // dq = P e = B G⁻¹ e.
+  void apply(const TaskVector& e, JointVector& dq) const {
+    const int n = static_cast<int>(B_.rows());
+    if (m_ == 6) {
+      Vec6 y;
+      solve6(e, y);
+      dq.resize(n);
+      for (int i = 0; i < n; ++i) {
+        double a = 0.0;
+        for (int r = 0; r < 6; ++r) a += B_(i, r) * y[r];
+        dq[i] = a;
+      }
+      return;
+    }
+    TaskVector y;
+    if (m_ <= 3) {
+      y.noalias() = Ginv_ * e;
+    } else {
+      y = llt_.solve(e);
+    }
+    dq.noalias() = B_ * y;
+  }
+
+ private:
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+  // Cheap conditioning test from the Cholesky diagonal (rcond's L1 estimate
+  // costs as much as the factorisation): the ratio² bounds how far G is from
+  // losing rank.
+  template <typename Diag>
+  static bool well_conditioned(const Diag& d) {
+    const double ratio = d.minCoeff() / d.maxCoeff();
+    return ratio * ratio > 1e-12;
+  }
+
+  // m ≤ 3 (the planar and 3-D march's hot path): closed-form inverse.
+  template <typename Mat>
+  bool closed_form_inverse(const TaskMatrix& G, double tr) {
+    const Mat Gf = G;
+    const double det = Gf.determinant();
     if (!(det > 1e-12 * std::pow(tr, Mat::RowsAtCompileTime))) return false;
-    Ainv = Af.inverse();
+    Ginv_ = Gf.inverse();
     return true;
-  };
-  switch (m) {
-    case 1:
-      Ainv.resize(1, 1);
-      Ainv(0, 0) = 1.0 / A(0, 0);
-      return true;
-    case 2:
-      return fixed(Eigen::Matrix2d());
-    case 3:
-      return fixed(Eigen::Matrix3d());
-    case 6:
-      return spd_inverse_6(A, Ainv);
-    default: {
-      Eigen::LLT<TaskMatrix> llt(A);
-      if (llt.info() != Eigen::Success) return false;
-      // Cheap conditioning test from the Cholesky diagonal (rcond's L1
-      // estimate costs as much as the factorisation).
-      const TaskVector dl = llt.matrixLLT().diagonal();
-      const double ratio = dl.minCoeff() / dl.maxCoeff();
-      if (!(ratio * ratio > 1e-12)) return false;
-      Ainv = llt.solve(TaskMatrix::Identity(m, m));
-      return true;
+  }
+
+  // m = 6 (the 6-D task): the lower triangle of G = J B and its Cholesky
+  // factor in fixed-size loops the compiler unrolls, and the reciprocal
+  // diagonal, so the substitutions have no division on their critical path.
+  // The same tests as the general branch: trace > 0, every pivot > 0, the
+  // diagonal ratio.
+  bool cholesky6(const TaskJacobian& J) {
+    const int n = static_cast<int>(J.cols());
+    Mat6 G;
+    for (int c = 0; c < 6; ++c) {
+      for (int r = c; r < 6; ++r) {
+        double a = 0.0;
+        for (int k = 0; k < n; ++k) a += J(r, k) * B_(k, c);
+        G(r, c) = a;
+      }
+    }
+    if (!(G.trace() > 0.0)) return false;
+    for (int j = 0; j < 6; ++j) {
+      double d = G(j, j);
+      for (int k = 0; k < j; ++k) d -= L6_(j, k) * L6_(j, k);
+      if (!(d > 0.0)) return false;
+      L6_(j, j) = std::sqrt(d);
+      inv_diag6_[j] = 1.0 / L6_(j, j);
+      for (int i = j + 1; i < 6; ++i) {
+        double a = G(i, j);
+        for (int k = 0; k < j; ++k) a -= L6_(i, k) * L6_(j, k);
+        L6_(i, j) = a * inv_diag6_[j];
+      }
+    }
+    return well_conditioned(L6_.diagonal());
+  }
+
+  // y = G⁻¹ e = L⁻ᵀ L⁻¹ e.
+  void solve6(const TaskVector& e, Vec6& y) const {
+    for (int i = 0; i < 6; ++i) {  // L w = e
+      double a = e[i];
+      for (int j = 0; j < i; ++j) a -= L6_(i, j) * y[j];
+      y[i] = a * inv_diag6_[i];
+    }
+    for (int i = 5; i >= 0; --i) {  // Lᵀ y = w
+      double a = y[i];
+      for (int j = i + 1; j < 6; ++j) a -= L6_(j, i) * y[j];
+      y[i] = a * inv_diag6_[i];
     }
   }
-}
+
+  int m_ = 0;
+  JointTaskMatrix B_;  // n x m: Jᵀ or M⁻¹ Jᵀ
+  TaskMatrix Ginv_;    // m ≤ 3
+  Mat6 L6_;            // m = 6: lower triangle used
+  Vec6 inv_diag6_;
+  Eigen::LLT<TaskMatrix> llt_;  // other m
+};
 
 [[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("SFR: " + what); }
 
@@ -157,27 +212,21 @@ struct MarchContext {
   }
 
   // Kinematics at q (and M for the dynamically consistent resolution), then
-  // the resolution matrix P (n x m). False if J loses rank.
-  bool update(const JointVector& q, JointTaskMatrix& P) {
+  // the factored resolution. False if J loses rank.
+  bool update(const JointVector& q) {
     if (options.resolution == RedundancyResolution::kDynamicallyConsistent) mass_matrix(model, q, ws);
     forward_kinematics(model, q, ws);
     task_jacobian(model, ws);
-    TaskMatrix G, Ginv;
-    if (options.resolution == RedundancyResolution::kMoorePenrose) {
-      G.noalias() = ws.J * ws.J.transpose();
-      if (!spd_inverse(G, Ginv)) return false;
-      P.noalias() = ws.J.transpose() * Ginv;  // J⁺ = Jᵀ (J Jᵀ)⁻¹
-    } else {
-      Eigen::LLT<JointMatrix> Mllt(ws.M);
-      if (Mllt.info() != Eigen::Success) return false;
-      JointTaskMatrix MinvJt = ws.J.transpose();
-      Mllt.solveInPlace(MinvJt);
-      G.noalias() = ws.J * MinvJt;
-      if (!spd_inverse(G, Ginv)) return false;
-      P.noalias() = MinvJt * Ginv;  // J̃ of eq. (11)
-    }
-    return true;
+    if (options.resolution == RedundancyResolution::kMoorePenrose) return resolution.factor(ws.J, ws.J.transpose());
+    Eigen::LLT<JointMatrix> Mllt(ws.M);
+    if (Mllt.info() != Eigen::Success) return false;
+    JointTaskMatrix MinvJt = ws.J.transpose();
+    Mllt.solveInPlace(MinvJt);
+    return resolution.factor(ws.J, MinvJt);
   }
+
+  // dq = P e for the configuration of the last update().
+  void resolve(const TaskVector& e, JointVector& dq) const { resolution.apply(e, dq); }
 
   const RobotModel& model;
   JointVector q0;
@@ -189,6 +238,7 @@ struct MarchContext {
   TaskVector x0;
   Eigen::Matrix3d R0;
   JointVector tau0;
+  Resolution resolution;  // P at the last update()
 };
 
 SfrRay march(MarchContext& c, const TaskVector& direction) {
@@ -205,11 +255,10 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   const TaskVector Kd = c.Kc * d;
 
   // q, tau, f, s: the last accepted point of the march. q_ws: the
-  // configuration c.ws and P describe (q, except while a direct-torque
+  // configuration c.ws and c.resolution describe (q, except while a direct-torque
   // crossing is refined from the far end of the bracket).
   JointVector q = c.q0, q_ws = c.q0, tau = c.tau0, tau_next(n), dq(n);
   TaskVector f = c.f0, e(m);
-  JointTaskMatrix P(n, m);
   double s = 0.0;
   auto record = [&](double at, const JointVector& qq, const JointVector& tt) {
     if (o.record_trace) ray.trace.push_back({at, qq, tt});
@@ -226,7 +275,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   for (int i = 0; i < n; ++i) {
     if (std::abs(tau[i]) >= c.limits[i]) return finish(0.0, q, tau, i, FeasibilityStatus::kOk);
   }
-  if (!c.update(q, P)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
+  if (!c.update(q)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
   record(0.0, q, tau);
   const bool need_dJtf = o.load_term && o.torque_update == SfrTorqueUpdate::kIncremental;
   double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
@@ -239,7 +288,8 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       forced_h = 0.0;
     } else if (o.adaptive) {
       SfrMargin mg;
-      const FeasibilityStatus st = predicted_sfr_margin(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &P, mg);
+      c.resolve(d, dq);  // joint motion per unit s along d
+      const FeasibilityStatus st = predicted_sfr_margin_for_motion(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &dq, mg);
       h = st == FeasibilityStatus::kOk ? std::clamp(o.adaptive_fraction * mg.margin_m, o.step_m, o.max_step_m)
                                        : o.max_step_m;
     }
@@ -247,7 +297,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     h = std::min(h, o.max_extent_m - s);
     const double s_next = s + h;
     c.task_error(d, s_next, e);  // h·d plus the drift from the ray so far
-    dq.noalias() = P * e;
+    c.resolve(e, dq);
     if (o.torque_update == SfrTorqueUpdate::kIncremental) {
       tau_next = tau;
       tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
@@ -255,7 +305,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
     }
     JointVector q_next = q_ws + dq;
     const TaskVector f_next = f + h * Kd;
-    if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+    if (!c.update(q_next)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
     // Near a singularity (the ray leaving the reachable workspace) the
     // resolved step stops tracking the ray: stop there and say so.
     c.task_error(d, s_next, e);
@@ -264,8 +314,9 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
       // The direct torque is only as good as the equilibrium it is evaluated
       // at: a few Newton corrections put a long step's end back on the ray.
       for (int k = 0; k < 4 && e.norm() > kTrackTolerance; ++k) {
-        q_next.noalias() += P * e;
-        if (!c.update(q_next, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        c.resolve(e, dq);
+        q_next += dq;
+        if (!c.update(q_next)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
         c.task_error(d, s_next, e);
       }
       tau_next.noalias() = c.ws.J.transpose() * f_next;
@@ -298,7 +349,7 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
         // instead of re-evaluating the kinematics at q.
         q_ws = q_next;
       } else {
-        if (!c.update(q, P)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+        if (!c.update(q)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
         q_ws = q;
       }
       continue;

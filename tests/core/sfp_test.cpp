@@ -132,3 +132,52 @@ TEST(Sfp, PerTickFunctionsDoNotAllocate) {
   EXPECT_EQ(predicted_sfr_margin(J, Kc, lim, tau, d, &D, &P, mg), FeasibilityStatus::kOk);
   EXPECT_EQ(counter.count(), 0u);
 }
+
+// predicted_sfr_margin_for_motion (the SFR march's form, joint motion given
+// as a vector): with the load term, the margin solves τ + s·rate = ±τlim for
+// rate = Jᵀ Kc d + D dq computed here independently, on a 7-DOF 6-D case
+// where the direction is not unit (normalised inside, dq given per unit
+// displacement); without it, it equals predicted_sfr_margin; bad sizes and
+// NaN in the motion are reported; no allocation.
+TEST(Sfp, MarginForAGivenMotionSolvesTheLinearisedLimit) {
+  std::srand(23u);
+  const TaskJacobian J = TaskJacobian::Random(6, 7);
+  TaskMatrix Kc = TaskMatrix::Random(6, 6);
+  Kc = Kc * Kc.transpose() * 1000.0 + 500.0 * TaskMatrix::Identity(6, 6);
+  const JointVector lim = (JointVector::Random(7).array() + 2.0).matrix() * 50.0;
+  const JointMatrix D = JointMatrix::Random(7, 7) * 200.0;
+  const JointTaskMatrix P = JointTaskMatrix::Random(7, 6);
+  const JointVector tau = JointVector::Random(7) * 10.0;
+  const TaskVector dir = TaskVector::Random(6) * 3.0;
+  const TaskVector d = dir.normalized();
+  const JointVector dq = P * d;
+  SfrMargin mg, ref;
+  {
+    stiffrt::test::AllocationCounter counter;
+    ASSERT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, dir, &D, &dq, mg), FeasibilityStatus::kOk);
+    EXPECT_EQ(counter.count(), 0u);
+  }
+  const Eigen::VectorXd rate = Eigen::MatrixXd(J).transpose() * (Eigen::MatrixXd(Kc) * Eigen::VectorXd(d)) +
+                               Eigen::MatrixXd(D) * Eigen::VectorXd(dq);
+  const Eigen::VectorXd at = Eigen::VectorXd(tau) + mg.margin_m * rate;
+  ASSERT_GE(mg.joint, 0);
+  EXPECT_NEAR(std::abs(at[mg.joint]), lim[mg.joint], 1e-9 * lim[mg.joint]);
+  for (int i = 0; i < 7; ++i) EXPECT_LE(std::abs(at[i]), lim[i] * (1 + 1e-9)) << "joint " << i;
+  ASSERT_EQ(predicted_sfr_margin(J, Kc, lim, tau, dir, &D, &P, ref), FeasibilityStatus::kOk);
+  EXPECT_NEAR(mg.margin_m, ref.margin_m, 1e-12 * ref.margin_m);
+  EXPECT_EQ(mg.joint, ref.joint);
+
+  ASSERT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, dir, nullptr, nullptr, mg), FeasibilityStatus::kOk);
+  ASSERT_EQ(predicted_sfr_margin(J, Kc, lim, tau, dir, nullptr, nullptr, ref), FeasibilityStatus::kOk);
+  EXPECT_EQ(mg.margin_m, ref.margin_m);
+  EXPECT_EQ(mg.joint, ref.joint);
+
+  const JointVector short_dq = JointVector::Zero(6);
+  EXPECT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, dir, &D, &short_dq, mg),
+            FeasibilityStatus::kSizeMismatch);
+  JointVector nan_dq = dq;
+  nan_dq[3] = NAN;
+  EXPECT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, dir, &D, &nan_dq, mg), FeasibilityStatus::kNonFinite);
+  EXPECT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, TaskVector::Zero(6), &D, &dq, mg),
+            FeasibilityStatus::kZeroDirection);
+}

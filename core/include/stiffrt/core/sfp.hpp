@@ -34,4 +34,14 @@ FeasibilityStatus predicted_sfr_margin(const TaskJacobian& J, const TaskMatrix& 
                                        const TaskVector& direction, const JointMatrix* dJtf_dq,
                                        const JointTaskMatrix* dq_dx, SfrMargin& out);
 
+// As predicted_sfr_margin, with the load term's joint motion given as the
+// vector dq_ds = dq_dx · d/‖d‖ (n: joint motion per unit displacement along
+// the direction) for a caller that has it without the n x m matrix (the SFR
+// march keeps its resolution factored). Same statuses; the load term is
+// included when dJtf_dq and dq_ds are both non-null.
+FeasibilityStatus predicted_sfr_margin_for_motion(const TaskJacobian& J, const TaskMatrix& Kc,
+                                                  const JointVector& torque_limits_Nm, const JointVector& tau_now_Nm,
+                                                  const TaskVector& direction, const JointMatrix* dJtf_dq,
+                                                  const JointVector* dq_ds, SfrMargin& out);
+
 }  // namespace stiffrt::core
