@@ -73,7 +73,6 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   N_ = JointMatrix::Zero(n_, n_);
   D_ = TaskMatrix::Zero(m_, m_);
   Lambda_ = TaskMatrix::Zero(m_, m_);
-  eye_m_ = TaskMatrix::Identity(m_, m_);
   // Until the first pose with an invertible J M⁻¹ Jᵀ: 1 kg / 1 kg·m² per axis.
   lambda_diag_ = TaskVector::Ones(m_);
   u_ = TaskVector::Zero(m_);
@@ -213,8 +212,8 @@ void Controller::compute_damping(const TaskMatrix& Kc, bool have_lambda, const J
     D_ = config_.damping;
   } else {
     if (have_lambda) {
-      // Λ = (J M⁻¹ Jᵀ)⁻¹ from the projector's factorisation.
-      Lambda_ = nws_.Lambda_inv_llt.solve(eye_m_);
+      // Λ = (J M⁻¹ Jᵀ)⁻¹, computed by the projector.
+      Lambda_ = nws_.Lambda;
       lambda_diag_ = Lambda_.diagonal();
     }
     D_.setZero();

@@ -4,7 +4,10 @@
 // previous control tick's eigenvectors) VᵀAV is almost diagonal and one to
 // three sweeps converge (quadratically), several times cheaper at m ≤ 6
 // than Eigen's tridiagonalisation + QL, which cannot use a warm start.
-// No allocation.
+// Converged when every pair's coupling is at rounding level or the rotation
+// that would remove it turns the axes by less than 1e-9 rad (see
+// jacobi_eigen.cpp): eigenvalues to rounding, axes within 1e-9 sqrt(m − 1)
+// rad. No allocation.
 #include "stiffrt/core/types.hpp"
 
 namespace stiffrt::core::detail {

@@ -49,16 +49,42 @@ FeasibilityStatus sfe_matrix(const TaskJacobian& J, const TaskMatrix& Kc, const 
 
 namespace {
 
+// ws.KJW = Kc J Wτ and ws.A = KJW KJWᵀ (eq. (5), symmetric by construction:
+// the lower triangle mirrored), on matrix types whose sizes the compiler
+// knows for the common arm (7 joints, 6-D task) or the dynamic ones
+// otherwise: MN m x n, MM m x m.
+template <typename MN, typename MM>
+void sfe_matrix_sized(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau, SfeWorkspace& ws) {
+  const int m = static_cast<int>(J.rows());
+  const int n = static_cast<int>(J.cols());
+  MN JW = J;
+  for (int k = 0; k < n; ++k) JW.col(k) *= w_tau[k];
+  const MM K = Kc;
+  MN KJW;
+  KJW.noalias() = K.lazyProduct(JW);
+  MM A(m, m);
+  for (int c = 0; c < m; ++c) {
+    for (int r = c; r < m; ++r) {
+      const double v = KJW.row(r).dot(KJW.row(c));
+      A(r, c) = v;
+      A(c, r) = v;
+    }
+  }
+  ws.KJW = KJW;
+  ws.A = A;
+}
+
 // A = Kc J Wτ Wτ Jᵀ Kc into ws.A, eq. (5).
 FeasibilityStatus sfe_matrix_into(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
                                   SfeWorkspace& ws) {
   const int m = static_cast<int>(J.rows());
   if (!sizes_ok(J, Kc, w_tau)) return FeasibilityStatus::kSizeMismatch;
   if (!J.allFinite() || !Kc.allFinite() || !w_tau.allFinite()) return FeasibilityStatus::kNonFinite;
-  ws.KJW.noalias() = Kc * J;
-  ws.KJW = ws.KJW * w_tau.asDiagonal();
-  ws.A.resize(m, m);
-  ws.A.noalias() = ws.KJW * ws.KJW.transpose();  // eq. (5)
+  if (m == 6 && J.cols() == 7) {
+    sfe_matrix_sized<Eigen::Matrix<double, 6, 7>, Eigen::Matrix<double, 6, 6>>(J, Kc, w_tau, ws);
+  } else {
+    sfe_matrix_sized<TaskJacobian, TaskMatrix>(J, Kc, w_tau, ws);
+  }
   return FeasibilityStatus::kOk;
 }
 

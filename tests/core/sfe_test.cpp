@@ -208,3 +208,43 @@ TEST(Sfe, TrackingAxesMatchAnIndependentSvdAndKeepTheirSign) {
     EXPECT_GE(ws.warm_calls, 10) << "the warm-started sweeps ran (no fallback to the full solver)";
   }
 }
+
+// The accuracy sfe_axes_tracking keeps (jacobi_eigen.cpp's stopping rule):
+// eigenvalues to rounding and each axis within 1e-9 sqrt(m − 1) rad of the
+// exact one, checked against Eigen's SelfAdjointEigenSolver on an
+// independently formed A, along slow (1e-5 per call, the controller's
+// benchmark push) and fast (1e-3 per call) drifts of J, with the warm start
+// in use throughout.
+TEST(Sfe, TrackingAxesKeepTheStatedAccuracy) {
+  for (int m : {2, 3, 6}) {
+    for (double rate : {1e-5, 1e-3}) {
+      const int n = 7;
+      const TaskJacobian J0 = random_jacobian(m, n, 70u + m);
+      const TaskJacobian dJ = random_jacobian(m, n, 80u + m);
+      TaskMatrix Kc = TaskMatrix::Random(m, m);
+      Kc = Kc * Kc.transpose() + 2.0 * TaskMatrix::Identity(m, m);
+      const JointVector w = torque_scaling((JointVector::Random(n).array() + 2.0).matrix());
+      SfeWorkspace ws(n, m);
+      SfeAxes ax;
+      const double axis_bound = 1e-9 * std::sqrt(m - 1.0) + 1e-12;
+      double worst_axis = 0.0;
+      for (int k = 0; k < 200; ++k) {
+        const TaskJacobian J = J0 + rate * k * dJ;
+        ASSERT_EQ(sfe_axes_tracking(J, Kc, w, ws, ax), FeasibilityStatus::kOk);
+        const Eigen::MatrixXd B = Eigen::MatrixXd(Kc) * Eigen::MatrixXd(J) * Eigen::VectorXd(w).asDiagonal();
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> ref(B * B.transpose());
+        const double lambda_max = ref.eigenvalues()[m - 1];
+        for (int i = 0; i < m; ++i) {
+          EXPECT_NEAR(ax.eigenvalues[i], ref.eigenvalues()[i], 1e-13 * lambda_max) << "m=" << m << " k=" << k;
+          Eigen::VectorXd u = ref.eigenvectors().col(i);
+          const Eigen::VectorXd a = Eigen::VectorXd(ax.axes.col(i));
+          if (a.dot(u) < 0.0) u = -u;
+          // The reference's own error is eps ‖A‖ / gap, far below the bound here.
+          worst_axis = std::max(worst_axis, (a - u).norm());
+        }
+      }
+      EXPECT_LE(worst_axis, axis_bound) << "m=" << m << " rate=" << rate;
+      EXPECT_GE(ws.warm_calls, 190) << "the warm-started sweeps ran (no fallback to the full solver)";
+    }
+  }
+}

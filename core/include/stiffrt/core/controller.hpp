@@ -201,7 +201,6 @@ class Controller {
   JointMatrix N_;
   TaskMatrix D_;
   TaskMatrix Lambda_;
-  TaskMatrix eye_m_;
   TaskVector lambda_diag_;  // last valid diag(Λ), for damping_ratio
   TaskVector u_;
   JointVector grad_term_;

@@ -39,10 +39,12 @@ struct NullspaceWorkspace {
   JointTaskMatrix Minv_Jt;              // n x m: M⁻¹ Jᵀ
   TaskMatrix Lambda_inv;                // m x m: J M⁻¹ Jᵀ
   Eigen::LLT<TaskMatrix> Lambda_inv_llt;
+  TaskMatrix Lambda;                    // m x m: Λ = (J M⁻¹ Jᵀ)⁻¹
   JointTaskMatrix J_tilde;              // n x m: eq. (11)
 };
 
-// J̃ of eq. (11) into ws.J_tilde. kNotPositiveDefinite if M is not SPD,
+// J̃ of eq. (11) into ws.J_tilde (and M⁻¹ Jᵀ, J M⁻¹ Jᵀ, its factor and Λ
+// into the other fields). kNotPositiveDefinite if M is not SPD,
 // kSingular if J M⁻¹ Jᵀ is (J loses rank); ws.J_tilde is then zero.
 FeasibilityStatus dynamically_consistent_inverse(const TaskJacobian& J, const JointMatrix& M,
                                                  NullspaceWorkspace& ws);
