@@ -42,7 +42,8 @@ class Resolution {
     B_ = B;
     m_ = static_cast<int>(J.rows());
     if (m_ == 6) return cholesky6(J);
-    const TaskMatrix G = J * B;
+    G_.noalias() = J * B;
+    const TaskMatrix& G = G_;
     const double tr = G.trace();
     if (!(tr > 0.0)) return false;
     switch (m_) {
@@ -107,11 +108,12 @@ class Resolution {
     return true;
   }
 
-  // m = 6 (the 6-D task): the lower triangle of G = J B and its Cholesky
-  // factor in fixed-size loops the compiler unrolls, and the reciprocal
-  // diagonal, so the substitutions have no division on their critical path.
-  // The same tests as the general branch: trace > 0, every pivot > 0, the
-  // diagonal ratio.
+  // m = 6 (the 6-D task): the lower triangle of G = J B and its square-root
+  // free Cholesky factorisation G = L D Lᵀ (unit lower L) in fixed-size loops
+  // the compiler unrolls. Without the square roots the pivot chain is one
+  // division per column (the factorisation is latency-bound at this size).
+  // The same tests as the general branch: trace > 0, every pivot > 0, and
+  // the Cholesky diagonal ratio (min/max)² > 1e-12, i.e. d_min/d_max > 1e-12.
   bool cholesky6(const TaskJacobian& J) {
     const int n = static_cast<int>(J.cols());
     Mat6 G;
@@ -123,40 +125,44 @@ class Resolution {
       }
     }
     if (!(G.trace() > 0.0)) return false;
+    Vec6 d;
     for (int j = 0; j < 6; ++j) {
-      double d = G(j, j);
-      for (int k = 0; k < j; ++k) d -= L6_(j, k) * L6_(j, k);
-      if (!(d > 0.0)) return false;
-      L6_(j, j) = std::sqrt(d);
-      inv_diag6_[j] = 1.0 / L6_(j, j);
+      // W(i, k) = L(i, k) d_k for k < j, kept in the upper triangle of L6_.
+      double dj = G(j, j);
+      for (int k = 0; k < j; ++k) dj -= L6_(j, k) * L6_(k, j);
+      if (!(dj > 0.0)) return false;
+      d[j] = dj;
+      inv_d6_[j] = 1.0 / dj;
       for (int i = j + 1; i < 6; ++i) {
         double a = G(i, j);
-        for (int k = 0; k < j; ++k) a -= L6_(i, k) * L6_(j, k);
-        L6_(i, j) = a * inv_diag6_[j];
+        for (int k = 0; k < j; ++k) a -= L6_(i, k) * L6_(k, j);
+        L6_(j, i) = a;                // L(i, j) d_j
+        L6_(i, j) = a * inv_d6_[j];   // L(i, j)
       }
     }
-    return well_conditioned(L6_.diagonal());
+    return d.minCoeff() / d.maxCoeff() > 1e-12;
   }
 
-  // y = G⁻¹ e = L⁻ᵀ L⁻¹ e.
+  // y = G⁻¹ e = L⁻ᵀ D⁻¹ L⁻¹ e.
   void solve6(const TaskVector& e, Vec6& y) const {
     for (int i = 0; i < 6; ++i) {  // L w = e
       double a = e[i];
       for (int j = 0; j < i; ++j) a -= L6_(i, j) * y[j];
-      y[i] = a * inv_diag6_[i];
+      y[i] = a;
     }
-    for (int i = 5; i >= 0; --i) {  // Lᵀ y = w
-      double a = y[i];
+    for (int i = 5; i >= 0; --i) {  // Lᵀ y = D⁻¹ w
+      double a = y[i] * inv_d6_[i];
       for (int j = i + 1; j < 6; ++j) a -= L6_(j, i) * y[j];
-      y[i] = a * inv_diag6_[i];
+      y[i] = a;
     }
   }
 
   int m_ = 0;
   JointTaskMatrix B_;  // n x m: Jᵀ or M⁻¹ Jᵀ
+  TaskMatrix G_;       // m ≠ 6: J B
   TaskMatrix Ginv_;    // m ≤ 3
-  Mat6 L6_;            // m = 6: lower triangle used
-  Vec6 inv_diag6_;
+  Mat6 L6_;            // m = 6: L below the diagonal, L D above it
+  Vec6 inv_d6_;        // m = 6: 1 / D
   Eigen::LLT<TaskMatrix> llt_;  // other m
 };
 

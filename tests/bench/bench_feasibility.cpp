@@ -124,6 +124,26 @@ void BM_PredictedSfrMargin7Dof6D(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictedSfrMargin7Dof6D);
 
+// As the controller calls it: with the load term (∂(Jᵀ f)/∂q and J̃).
+void BM_PredictedSfrMarginLoad7Dof6D(benchmark::State& state) {
+  Lwr a;
+  mass_matrix(a.model, lwr_q(), a.ws);
+  NullspaceWorkspace nws(7, 6);
+  dynamically_consistent_inverse(a.ws.J, a.ws.M, nws);
+  TaskVector f = TaskVector::Zero(6);
+  f[1] = 50.0;
+  jacobian_transpose_force_derivative(a.model, f, a.ws);
+  const JointVector lim = a.model.torque_limits();
+  const JointVector tau = a.ws.J.transpose() * f;
+  const TaskVector d = TaskVector::Ones(6);
+  const TaskMatrix Kc = lwr_kc6();
+  SfrMargin mg;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(predicted_sfr_margin(a.ws.J, Kc, lim, tau, d, &a.ws.dJtf_dq, &nws.J_tilde, mg));
+  }
+}
+BENCHMARK(BM_PredictedSfrMarginLoad7Dof6D);
+
 // Force polytope of the 7-DOF arm in its 3-D translational section (pure forces).
 void BM_ForcePolytope7Dof3D(benchmark::State& state) {
   Lwr a;
