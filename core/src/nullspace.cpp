@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "all_finite.hpp"
+
 namespace stiffrt::core {
 
 NullspaceWorkspace::NullspaceWorkspace(int n, int m)
@@ -120,7 +122,7 @@ FeasibilityStatus projector(const TaskJacobian& J, const JointMatrix& M, Nullspa
   const int m = static_cast<int>(J.rows());
   ws.J_tilde.setZero(n, m);
   if (M.rows() != n || M.cols() != n || m < 1) return FeasibilityStatus::kSizeMismatch;
-  if (!J.allFinite() || !M.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(J) || !detail::all_finite(M)) return FeasibilityStatus::kNonFinite;
   ws.M_llt.compute(M);
   if (ws.M_llt.info() != Eigen::Success) return FeasibilityStatus::kNotPositiveDefinite;
   if (n == 7 && m == 6) {
@@ -147,7 +149,7 @@ FeasibilityStatus nullspace_projector(const TaskJacobian& J, const JointMatrix& 
 FeasibilityStatus sigma_gradient_force(const TaskMatrix& Kc, const TaskVector& direction, TaskVector& u) {
   u.setZero(Kc.rows());
   if (Kc.rows() != direction.size() || Kc.cols() != direction.size()) return FeasibilityStatus::kSizeMismatch;
-  if (!direction.allFinite() || !Kc.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(direction) || !detail::all_finite(Kc)) return FeasibilityStatus::kNonFinite;
   const double norm = direction.norm();
   if (!(norm > 1e-12)) return FeasibilityStatus::kZeroDirection;
   u.noalias() = Kc * direction;
@@ -164,7 +166,7 @@ FeasibilityStatus sigma_squared_gradient(const TaskJacobian& J, const TaskMatrix
   if (w_tau.size() != n || dJtu_dq.rows() != n || dJtu_dq.cols() != n || Kc.rows() != J.rows()) {
     return FeasibilityStatus::kSizeMismatch;
   }
-  if (!J.allFinite() || !w_tau.allFinite() || !dJtu_dq.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(J) || !detail::all_finite(w_tau) || !detail::all_finite(dJtu_dq)) return FeasibilityStatus::kNonFinite;
   TaskVector u;
   const FeasibilityStatus st = sigma_gradient_force(Kc, direction, u);
   if (st != FeasibilityStatus::kOk) return st;

@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "all_finite.hpp"
 #include "jacobi_eigen.hpp"
 
 namespace stiffrt::core {
@@ -35,7 +36,7 @@ FeasibilityStatus sfe_matrix(const TaskJacobian& J, const TaskMatrix& Kc, const 
     A.resize(0, 0);
     return FeasibilityStatus::kSizeMismatch;
   }
-  if (!J.allFinite() || !Kc.allFinite() || !w_tau.allFinite()) {
+  if (!detail::all_finite(J) || !detail::all_finite(Kc) || !detail::all_finite(w_tau)) {
     A.setZero(J.rows(), J.rows());
     return FeasibilityStatus::kNonFinite;
   }
@@ -79,7 +80,7 @@ FeasibilityStatus sfe_matrix_into(const TaskJacobian& J, const TaskMatrix& Kc, c
                                   SfeWorkspace& ws) {
   const int m = static_cast<int>(J.rows());
   if (!sizes_ok(J, Kc, w_tau)) return FeasibilityStatus::kSizeMismatch;
-  if (!J.allFinite() || !Kc.allFinite() || !w_tau.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(J) || !detail::all_finite(Kc) || !detail::all_finite(w_tau)) return FeasibilityStatus::kNonFinite;
   if (m == 6 && J.cols() == 7) {
     sfe_matrix_sized<Eigen::Matrix<double, 6, 7>, Eigen::Matrix<double, 6, 6>>(J, Kc, w_tau, ws);
   } else {
@@ -148,7 +149,7 @@ FeasibilityStatus sfe_sigma(const TaskMatrix& A, const TaskVector& direction, do
   if (A.rows() != direction.size() || A.cols() != direction.size() || direction.size() == 0) {
     return FeasibilityStatus::kSizeMismatch;
   }
-  if (!direction.allFinite() || !A.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(direction) || !detail::all_finite(A)) return FeasibilityStatus::kNonFinite;
   const double norm = direction.norm();
   if (!(norm > 1e-12)) return FeasibilityStatus::kZeroDirection;
   const double q = direction.dot(A * direction) / (norm * norm);
@@ -163,7 +164,7 @@ FeasibilityStatus sfe_sigma(const TaskMatrix& A, const TaskVector& direction, do
 
 FeasibilityStatus check_stiffness(const TaskMatrix& Kc) {
   if (Kc.rows() != Kc.cols() || Kc.rows() == 0) return FeasibilityStatus::kSizeMismatch;
-  if (!Kc.allFinite()) return FeasibilityStatus::kNonFinite;
+  if (!detail::all_finite(Kc)) return FeasibilityStatus::kNonFinite;
   const double scale = Kc.cwiseAbs().maxCoeff();
   if (!((Kc - Kc.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) {
     return FeasibilityStatus::kNotPositiveDefinite;

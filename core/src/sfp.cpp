@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "all_finite.hpp"
+
 namespace stiffrt::core {
 
 FeasibilityStatus sfp_extent(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
@@ -15,7 +17,7 @@ FeasibilityStatus sfp_extent(const TaskJacobian& J, const TaskMatrix& Kc, const 
   if (Kc.rows() != m || Kc.cols() != m || direction.size() != m || w_tau.size() != J.cols() || m == 0) {
     return FeasibilityStatus::kSizeMismatch;
   }
-  if (!J.allFinite() || !Kc.allFinite() || !w_tau.allFinite() || !direction.allFinite()) {
+  if (!detail::all_finite(J) || !detail::all_finite(Kc) || !detail::all_finite(w_tau) || !detail::all_finite(direction)) {
     return FeasibilityStatus::kNonFinite;
   }
   const double norm = direction.norm();
@@ -111,8 +113,8 @@ bool margin_sizes_ok(const TaskJacobian& J, const TaskMatrix& Kc, const JointVec
 
 bool margin_inputs_finite(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& torque_limits_Nm,
                           const JointVector& tau_now_Nm, const TaskVector& direction) {
-  return J.allFinite() && Kc.allFinite() && torque_limits_Nm.allFinite() && tau_now_Nm.allFinite() &&
-         direction.allFinite();
+  return detail::all_finite(J) && detail::all_finite(Kc) && detail::all_finite(torque_limits_Nm) && detail::all_finite(tau_now_Nm) &&
+         detail::all_finite(direction);
 }
 
 bool unit_direction(const TaskVector& direction, TaskVector& d) {
@@ -137,7 +139,7 @@ FeasibilityStatus predicted_sfr_margin(const TaskJacobian& J, const TaskMatrix& 
     return FeasibilityStatus::kSizeMismatch;
   }
   if (!margin_inputs_finite(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
-      (load && (!dJtf_dq->allFinite() || !dq_dx->allFinite()))) {
+      (load && (!detail::all_finite(*dJtf_dq) || !detail::all_finite(*dq_dx)))) {
     return FeasibilityStatus::kNonFinite;
   }
   TaskVector d;
@@ -160,7 +162,7 @@ FeasibilityStatus predicted_sfr_margin_for_motion(const TaskJacobian& J, const T
     return FeasibilityStatus::kSizeMismatch;
   }
   if (!margin_inputs_finite(J, Kc, torque_limits_Nm, tau_now_Nm, direction) ||
-      (load && (!dJtf_dq->allFinite() || !dq_ds->allFinite()))) {
+      (load && (!detail::all_finite(*dJtf_dq) || !detail::all_finite(*dq_ds)))) {
     return FeasibilityStatus::kNonFinite;
   }
   TaskVector d;

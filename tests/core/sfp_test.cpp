@@ -181,3 +181,35 @@ TEST(Sfp, MarginForAGivenMotionSolvesTheLinearisedLimit) {
   EXPECT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, TaskVector::Zero(6), &D, &dq, mg),
             FeasibilityStatus::kZeroDirection);
 }
+
+// The input guards call an entry non-finite only for ±inf or NaN, wherever
+// it sits: huge finite entries (whose sum would overflow) pass; each kind of
+// non-finite value in any position of J or ∂(Jᵀ f)/∂q is caught.
+TEST(Sfp, NonFiniteMeansInfOrNaNOnly) {
+  std::srand(29u);
+  const TaskJacobian J = TaskJacobian::Random(6, 7);
+  const TaskMatrix Kc = TaskMatrix::Identity(6, 6) * 3000.0;
+  const JointVector lim = JointVector::Constant(7, 100.0);
+  const JointMatrix D = JointMatrix::Random(7, 7);
+  const JointVector dq = JointVector::Random(7);
+  const JointVector tau = JointVector::Zero(7);
+  const TaskVector d = TaskVector::Ones(6);
+  SfrMargin mg;
+  TaskJacobian huge = J;
+  huge.setConstant(1e308);
+  EXPECT_NE(predicted_sfr_margin_for_motion(huge, Kc, lim, tau, d, &D, &dq, mg), FeasibilityStatus::kNonFinite);
+  for (const double bad : {INFINITY, -INFINITY, NAN}) {
+    for (int k = 0; k < 42; ++k) {
+      TaskJacobian Jb = J;
+      Jb(k % 6, k / 6) = bad;
+      EXPECT_EQ(predicted_sfr_margin_for_motion(Jb, Kc, lim, tau, d, &D, &dq, mg), FeasibilityStatus::kNonFinite)
+          << "J entry " << k << " = " << bad;
+    }
+    for (int k = 0; k < 49; ++k) {
+      JointMatrix Db = D;
+      Db(k % 7, k / 7) = bad;
+      EXPECT_EQ(predicted_sfr_margin_for_motion(J, Kc, lim, tau, d, &Db, &dq, mg), FeasibilityStatus::kNonFinite)
+          << "D entry " << k << " = " << bad;
+    }
+  }
+}
