@@ -51,8 +51,10 @@ FeasibilityStatus sfe_axes(const TaskJacobian& J, const TaskMatrix& Kc, const Jo
 // call: Jacobi sweeps warm-started from the previous call's axes (kept in
 // ws), with the full decomposition on the first call, every 1024th call (so
 // rounding in the carried basis cannot build up), and whenever the sweeps do
-// not converge. Same axes and semi-axes as sfe_axes to rounding; an axis
-// keeps its sign from call to call instead of following the solver's.
+// not converge. Eigenvalues and semi-axes as sfe_axes to rounding, axes
+// within 1e-9 sqrt(m − 1) rad of the exact ones (the sweeps stop once no
+// rotation would turn them further; jacobi_eigen.cpp); an axis keeps its
+// sign from call to call instead of following the solver's.
 FeasibilityStatus sfe_axes_tracking(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& w_tau,
                                     SfeWorkspace& ws, SfeAxes& out);
 
