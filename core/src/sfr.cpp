@@ -39,8 +39,8 @@ class Resolution {
   // B (n x m) and the factored G = J B for the configuration of J; false
   // when G is (nearly) singular (J loses rank).
   bool factor(const TaskJacobian& J, const JointTaskMatrix& B) {
-    B_ = B;
     m_ = static_cast<int>(J.rows());
+    B_ = B;
     if (m_ == 6) return cholesky6(J);
     G_.noalias() = J * B;
     const TaskMatrix& G = G_;
@@ -50,16 +50,21 @@ class Resolution {
       case 1:
         Ginv_.resize(1, 1);
         Ginv_(0, 0) = 1.0 / G(0, 0);
-        return true;
+        break;
       case 2:
-        return closed_form_inverse<Eigen::Matrix2d>(G, tr);
+        if (!closed_form_inverse<Eigen::Matrix2d>(G, tr)) return false;
+        break;
       case 3:
-        return closed_form_inverse<Eigen::Matrix3d>(G, tr);
+        if (!closed_form_inverse<Eigen::Matrix3d>(G, tr)) return false;
+        break;
       default:
         llt_.compute(G);
         if (llt_.info() != Eigen::Success) return false;
         return well_conditioned(llt_.matrixLLT().diagonal());
     }
+    // m ≤ 3: P itself is as cheap to form as to apply in factors.
+    P_.noalias() = B * Ginv_;
+    return true;
   }
 
   // dq = P e = B G⁻¹ e.
@@ -74,15 +79,12 @@ class Resolution {
         for (int r = 0; r < 6; ++r) a += B_(i, r) * y[r];
         dq[i] = a;
       }
-      return;
-    }
-    TaskVector y;
-    if (m_ <= 3) {
-      y.noalias() = Ginv_ * e;
+    } else if (m_ <= 3) {
+      dq.noalias() = P_ * e;
     } else {
-      y = llt_.solve(e);
+      const TaskVector y = llt_.solve(e);
+      dq.noalias() = B_ * y;
     }
-    dq.noalias() = B_ * y;
   }
 
  private:
@@ -161,6 +163,7 @@ class Resolution {
   JointTaskMatrix B_;  // n x m: Jᵀ or M⁻¹ Jᵀ
   TaskMatrix G_;       // m ≠ 6: J B
   TaskMatrix Ginv_;    // m ≤ 3
+  JointTaskMatrix P_;  // m ≤ 3: B G⁻¹
   Mat6 L6_;            // m = 6: L below the diagonal, L D above it
   Vec6 inv_d6_;        // m = 6: 1 / D
   Eigen::LLT<TaskMatrix> llt_;  // other m
