@@ -37,10 +37,13 @@ constexpr double kTrackTolerance = 1e-9;
 class Resolution {
  public:
   // B (n x m) and the factored G = J B for the configuration of J; false
-  // when G is (nearly) singular (J loses rank).
-  bool factor(const TaskJacobian& J, const JointTaskMatrix& B) {
+  // when G is (nearly) singular (J loses rank). B is Jᵀ or M⁻¹ Jᵀ (an
+  // expression, so that Jᵀ is copied once, into the member).
+  template <typename BExpr>
+  bool factor(const TaskJacobian& J, const BExpr& B_in) {
     m_ = static_cast<int>(J.rows());
-    B_ = B;
+    B_ = B_in;
+    const JointTaskMatrix& B = B_;
     if (m_ == 6) return cholesky6(J);
     G_.noalias() = J * B;
     const TaskMatrix& G = G_;
