@@ -1,6 +1,7 @@
 // Figures of the analysis subcommands.
 #include "svg_plots.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -37,6 +38,16 @@ void draw_arm(SvgWriter& w, const SvgPanel& p, const std::vector<Eigen::Vector2d
   w.close_group();
 }
 
+
+// The figure title, shrunk from 15 px so that it fits the canvas (a 7-joint
+// configuration in degrees is long): about 0.6 em per character, counted in
+// code points (titles may hold UTF-8 such as σ).
+void title_text(SvgWriter& w, double canvas_width_px, const std::string& title) {
+  std::size_t chars = 0;
+  for (unsigned char c : title) chars += (c & 0xC0) != 0x80;
+  const double fit = (canvas_width_px - 40.0) / (0.6 * static_cast<double>(std::max<std::size_t>(chars, 1)));
+  w.text({20, 24}, title, std::clamp(fit, 9.0, 15.0));
+}
 }  // namespace
 
 std::vector<Eigen::Vector2d> planar_arm_points(const RobotModel& model, const JointVector& q) {
@@ -57,8 +68,9 @@ void write_region_svg(const std::string& path, const std::string& title, const R
   const int rows = static_cast<int>(sections.size());
   const int cols = planar ? 3 : 2;
   const double pw = 330, ph = 300, mx = 80, my = 60;
-  SvgWriter w(cols * (pw + mx) + 20, rows * (ph + my + 20) + 40);
-  w.text({20, 24}, title, 15);
+  const double width = cols * (pw + mx) + 20;
+  SvgWriter w(width, rows * (ph + my + 20) + 40);
+  title_text(w, width, title);
   const SvgStyle sfr{"#1f4fd1", 2.0, "none", "", 1}, sfp{"#d12f1f", 1.5, "none", "6,4", 1},
       sfe{"black", 1.5, "none", "2,3", 1}, arrow{"#1a9a3a", 2.0, "none", "", 1};
   for (int r = 0; r < rows; ++r) {
@@ -136,8 +148,9 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
   const bool planar = model.task == TaskSpace::kPlanarXY;
   const int rows = static_cast<int>(initial.size());
   const double pw = 360, ph = 320, mx = 90, my = 60;
-  SvgWriter w(2 * (pw + mx) + 20, rows * (ph + my + 20) + 40);
-  w.text({20, 24}, title, 15);
+  const double width = 2 * (pw + mx) + 20;
+  SvgWriter w(width, rows * (ph + my + 20) + 40);
+  title_text(w, width, title);
   const SvgStyle init_s{"#1f4fd1", 1.8, "none", "6,4", 1}, fin_s{"black", 2.2, "none", "", 1},
       init_e{"#1f4fd1", 1.2, "none", "2,3", 1}, fin_e{"#d12f1f", 1.4, "none", "2,3", 1},
       arrow{"#1a9a3a", 2.0, "none", "", 1};
@@ -195,8 +208,9 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
 void write_sweep_svg(const std::string& path, const std::string& title, const RobotModel& model,
                      const TaskMatrix& Kc, const TaskVector& direction, const std::vector<SweepCurve>& curves) {
   const double pw = 620, ph = 250, mx = 80;
-  SvgWriter w(pw + 2 * mx + 120, 2 * ph + 200);
-  w.text({20, 24}, title, 15);
+  const double width = pw + 2 * mx + 120;
+  SvgWriter w(width, 2 * ph + 200);
+  title_text(w, width, title);
   double s_max = 0;
   for (const auto& c : curves) s_max = std::max(s_max, c.ray.extent_m);
   s_max *= 1.15;
