@@ -1,6 +1,7 @@
 #include "stiffrt/core/controller.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 #include "stiffrt/core/dynamics.hpp"
@@ -227,7 +228,7 @@ void Controller::compute_damping(const TaskMatrix& Kc, bool have_lambda, const J
   out_.tau_damping_Nm.noalias() = -ws_.J.transpose() * u_;
 }
 
-void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& qd) {
+void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& q, const JointVector& qd) {
   // Terms of eq. (9): [disturbance direction], then the fixed ones.
   cost_.count = 0;
   if (out_.has_disturbance_direction && config_.disturbance_weight > 0.0) {
@@ -266,7 +267,25 @@ void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& qd) 
   // projector so neither accelerates the end effector. N = 0 when the
   // projector is unavailable.
   tmp_n_ = config_.nullspace_gain * grad_V_ - config_.nullspace_damping.cwiseProduct(qd);
+  add_joint_limit_avoidance(q, qd);
   out_.tau_nullspace_Nm.noalias() = N_ * tmp_n_;
+}
+
+void Controller::add_joint_limit_avoidance(const JointVector& q, const JointVector& qd) {
+  const double zone = config_.joint_limit_zone_rad;
+  if (!(zone > 0.0)) return;
+  const double w = 2.0 * std::numbers::pi * config_.joint_limit_frequency_Hz;
+  for (int i = 0; i < n_; ++i) {
+    const JointLimits& lim = model_.joints[static_cast<std::size_t>(i)].limits;
+    const double hi = lim.position_max - zone, lo = lim.position_min + zone;
+    double depth = 0.0;  // how far into the zone, signed toward the limit
+    if (q[i] > hi) depth = q[i] - hi;
+    if (q[i] < lo) depth = q[i] - lo;
+    if (depth == 0.0) continue;
+    // M_ii: the joint's inertia with the others held; critically damped.
+    const double inertia = ws_.M(i, i);
+    tmp_n_[i] -= w * w * inertia * depth + 2.0 * w * inertia * qd[i];
+  }
 }
 
 void Controller::compute_feasibility(const TaskMatrix& Kc) {
@@ -354,7 +373,7 @@ const ControllerOutput& Controller::step(const ControllerInputs& in) {
   if (!out_.has_disturbance_direction) out_.disturbance_direction.setZero();
 
   compute_feasibility(Kc);
-  compute_nullspace(Kc, qd);
+  compute_nullspace(Kc, q, qd);
 
   // eq. (6) with damping and gravity, then the torque loop eq. (12).
   out_.tau_desired_Nm = out_.tau_stiffness_Nm + out_.tau_nullspace_Nm + out_.tau_damping_Nm + out_.tau_gravity_Nm;

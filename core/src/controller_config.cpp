@@ -117,6 +117,10 @@ void ControllerConfig::validate(const RobotModel& model) const {
   require_nonnegative(model, "damping_ratio", damping_ratio);
 
   require_nonnegative(model, "nullspace_gain", nullspace_gain);
+  require_nonnegative(model, "joint_limit_zone_rad", joint_limit_zone_rad);
+  if (!(joint_limit_frequency_Hz > 0.0) || !std::isfinite(joint_limit_frequency_Hz)) {
+    fail(model, "joint_limit_frequency_Hz", "got " + num(joint_limit_frequency_Hz) + ", expected a finite number > 0");
+  }
   require_nonnegative(model, "disturbance_weight", disturbance_weight);
   if (static_cast<int>(fixed_terms.size()) > kMaxCostTerms - 1) {
     fail(model, "fixed_terms",

@@ -51,6 +51,8 @@ core::ControllerConfig make_controller_config(const RuntimeConfig& config, const
   c.damping_ratio = ctl.damping_ratio;
   c.nullspace_gain = ctl.nullspace.gain;
   c.nullspace_damping = core::JointVector::Constant(n, ctl.nullspace.damping_Nms_rad);
+  c.joint_limit_zone_rad = ctl.nullspace.joint_limit_zone_rad;
+  c.joint_limit_frequency_Hz = ctl.nullspace.joint_limit_frequency_Hz;
   // eq. (9): w_1 on the disturbance direction, w_2.. on fixed task axes.
   const auto& w = ctl.nullspace.axis_weights;
   c.disturbance_weight = w.empty() ? 1.0 : w[0];

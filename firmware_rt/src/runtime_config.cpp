@@ -96,8 +96,10 @@ void read_controller(const ConfigReader& r, const YAML::Node& root, RuntimeConfi
   if (const YAML::Node ns = node["nullspace"]; ns.IsDefined()) {
     const std::string np = "controller.nullspace";
     r.require_map(ns, np);
-    r.only_keys(ns, np, {"gain", "damping_Nms_rad", "axis_weights"});
+    r.only_keys(ns, np, {"gain", "damping_Nms_rad", "axis_weights", "joint_limit_zone_rad", "joint_limit_frequency_Hz"});
     ctl.nullspace.gain = r.number(ns, np, "gain", 1.0, {0.0, 1e3});
+    ctl.nullspace.joint_limit_zone_rad = r.number(ns, np, "joint_limit_zone_rad", 0.2, {0.0, 1.0});
+    ctl.nullspace.joint_limit_frequency_Hz = r.number(ns, np, "joint_limit_frequency_Hz", 3.0, {0.1, 50.0});
     ctl.nullspace.damping_Nms_rad = r.number(ns, np, "damping_Nms_rad", 0.5, {0.0, 100.0});
     if (const YAML::Node w = ns["axis_weights"]; w.IsDefined()) {
       ctl.nullspace.axis_weights = r.number_list(w, np + ".axis_weights", {0.0, 1e6, false, true}, false);

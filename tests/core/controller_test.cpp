@@ -12,6 +12,7 @@
 #include "alloc_counter.hpp"
 #include "stiffrt/core/dynamics.hpp"
 #include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/nullspace.hpp"
 #include "test_models.hpp"
 
 namespace stiffrt::core {
@@ -23,11 +24,13 @@ using test::make_lwr4_like;
 using test::make_paper_2link;
 using test::make_paper_4link;
 
-// Stiffness only: no damping, nullspace or torque loop, so τd = τc + g.
+// Stiffness only: no damping, nullspace (nor joint-limit avoidance) or torque
+// loop, so τd = τc + g.
 ControllerConfig stiffness_only(const RobotModel& model) {
   ControllerConfig c = default_controller_config(model);
   c.damping_ratio = 0.0;
   c.nullspace_gain = 0.0;
+  c.joint_limit_zone_rad = 0.0;
   c.reanchor_bound_Nm = 1e9;
   return c;
 }
@@ -497,6 +500,56 @@ TEST(Controller, EstimatedDirectionOfA6DTaskIgnoresTheRotationError) {
   Eigen::VectorXd expected = Eigen::VectorXd::Zero(6);
   expected(1) = -1.0;
   EXPECT_LT((ctl.output().disturbance_direction - expected).norm(), 1e-9);
+}
+
+// Property: joint-limit avoidance. Outside the zone it adds nothing; inside,
+// the bracket of eq. (10) gains −(ω² M_ii depth + 2ω M_ii q̇ᵢ) on that joint
+// alone, and the torque it makes still passes the projector: τN = N τ with N
+// from nullspace_projector, and J M⁻¹ τN = 0 (no end-effector acceleration).
+TEST(Controller, JointLimitAvoidanceActsInTheZoneThroughTheProjector) {
+  RobotModel model = make_paper_4link();
+  for (auto& j : model.joints) {
+    j.limits.position_min = -1.0;
+    j.limits.position_max = 1.0;
+  }
+  ControllerConfig cfg = stiffness_only(model);
+  cfg.joint_limit_zone_rad = 0.2;
+  cfg.joint_limit_frequency_Hz = 3.0;
+  JointVector q(4);
+  q << 0.3, 0.5, -0.4, 0.7;  // all inside [−0.8, 0.8]
+  JointVector qd(4);
+  qd << 0.1, -0.2, 0.5, 0.3;
+  {
+    Controller ctl(model, cfg);
+    ctl.capture_equilibrium(q);
+    ControllerInputs in = inputs_at(q);
+    in.qd_rad_s = qd;
+    EXPECT_EQ(ctl.step(in).tau_nullspace_Nm.cwiseAbs().maxCoeff(), 0.0) << "outside the zone";
+  }
+  q(2) = -0.9;  // 0.1 rad into the zone below joint 3's lower limit
+  Controller ctl(model, cfg);
+  ctl.capture_equilibrium(q);
+  ControllerInputs in = inputs_at(q);
+  in.qd_rad_s = qd;
+  const ControllerOutput& out = ctl.step(in);
+  ASSERT_EQ(out.status, ControllerStatus::kOk);
+
+  Workspace ws(model);
+  forward_kinematics(model, q, ws);
+  task_jacobian(model, ws);
+  mass_matrix_and_gravity(model, ws);
+  const double w = 2.0 * kPi * 3.0;
+  const double M33 = ws.M(2, 2);
+  JointVector bracket = JointVector::Zero(4);
+  bracket(2) = -(w * w * M33 * (-0.1) + 2.0 * w * M33 * qd(2));
+  NullspaceWorkspace nws(4, 2);
+  JointMatrix N;
+  ASSERT_EQ(nullspace_projector(ws.J, ws.M, nws, N), FeasibilityStatus::kOk);
+  const JointVector expected = N * bracket;
+  ASSERT_GT(expected.norm(), 1e-3);
+  EXPECT_LT((out.tau_nullspace_Nm - expected).norm(), 1e-9 * expected.norm());
+  const Eigen::VectorXd ee_accel = ws.J * ws.M.llt().solve(Eigen::VectorXd(out.tau_nullspace_Nm));
+  EXPECT_LT(ee_accel.norm(), 1e-9 * expected.norm());
 }
 
 // Property: any non-finite input, a bad dt, a wrong size or a bad Kc override

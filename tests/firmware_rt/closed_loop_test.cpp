@@ -364,5 +364,59 @@ TEST(ClosedLoop, Lwr4DemoEstimatesThePushAndGrowsSigmaAndTheSfrMarginAtConstantL
       << "Kc(x − x0) = " << spring.transpose() << ", f_ext = " << a.f_final.transpose();
 }
 
+// Joint-limit avoidance (controller.nullspace.joint_limit_zone_rad): pushed
+// diagonally, (x + z)/√2, the LWR's σ climb drives joint 5 toward its −170°
+// limit. With the avoidance the self-motion stops short of every limit and
+// the run stays active for 20 s, σ still grown; without it the same run
+// faults on joint 5's position limit.
+struct DiagonalPush {
+  bool stayed_active = true;
+  std::string fault;
+  double closest_to_limit_rad = 1e9;  // over the run, over the joints
+  double sigma_start_m = 0.0, sigma_end_m = 0.0;
+};
+
+DiagonalPush run_diagonal_push(double zone_rad) {
+  RuntimeConfig config = lwr4_config();
+  config.controller.disturbance_direction = {1.0, 0.0, 1.0, 0.0, 0.0, 0.0};
+  config.controller.nullspace.joint_limit_zone_rad = zone_rad;
+  LockstepRun run(config);
+  sim_bus::EnvironmentConfig env = run.sim().environment();
+  env.direction_W = Eigen::Vector3d(1.0, 0.0, 1.0).normalized();
+  run.sim().set_environment(env);
+  const core::RobotModel& model = run.runtime().model();
+  core::TaskVector d = core::TaskVector::Zero(6);
+  d.head<3>() = env.direction_W;
+  DiagonalPush out;
+  EXPECT_TRUE(run_until_active(run));
+  out.sigma_start_m = feasibility_at(model, run.truth().q, config.controller.stiffness, d).sigma_m;
+  while (run.truth().time_s < 20.0) {
+    if (!run.tick() || run.mode() != Mode::kActive) {
+      out.stayed_active = false;
+      const auto faults = run.runtime().summary().faults;
+      if (!faults.empty()) out.fault = faults.front().reason;
+      break;
+    }
+    for (int i = 0; i < model.dof(); ++i) {
+      const auto& lim = model.joints[static_cast<std::size_t>(i)].limits;
+      const double qi = run.truth().q[i];
+      out.closest_to_limit_rad = std::min({out.closest_to_limit_rad, lim.position_max - qi, qi - lim.position_min});
+    }
+  }
+  out.sigma_end_m = feasibility_at(model, run.truth().q, config.controller.stiffness, d).sigma_m;
+  return out;
+}
+
+TEST(ClosedLoop, NullspaceStopsShortOfJointLimits) {
+  const DiagonalPush with = run_diagonal_push(0.2);
+  EXPECT_TRUE(with.stayed_active) << with.fault;
+  EXPECT_GT(with.closest_to_limit_rad, 0.1);
+  EXPECT_GT(with.sigma_end_m, 1.05 * with.sigma_start_m);
+
+  const DiagonalPush without = run_diagonal_push(0.0);
+  EXPECT_FALSE(without.stayed_active) << "the test pose must reach a limit without the avoidance";
+  EXPECT_NE(without.fault.find("position"), std::string::npos) << without.fault;
+}
+
 }  // namespace
 }  // namespace stiffrt::firmware_rt::test

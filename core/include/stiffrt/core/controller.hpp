@@ -166,7 +166,8 @@ class Controller {
   void linearise(const JointVector& q, const EquilibriumPose& x0, const TaskMatrix& Kc);
   void anchor(const JointVector& q);
   void compute_damping(const TaskMatrix& Kc, bool have_lambda, const JointVector& qd);
-  void compute_nullspace(const TaskMatrix& Kc, const JointVector& qd);
+  void compute_nullspace(const TaskMatrix& Kc, const JointVector& q, const JointVector& qd);
+  void add_joint_limit_avoidance(const JointVector& q, const JointVector& qd);
   void compute_feasibility(const TaskMatrix& Kc);
 
   RobotModel model_;

@@ -40,6 +40,14 @@ struct ControllerConfig {
   double disturbance_weight = 1.0;        // w of the disturbance-direction term, ≥ 0
   std::vector<NullspaceTerm> fixed_terms;  // further terms of eq. (9); ≤ 5
   JointVector nullspace_damping;          // Dn diagonal, n, ≥ 0 (N·m·s/rad); empty = 0
+  // Joint-limit avoidance (not in the paper, whose optimisation would climb V
+  // into a joint limit and fault there): within joint_limit_zone_rad of a
+  // position limit, a spring and damper of natural frequency
+  // joint_limit_frequency_Hz on the joint's own inertia M_ii push it back,
+  // added to the bracket of eq. (10) so that it too moves only the self-motion.
+  // zone 0 switches it off.
+  double joint_limit_zone_rad = 0.2;      // ≥ 0
+  double joint_limit_frequency_Hz = 3.0;  // > 0
 
   // Torque loop, eq. (12): diagonal Kτ (dimensionless) and Kτ̇ (s), n each, ≥ 0;
   // empty = 0 (τm = τd). The derivative filter's cut-off in Hz, > 0.

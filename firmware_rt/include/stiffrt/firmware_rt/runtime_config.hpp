@@ -22,6 +22,8 @@ class ConfigError : public std::runtime_error {
 struct NullspaceConfig {
   double gain = 1.0;                 // scale of the nullspace gradient step, eq. (10)
   double damping_Nms_rad = 0.5;      // joint damping inside the nullspace
+  double joint_limit_zone_rad = 0.2;      // joint-limit avoidance zone (0 = off), core::ControllerConfig
+  double joint_limit_frequency_Hz = 3.0;  // its spring's natural frequency on M_ii
   // w_i of eq. (9) (l <= m entries, default {1}): w_1 weighs σ along the
   // disturbance direction; w_2..w_l add fixed terms along task axes 1..l-1.
   std::vector<double> axis_weights;
