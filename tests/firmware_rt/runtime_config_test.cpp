@@ -70,6 +70,8 @@ TEST(RuntimeConfig, GoodConfigLoadsEveryValue) {
   EXPECT_EQ(c.controller.nullspace.gain, 2.5);
   EXPECT_EQ(c.controller.nullspace.damping_Nms_rad, 0.3);
   EXPECT_EQ(c.controller.nullspace.axis_weights, (std::vector<double>{1.0, 0.5}));
+  EXPECT_EQ(c.controller.nullspace.joint_limit_zone_rad, 0.15);
+  EXPECT_EQ(c.controller.nullspace.joint_limit_frequency_Hz, 4.0);
   EXPECT_EQ(c.controller.torque_loop.k_tau, (std::vector<double>{0.5, 0.4}));
   EXPECT_EQ(c.controller.torque_loop.k_tau_dot_s, (std::vector<double>{0.002}));
   EXPECT_EQ(c.controller.torque_loop.derivative_filter_hz, 150.0);
@@ -108,6 +110,8 @@ TEST(RuntimeConfig, MinimalConfigTakesDocumentedDefaults) {
   EXPECT_EQ(c.controller.damping_ratio, 0.7);
   EXPECT_EQ(c.controller.nullspace.gain, 1.0);
   EXPECT_EQ(c.controller.nullspace.axis_weights, (std::vector<double>{1.0}));  // only the disturbance term
+  EXPECT_EQ(c.controller.nullspace.joint_limit_zone_rad, 0.2);
+  EXPECT_EQ(c.controller.nullspace.joint_limit_frequency_Hz, 3.0);
   EXPECT_EQ(c.controller.torque_loop.k_tau, (std::vector<double>{0.0}));
   EXPECT_EQ(c.controller.torque_loop.derivative_filter_hz, 100.0);
   EXPECT_EQ(c.limits.torque_rate_Nm_s, 500.0);

@@ -16,6 +16,8 @@ controller:
     gain: 2.5
     damping_Nms_rad: 0.3
     axis_weights: [1.0, 0.5]
+    joint_limit_zone_rad: 0.15
+    joint_limit_frequency_Hz: 4.0
   torque_loop:
     k_tau: [0.5, 0.4]
     k_tau_dot_s: 0.002
