@@ -38,6 +38,13 @@ void draw_arm(SvgWriter& w, const SvgPanel& p, const std::vector<Eigen::Vector2d
   w.close_group();
 }
 
+// One curve in its own named group (ids and classes let tests and CSS find it).
+void group_curve(SvgWriter& w, const SvgPanel& p, const std::string& id, const std::string& css_class,
+                 const std::vector<Eigen::Vector2d>& data, const SvgStyle& s, bool closed) {
+  w.open_group(id, css_class);
+  p.curve(w, data, s, closed);
+  w.close_group();
+}
 
 // The figure title, shrunk from 15 px so that it fits the canvas (a 7-joint
 // configuration in degrees is long): about 0.6 em per character, counted in
@@ -100,15 +107,9 @@ void write_region_svg(const std::string& path, const std::string& title, const R
       w.open_group("displacement-" + plane, "panel");
       p.axes(w, planar ? "displacement regions" : "displacement, " + plane + " section",
              "δ" + xa + " [mm]", "δ" + ya + " [mm]");
-      w.open_group("sfr-" + plane, "sfr");
-      p.curve(w, a, sfr, true);
-      w.close_group();
-      w.open_group("sfp-" + plane, "sfp");
-      p.curve(w, b, sfp, true);
-      w.close_group();
-      w.open_group("sfe-" + plane, "sfe");
-      p.curve(w, e, sfe, true);
-      w.close_group();
+      group_curve(w, p, "sfr-" + plane, "sfr", a, sfr, true);
+      group_curve(w, p, "sfp-" + plane, "sfp", b, sfp, true);
+      group_curve(w, p, "sfe-" + plane, "sfe", e, sfe, true);
       const double L = 0.45 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
       if (dir2(direction, s.axes).norm() > 1e-9)
         p.arrow(w, {0, 0}, L * dir2(direction, s.axes).normalized(), arrow);
@@ -126,15 +127,9 @@ void write_region_svg(const std::string& path, const std::string& title, const R
       const bool rot = model.task == TaskSpace::kPose6D && s.axes[1] >= 3;
       p.axes(w, planar ? "force regions" : "force, " + plane + " section", "f" + xa + " [N]",
              "f" + ya + (rot ? " [N m]" : " [N]"));
-      w.open_group("sfr-force-" + plane, "sfr-force");
-      p.curve(w, a, sfr, true);
-      w.close_group();
-      w.open_group("force-polytope-" + plane, "force-polytope");
-      p.curve(w, s.force_polytope_N, sfp, true);
-      w.close_group();
-      w.open_group("force-ellipsoid-" + plane, "force-ellipsoid");
-      p.curve(w, s.force_ellipse_N, sfe, true);
-      w.close_group();
+      group_curve(w, p, "sfr-force-" + plane, "sfr-force", a, sfr, true);
+      group_curve(w, p, "force-polytope-" + plane, "force-polytope", s.force_polytope_N, sfp, true);
+      group_curve(w, p, "force-ellipsoid-" + plane, "force-ellipsoid", s.force_ellipse_N, sfe, true);
       p.legend(w, {{"Kc·SFR (reachable force)", sfr}, {"force polytope", sfp}, {"force ellipsoid (eq. 4)", sfe}});
       w.close_group();
     }
@@ -184,18 +179,10 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
     w.open_group("regions-" + plane, "panel");
     p.axes(w, planar ? "SFR and SFE before / after" : "SFR and SFE, " + plane + " section", "δ" + xa + " [mm]",
            "δ" + ya + " [mm]");
-    w.open_group("sfr-initial-" + plane, "sfr-initial");
-    p.curve(w, ai, init_s, true);
-    w.close_group();
-    w.open_group("sfr-final-" + plane, "sfr-final");
-    p.curve(w, af, fin_s, true);
-    w.close_group();
-    w.open_group("sfe-initial-" + plane, "sfe-initial");
-    p.curve(w, ei, init_e, true);
-    w.close_group();
-    w.open_group("sfe-final-" + plane, "sfe-final");
-    p.curve(w, ef, fin_e, true);
-    w.close_group();
+    group_curve(w, p, "sfr-initial-" + plane, "sfr-initial", ai, init_s, true);
+    group_curve(w, p, "sfr-final-" + plane, "sfr-final", af, fin_s, true);
+    group_curve(w, p, "sfe-initial-" + plane, "sfe-initial", ei, init_e, true);
+    group_curve(w, p, "sfe-final-" + plane, "sfe-final", ef, fin_e, true);
     const double L = 0.45 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
     if (dir2(direction, si.axes).norm() > 1e-9) p.arrow(w, {0, 0}, L * dir2(direction, si.axes).normalized(), arrow);
     p.legend(w, {{"SFR initial", init_s}, {"SFR optimised", fin_s}, {"SFE initial", init_e},
@@ -258,9 +245,7 @@ void write_sweep_svg(const std::string& path, const std::string& title, const Ro
       if (curves[i].ray.saturating_joint >= 0)
         pts.emplace_back(curves[i].ray.extent_m * kMm, curves[i].ray.tau_end_Nm[j]);
       const SvgStyle st{kColours[i % 8], 1.8, "none", kDash[j % 4], 1};
-      w.open_group("torque-" + curves[i].name + "-joint" + std::to_string(j + 1), "torque");
-      pt.curve(w, pts, st, false);
-      w.close_group();
+      group_curve(w, pt, "torque-" + curves[i].name + "-joint" + std::to_string(j + 1), "torque", pts, st, false);
       tleg.push_back({curves[i].name + ": τ" + std::to_string(j + 1), st});
     }
   }
