@@ -349,14 +349,14 @@ std::size_t Runtime::Impl::torque_frames() noexcept {
     // drives then hold with their brakes): the ramp never drops the arm, and
     // an arm the environment still pushes yields slowly instead of spinning
     // up its light wrist once the stiffness is gone.
-    const bool from_active = safety.mode() == Mode::kActive;
-    if (from_active) {
+    // (In hold, tau_cmd already is the hold torque.)
+    if (safety.mode() == Mode::kActive) {
       tau_ramp_from = tau_cmd;
       hold_torque();  // tau_cmd := g − D q̇
-    }
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (from_active) tau_cmd[k] += stop_scale * (tau_ramp_from[k] - tau_cmd[k]);
+      for (int i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        tau_cmd[k] += stop_scale * (tau_ramp_from[k] - tau_cmd[k]);
+      }
     }
     if (stop_scale <= 0.0) {
       stop_phase = StopPhase::kDisable;

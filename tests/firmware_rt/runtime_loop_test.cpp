@@ -65,6 +65,13 @@ TEST(RuntimeLoop, FullTickNeverAllocatesOnTheSevenJointArmEither) {
   for (int i = 0; i < 2500; ++i) ASSERT_TRUE(rt.tick());
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_EQ(rt.mode(), Mode::kActive);
+  // The stop too: the ramp into the hold torque, the disable frames, shutdown.
+  rt.request_stop();
+  int stop_ticks = 0;
+  while (rt.tick() && stop_ticks < 10000) ++stop_ticks;
+  EXPECT_EQ(rt.mode(), Mode::kShutdown);
+  EXPECT_GT(stop_ticks, 100) << "the ramp ran";
+  EXPECT_EQ(counter.count(), 0u) << "the stop allocated";
 }
 
 TEST(RuntimeLoop, ActivationCapturesTheEquilibriumAtTheMeasuredPose) {
