@@ -67,14 +67,23 @@ target_link_libraries(stiffrt_firmware_rt_lib
   PUBLIC Eigen3::Eigen Threads::Threads stiffrt::lcm_types
   PRIVATE yaml-cpp)
 
-# The loop composes core (controller), drivers (buses, codecs) and, for the
-# in-process simulated robot, sim_bus.
+# The loop composes core (controller) and drivers (buses, codecs); it never
+# links the simulator (the robot is behind the RobotLink interface).
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers stiffrt::sim_bus
+target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers
                       PRIVATE nlohmann_json::nlohmann_json)
+
+# --- The in-process simulated robot behind RobotLink: an adapter of its own
+# (sim_bus stays free of the runtime, the runtime free of sim_bus). The
+# executable and the tests link it.
+file(GLOB STIFFRT_SIM_LINK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_link/src/*.cpp)
+add_library(stiffrt_sim_link STATIC ${STIFFRT_SIM_LINK_SOURCES})
+add_library(stiffrt::sim_link ALIAS stiffrt_sim_link)
+target_include_directories(stiffrt_sim_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim_link/include)
+target_link_libraries(stiffrt_sim_link PUBLIC stiffrt::firmware_rt_lib stiffrt::sim_bus)
 
 # --- The executable. Every apps/*.cpp joins it, so a subcommand file
 # (apps/cmd_<name>.cpp) registers itself just by existing.
 file(GLOB STIFFRT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(stiffrt ${STIFFRT_APP_SOURCES})
-target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib)
+target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link)

@@ -21,6 +21,7 @@
 #include "stiffrt/firmware_rt/rt_setup.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
 #include "stiffrt/firmware_rt/telemetry_services.hpp"
+#include "stiffrt/sim_link/simulated_link.hpp"
 #include "subcommands.hpp"
 
 namespace stiffrt::firmware_rt::app {
@@ -122,6 +123,7 @@ int run(const std::vector<std::string>& args) {
     const RuntimeConfig config = load_runtime_config(flags.value("--config"));
     RuntimeOptions options;
     options.lockstep = flags.has("--lockstep");
+    options.make_link = sim_link::robot_link_factory();
     if (options.lockstep && config.simulation_yaml.empty()) {
       throw UsageError("--lockstep needs a config with a `simulation` section (virtual time cannot drive real buses)");
     }

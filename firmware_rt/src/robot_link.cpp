@@ -1,71 +1,17 @@
 #include "stiffrt/firmware_rt/robot_link.hpp"
 
-#include <cmath>
-#include <filesystem>
-#include <stdexcept>
-#include <string>
-
-#include "stiffrt/sim_bus/sim_config.hpp"
-
 namespace stiffrt::firmware_rt {
 
-RobotLink::RobotLink(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map, std::int64_t period_ns) {
-  if (config.simulation_yaml.empty()) {
-    buses_ = std::make_unique<drivers::BusSet>(drivers::BusSet::open(joint_map));
-    return;
-  }
-  const std::string base_dir = std::filesystem::path(config.source_file).parent_path().string();
-  const std::string source = config.source_file + " (simulation)";
-  sim_bus::SimConfig sim_config;
-  try {
-    sim_config = sim_bus::parse_sim_config(config.simulation_yaml, source, base_dir.empty() ? "." : base_dir);
-    sim_ = sim_bus::make_simulator(sim_config);
-  } catch (const std::exception& e) {
-    throw ConfigError(std::string(e.what()));
-  }
-  const double loop_rate = 1e9 / static_cast<double>(period_ns);
-  if (std::abs(sim_config.rate_hz - loop_rate) > 1e-6 * loop_rate) {
-    throw ConfigError(config.source_file + ": simulation.rate_hz: got " + std::to_string(sim_config.rate_hz) +
-                      "; expected the loop rate loop.rate_hz = " + std::to_string(loop_rate) +
-                      " (the simulator advances once per control tick)");
-  }
-  if (sim_->joint_map().buses.size() != joint_map.buses.size() ||
-      sim_->joint_map().joints.size() != joint_map.joints.size()) {
-    throw ConfigError(config.source_file + ": simulation.joint_map: " + std::to_string(sim_->joint_map().joints.size()) +
-                      " joints on " + std::to_string(sim_->joint_map().buses.size()) +
-                      " buses; expected the runtime's joint map (" + std::to_string(joint_map.joints.size()) +
-                      " joints on " + std::to_string(joint_map.buses.size()) + " buses)");
-  }
-  drivers::LoopbackOptions options;
-  options.tick_period_ns = period_ns;
-  std::vector<std::unique_ptr<drivers::CanBus>> host_nodes;
-  std::vector<drivers::CanBus*> sim_side;
-  for (std::size_t b = 0; b < joint_map.buses.size(); ++b) {
-    // A private network per bus (not the process-wide `loopback:NAME` ones),
-    // so two runtimes in one process (tests) never share a bus.
-    auto net = drivers::LoopbackNetwork::create("sim-" + joint_map.buses[b].name, options);
-    host_nodes.push_back(net->open_node());
-    sim_nodes_.push_back(net->open_node());
-    sim_nodes_.back()->set_bus_index(static_cast<std::uint8_t>(b));
-    sim_side.push_back(sim_nodes_.back().get());
-    networks_.push_back(std::move(net));
-  }
-  for (std::size_t b = 0; b < host_nodes.size(); ++b) host_nodes[b]->set_bus_index(static_cast<std::uint8_t>(b));
-  buses_ = std::make_unique<drivers::BusSet>(std::move(host_nodes));
-  sim_->attach(sim_side);
-}
+HardwareLink::HardwareLink(const drivers::JointMapConfig& joint_map) : buses_(drivers::BusSet::open(joint_map)) {}
 
-RobotLink::~RobotLink() {
-  // The simulator holds raw pointers to the sim-side nodes: it goes first.
-  sim_.reset();
-  buses_.reset();
-  sim_nodes_.clear();
-}
-
-void RobotLink::after_tick() noexcept {
-  if (!sim_) return;
-  sim_->on_tick();
-  for (auto& net : networks_) net->advance_tick();
+std::unique_ptr<RobotLink> open_hardware_link(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map,
+                                              std::int64_t /*period_ns*/) {
+  if (!config.simulation_yaml.empty()) {
+    throw ConfigError(config.source_file +
+                      ": simulation: this program links no simulated robot (stiffrt::sim_link); "
+                      "remove the section to run on the joint map's buses");
+  }
+  return std::make_unique<HardwareLink>(joint_map);
 }
 
 }  // namespace stiffrt::firmware_rt

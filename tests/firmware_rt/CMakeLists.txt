@@ -2,7 +2,7 @@
 file(GLOB FIRMWARE_RT_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(test_firmware_rt ${FIRMWARE_RT_TEST_SOURCES})
-target_link_libraries(test_firmware_rt PRIVATE stiffrt::firmware_rt_lib stiffrt_test_support GTest::gtest_main
+target_link_libraries(test_firmware_rt PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link stiffrt_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 # The process tests run the real executable.
 add_dependencies(test_firmware_rt stiffrt)

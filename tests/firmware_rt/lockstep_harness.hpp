@@ -16,6 +16,7 @@
 #include "stiffrt/firmware_rt/runtime.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
+#include "stiffrt/sim_link/simulated_link.hpp"
 
 namespace stiffrt::firmware_rt::test {
 
@@ -28,6 +29,7 @@ class LockstepRun {
   explicit LockstepRun(const RuntimeConfig& config, bool record_can = false, const std::string& tag = "run") {
     RuntimeOptions options;
     options.lockstep = true;
+    options.make_link = sim_link::robot_link_factory();
     if (record_can) {
       log_path_ = ::testing::TempDir() + "stiffrt_" + tag + ".log";
       std::vector<std::string> names;
@@ -40,7 +42,7 @@ class LockstepRun {
   ~LockstepRun() { finish_log(); }
 
   Runtime& runtime() { return *runtime_; }
-  sim_bus::Simulator& sim() { return *runtime_->link().simulator(); }
+  sim_bus::Simulator& sim() { return *sim_link::simulator_of(runtime_->link()); }
   const sim_bus::GroundTruth& truth() { return sim().truth(); }
   Mode mode() const { return runtime_->mode(); }
   std::uint64_t ticks() const { return runtime_->ticks(); }

@@ -15,6 +15,7 @@
 #include "stiffrt/firmware_rt/robot_link.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
+#include "stiffrt/sim_link/simulated_link.hpp"
 
 namespace stiffrt::firmware_rt {
 namespace {
@@ -24,6 +25,7 @@ const std::string kDemo4Link = std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_si
 RuntimeOptions lockstep() {
   RuntimeOptions o;
   o.lockstep = true;
+  o.make_link = sim_link::robot_link_factory();
   return o;
 }
 
@@ -141,7 +143,7 @@ TEST(RuntimeLoop, StopUnderAPushYieldsWithoutAFault) {
   const RuntimeConfig config = load_runtime_config(std::string(STIFFRT_CONFIG_DIR) + "/demo_lwr4_sim.yaml");
   for (const double stop_s : {3.0, 4.0, 6.0, 8.0}) {
     Runtime rt(config, lockstep());
-    const sim_bus::Simulator& sim = *rt.link().simulator();
+    const sim_bus::Simulator& sim = *sim_link::simulator_of(rt.link());
     while (sim.truth().time_s < stop_s) ASSERT_TRUE(rt.tick());
     ASSERT_EQ(rt.mode(), Mode::kActive) << "stop at " << stop_s << " s";
     ASSERT_GT(sim.truth().f_ext_W.norm(), 1.0) << "the push must be on";
@@ -168,8 +170,8 @@ TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
   sim_bus::FaultConfig faults;
   faults.silent.joint = 2;  // 0-based: joint 3
   faults.silent.window.enabled = true;
-  faults.silent.window.start_tick = rt.link().simulator()->tick();
-  rt.link().simulator()->set_faults(faults);
+  faults.silent.window.start_tick = sim_link::simulator_of(rt.link())->tick();
+  sim_link::simulator_of(rt.link())->set_faults(faults);
   // Feedback is fresh for stale_after_ticks of the joint map, then the
   // watchdog allows safety.stale_feedback_ticks more (+1 tick of bus latency).
   const int allowance = static_cast<int>(rt.joint_map().config().stale_after_ticks) +
@@ -198,7 +200,7 @@ TEST(RuntimeLoop, ASilentJointFaultsAfterTheStaleAllowanceAndTheFaultLatches) {
   EXPECT_NE(s.faults[0].reason.find("joint 3"), std::string::npos) << s.faults[0].reason;
   EXPECT_NE(s.faults[0].reason.find("stale"), std::string::npos) << s.faults[0].reason;
   // Latched: the joint answering again does not leave fault.
-  rt.link().simulator()->set_faults(sim_bus::FaultConfig{});
+  sim_link::simulator_of(rt.link())->set_faults(sim_bus::FaultConfig{});
   for (int i = 0; i < 2000; ++i) ASSERT_TRUE(rt.tick());
   EXPECT_EQ(rt.mode(), Mode::kFault);
 }
@@ -218,8 +220,8 @@ TEST(RuntimeLoop, AFaultDuringTheStopRampStillEndsInShutdown) {
   ASSERT_TRUE(rt.tick());  // the ramp has begun
   sim_bus::FaultConfig faults;
   faults.bus_down.enabled = true;
-  faults.bus_down.start_tick = rt.link().simulator()->tick();
-  rt.link().simulator()->set_faults(faults);
+  faults.bus_down.start_tick = sim_link::simulator_of(rt.link())->tick();
+  sim_link::simulator_of(rt.link())->set_faults(faults);
   int ticks = 0;
   while (rt.tick()) ASSERT_LT(++ticks, 1000);
   EXPECT_EQ(rt.mode(), Mode::kShutdown);
@@ -241,9 +243,9 @@ TEST(RuntimeLoop, ResetCommandLeavesFaultThroughConnectAndHold) {
   ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
   sim_bus::FaultConfig faults;
   faults.bus_down.enabled = true;
-  faults.bus_down.start_tick = rt.link().simulator()->tick();
+  faults.bus_down.start_tick = sim_link::simulator_of(rt.link())->tick();
   faults.bus_down.duration_ticks = 50;
-  rt.link().simulator()->set_faults(faults);
+  sim_link::simulator_of(rt.link())->set_faults(faults);
   ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
   // Past safety.fault_action_s (0.5 s): the drives have been told to leave
   // motor mode, the bus is back, the fault is still latched.
@@ -268,8 +270,8 @@ TEST(RuntimeLoop, RequestActiveWhileFaultedIsRejected) {
   ASSERT_TRUE(run_until(rt, Mode::kActive, 2000));
   sim_bus::FaultConfig faults;
   faults.bus_down.enabled = true;
-  faults.bus_down.start_tick = rt.link().simulator()->tick();
-  rt.link().simulator()->set_faults(faults);
+  faults.bus_down.start_tick = sim_link::simulator_of(rt.link())->tick();
+  sim_link::simulator_of(rt.link())->set_faults(faults);
   ASSERT_TRUE(run_until(rt, Mode::kFault, 100));
   ValidatedCommand request;
   request.kind = CommandKind::kRequestMode;

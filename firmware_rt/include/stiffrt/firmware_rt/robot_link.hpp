@@ -1,50 +1,52 @@
 #pragma once
-// What the loop talks to: the buses of the joint map, and — when the config
-// has a `simulation` section — the simulated robot on the far side of them.
-//
-//  hardware:  every bus is opened by its URI (socketcan, udp, loopback).
-//  simulated: the URIs are not opened; each bus of the joint map becomes an
-//             in-process loopback bus shared with a sim_bus::Simulator built
-//             from the `simulation` section. The loop advances it once per
-//             tick (after_tick), so in lockstep a run is reproducible and
-//             goes as fast as the CPU allows.
+// What the loop talks to: the buses the read stage drains and the act stage
+// sends on, and a hook at the end of every tick. The runtime library knows
+// only this interface and its hardware implementation; the in-process
+// simulated robot is an adapter in its own target (stiffrt::sim_link,
+// firmware_rt/sim_link/) that the `stiffrt` executable and the tests link.
+#include <cstdint>
+#include <functional>
 #include <memory>
-#include <vector>
 
 #include "stiffrt/drivers/bus_set.hpp"
 #include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
-#include "stiffrt/sim_bus/simulator.hpp"
 
 namespace stiffrt::firmware_rt {
 
 class RobotLink {
  public:
-  // Start-up. Throws ConfigError (simulation section, a rate or joint-count
-  // mismatch) or drivers::BusOpenError (a bus that cannot be opened).
-  RobotLink(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map, std::int64_t period_ns);
-  ~RobotLink();
-  RobotLink(const RobotLink&) = delete;
-  RobotLink& operator=(const RobotLink&) = delete;
+  virtual ~RobotLink() = default;
+  // The joint map's buses, in its order. noexcept, no heap.
+  virtual drivers::BusSet& buses() noexcept = 0;
+  // End of a control tick (after the frames went out). RT-safe: no heap,
+  // no locks, no blocking.
+  virtual void on_tick() noexcept = 0;
+  // Whether a simulated robot stands on the far side (the run summary says so).
+  virtual bool simulated() const noexcept = 0;
+};
 
-  drivers::BusSet& buses() noexcept { return *buses_; }
-  // The simulated robot (null on hardware). Tests read its ground truth and
-  // change its environment and faults between ticks.
-  sim_bus::Simulator* simulator() noexcept { return sim_.get(); }
-  const sim_bus::Simulator* simulator() const noexcept { return sim_.get(); }
-  bool simulated() const noexcept { return sim_ != nullptr; }
-
-  // End of a control tick: the simulated robot handles this tick's frames
-  // and integrates one period; the loopback buses move on one tick. Nothing
-  // on hardware. noexcept, no heap.
-  void after_tick() noexcept;
+// Every bus of the joint map opened by its URI (socketcan, udp, loopback).
+class HardwareLink final : public RobotLink {
+ public:
+  // Throws drivers::BusOpenError (a bus that cannot be opened).
+  explicit HardwareLink(const drivers::JointMapConfig& joint_map);
+  drivers::BusSet& buses() noexcept override { return buses_; }
+  void on_tick() noexcept override {}
+  bool simulated() const noexcept override { return false; }
 
  private:
-  std::vector<std::shared_ptr<drivers::LoopbackNetwork>> networks_;
-  std::vector<std::unique_ptr<drivers::LoopbackBus>> sim_nodes_;
-  std::unique_ptr<sim_bus::Simulator> sim_;
-  std::unique_ptr<drivers::BusSet> buses_;
+  drivers::BusSet buses_;
 };
+
+// How Runtime builds its link at start-up (may throw, naming file and key).
+using RobotLinkFactory = std::function<std::unique_ptr<RobotLink>(
+    const RuntimeConfig& config, const drivers::JointMapConfig& joint_map, std::int64_t period_ns)>;
+
+// The factory of a program without a simulator: HardwareLink. A config with
+// a `simulation` section is refused (ConfigError) rather than run on the
+// URIs it names.
+std::unique_ptr<RobotLink> open_hardware_link(const RuntimeConfig& config, const drivers::JointMapConfig& joint_map,
+                                              std::int64_t period_ns);
 
 }  // namespace stiffrt::firmware_rt

@@ -1,17 +1,21 @@
 #pragma once
 // stiffrt::firmware_rt::Runtime — the 1 kHz loop of `stiffrt`.
 //
-// Construction (start-up: loads the model and the joint map, opens the buses
-// or builds the in-process simulated robot, sizes every buffer, may throw)
-// then one tick() per period on the RT thread:
+// Construction (start-up: loads the model and the joint map, builds the
+// link to the robot through RuntimeOptions::make_link, sizes every buffer,
+// may throw) then one tick() per period on the RT thread. A tick is a
+// pipeline of five stages fed by one per-tick record (docs/runtime.md):
 //
-//   wait for the absolute deadline → drain every bus (non-blocking) → decode
-//   → freshness → commands from the ring → safety state machine + watchdogs
-//   → torque of the mode (connect: enable frames; hold: g(q) − d q̇; active:
-//   core::Controller::step, eq. (3)–(12); fault: the configured safe action,
-//   then the drives leave motor mode) → clamp to the torque limits (a clamp
-//   is reported per joint with the SFR margin that predicted it, not a
-//   fault) → torque-rate limit → encode → send → timing → telemetry.
+//   wait for the absolute deadline, then
+//   read:    drain every bus (non-blocking), decode, freshness
+//   safety:  operator commands, the stop, watchdogs, the state machine →
+//            the tick's action (enable, hold, active, fault torque, disable)
+//   control: the action's torque (hold: g(q) − rate q̇ / (M⁻¹)_ii; active:
+//            core::Controller::step, eq. (3)–(12); fault: the safe action)
+//   act:     clamp to the torque limits (a clamp is reported per joint with
+//            the SFR margin that predicted it, not a fault) → torque-rate
+//            limit → encode → send
+//   observe: timing, telemetry rings, run statistics (the summary)
 //
 // tick() never allocates, locks, throws or prints (tests/firmware_rt count
 // the heap). The clock is injected by RuntimeOptions::lockstep: CLOCK_MONOTONIC
@@ -42,6 +46,7 @@
 #include "stiffrt/drivers/joint_bus_map.hpp"
 #include "stiffrt/firmware_rt/clock.hpp"
 #include "stiffrt/firmware_rt/command_validation.hpp"
+#include "stiffrt/firmware_rt/robot_link.hpp"
 #include "stiffrt/firmware_rt/run_summary.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
 #include "stiffrt/firmware_rt/status_snapshot.hpp"
@@ -51,7 +56,6 @@
 namespace stiffrt::firmware_rt {
 
 class CanRecorder;
-class RobotLink;
 
 struct RuntimeOptions {
   // Virtual time (VirtualClock): wait_next returns at once; the simulated
@@ -64,6 +68,10 @@ struct RuntimeOptions {
   CanRecorder* recorder = nullptr;
   // Status snapshots per second pushed into status_ring().
   double status_rate_hz = 10.0;
+  // Builds the link to the robot at start-up. Empty: open_hardware_link
+  // (the joint map's buses by URI). The in-process simulated robot:
+  // sim_link::robot_link_factory() (target stiffrt::sim_link).
+  RobotLinkFactory make_link;
 };
 
 class Runtime {
@@ -105,17 +113,17 @@ class Runtime {
   const core::RobotModel& model() const noexcept;
   const core::Controller& controller() const noexcept;
   const drivers::JointBusMap& joint_map() const noexcept;
-  RobotLink& link() noexcept;                       // buses, and the simulated robot if any
+  RobotLink& link() noexcept;                       // the buses (sim_link::simulator_of for the simulated robot)
   const TickTiming& timing() const noexcept;
   // The torques sent this tick (joint side, N·m, after clamp and rate limit).
   std::span<const double> last_command_Nm() const noexcept;
   // Latest measured joint state (what the loop decoded this tick).
   std::span<const double> measured_q_rad() const noexcept;
 
-  struct Impl;
+  struct Pipeline;
 
  private:
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<Pipeline> pipeline_;
 };
 
 // The joint map the config names (file or inline section), parsed by the

@@ -30,6 +30,7 @@ class TorqueLimiter {
   void set_previous(std::span<const double> tau_Nm) noexcept;
 
   int n() const noexcept { return n_; }
+  double limit_Nm(int joint_index) const noexcept { return limit_Nm_[static_cast<std::size_t>(joint_index)]; }
   double max_step_Nm() const noexcept { return max_step_Nm_; }
 
  private:

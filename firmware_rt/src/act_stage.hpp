@@ -1,0 +1,53 @@
+#pragma once
+// Stage 4, act: limit, encode, send. The control torque is clamped to each
+// joint's limit (a clamp is the paper's saturation: reported with the SFR
+// margin the last active tick predicted, not a fault) and rate limited; a
+// non-finite command repeats the previous torque and faults. The fault
+// torque bypasses the limiter (it is bounded by its own rule) and becomes
+// the limiter's previous output. Sent frames go to the CAN record.
+#include <array>
+#include <span>
+
+#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/robot_link.hpp"
+#include "stiffrt/firmware_rt/torque_limiter.hpp"
+#include "run_statistics.hpp"
+#include "safety_stage.hpp"
+#include "tick_record.hpp"
+
+namespace stiffrt::firmware_rt {
+
+class CanRecorder;
+
+inline constexpr std::size_t kTxFramesMax = 64;
+
+class ActStage {
+ public:
+  ActStage(RobotLink& link, drivers::JointBusMap& map, CanRecorder* recorder, TorqueLimiter limiter,
+           SafetyStage& safety, const RunStatistics& statistics, EventRing& events, int n) noexcept;
+
+  void run(TickRecord& r) noexcept;
+
+  // The torque in effect on the drives (n entries; zero outside motor mode).
+  std::span<const double> last_sent_Nm() const noexcept {
+    return {tau_sent_Nm_.data(), static_cast<std::size_t>(n_)};
+  }
+
+ private:
+  std::size_t limit_and_encode(TickRecord& r) noexcept;
+  void warn_saturation_onset(const TickRecord& r, std::uint32_t onset) noexcept;
+
+  RobotLink& link_;
+  drivers::JointBusMap& map_;
+  CanRecorder* recorder_;  // optional, not owned
+  TorqueLimiter limiter_;
+  SafetyStage& safety_;
+  const RunStatistics& statistics_;  // the predicted margin a saturation is reported with
+  EventRing& events_;
+  std::array<double, kMaxJoints> tau_sent_Nm_{};
+  std::uint32_t saturated_mask_ = 0;  // joints clamped at their limit on the last limited tick
+  std::array<drivers::CanFrame, kTxFramesMax> tx_{};
+  int n_;
+};
+
+}  // namespace stiffrt::firmware_rt

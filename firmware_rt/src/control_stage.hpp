@@ -1,0 +1,50 @@
+#pragma once
+// Stage 3, control: the mode's torque for the action the safety stage chose.
+//   hold:   HoldTorque, g(q) − rate · q̇ / (M⁻¹)_ii
+//   active: core::Controller::step, eq. (3)–(12), with the operator's Kc and
+//           disturbance direction when given
+//   fault:  the configured safe action (fault_action.hpp)
+// A joint without fresh feedback keeps the torque last sent to it; during
+// the stop ramp the active torque blends into the hold torque. A controller
+// fault is reported to the safety stage and the tick sends the fault action
+// instead. No statistics here: the observe stage reads the output.
+#include <array>
+#include <span>
+
+#include "stiffrt/core/controller.hpp"
+#include "stiffrt/firmware_rt/fault_action.hpp"
+#include "stiffrt/firmware_rt/hold_torque.hpp"
+#include "safety_stage.hpp"
+#include "tick_record.hpp"
+
+namespace stiffrt::firmware_rt {
+
+class ControlStage {
+ public:
+  // last_sent_Nm: the act stage's torque in effect on the drives (n entries).
+  ControlStage(const RuntimeConfig& config, const core::RobotModel& model, core::Controller& controller,
+               SafetyStage& safety, std::span<const double> last_sent_Nm);
+
+  void run(TickRecord& r) noexcept;
+
+ private:
+  bool active_torque(TickRecord& r) noexcept;
+  void blend_into_hold(TickRecord& r) noexcept;
+
+  core::Controller& controller_;
+  SafetyStage& safety_;
+  HoldTorque hold_;
+  FaultActionConfig fault_;
+  std::array<double, kMaxJoints> tau_limit_Nm_{};  // for the fault action's bound
+  std::array<double, kMaxJoints> tau_hold_Nm_{};   // the ramp's target
+  std::span<const double> last_sent_Nm_;
+  core::TaskVector configured_direction_;  // controller.disturbance_direction (empty: estimate)
+  core::TaskMatrix stiffness_override_;    // the operator's Kc, once given
+  bool have_stiffness_override_ = false;
+  core::TaskVector direction_override_;    // the operator's direction, once given
+  bool have_direction_override_ = false;
+  int n_;
+  int m_;
+};
+
+}  // namespace stiffrt::firmware_rt

@@ -1,0 +1,154 @@
+// Start-up of the pipeline and the tick. Nothing in tick_once (and the
+// stages it calls) allocates, locks, throws or prints
+// (tests/firmware_rt/runtime_loop_test.cpp counts the heap).
+#include "runtime_pipeline.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/firmware_rt/controller_settings.hpp"
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+core::RobotModel load_model(const RuntimeConfig& c) {
+  core::RobotModel model = core::load_robot_model(c.robot_model_path);
+  if (model.dof() > kMaxJoints) {
+    throw ConfigError(c.source_file + ": robot.model: " + std::to_string(model.dof()) +
+                      " joints; expected at most " + std::to_string(kMaxJoints));
+  }
+  return model;
+}
+
+drivers::JointBusMap make_map(const RuntimeConfig& c, const core::RobotModel& model) {
+  drivers::JointBusMap map(load_joint_map_config(c));
+  if (static_cast<int>(map.joint_count()) != model.dof()) {
+    throw ConfigError(c.source_file + ": joint_bus_map: " + std::to_string(map.joint_count()) +
+                      " joints; expected one per joint of robot.model (" + std::to_string(model.dof()) + ")");
+  }
+  if (map.frames_per_tick() > kTxFramesMax) {
+    throw ConfigError(c.source_file + ": joint_bus_map: " + std::to_string(map.frames_per_tick()) +
+                      " frames per tick; expected at most " + std::to_string(kTxFramesMax));
+  }
+  return map;
+}
+
+std::unique_ptr<RobotLink> make_link(const RuntimeOptions& o, const RuntimeConfig& c, const drivers::JointBusMap& map) {
+  const RobotLinkFactory& factory = o.make_link ? o.make_link : RobotLinkFactory(&open_hardware_link);
+  return factory(c, map.config(), c.loop.period_ns());
+}
+
+TorqueLimiter make_limiter(const RuntimeConfig& c, const core::RobotModel& model) {
+  std::vector<double> limits;
+  for (const auto& j : model.joints) limits.push_back(j.limits.torque_max_Nm);
+  return TorqueLimiter(limits, c.limits.torque_rate_Nm_s, static_cast<double>(c.loop.period_ns()) * 1e-9);
+}
+
+WatchdogLimits watchdog_limits(const RuntimeConfig& c, const core::RobotModel& model) {
+  WatchdogLimits w;
+  w.n = model.dof();
+  w.stale_feedback_ticks = c.safety.stale_feedback_ticks;
+  w.missed_deadline_burst = c.safety.missed_deadline_burst;
+  for (int i = 0; i < w.n; ++i) {
+    const auto& l = model.joints[static_cast<std::size_t>(i)].limits;
+    w.q_min_rad[static_cast<std::size_t>(i)] = l.position_min;
+    w.q_max_rad[static_cast<std::size_t>(i)] = l.position_max;
+    w.qd_max_rad_s[static_cast<std::size_t>(i)] = l.velocity_max;
+  }
+  return w;
+}
+
+std::int64_t seconds_to_ticks(double s, double period_s) {
+  return s < 0.0 ? -1 : static_cast<std::int64_t>(std::llround(s / period_s));
+}
+
+SafetyTicks safety_ticks(const RuntimeConfig& c, const RuntimeOptions& o) {
+  const double period_s = static_cast<double>(c.loop.period_ns()) * 1e-9;
+  SafetyTicks t;
+  t.connect_timeout = std::max<std::int64_t>(1, seconds_to_ticks(c.safety.connect_timeout_s, period_s));
+  t.activate_after = seconds_to_ticks(c.loop.activate_after_s, period_s);
+  t.fault_action = seconds_to_ticks(c.safety.fault_action_s, period_s);
+  t.ramp = seconds_to_ticks(c.safety.shutdown_ramp_s, period_s);
+  t.max_ticks = o.max_ticks;
+  return t;
+}
+
+std::int64_t status_every_ticks(const RuntimeConfig& c, const RuntimeOptions& o) {
+  const double period_s = static_cast<double>(c.loop.period_ns()) * 1e-9;
+  return std::max<std::int64_t>(1, seconds_to_ticks(1.0 / o.status_rate_hz, period_s));
+}
+
+TickRecord sized_record(const core::RobotModel& model) {
+  TickRecord r;
+  const int n = model.dof();
+  const int m = model.task_dim();
+  r.inputs.q_rad = core::JointVector::Zero(n);
+  r.inputs.qd_rad_s = core::JointVector::Zero(n);
+  r.inputs.tau_measured_Nm = core::JointVector::Zero(n);
+  r.stiffness = core::TaskMatrix::Zero(m, m);
+  r.direction = core::TaskVector::Zero(m);
+  return r;
+}
+
+}  // namespace
+
+drivers::JointMapConfig load_joint_map_config(const RuntimeConfig& c) {
+  if (!c.joint_bus_map_path.empty()) return drivers::load_joint_map(c.joint_bus_map_path);
+  return drivers::parse_joint_map(c.joint_bus_map_yaml, c.source_file + " (joint_bus_map)");
+}
+
+Runtime::Pipeline::Pipeline(const RuntimeConfig& cfg, const RuntimeOptions& opt)
+    : config(cfg),
+      options(opt),
+      model(load_model(cfg)),
+      map(make_map(cfg, model)),
+      controller(model, make_controller_config(cfg, model)),
+      link(make_link(opt, cfg, map)),
+      rings(std::make_unique<TelemetryRings>()),
+      commands(std::make_unique<CommandRing>()),
+      status(std::make_unique<StatusRing>()),
+      period_ns(cfg.loop.period_ns()),
+      clock(opt.lockstep ? static_cast<Clock*>(&virtual_clock) : static_cast<Clock*>(&real_clock)),
+      record(sized_record(model)),
+      observe(cfg.lcm, period_ns, status_every_ticks(cfg, opt), *clock, *rings, *status, controller, model.dof(),
+              model.task_dim()),
+      safety(cfg, safety_ticks(cfg, opt), watchdog_limits(cfg, model), rings->events, *commands, map,
+             observe.timing(), controller, model.task_dim()),
+      act(*link, map, opt.recorder, make_limiter(cfg, model), safety, observe.statistics(), rings->events,
+          model.dof()),
+      control(cfg, model, controller, safety, act.last_sent_Nm()),
+      read(*link, map, opt.recorder, model.dof()) {
+  record.inputs.dt_s = static_cast<double>(period_ns) * 1e-9;
+  start_ns = clock->now_ns();
+  schedule.emplace(*clock, period_ns, start_ns);
+  safety.start(record);
+}
+
+bool Runtime::Pipeline::tick_once() noexcept {
+  if (safety.finished()) return false;
+  if (tick == 0) {
+    // The schedule starts with the first tick, not at construction: the
+    // start-up between the two (LCM, threads, RT setup) is not a missed deadline.
+    start_ns = clock->now_ns();
+    schedule.emplace(*clock, period_ns, start_ns);
+  }
+  TickRecord& r = record;
+  r.begin(tick);
+  r.wake = schedule->wait_next();
+  r.cpu_start_ns = real_clock.now_ns();
+  r.t_s = static_cast<double>(r.wake.woke_ns - start_ns) * 1e-9;
+
+  read.run(r);     // drain the buses, decode, freshness
+  safety.run(r);   // commands, the stop, the watchdogs → the tick's action
+  control.run(r);  // the action's torque (hold, active, fault)
+  act.run(r);      // limit, encode, send
+  observe.run(r);  // timing, telemetry, run statistics
+
+  // The simulated robot (if any) answers this tick's frames; its replies are read next tick.
+  link->on_tick();
+  ++tick;
+  return !safety.finished();
+}
+
+}  // namespace stiffrt::firmware_rt

@@ -1,0 +1,119 @@
+#pragma once
+// Stage 2, safety: the state machine of DESIGN.md with the stop folded in,
+// the watchdogs, and the operator's mode commands. Its run() decides the
+// tick's action (TickRecord::action); mode entries do their entry work here
+// (x0 captured on hold and active, watchdog and previous torque reset on
+// connect, the fault listed). Control and act report the faults they find
+// (raise_fault) and act reports a finished hold torque (after_torque), so a
+// fault found mid-tick takes effect in the same tick.
+//
+// The stop (SIGTERM, --seconds, an operator shutdown) is a phase of this
+// stage: from hold or active the torque ramps into the hold torque over
+// safety.shutdown_ramp_s, then the drives are told kDisableRepeats times to
+// leave motor mode, then shutdown; from any other mode it disables at once.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "stiffrt/core/controller.hpp"
+#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/command_validation.hpp"
+#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/safety_state_machine.hpp"
+#include "stiffrt/firmware_rt/tick_timing.hpp"
+#include "stiffrt/firmware_rt/watchdog.hpp"
+#include "tick_record.hpp"
+
+namespace stiffrt::firmware_rt {
+
+inline constexpr int kDisableRepeats = 3;  // exit-motor-mode frames are sent this many ticks
+inline constexpr std::size_t kFaultListCapacity = 64;
+
+// Every transition into fault, for the summary (fixed capacity, no heap).
+struct FaultLog {
+  struct Entry {
+    std::int64_t tick = 0;
+    ReasonText reason;
+  };
+  std::array<Entry, kFaultListCapacity> entries{};
+  std::size_t count = 0;
+  std::uint64_t not_listed = 0;  // beyond the capacity
+
+  void add(std::int64_t tick, std::string_view reason) noexcept;
+};
+
+// Durations of the safety config and the loop, in ticks.
+struct SafetyTicks {
+  std::int64_t connect_timeout = 1;
+  std::int64_t activate_after = -1;  // < 0: only on command
+  std::int64_t fault_action = 0;
+  std::int64_t ramp = 0;
+  std::uint64_t max_ticks = 0;       // RuntimeOptions::max_ticks (0: none)
+};
+
+class SafetyStage {
+ public:
+  SafetyStage(const RuntimeConfig& config, const SafetyTicks& ticks, const WatchdogLimits& watchdog,
+              EventRing& events, CommandRing& commands, const drivers::JointBusMap& map,
+              const TickTiming& timing, core::Controller& controller, int m);
+
+  // boot → connect ("drives enabled"), at start-up.
+  void start(TickRecord& r) noexcept;
+  // Commands, the stop, the watchdogs → r.action.
+  void run(TickRecord& r) noexcept;
+  // A fault found by control or act (the state machine latches it).
+  void raise_fault(TickRecord& r, std::string_view reason) noexcept;
+  // What the tick sends once in fault: the safe torque for
+  // safety.fault_action_s, then the drives' exit frames.
+  TickAction fault_action(TickRecord& r) noexcept;
+  // The hold torque went out: loop.activate_after_s may now move hold → active.
+  void after_torque(TickRecord& r) noexcept;
+
+  void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
+  bool stop_requested() const noexcept { return stop_requested_.load(std::memory_order_relaxed); }
+  bool finished() const noexcept { return finished_; }
+  Mode mode() const noexcept { return machine_.mode(); }
+  // The operating mode when the stop began (nullopt: no stop yet).
+  std::optional<Mode> mode_at_stop() const noexcept { return mode_at_stop_; }
+  std::string_view last_reason() const noexcept { return last_reason_.view(); }
+  const FaultLog& faults() const noexcept { return faults_; }
+
+ private:
+  enum class StopPhase : std::uint8_t { kNone, kRamp, kDisable, kDone };
+
+  void take_commands(TickRecord& r) noexcept;
+  void begin_stop(TickRecord& r) noexcept;
+  void plan_connect(TickRecord& r) noexcept;
+  void plan_control(TickRecord& r) noexcept;
+  void plan_ramp(TickRecord& r) noexcept;
+  void transition(TickRecord& r, Trigger trigger, std::string_view reason) noexcept;
+  void on_enter(TickRecord& r, Mode from, Mode to, std::string_view reason) noexcept;
+  std::int64_t ticks_in_mode(const TickRecord& r) const noexcept {
+    return static_cast<std::int64_t>(r.tick) - mode_entered_tick_;
+  }
+
+  SafetyTicks ticks_;
+  double connect_timeout_s_;  // for the reason text
+  int m_;                     // task dimension (commands are checked against it)
+  SafetyStateMachine machine_;
+  Watchdog watchdog_;
+  CommandRing& commands_;
+  const drivers::JointBusMap& map_;
+  const TickTiming& timing_;
+  core::Controller& controller_;  // x0 captured on entering hold and active
+
+  std::atomic<bool> stop_requested_{false};
+  StopPhase stop_phase_ = StopPhase::kNone;
+  std::int64_t stop_tick_ = 0;  // tick the stop began
+  std::optional<Mode> mode_at_stop_;
+  int disable_sent_ = 0;
+  std::int64_t mode_entered_tick_ = 0;
+  bool auto_activate_pending_ = false;  // set on entering hold from connect
+  bool finished_ = false;
+  ReasonText last_reason_;
+  FaultLog faults_;
+};
+
+}  // namespace stiffrt::firmware_rt
