@@ -10,6 +10,7 @@
 #include <Eigen/SVD>
 #include <yaml-cpp/yaml.h>
 
+#include "analysis_report.hpp"
 #include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
 #include "stiffrt/core/sfe.hpp"
@@ -79,24 +80,6 @@ TaskMatrix stiffness_from_yaml(const std::string& file, const YAML::Node& node) 
   return K;
 }
 
-void check_stiffness_or_throw(const TaskMatrix& K, int m, const std::string& what) {
-  if (K.rows() != m || K.cols() != m) {
-    throw UsageError(what + ": Kc is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
-                     ", the task space needs " + std::to_string(m) + "x" + std::to_string(m));
-  }
-  const FeasibilityStatus s = check_stiffness(K);
-  if (s != FeasibilityStatus::kOk) {
-    std::ostringstream os;
-    os << what << ": Kc must be symmetric positive definite (" << to_string(s) << "), got [";
-    for (int r = 0; r < m; ++r) {
-      os << (r ? "; " : "");
-      for (int c = 0; c < m; ++c) os << (c ? ", " : "") << K(r, c);
-    }
-    os << "] N/m";
-    throw UsageError(os.str());
-  }
-}
-
 }  // namespace
 
 AnalysisConfig load_analysis_config(const std::string& path) {
@@ -134,7 +117,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   const int n = cfg.model.dof();
   if (const YAML::Node k = root["stiffness_N_per_m"]) {
     cfg.Kc = stiffness_from_yaml(path, k);
-    check_stiffness_or_throw(*cfg.Kc, m, path + ": stiffness_N_per_m");
+    check_stiffness_input(*cfg.Kc, m, path + ": stiffness_N_per_m");
   }
   if (const YAML::Node d = root["direction"]) cfg.direction = yaml_number_list(path, d, "direction");
   if (const YAML::Node r = root["resolution"]) {
@@ -202,7 +185,7 @@ AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) 
 
   if (flags.has("--kc")) {
     in.Kc = parse_stiffness(flags.value("--kc"), m, "--kc");
-    check_stiffness_or_throw(in.Kc, m, "--kc");
+    check_stiffness_input(in.Kc, m, "--kc");
   } else if (in.config.Kc) {
     in.Kc = *in.config.Kc;
   } else {
@@ -243,19 +226,7 @@ AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) 
     dir_what = in.config.source + ": direction";
   }
   if (dir) {
-    const int k = static_cast<int>(dir->size());
-    const bool ok = k == m || (m == 6 && k == 3);
-    if (!ok) {
-      throw UsageError(dir_what + ": got " + std::to_string(k) + " components, the task space (" +
-                       task_name(model.task) + ") needs " + std::to_string(m) + (m == 6 ? " (or 3: translation)" : ""));
-    }
-    TaskVector d = TaskVector::Zero(m);
-    for (int i = 0; i < k; ++i) d[i] = (*dir)[i];
-    const double norm = d.norm();
-    if (!(norm > 1e-12) || !std::isfinite(norm)) {
-      throw UsageError(dir_what + ": the direction has zero length (expected a non-zero vector)");
-    }
-    in.direction = d / norm;
+    in.direction = checked_direction(*dir, model, dir_what);
   } else if (need_direction) {
     throw UsageError("--direction: required (the config " + in.config.source + " gives no default direction)");
   }
@@ -266,14 +237,7 @@ AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) 
     in.resolution = *in.config.resolution;
   }
 
-  // A singular pose has no finite SFE/SFP and no unique joint motion.
-  const double smin = smallest_singular_value(model, in.q0);
-  if (!(smin > 1e-6)) {
-    std::ostringstream os;
-    os << "the pose is singular: the task Jacobian loses rank at q0 (smallest singular value " << smin
-       << ", expected > 1e-6); choose a pose away from the singularity";
-    throw UsageError(os.str());
-  }
+  check_not_singular(model, in.q0);
   return in;
 }
 

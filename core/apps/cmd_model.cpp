@@ -5,9 +5,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_report.hpp"
 #include "cli.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
 namespace stiffrt::core::cli {
@@ -25,18 +24,6 @@ std::string usage() {
          "coordinates, world frame, at the tool point), the mass matrix M(q), the\n"
          "gravity torque g(q) and the joint torque limits.\n\nflags:\n" +
          flags_usage(kFlags);
-}
-
-std::vector<std::string> row_names(TaskSpace task) {
-  switch (task) {
-    case TaskSpace::kPlanarXY:
-      return {"x", "y"};
-    case TaskSpace::kPosition3D:
-      return {"x", "y", "z"};
-    case TaskSpace::kPose6D:
-      return {"vx", "vy", "vz", "wx", "wy", "wz"};
-  }
-  return {};
 }
 
 // Rounding noise (and -0) prints as 0 in the fixed-point text output.
@@ -71,31 +58,11 @@ int run_model(const std::vector<std::string>& args) {
     if (model.joints[i].type == JointType::kRevolute) q_display[i] = q_si[i] * 180.0 / M_PI;
   }
 
-  Workspace ws(model);
-  forward_kinematics(model, q_si, ws);
-  task_jacobian(model, ws);
-  mass_matrix(model, q_si, ws);
-  gravity_torque(model, q_si, ws);
-
-  const Eigen::Vector3d p = ws.X_W_tool.translation();
-  const Eigen::Matrix3d R = ws.X_W_tool.linear();
+  const ModelTerms t = compute_model_terms(model, q_si);
+  const Eigen::Vector3d& p = t.p_m;
+  const Eigen::Matrix3d& R = t.R;
   if (flags.has("--json")) {
-    nlohmann::json out;
-    out["command"] = "model";
-    out["config"] = config;
-    out["model"] = model.name;
-    out["dof"] = model.dof();
-    out["task"] = task_name(model.task);
-    out["q_rad"] = to_json(q_si);
-    out["pose"]["p_m"] = to_json(p);
-    out["pose"]["R"] = to_json(R);
-    if (model.task == TaskSpace::kPlanarXY) out["pose"]["xy_m"] = to_json(p.head<2>());
-    out["jacobian_rows"] = row_names(model.task);
-    out["jacobian"] = to_json(ws.J);
-    out["mass_matrix"] = to_json(ws.M);
-    out["gravity_Nm"] = to_json(ws.g);
-    out["torque_limits_Nm"] = to_json(model.torque_limits());
-    std::cout << out.dump(2) << "\n";
+    std::cout << model_json(model, q_si, t, config).dump(2) << "\n";
     return kExitOk;
   }
   std::ostringstream os;
@@ -108,12 +75,12 @@ int run_model(const std::vector<std::string>& args) {
   print_row(os, p);
   os << "end-effector rotation R (world frame):\n";
   print_matrix(os, R);
-  os << "task Jacobian J (" << ws.J.rows() << " x " << ws.J.cols() << ", world frame at the tool point):\n";
-  print_matrix(os, ws.J, row_names(model.task));
+  os << "task Jacobian J (" << t.J.rows() << " x " << t.J.cols() << ", world frame at the tool point):\n";
+  print_matrix(os, t.J, jacobian_row_names(model.task));
   os << "mass matrix M(q) [kg m^2]:\n";
-  print_matrix(os, ws.M);
+  print_matrix(os, t.M);
   os << "gravity torque g(q) [N m] (holds the arm against gravity):\n     ";
-  print_row(os, ws.g);
+  print_row(os, t.g_Nm);
   os << "torque limits [N m]:\n     ";
   print_row(os, model.torque_limits());
   std::cout << os.str();

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_report.hpp"
 #include "analysis_setup.hpp"
 #include "region_section.hpp"
 #include "stiffrt/core/kinematics.hpp"
@@ -54,30 +55,23 @@ int run_optimize(const std::vector<std::string>& args) {
   }
   const AnalysisInputs in = resolve_analysis_inputs(flags);
   const RobotModel& model = in.config.model;
-  const int m = model.task_dim();
-  if (model.dof() <= m) {
-    throw UsageError("optimize needs a redundant arm: " + model.name + " has " + std::to_string(model.dof()) +
-                     " joints for a task of dimension " + std::to_string(m) + " (no nullspace)");
-  }
-  NullspaceOptimizerOptions opt;
+  check_redundant(model);
+  OptimizeRequest req;
+  req.q0 = in.q0;
+  req.Kc = in.Kc;
+  req.direction = in.direction;
+  req.resolution = in.resolution;
   if (flags.has("--iterations")) {
     const std::vector<double> v = parse_number_list(flags.value("--iterations"), "--iterations");
-    if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 1 || v[0] > 100000) {
-      throw UsageError("--iterations: expected one whole number from 1 to 100000, got '" + flags.value("--iterations") +
-                       "'");
-    }
-    opt.max_iterations = static_cast<int>(v[0]);
+    check_iterations(v.size() == 1 ? v[0] : 0.0, "--iterations", flags.value("--iterations"));
+    req.max_iterations = static_cast<int>(v[0]);
   }
-  SigmaCost cost;
-  cost.count = 1;
-  cost.directions[0] = in.direction;
-  cost.weights[0] = 1.0;
-  const NullspaceOptimizerResult res = optimize_nullspace(model, in.q0, in.Kc, cost, opt);
-
-  SfrOptions sopt;
-  sopt.resolution = in.resolution;
-  const SfrRay before = sfr_march(model, res.q_initial, in.Kc, in.direction, sopt);
-  const SfrRay after = sfr_march(model, res.q_final, in.Kc, in.direction, sopt);
+  const OptimizeReport rep = compute_optimize(model, req);
+  const NullspaceOptimizerOptions& opt = rep.options;
+  const NullspaceOptimizerResult& res = rep.result;
+  const SfrOptions& sopt = rep.sfr_options;
+  const SfrRay& before = rep.before;
+  const SfrRay& after = rep.after;
 
   if (flags.has("--svg")) {
     std::vector<PlaneSection> si, sf;
@@ -93,28 +87,7 @@ int run_optimize(const std::vector<std::string>& args) {
   }
 
   if (flags.has("--json")) {
-    nlohmann::json out;
-    out["command"] = "optimize";
-    out["config"] = in.config.source;
-    out["model"] = model.name;
-    if (!in.pose_name.empty()) out["pose"] = in.pose_name;
-    out["direction"] = to_json(in.direction);
-    out["resolution"] = to_string(in.resolution);
-    out["nullspace_metric"] = to_string(opt.metric);
-    out["q_initial_rad"] = to_json(res.q_initial);
-    out["q_final_rad"] = to_json(res.q_final);
-    out["sigma_initial_m"] = res.sigma_initial_m;
-    out["sigma_final_m"] = res.sigma_final_m;
-    out["V_initial_m2"] = res.V_initial_m2;
-    out["V_final_m2"] = res.V_final_m2;
-    out["sfr_extent_initial_m"] = before.extent_m;
-    out["sfr_extent_final_m"] = after.extent_m;
-    out["saturating_joint_initial"] = before.saturating_joint + 1;
-    out["saturating_joint_final"] = after.saturating_joint + 1;
-    out["ee_drift_m"] = res.ee_drift_m;
-    out["iterations"] = res.iterations;
-    out["converged"] = res.converged;
-    std::cout << out.dump(2) << "\n";
+    std::cout << optimize_json(model, req, rep, in.config.source, in.pose_name).dump(2) << "\n";
     return kExitOk;
   }
   std::ostringstream os;

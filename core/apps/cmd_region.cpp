@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_report.hpp"
 #include "analysis_setup.hpp"
 #include "region_section.hpp"
 #include "stiffrt/core/force_polytope.hpp"
@@ -39,21 +40,17 @@ std::string usage() {
          flags_usage(region_flags());
 }
 
-int parse_positive_int(const Flags& flags, const std::string& name, int fallback) {
+int parse_direction_count(const Flags& flags, const std::string& name, int fallback) {
   if (!flags.has(name)) return fallback;
   const std::vector<double> v = parse_number_list(flags.value(name), name);
-  if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 8 || v[0] > 100000) {
-    throw UsageError(name + ": expected one whole number from 8 to 100000, got '" + flags.value(name) + "'");
-  }
+  check_direction_count(v.size() == 1 ? v[0] : 0.0, name, flags.value(name));
   return static_cast<int>(v[0]);
 }
 
 double parse_step(const Flags& flags) {
   if (!flags.has("--step")) return 1e-4;
   const std::vector<double> v = parse_number_list(flags.value("--step"), "--step");
-  if (v.size() != 1 || !(v[0] > 0.0) || v[0] > 0.1) {
-    throw UsageError("--step: expected one step in metres, 0 < step <= 0.1, got '" + flags.value("--step") + "'");
-  }
+  check_step(v.size() == 1 ? v[0] : 0.0, "--step", flags.value("--step"));
   return v[0];
 }
 
@@ -76,37 +73,24 @@ int run_region(const std::vector<std::string>& args) {
   const RobotModel& model = in.config.model;
   const int m = model.task_dim();
   const bool planar_region = m == 2;
-  const int directions = parse_positive_int(flags, "--directions", planar_region ? 360 : 400);
-  SfrOptions opt;
-  opt.step_m = parse_step(flags);
-  opt.resolution = in.resolution;
-
-  Workspace ws(model);
-  forward_kinematics(model, in.q0, ws);
-  task_jacobian(model, ws);
-  const JointVector limits = model.torque_limits();
-  const JointVector w = torque_scaling(limits);
-
-  // Along the direction.
-  const SfrRay ray = sfr_march(model, in.q0, in.Kc, in.direction, opt);
-  double sfp_ext = 0.0;
-  int sfp_joint = -1;
-  sfp_extent(ws.J, in.Kc, w, in.direction, sfp_ext, sfp_joint);
-  SfeWorkspace sws(model.dof(), m);
-  SfeAxes axes;
-  sfe_axes(ws.J, in.Kc, w, sws, axes);
-  double sigma = 0.0;
-  sfe_sigma(sws.A, in.direction, sigma);  // eq. (8)
-
-  // Whole regions: planar (2-D), or the translational 3-D part.
-  const std::vector<int> trans = {0, 1, 2};
-  SfrRegion region = planar_region ? sfr_region_plane(model, in.q0, in.Kc, directions, {0, 1}, opt)
-                                   : sfr_region_3d(model, in.q0, in.Kc, directions, trans, opt);
-  const Polytope sfp_poly = planar_region || m == 3 ? sfp_polytope(ws.J, in.Kc, limits)
-                                                    : sfp_polytope(ws.J, in.Kc, limits, trans);
-  const char* measure_key = planar_region ? "area_m2" : "volume_m3";
-  const Eigen::Vector3d p = ws.X_W_tool.translation();
-  TaskVector x0 = planar_region ? TaskVector(p.head<2>()) : TaskVector(p);
+  RegionRequest req;
+  req.q0 = in.q0;
+  req.Kc = in.Kc;
+  req.direction = in.direction;
+  req.resolution = in.resolution;
+  req.directions = parse_direction_count(flags, "--directions", planar_region ? 360 : 400);
+  req.step_m = parse_step(flags);
+  const RegionReport rep = compute_region(model, req);
+  const SfrOptions& opt = rep.options;
+  const SfrRay& ray = rep.ray;
+  const double sfp_ext = rep.sfp_extent_m;
+  const int sfp_joint = rep.sfp_joint;
+  const SfeAxes& axes = rep.axes;
+  const double sigma = rep.sigma_m;
+  const SfrRegion& region = rep.region;
+  const Polytope& sfp_poly = rep.sfp;
+  const TaskVector& x0 = rep.x0_m;
+  const int directions = req.directions;
 
   if (flags.has("--svg")) {
     std::vector<PlaneSection> sections;
@@ -123,31 +107,7 @@ int run_region(const std::vector<std::string>& args) {
 
   const int sat = ray.saturating_joint >= 0 ? ray.saturating_joint + 1 : 0;
   if (flags.has("--json")) {
-    nlohmann::json out;
-    out["command"] = "region";
-    out["config"] = in.config.source;
-    out["model"] = model.name;
-    out["task"] = task_name(model.task);
-    if (!in.pose_name.empty()) out["pose"] = in.pose_name;
-    out["q_rad"] = to_json(in.q0);
-    out["x0_m"] = to_json(x0);
-    out["Kc_N_per_m"] = to_json(in.Kc);
-    out["direction"] = to_json(in.direction);
-    out["resolution"] = to_string(in.resolution);
-    out["step_m"] = opt.step_m;
-    out["extent_m"] = {{"sfr", ray.extent_m}, {"sfp", sfp_ext}, {"sfe", sigma}};
-    out["saturating_joint"] = sat;  // 1-based; 0: none within the march range
-    out["sfr_status"] = to_string(ray.status);
-    out["sfp_limiting_joint"] = sfp_joint + 1;
-    out["sfe"] = {{"semi_axes_m", to_json(axes.semi_axes_m)}, {"axes", to_json(axes.axes)}};
-    out["sfr"] = {{measure_key, region.measure},
-                  {"min_extent_m", region.min_extent_m},
-                  {"max_extent_m", region.max_extent_m},
-                  {"directions", static_cast<int>(region.rays.size())}};
-    if (region.min_ray >= 0) out["sfr"]["min_direction"] = to_json(region.rays[region.min_ray].direction);
-    if (region.max_ray >= 0) out["sfr"]["max_direction"] = to_json(region.rays[region.max_ray].direction);
-    out["sfp"] = {{measure_key, sfp_poly.measure}, {"vertices", static_cast<int>(sfp_poly.vertices.size())}};
-    std::cout << out.dump(2) << "\n";
+    std::cout << region_json(model, req, rep, in.config.source, in.pose_name).dump(2) << "\n";
     return kExitOk;
   }
   std::ostringstream os;
