@@ -1,0 +1,36 @@
+# The Python module `stiffrt` (pybind11): the analysis of stiffrt-analyze and
+# pycapacity-compatible capacity functions. Built into build/<preset>/python/
+# so that `PYTHONPATH=build/<preset>/python python3 -c "import stiffrt"` works.
+if(NOT TARGET stiffrt_analysis)
+  message(STATUS "stiffrt: Python module skipped (needs core/apps)")
+  return()
+endif()
+
+pybind11_add_module(stiffrt_python MODULE src/module.cpp src/capacity.cpp)
+set_target_properties(stiffrt_python PROPERTIES OUTPUT_NAME stiffrt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(stiffrt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis)
+
+# Debian's path for architecture-dependent modules (with the /usr prefix of a
+# package: /usr/lib/python3/dist-packages).
+set(STIFFRT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "Where `make install` puts the stiffrt module")
+install(TARGETS stiffrt_python LIBRARY DESTINATION ${STIFFRT_PYTHON_INSTALL_DIR})
+
+# pytest suites, one ctest entry a file.
+if(STIFFRT_BUILD_TESTS AND TARGET stiffrt-analyze)
+  execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import pytest, numpy, yaml" RESULT_VARIABLE STIFFRT_PYTEST_MISSING
+                  OUTPUT_QUIET ERROR_QUIET)
+  if(STIFFRT_PYTEST_MISSING)
+    message(STATUS "stiffrt: Python tests skipped (${PYTHON_EXECUTABLE} lacks pytest, numpy or yaml)")
+  else()
+    file(GLOB STIFFRT_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+    foreach(test_file ${STIFFRT_PYTHON_TESTS})
+      get_filename_component(test_name ${test_file} NAME_WE)
+      add_test(NAME python_${test_name}
+               COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
+      set_tests_properties(python_${test_name} PROPERTIES ENVIRONMENT
+        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};STIFFRT_ANALYZE=$<TARGET_FILE:stiffrt-analyze>;STIFFRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+        TIMEOUT 300)
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,135 @@
+# Bad inputs raise ValueError (FileNotFoundError for a missing file) with the
+# message stiffrt-analyze prints for the same mistake; the argument's name
+# differs (Kc for --kc, q for --q-deg), the rest is the same words.
+import math
+
+import numpy as np
+import pytest
+
+import stiffrt
+from conftest import CONFIG_DIR
+
+TWO = str(CONFIG_DIR / "paper_2link.yaml")
+KC = [[1000.0, 200.0], [200.0, 2000.0]]
+Q_A = [10 * math.pi / 180, 110 * math.pi / 180]
+
+
+def cli_message(analyze, *args):
+    rc, _, err = analyze(*args)
+    assert rc == 2, err
+    prefix = err.split(": error: ", 1)
+    assert len(prefix) == 2, err
+    return prefix[1].strip()
+
+
+def after_name(message):
+    """The message without its leading 'name: ' (the CLI says --kc, the module Kc)."""
+    return message.split(": ", 1)[1]
+
+
+@pytest.fixture(scope="module")
+def two():
+    return stiffrt.load_model(TWO)
+
+
+def test_missing_file(analyze, tmp_path):
+    missing = str(tmp_path / "no_such_robot.yaml")
+    expected = cli_message(analyze, "region", "--config", missing, "--q-deg", "1,2", "--direction", "0,1", "--kc", "1,1")
+    with pytest.raises(FileNotFoundError) as e:
+        stiffrt.load_model(missing)
+    assert str(e.value) == expected
+
+
+def test_bad_model_file(analyze, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nkinematics: planar\nlinks: [{length_m: -1}]\n")
+    expected = cli_message(analyze, "region", "--config", str(bad), "--q-deg", "1", "--direction", "0,1", "--kc", "1,1")
+    with pytest.raises(ValueError) as e:
+        stiffrt.load_model(str(bad))
+    assert str(e.value) == expected
+
+
+def test_not_spd_stiffness(analyze, two):
+    expected = cli_message(analyze, "region", "--config", TWO, "--pose", "A", "--kc", "1000,0,0,-5")
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, Q_A, [[1000, 0], [0, -5]], [0, -1])
+    assert after_name(str(e.value)) == after_name(expected)
+    with pytest.raises(ValueError, match="symmetric positive definite"):
+        stiffrt.region(two, Q_A, [[1000, 300], [200, 2000]], [0, -1])
+
+
+def test_wrong_joint_count(analyze, two):
+    expected = cli_message(analyze, "region", "--config", TWO, "--q-deg", "1,2,3")
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, [0.1, 0.2, 0.3], KC, [0, -1])
+    assert after_name(str(e.value)) == after_name(expected)
+    with pytest.raises(ValueError, match="got 1 angles"):
+        stiffrt.model_terms(two, [0.1])
+
+
+def test_zero_direction(analyze, two):
+    expected = cli_message(analyze, "region", "--config", TWO, "--pose", "A", "--direction", "0,0")
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, Q_A, KC, [0, 0])
+    assert after_name(str(e.value)) == after_name(expected)
+    with pytest.raises(ValueError, match="got 3 components"):
+        stiffrt.region(two, Q_A, KC, [0, 0, 1])
+
+
+def test_singular_pose(analyze, two):
+    expected = cli_message(analyze, "region", "--config", TWO, "--q-deg", "0,0")
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, [0.0, 0.0], KC, [0, -1])
+    assert str(e.value) == expected
+
+
+def test_not_redundant(analyze, two):
+    expected = cli_message(analyze, "optimize", "--config", TWO, "--pose", "A")
+    with pytest.raises(ValueError) as e:
+        stiffrt.optimize(two, Q_A, KC, [0, -1])
+    assert str(e.value) == expected
+
+
+@pytest.mark.parametrize("kwargs,message", [
+    ({"directions": 3}, "directions: expected one whole number from 8 to 100000, got '3'"),
+    ({"directions": 10.5}, "directions: expected one whole number"),
+    ({"step_m": 0.0}, "step_m: expected one step in metres"),
+    ({"step_m": "x"}, "step_m: expected a number"),
+    ({"resolution": "fast"}, "resolution: expected 'pinv'"),
+])
+def test_bad_options(two, kwargs, message):
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, Q_A, KC, [0, -1], **kwargs)
+    assert message in str(e.value)
+
+
+@pytest.mark.parametrize("q,Kc,message", [
+    ([np.nan, 1.0], KC, "q: entry 0 is nan"),
+    (Q_A, [[1000, np.nan], [200, 2000]], "Kc: entry (0, 1) is nan"),
+    (Q_A, np.eye(7), "Kc: Kc is 7x7, the task space needs 2x2"),
+    (Q_A, [1, 2, 3], "Kc: got 3 values"),
+    ([[0.1, 0.2], [0.3, 0.4]], KC, "q: expected a 1-D array"),
+    ("ab", KC, "q: expected an array of numbers"),
+])
+def test_bad_arrays(two, q, Kc, message):
+    with pytest.raises(ValueError) as e:
+        stiffrt.region(two, q, Kc, [0, -1])
+    assert message in str(e.value)
+
+
+def test_base_tip():
+    urdf = str(CONFIG_DIR / "robots" / "kuka_lwr4.urdf")
+    full = stiffrt.load_model(urdf)
+    same = stiffrt.load_model(urdf, base="lwr_base", tip="lwr_flange")
+    assert same.dof == full.dof == 7
+    np.testing.assert_array_equal(same.torque_limits_Nm, full.torque_limits_Nm)
+    with pytest.raises(ValueError, match="no_such_link"):
+        stiffrt.load_model(urdf, tip="no_such_link")
+    with pytest.raises(ValueError, match="base/tip choose the chain of a URDF"):
+        stiffrt.load_model(str(CONFIG_DIR / "robots" / "kuka_lwr4.yaml"), tip="lwr_flange")
+
+
+def test_model_attributes(two):
+    assert two.dof == 2 and two.task == "planar_xy"
+    assert two.analysis["configurations_deg"]["A"].tolist() == [10.0, 110.0]
+    np.testing.assert_array_equal(two.analysis["stiffness_N_per_m"], KC)
