@@ -64,6 +64,18 @@ bool next_combination(std::vector<int>& idx, int n) {
   return true;
 }
 
+double tolerance(const Eigen::VectorXd& d) { return 1e-9 * std::max(d.cwiseAbs().maxCoeff(), 1e-300); }
+
+// Adds v unless a vertex within tol is already there.
+void add_unique(std::vector<SmallVector>& verts, const SmallVector& v, double tol) {
+  for (const auto& w : verts) {
+    if ((w - v).cwiseAbs().maxCoeff() <= tol) return;
+  }
+  verts.push_back(v);
+}
+
+CapacityPolytope finish(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, const std::vector<SmallVector>& verts);
+
 // Vertices, irredundant facets and faces of {x : H x <= d} (unit rows of H,
 // bounded and full-dimensional).
 CapacityPolytope from_halfspaces(const Eigen::MatrixXd& H, const Eigen::VectorXd& d) {
@@ -91,16 +103,17 @@ CapacityPolytope from_halfspaces(const Eigen::MatrixXd& H, const Eigen::VectorXd
     const SmallVector v = lu.solve(b);
     bool inside = true;
     for (int r = 0; r < R && inside; ++r) inside = H.row(r).dot(v) <= d[r] + tol;
-    if (!inside) continue;
-    bool seen = false;
-    for (const auto& w : verts) {
-      if ((w - v).cwiseAbs().maxCoeff() <= tol) {
-        seen = true;
-        break;
-      }
-    }
-    if (!seen) verts.push_back(v);
+    if (inside) add_unique(verts, v, tol);
   } while (next_combination(idx, R));
+  return finish(H, d, verts);
+}
+
+// From the vertex list: the facet rows of H that hold, the faces.
+CapacityPolytope finish(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, const std::vector<SmallVector>& verts) {
+  const int R = static_cast<int>(H.rows());
+  const int m = static_cast<int>(H.cols());
+  const double scale = std::max(d.cwiseAbs().maxCoeff(), 1e-300);
+  const double tol = 1e-9 * scale;
   if (static_cast<int>(verts.size()) < m + 1) {
     bad("the polytope is empty or flat (" + std::to_string(verts.size()) + " vertices in " + std::to_string(m) +
         " dimensions): the limits admit no full-dimensional set");
@@ -125,7 +138,9 @@ CapacityPolytope from_halfspaces(const Eigen::MatrixXd& H, const Eigen::VectorXd
       if ((H.row(f) - H.row(r)).cwiseAbs().maxCoeff() <= 1e-9 && std::abs(d[f] - d[r]) <= tol) duplicate = true;
     }
     if (duplicate) continue;
-    if (m > 1) {
+    // For m <= 3 a supporting plane through m vertices is a facet (no three
+    // vertices of a convex polytope lie on one edge); above, check the span.
+    if (m > 3) {
       Eigen::MatrixXd spread(m, on.size() - 1);
       for (std::size_t j = 1; j < on.size(); ++j) spread.col(j - 1) = verts[on[j]] - verts[on[0]];
       if (rank_of(spread / scale) != m - 1) continue;
@@ -217,7 +232,36 @@ CapacityPolytope force_polytope(const Eigen::MatrixXd& J, const Eigen::VectorXd&
     H.row(rows) = -J.col(i).transpose() / norm;
     d[rows++] = -(t_min[i] - bias) / norm;
   }
-  return from_halfspaces(H.topRows(rows), d.head(rows));
+  // Vertices: m joints at a limit each (2^m choices), one LU per joint subset.
+  const Eigen::MatrixXd Hr = H.topRows(rows);
+  const Eigen::VectorXd dr = d.head(rows);
+  const int pairs = rows / 2;  // row 2k: upper limit of joint k (of the kept joints), 2k+1: lower
+  if (binomial(pairs, m) * std::pow(2.0, m) > 5e6) {
+    bad("the force polytope has " + std::to_string(pairs) + " joints in " + std::to_string(m) +
+        " dimensions: too many vertex candidates to enumerate (at most 5e6)");
+  }
+  const double tol = tolerance(dr);
+  std::vector<SmallVector> verts;
+  std::vector<int> idx(m);
+  std::iota(idx.begin(), idx.end(), 0);
+  SmallMatrix A(m, m);
+  SmallVector b(m);
+  if (pairs >= m) {
+    do {
+      for (int k = 0; k < m; ++k) A.row(k) = Hr.row(2 * idx[k]);
+      const Eigen::PartialPivLU<SmallMatrix> lu(A);
+      if (!(std::abs(lu.determinant()) > 1e-10)) continue;
+      for (int pattern = 0; pattern < (1 << m); ++pattern) {
+        for (int k = 0; k < m; ++k) b[k] = (pattern >> k & 1) ? -dr[2 * idx[k] + 1] : dr[2 * idx[k]];
+        const SmallVector v = lu.solve(b);
+        bool inside = true;
+        for (int r = 0; r < rows && inside; ++r) inside = Hr.row(r).dot(v) <= dr[r] + tol;
+        if (inside) add_unique(verts, v, tol);
+      }
+    } while (next_combination(idx, pairs));
+  }
+  return finish(Hr, dr, verts);
+
 }
 
 CapacityPolytope velocity_polytope(const Eigen::MatrixXd& J, const Eigen::VectorXd& dq_max,
@@ -261,7 +305,25 @@ CapacityPolytope velocity_polytope(const Eigen::MatrixXd& J, const Eigen::Vector
     H.row(2 * k + 1) = -c.transpose();
     d[2 * k + 1] = down;
   }
-  return from_halfspaces(H, d);
+  if (n > 16) return from_halfspaces(H, d);
+  // Every vertex of a zonotope is the image of a box corner, and a point of
+  // a polytope is a vertex when its active facets have rank m.
+  const double tol = tolerance(d);
+  std::vector<SmallVector> verts;
+  SmallVector v(m);
+  Eigen::MatrixXd active(H.rows(), m);
+  for (long corner = 0; corner < (1L << n); ++corner) {
+    v.setZero();
+    for (int i = 0; i < n; ++i) v += J.col(i) * ((corner >> i & 1) ? dq_max[i] : dq_min[i]);
+    int count = 0;
+    for (Eigen::Index r = 0; r < H.rows(); ++r) {
+      if (H.row(r).dot(v) >= d[r] - tol) active.row(count++) = H.row(r);
+    }
+    if (count < m) continue;
+    if (Eigen::FullPivLU<Eigen::MatrixXd>(active.topRows(count)).rank() < m) continue;
+    add_unique(verts, v, tol);
+  }
+  return finish(H, d, verts);
 }
 
 CapacityEllipsoid force_ellipsoid(const Eigen::MatrixXd& J, const Eigen::VectorXd& t_max) {

@@ -47,7 +47,10 @@ struct Model {
 
 py::array as_float_array(const py::handle& obj, const std::string& name) {
   try {
-    return py::module_::import("numpy").attr("asarray")(obj, "dtype"_a = "float64");
+    if (py::isinstance<py::array_t<double>>(obj)) return py::reinterpret_borrow<py::array>(obj);
+    // Looked up once; kept for the life of the interpreter.
+    static const py::handle asarray = py::object(py::module_::import("numpy").attr("asarray")).release();
+    return asarray(obj, "dtype"_a = "float64");
   } catch (const py::error_already_set&) {
     throw std::invalid_argument(name + ": expected an array of numbers, got " +
                                 std::string(py::str(py::type::of(obj).attr("__name__"))));
@@ -478,9 +481,10 @@ PYBIND11_MODULE(stiffrt, m) {
       [](const py::handle& J, const py::handle& t_max, const py::handle& t_min, const py::handle& t_bias,
          const py::handle& /*options*/) {
         const Eigen::MatrixXd Jm = to_matrix(J, "J");
-        Polytope p = wrap(stiffrt::python::force_polytope(Jm, to_vector(t_max, "t_max"), to_vector(t_min, "t_min"),
-                                                          optional_vector(t_bias, "t_bias")));
-        p.torque_vertices = to_numpy(Eigen::MatrixXd(Jm.transpose() * to_matrix(p.vertices, "vertices")));
+        const CapacityPolytope cp = stiffrt::python::force_polytope(
+            Jm, to_vector(t_max, "t_max"), to_vector(t_min, "t_min"), optional_vector(t_bias, "t_bias"));
+        Polytope p = wrap(cp);
+        p.torque_vertices = to_numpy(Eigen::MatrixXd(Jm.transpose() * cp.vertices));  // Jᵀ f, as pycapacity's
         return p;
       },
       "Jacobian"_a, "t_max"_a, "t_min"_a, "t_bias"_a = py::none(), "options"_a = py::none(),

@@ -110,6 +110,19 @@ def test_velocity_polytope_is_the_image_of_the_box():
     check_watertight(q.face_indices, q.vertices)
 
 
+def test_velocity_polytope_many_joints():
+    # n > 16 takes the half-space enumeration instead of the box corners:
+    # the support along u is still sum_i |u . J_i| dq_i.
+    rng = np.random.default_rng(13)
+    J = rng.normal(size=(2, 17))
+    dq = rng.uniform(0.5, 2.0, size=17)
+    p = stiffrt.velocity_polytope(J, dq, -dq)
+    for _ in range(50):
+        u = rng.normal(size=2)
+        assert np.max(u @ p.vertices) == pytest.approx(np.sum(np.abs(u @ J) * dq), rel=1e-9)
+    assert np.all(p.H @ p.vertices <= p.d + 1e-9)
+
+
 def test_force_polytope_support_equals_the_dual_bound():
     # For the square J (n = m) the polytope is a parallelepiped: its support
     # along u is sum_i |(J^-1 u)_i| t_max,i.
