@@ -51,7 +51,7 @@ def draw(ax, model, name, deg):
     x0 = np.array(r["x0_m"])
     mm = 1000.0
     sfr = (r["boundary"]["sfr_points_m"] - x0) * mm
-    ax.scatter(sfr[:, 0], sfr[:, 1], sfr[:, 2], s=2, color="tab:blue", label="SFR (eq. 3 march)")
+    ax.scatter(sfr[:, 0], sfr[:, 1], sfr[:, 2], s=1.5, color="tab:blue", alpha=0.6, label="SFR (eq. 3 march)")
     verts = (r["boundary"]["sfp_vertices_m"] - x0) * mm
     polys = [verts[f] for f in r["boundary"]["sfp_faces"]]
     ax.add_collection3d(Poly3DCollection(polys, alpha=0.15, facecolor="tab:orange", edgecolor="tab:orange",
@@ -65,10 +65,12 @@ def draw(ax, model, name, deg):
     lim = np.max(np.abs(np.vstack([sfr, verts]))) * 1.05
     ax.set_xlim(-lim, lim), ax.set_ylim(-lim, lim), ax.set_zlim(-lim, lim)
     ax.set_box_aspect((1, 1, 1))
+    ax.view_init(elev=18, azim=-60)
     ax.set_xlabel("dx [mm]"), ax.set_ylabel("dy [mm]"), ax.set_zlabel("dz [mm]")
     ax.set_title(f"{name}: q = {deg} deg\nalong -z: SFR {ext['sfr'] * mm:.1f} mm (joint {r['saturating_joint']}), "
                  f"SFP {ext['sfp'] * mm:.1f} mm, SFE {ext['sfe'] * mm:.1f} mm\n"
-                 f"volumes: SFR {r['sfr']['volume_m3'] * 1e9:.0f} mm^3, SFP {r['sfp']['volume_m3'] * 1e9:.0f} mm^3",
+                 f"volumes: SFR {r['sfr']['volume_m3'] * 1e3:.2f} L, SFP {r['sfp']['volume_m3'] * 1e3:.2f} L "
+                 f"(the SFR ends where the arm stretches out)",
                  fontsize=8)
     return r
 
@@ -85,8 +87,8 @@ def main():
         if i == 0:
             ax.legend(loc="upper left", fontsize=7)
     fig.suptitle(f"{model.name}: stiffness feasibility of translational displacements, "
-                 f"Kc = diag(2500 N/m, 250 N m/rad), stiffrt Python module", fontsize=10)
-    fig.tight_layout()
+                 f"Kc = diag(2500 N/m, 250 N m/rad), stiffrt Python module", fontsize=10, y=0.99)
+    fig.tight_layout(rect=(0, 0, 1, 0.94))
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out, dpi=110)
     print(f"wrote {out}")
