@@ -133,3 +133,21 @@ def test_model_attributes(two):
     assert two.dof == 2 and two.task == "planar_xy"
     assert two.analysis["configurations_deg"]["A"].tolist() == [10.0, 110.0]
     np.testing.assert_array_equal(two.analysis["stiffness_N_per_m"], KC)
+
+
+def test_optimize_bad_arguments():
+    four = stiffrt.load_model(str(CONFIG_DIR / "paper_4link.yaml"))
+    q = np.radians([60.0, -30.0, -40.0, -50.0])
+    with pytest.raises(ValueError, match="iterations: expected one whole number from 1 to 100000, got '0'"):
+        stiffrt.optimize(four, q, KC, [1, 0], iterations=0)
+    with pytest.raises(ValueError, match="direction: entry 1 is nan"):
+        stiffrt.optimize(four, q, KC, [1, np.nan])
+    with pytest.raises(ValueError, match="q0: got 2 angles, the model has 4 joints"):
+        stiffrt.optimize(four, q[:2], KC, [1, 0])
+
+
+def test_oversized_arrays_are_refused():
+    with pytest.raises(ValueError, match="1 <= m <= 6"):
+        stiffrt.force_polytope(np.eye(7), np.ones(7), -np.ones(7))
+    with pytest.raises(ValueError, match="the model has 2 joints"):
+        stiffrt.model_terms(stiffrt.load_model(TWO), np.zeros(100))
