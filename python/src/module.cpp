@@ -9,6 +9,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -315,7 +316,11 @@ py::dict region(const Model& model, const py::handle& q_obj, const py::handle& K
   cli::check_step(req.step_m, "step_m", number_text(req.step_m));
   cli::check_not_singular(model.robot, req.q0);
 
-  const cli::RegionReport rep = cli::compute_region(model.robot, req);
+  cli::RegionReport rep;
+  {
+    py::gil_scoped_release free_python;  // pure C++ from here on: other Python threads may run
+    rep = cli::compute_region(model.robot, req);
+  }
   py::dict out = to_python(cli::region_json(model.robot, req, rep, model.source, ""));
 
   // Beyond the CLI: the region boundaries, to plot. SFR: boundary points
@@ -353,7 +358,11 @@ py::dict optimize(const Model& model, const py::handle& q_obj, const py::handle&
   cli::check_iterations(iterations, "iterations", number_text(iterations));
   req.max_iterations = static_cast<int>(iterations);
   cli::check_not_singular(model.robot, req.q0);
-  const cli::OptimizeReport rep = cli::compute_optimize(model.robot, req);
+  cli::OptimizeReport rep;
+  {
+    py::gil_scoped_release free_python;
+    rep = cli::compute_optimize(model.robot, req);
+  }
   return to_python(cli::optimize_json(model.robot, req, rep, model.source, ""));
 }
 
