@@ -99,13 +99,29 @@ void check_stiffness_or_throw(const TaskMatrix& K, int m, const std::string& wha
 
 }  // namespace
 
-AnalysisConfig load_analysis_config(const std::string& path) {
+ChainChoice chain_choice(const Flags& flags) {
+  ChainChoice c;
+  c.base_origin = "--base";
+  c.tip_origin = "--tip";
+  if (flags.has("--base")) c.base_link = flags.value("--base");
+  if (flags.has("--tip")) c.tip_link = flags.value("--tip");
+  return c;
+}
+
+std::vector<FlagSpec> chain_flags() {
+  return {
+      {"--base", "LINK", false, "URDF models: the chain's base link (default: the model file's, else the root)"},
+      {"--tip", "LINK", false, "URDF models: the chain's tip link (default: the model file's, else the unique leaf)"},
+  };
+}
+
+AnalysisConfig load_analysis_config(const std::string& path, const ChainChoice& choice) {
   AnalysisConfig cfg;
   cfg.source = path;
   if (!std::ifstream(path)) throw UsageError(path + ": cannot open the config file for reading");
   if (!looks_like_analysis_config(path)) {
     cfg.robot_path = path;
-    cfg.model = load_robot_model(path);
+    cfg.model = load_robot_model(path, choice);
     return cfg;
   }
   YAML::Node root;
@@ -129,7 +145,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   if (robot_path.is_relative()) robot_path = std::filesystem::path(path).parent_path() / robot_path;
   cfg.robot_path = robot_path.lexically_normal().string();
   if (!std::ifstream(cfg.robot_path)) config_error(path, robot, "robot: cannot open '" + cfg.robot_path + "'");
-  cfg.model = load_robot_model(cfg.robot_path);
+  cfg.model = load_robot_model(cfg.robot_path, choice);
   const int m = cfg.model.task_dim();
   const int n = cfg.model.dof();
   if (const YAML::Node k = root["stiffness_N_per_m"]) {
@@ -157,7 +173,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
 }
 
 std::vector<FlagSpec> analysis_flags() {
-  return {
+  std::vector<FlagSpec> f = {
       {"--config", "FILE", true, "analysis config (robot + Kc + poses) or a bare robot model (then --kc)"},
       {"--q-deg", "a,b,...", false, "pose: joint angles in degrees (metres for prismatic), one per joint"},
       {"--pose", "NAME", false, "pose: a named configuration of the analysis config (e.g. A)"},
@@ -166,6 +182,8 @@ std::vector<FlagSpec> analysis_flags() {
       {"--resolution", "pinv|dyn", false, "redundancy resolution of the SFR march (default pinv)"},
       {"--json", "", false, "print one JSON object instead of text"},
   };
+  for (FlagSpec& c : chain_flags()) f.push_back(std::move(c));
+  return f;
 }
 
 TaskMatrix parse_stiffness(const std::string& text, int m, const std::string& what) {
@@ -196,7 +214,7 @@ double smallest_singular_value(const RobotModel& model, const JointVector& q) {
 
 AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) {
   AnalysisInputs in;
-  in.config = load_analysis_config(flags.value("--config"));
+  in.config = load_analysis_config(flags.value("--config"), chain_choice(flags));
   const RobotModel& model = in.config.model;
   const int m = model.task_dim();
 

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "stiffrt/core/model_loader.hpp"
 #include "stiffrt/core/robot_model.hpp"
 #include "stiffrt/core/sfr.hpp"
 #include "stiffrt/core/types.hpp"
@@ -39,8 +40,15 @@ struct AnalysisConfig {
 };
 
 // Reads an analysis config or a bare model; throws UsageError / ModelError
-// naming the file, key and value.
-AnalysisConfig load_analysis_config(const std::string& path);
+// naming the file, key and value. `choice` picks the chain of a URDF-based
+// model (--base/--tip); empty keeps the model file's own choice.
+AnalysisConfig load_analysis_config(const std::string& path, const ChainChoice& choice = {});
+
+// --base LINK / --tip LINK (either may be absent) as a chain choice.
+ChainChoice chain_choice(const Flags& flags);
+
+// The two flag specs, for subcommands with their own flag tables.
+std::vector<FlagSpec> chain_flags();
 
 // The flags every analysis subcommand takes (append your own).
 std::vector<FlagSpec> analysis_flags();

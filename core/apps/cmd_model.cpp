@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_setup.hpp"
 #include "cli.hpp"
 #include "stiffrt/core/dynamics.hpp"
 #include "stiffrt/core/kinematics.hpp"
@@ -13,14 +14,18 @@
 namespace stiffrt::core::cli {
 namespace {
 
-const std::vector<FlagSpec> kFlags = {
-    {"--config", "FILE", true, "robot model: URDF, chain YAML, or a YAML naming a URDF"},
-    {"--q-deg", "a,b,...", true, "joint angles in degrees (metres for prismatic joints), one per joint"},
-    {"--json", "", false, "print one JSON object instead of text"},
-};
+const std::vector<FlagSpec> kFlags = [] {
+  std::vector<FlagSpec> f = {
+      {"--config", "FILE", true, "robot model: URDF, chain YAML, or a YAML naming a URDF"},
+      {"--q-deg", "a,b,...", true, "joint angles in degrees (metres for prismatic joints), one per joint"},
+      {"--json", "", false, "print one JSON object instead of text"},
+  };
+  for (FlagSpec& c : chain_flags()) f.push_back(std::move(c));
+  return f;
+}();
 
 std::string usage() {
-  return "usage: stiffrt-analyze model --config FILE --q-deg a,b,... [--json]\n\n"
+  return "usage: stiffrt-analyze model --config FILE --q-deg a,b,... [--base LINK --tip LINK] [--json]\n\n"
          "Prints, at pose q, the end-effector pose, the task Jacobian J (rows = task\n"
          "coordinates, world frame, at the tool point), the mass matrix M(q), the\n"
          "gravity torque g(q) and the joint torque limits.\n\nflags:\n" +
@@ -64,7 +69,7 @@ int run_model(const std::vector<std::string>& args) {
     return kExitOk;
   }
   const std::string config = flags.value("--config");
-  const RobotModel model = load_robot_model(config);
+  const RobotModel model = load_robot_model(config, chain_choice(flags));
   const JointVector q_si = parse_q_deg(flags.value("--q-deg"), model);
   JointVector q_display = q_si;  // as typed: degrees, or metres for prismatic joints
   for (int i = 0; i < model.dof(); ++i) {

@@ -18,11 +18,16 @@ bool looks_like_xml(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-RobotModel load_robot_model(const std::string& path) {
+RobotModel load_robot_model(const std::string& path, const ChainChoice& choice) {
   const std::string text = detail::read_text_file(path);
-  if (looks_like_xml(path, text)) return parse_urdf_model(text, path);
+  if (looks_like_xml(path, text)) {
+    UrdfChainOptions opt;
+    opt.base_link = choice.base_link;
+    opt.tip_link = choice.tip_link;
+    return parse_urdf_model(text, path, opt);
+  }
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
-  return parse_yaml_model(text, path, dir.empty() ? std::string(".") : dir.string());
+  return parse_yaml_model(text, path, dir.empty() ? std::string(".") : dir.string(), choice);
 }
 
 }  // namespace stiffrt::core

@@ -3,9 +3,12 @@
 // frame, their links' inertias into the moving parent link); revolute,
 // continuous and prismatic joints become model joints.
 #include <console_bridge/console.h>
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -46,19 +49,45 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
 std::string link_name(const std::string& name) { return "link '" + name + "'"; }
 std::string joint_name(const std::string& name) { return "joint '" + name + "'"; }
 
-// The inertia of one URDF link in its own frame. Every mass is checked, also
-// on links that are only lumped.
+std::string inertia_text(const urdf::Inertial& in) {
+  return "<inertia ixx=\"" + num(in.ixx) + "\" ixy=\"" + num(in.ixy) + "\" ixz=\"" + num(in.ixz) + "\" iyy=\"" +
+         num(in.iyy) + "\" iyz=\"" + num(in.iyz) + "\" izz=\"" + num(in.izz) + "\"/>";
+}
+
+// The inertia of one URDF link in its own frame. Every link is checked, also
+// those that are only lumped. A link with zero mass and zero inertia is a
+// frame (a flange, a TCP, an end_effector_link): it adds nothing.
 LinkInertia link_inertia(const std::string& source, const urdf::Link& link) {
   LinkInertia out;
   out.name = link.name;
   if (!link.inertial) return out;
   const urdf::Inertial& in = *link.inertial;
-  if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
-    model_fail(source, link_name(link.name), "<inertial><mass value=\"" + num(in.mass) + "\"/>: mass must be > 0 kg");
+  const std::string el = link_name(link.name);
+  if (!(in.mass >= 0.0) || !std::isfinite(in.mass)) {
+    model_fail(source, el, "<inertial><mass value=\"" + num(in.mass) + "\"/>: mass must be >= 0 kg (0 for a frame link)");
   }
-  const Eigen::Isometry3d X = to_isometry(in.origin);
   Eigen::Matrix3d I;
   I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!I.allFinite()) model_fail(source, el, inertia_text(in) + ": inertia must be finite");
+  if (in.mass == 0.0) {
+    if (I.cwiseAbs().maxCoeff() != 0.0) {
+      model_fail(source, el, "<mass value=\"0\"/> with " + inertia_text(in) +
+                                 ": a massless link must have zero inertia (a frame link) or a mass > 0");
+    }
+    return out;
+  }
+  // Principal moments: PSD and the triangle inequality (a physical rigid body).
+  const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I).eigenvalues();
+  const double tol = 1e-12 * (1.0 + ev.cwiseAbs().maxCoeff());
+  if (ev.minCoeff() < -tol) {
+    model_fail(source, el, inertia_text(in) + ": not positive semi-definite (principal moments " + num(ev[0]) +
+                               ", " + num(ev[1]) + ", " + num(ev[2]) + " kg·m²)");
+  }
+  if (ev[0] + ev[1] < ev[2] - tol) {
+    model_fail(source, el, inertia_text(in) + ": principal moments " + num(ev[0]) + ", " + num(ev[1]) + ", " +
+                               num(ev[2]) + " kg·m² violate the triangle inequality (I1 + I2 >= I3)");
+  }
+  const Eigen::Isometry3d X = to_isometry(in.origin);
   out.mass_kg = in.mass;
   out.com_m = X.translation();
   out.inertia_com_kgm2 = X.linear() * I * X.linear().transpose();
@@ -114,13 +143,21 @@ std::vector<urdf::JointConstSharedPtr> chain_joints(const std::string& source, c
   return chain;
 }
 
-JointLimits joint_limits(const std::string& source, const urdf::Joint& j) {
+JointLimits joint_limits(const std::string& source, const urdf::Joint& j, bool torque_override) {
   JointLimits lim;
   const std::string el = joint_name(j.name);
-  if (!j.limits) model_fail(source, el, "has no <limit>; a torque limit <limit effort=\"…\"/> > 0 is required");
+  if (!j.limits) {
+    // urdfdom requires <limit> on revolute and prismatic joints; a continuous
+    // joint may lack it and then has no torque limit unless the YAML gives one.
+    if (torque_override) return lim;
+    model_fail(source, el, "has no <limit effort=\"...\"/>; give the torque limit there or in a model YAML "
+                           "that names this URDF: overrides: {torque_limits_Nm: [one value per chain joint]}");
+  }
   const urdf::JointLimits& l = *j.limits;
-  if (!(l.effort > 0.0) || !std::isfinite(l.effort)) {
-    model_fail(source, el, "<limit effort=\"" + num(l.effort) + "\">: torque limit must be > 0");
+  if (!torque_override && (!(l.effort > 0.0) || !std::isfinite(l.effort))) {
+    model_fail(source, el, "<limit effort=\"" + num(l.effort) +
+                               "\">: torque limit must be > 0 (or give overrides: {torque_limits_Nm: [...]} "
+                               "in a model YAML that names this URDF)");
   }
   lim.torque_max_Nm = l.effort;
   if (l.velocity > 0.0) {
@@ -169,7 +206,48 @@ void apply_override(const std::string& source, const char* key, const std::optio
   }
 }
 
-RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt) {
+// urdfdom refuses a <limit> without effort outright, so a YAML override could
+// never stand in for it. Before urdfdom sees the text, give every such limit
+// effort="0" and remember the joint: build_chain then either takes the
+// override or names the joint and the key. A revolute or prismatic joint with
+// no <limit> at all is refused here with the same advice. Returns the text
+// unchanged when nothing needs patching (or when tinyxml2 cannot parse it:
+// urdfdom then reports why).
+std::string mark_missing_efforts(const std::string& xml, const std::string& source, std::set<std::string>& no_effort) {
+  tinyxml2::XMLDocument doc;
+  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) return xml;
+  tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (!robot) return xml;
+  bool patched = false;
+  for (tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char* name = j->Attribute("name");
+    const char* type = j->Attribute("type");
+    if (!name || !type) continue;  // urdfdom reports it
+    tinyxml2::XMLElement* limit = j->FirstChildElement("limit");
+    const std::string t = type;
+    if (!limit) {
+      if (t == "revolute" || t == "prismatic") {
+        model_fail(source, joint_name(name), "is " + t + " but has no <limit lower=\"...\" upper=\"...\" "
+                                              "effort=\"...\" velocity=\"...\"/>; a URDF " + t +
+                                              " joint needs one (the torque limit may instead come from a model "
+                                              "YAML: overrides: {torque_limits_Nm: [...]}, with lower/upper/velocity in the URDF)");
+      }
+      continue;
+    }
+    if (!limit->Attribute("effort")) {
+      limit->SetAttribute("effort", "0");
+      no_effort.insert(name);
+      patched = true;
+    }
+  }
+  if (!patched) return xml;
+  tinyxml2::XMLPrinter out;
+  doc.Print(&out);
+  return out.CStr();
+}
+
+RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt,
+                       const std::set<std::string>& no_effort) {
   reject_loops(source, urdf);
   const urdf::LinkConstSharedPtr root = urdf.getRoot();
   const std::string base = opt.base_link.empty() ? root->name : opt.base_link;
@@ -180,12 +258,15 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
   if (tip.empty()) {
     const std::vector<std::string> leaves = leaves_below(*base_link);
     if (leaves.size() != 1) {
-      model_fail(source, link_name(base), "the tree branches below it into leaves " + join(leaves) +
-                                              "; name the tip link (tip_link: in a YAML that names this URDF)");
+      model_fail(source, link_name(base),
+                 "the tree branches below it into leaves " + join(leaves) +
+                     "; choose the tip link: --tip LINK (stiffrt-analyze), robot.tip_link (runtime config) "
+                     "or tip_link: (a model YAML that names this URDF)");
     }
     tip = leaves.front();
   } else if (!urdf.getLink(tip)) {
-    model_fail(source, link_name(tip), "tip link does not exist in the URDF");
+    model_fail(source, link_name(tip), "tip link does not exist in the URDF; leaves below '" + base + "': " +
+                                           join(leaves_below(*base_link)));
   }
 
   RobotModel model;
@@ -237,7 +318,17 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
     if (!(axis.norm() > 1e-12)) model_fail(source, joint_name(uj->name), "<axis xyz=\"0 0 0\">: axis must be non-zero");
     j.axis = axis.normalized();
-    j.limits = joint_limits(source, *uj);
+    if (uj->mimic) {
+      model_fail(source, joint_name(uj->name), "is a <mimic> joint (it follows joint '" + uj->mimic->joint_name +
+                                                   "'); a controlled chain cannot pass through it: choose a tip "
+                                                   "link before it or on another branch");
+    }
+    if (no_effort.count(uj->name) && !opt.torque_limits_Nm) {
+      model_fail(source, joint_name(uj->name), "<limit> has no effort (torque limit); add effort=\"N·m\" to it, or "
+                                               "give every chain joint's limit in a model YAML that names this URDF: "
+                                               "overrides: {torque_limits_Nm: [one value per moving joint of the chain]}");
+    }
+    j.limits = joint_limits(source, *uj, opt.torque_limits_Nm.has_value());
     if (uj->dynamics) {
       j.viscous_friction = uj->dynamics->damping;
       j.coulomb_friction_Nm = uj->dynamics->friction;
@@ -254,6 +345,13 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
   for (const Rider& r : riders) {
     lump_fixed_subtree(source, urdf, *r.link, r.X_owner_link, chain_links, model.links[r.owner]);
   }
+  for (int k = 0; k < model.dof(); ++k) {
+    if (!(model.links[k].mass_kg > 0.0)) {
+      model_fail(source, link_name(model.links[k].name),
+                 "moved by " + joint_name(model.joints[k].name) +
+                     " but has zero mass together with every link fixed to it; a moving link needs mass > 0");
+    }
+  }
   if (model.joints.empty()) model_fail(source, link_name(tip), "no moving joint between base '" + base + "' and tip");
   model.X_last_tool = X_acc * opt.X_tip_tool;
   apply_override(source, "torque_limits_Nm", opt.torque_limits_Nm, model, &JointLimits::torque_max_Nm);
@@ -266,9 +364,11 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
 
 RobotModel parse_urdf_model(const std::string& xml, const std::string& source, const UrdfChainOptions& options) {
   urdf::ModelInterfaceSharedPtr urdf;
+  std::set<std::string> no_effort;
+  const std::string patched = mark_missing_efforts(xml, source, no_effort);
   {
     CapturedConsole console;
-    urdf = urdf::parseURDF(xml);
+    urdf = urdf::parseURDF(patched);
     if (!urdf) {
       const std::string why = console.errors().empty() ? std::string("urdfdom rejected it") : console.errors();
       const bool no_root = why.find("No root link") != std::string::npos;
@@ -276,7 +376,7 @@ RobotModel parse_urdf_model(const std::string& xml, const std::string& source, c
                                       (no_root ? " (every link has a parent joint: the joints form a loop)" : ""));
     }
   }
-  return build_chain(source, *urdf, options);
+  return build_chain(source, *urdf, options, no_effort);
 }
 
 RobotModel load_urdf_model(const std::string& path, const UrdfChainOptions& options) {

@@ -232,7 +232,7 @@ RobotModel parse_chain_yaml(const Node& root, bool dh) {
   return model;
 }
 
-RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir) {
+RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir, const ChainChoice& choice) {
   root.expect_map({"name", "urdf", "base_link", "tip_link", "task", "gravity_mps2", "base", "tool", "overrides"});
   UrdfChainOptions opt;
   const Node urdf = root.child("urdf");
@@ -240,6 +240,9 @@ RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir) {
   if (path.is_relative()) path = std::filesystem::path(base_dir) / path;
   if (root.has("base_link")) opt.base_link = root.child("base_link").str();
   if (root.has("tip_link")) opt.tip_link = root.child("tip_link").str();
+  // A choice from outside (runtime config, command line) wins over the file's.
+  if (!choice.base_link.empty()) opt.base_link = choice.base_link;
+  if (!choice.tip_link.empty()) opt.tip_link = choice.tip_link;
   opt.task = parse_task(root.child("task"));
   opt.gravity_W = root.child("gravity_mps2").vec3();
   if (root.has("base")) opt.X_W_base = parse_frame(root.child("base"));
@@ -265,7 +268,8 @@ RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir) {
 
 }  // namespace
 
-RobotModel parse_yaml_model(const std::string& yaml, const std::string& source, const std::string& base_dir) {
+RobotModel parse_yaml_model(const std::string& yaml, const std::string& source, const std::string& base_dir,
+                            const ChainChoice& choice) {
   YAML::Node doc;
   try {
     doc = YAML::Load(yaml);
@@ -275,8 +279,15 @@ RobotModel parse_yaml_model(const std::string& yaml, const std::string& source, 
   const Node root{source, doc, ""};
   if (!doc.IsMap()) root.fail("expected a YAML mapping (a robot model) at the top level");
   try {
-    if (root.has("urdf")) return parse_urdf_reference(root, base_dir);
+    if (root.has("urdf")) return parse_urdf_reference(root, base_dir, choice);
     const Node kin = root.child("kinematics");
+    if (!choice.empty()) {
+      const bool base = !choice.base_link.empty();
+      model_fail(source, base ? choice.base_origin : choice.tip_origin,
+                 "value '" + (base ? choice.base_link : choice.tip_link) +
+                     "': this model is a " + kin.str() + " chain YAML without links to choose; "
+                     "base and tip links apply to URDF models (a .urdf, or a YAML with urdf:)");
+    }
     const std::string k = kin.str();
     if (k != "planar" && k != "dh") kin.fail("value '" + k + "' is not a chain kind; expected planar or dh (or a urdf: key)");
     return parse_chain_yaml(root, k == "dh");

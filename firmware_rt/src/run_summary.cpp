@@ -62,6 +62,7 @@ std::string summary_json(const RunSummary& s) {
       {"q_initial_rad", s.q_initial_rad},
       {"q_final_rad", s.q_final_rad},
       {"saturations", saturations},
+      {"continuous_joints", s.continuous_joints},
       {"can_record", {{"written", s.can_frames_recorded}, {"dropped", s.can_frames_dropped}}},
   };
   return out.dump(2) + "\n";
@@ -108,6 +109,11 @@ std::string format_summary_text(const RunSummary& s) {
   };
   if (!s.q_initial_rad.empty()) os << "q at activation (deg): " << degrees(s.q_initial_rad) << "\n";
   if (!s.q_final_rad.empty()) os << "q at the stop (deg): " << degrees(s.q_final_rad) << "\n";
+  if (!s.continuous_joints.empty()) {
+    os << "continuous joints (no position limit, not position-checked):";
+    for (std::size_t i = 0; i < s.continuous_joints.size(); ++i) os << (i ? ", " : " ") << s.continuous_joints[i];
+    os << "\n";
+  }
   os << "faults: " << s.faults.size() + s.faults_not_listed << "\n";
   for (const auto& f : s.faults) os << "  tick " << f.tick << ": " << f.reason << "\n";
   return os.str();

@@ -13,7 +13,12 @@ namespace stiffrt::firmware_rt {
 namespace {
 
 core::RobotModel load_model(const RuntimeConfig& c) {
-  core::RobotModel model = core::load_robot_model(c.robot_model_path);
+  core::ChainChoice choice;
+  choice.base_link = c.robot_base_link;
+  choice.tip_link = c.robot_tip_link;
+  choice.base_origin = c.source_file + ": robot.base_link";
+  choice.tip_origin = c.source_file + ": robot.tip_link";
+  core::RobotModel model = core::load_robot_model(c.robot_model_path, choice);
   if (model.dof() > kMaxJoints) {
     throw ConfigError(c.source_file + ": robot.model: " + std::to_string(model.dof()) +
                       " joints; expected at most " + std::to_string(kMaxJoints));
@@ -49,6 +54,9 @@ WatchdogLimits watchdog_limits(const RuntimeConfig& c, const core::RobotModel& m
   }
   return w;
 }
+
+// The model's "no limit" is its default ±1e9 (a URDF continuous joint).
+bool has_position_limit(const core::JointLimits& l) { return l.position_min > -1e8 || l.position_max < 1e8; }
 
 std::int64_t seconds_to_ticks(double s, double period_s) {
   return s < 0.0 ? -1 : static_cast<std::int64_t>(std::llround(s / period_s));
@@ -191,6 +199,9 @@ RunSummary Runtime::summary() const {
     r.saturations.push_back({i + 1, s.sat_ticks[k], s.sat_first_tick[k], s.sat_predicted_margin[k], s.sat_predicted_joint[k]});
   }
   r.active_ticks = s.active_ticks;
+  for (int i = 0; i < s.n; ++i) {
+    if (!has_position_limit(s.model.joints[static_cast<std::size_t>(i)].limits)) r.continuous_joints.push_back(i + 1);
+  }
   if (s.options.recorder != nullptr) {
     r.can_frames_recorded = s.options.recorder->written();
     r.can_frames_dropped = s.options.recorder->dropped();

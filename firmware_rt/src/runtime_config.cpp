@@ -240,8 +240,10 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   const YAML::Node robot = root["robot"];
   if (!robot.IsDefined()) r.fail("robot", "missing required section", "a mapping with `model: <path>`");
   r.require_map(robot, "robot");
-  r.only_keys(robot, "robot", {"model"});
+  r.only_keys(robot, "robot", {"model", "base_link", "tip_link"});
   c.robot_model_path = existing_file(r, base_dir, "robot.model", r.string(robot, "robot", "model", std::nullopt));
+  if (robot["base_link"].IsDefined()) c.robot_base_link = r.string(robot, "robot", "base_link", std::nullopt);
+  if (robot["tip_link"].IsDefined()) c.robot_tip_link = r.string(robot, "robot", "tip_link", std::nullopt);
 
   const YAML::Node map = root["joint_bus_map"];
   if (!map.IsDefined() || map.IsNull()) {

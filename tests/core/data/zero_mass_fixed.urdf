@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- A fixed (lumped) link with zero mass is still an error. -->
+<!-- A fixed (lumped) link with zero mass but a non-zero inertia: not a frame, not a body. -->
 <robot name="bad">
   <link name="base">
     <inertial><origin xyz="0 0 0.1"/><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.005"/></inertial>

@@ -60,6 +60,9 @@ struct RunSummary {
   std::vector<double> q_final_rad;    // at the last active tick before the stop ramp
   std::vector<double> disturbance_direction;  // the last direction used (task coordinates)
   std::vector<JointSaturation> saturations;   // one per joint
+  // Joints the model gives no position limit (URDF continuous): the
+  // watchdog has no position-limit check on them. 1-based joint numbers.
+  std::vector<int> continuous_joints;
   std::uint64_t active_ticks = 0;
   std::uint64_t can_frames_recorded = 0;
   std::uint64_t can_frames_dropped = 0;

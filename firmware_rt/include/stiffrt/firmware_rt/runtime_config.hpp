@@ -89,6 +89,10 @@ struct LcmConfig {
 struct RuntimeConfig {
   std::string source_file;         // the file this was loaded from
   std::string robot_model_path;    // absolute or relative to the process cwd (resolved)
+  // robot.base_link / robot.tip_link: the chain of a URDF-based model (empty:
+  // the model file's own choice).
+  std::string robot_base_link;
+  std::string robot_tip_link;
   // joint↔bus map: either a file (path) or an inline section (YAML text),
   // handed as-is to the drivers' parser.
   std::string joint_bus_map_path;
