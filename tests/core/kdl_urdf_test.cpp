@@ -32,9 +32,13 @@ struct KdlReference {
   }
 };
 
-void compare_with_kdl(const std::string& urdf, const std::string& base, const std::string& tip, unsigned seed) {
-  const RobotModel model = load_robot_model(urdf);
-  ASSERT_EQ(model.task, TaskSpace::kPose6D);
+// `model_file` is the URDF itself or a model YAML naming it; `choice` is
+// handed to our loader (the --base/--tip path), KDL always gets base/tip.
+void compare_with_kdl(const std::string& model_file, const std::string& urdf, const std::string& base,
+                      const std::string& tip, unsigned seed, const ChainChoice& choice = {}) {
+  const RobotModel model = load_robot_model(model_file, choice);
+  ASSERT_NE(model.task, TaskSpace::kPlanarXY);
+  const int m = model.task_dim();  // 6, or 3: the translational rows of KDL's Jacobian
   ASSERT_TRUE(model.X_W_base.isApprox(Eigen::Isometry3d::Identity()));
   const KdlReference ref(urdf, base, tip);
   const int n = model.dof();
@@ -76,7 +80,7 @@ void compare_with_kdl(const std::string& urdf, const std::string& base, const st
     KDL::JntArray kg(n), kc(n);
     ASSERT_GE(dyn.JntToGravity(kq, kg), 0);
     ASSERT_GE(dyn.JntToCoriolis(kq, kqd, kc), 0);
-    EXPECT_LE((ws.J - kJ.data).cwiseAbs().maxCoeff(), kTol) << "ours\n" << ws.J << "\nKDL\n" << kJ.data;
+    EXPECT_LE((ws.J - kJ.data.topRows(m)).cwiseAbs().maxCoeff(), kTol) << "ours\n" << ws.J << "\nKDL\n" << kJ.data;
     EXPECT_LE((ws.M - kM.data).cwiseAbs().maxCoeff(), kTol) << "ours\n" << ws.M << "\nKDL\n" << kM.data;
     EXPECT_LE((ws.g - kg.data).cwiseAbs().maxCoeff(), kTol) << "ours " << ws.g.transpose() << "\nKDL  " << kg.data.transpose();
     EXPECT_LE((ws.c - kc.data).cwiseAbs().maxCoeff(), kTol) << "ours " << ws.c.transpose() << "\nKDL  " << kc.data.transpose();
@@ -86,14 +90,55 @@ void compare_with_kdl(const std::string& urdf, const std::string& base, const st
 
 // Property: the shipped LWR 4 model equals KDL's reading of the same URDF.
 TEST(KdlUrdf, KukaLwr4MatchesKdl) {
-  compare_with_kdl(STIFFRT_CONFIG_DIR "/robots/kuka_lwr4.urdf", "lwr_base", "lwr_flange", 20261212u);
+  compare_with_kdl(STIFFRT_CONFIG_DIR "/robots/kuka_lwr4.urdf", STIFFRT_CONFIG_DIR "/robots/kuka_lwr4.urdf", "lwr_base",
+                   "lwr_flange", 20261212u);
 }
 
 // Property: merging fixed joints (rotated origins mid-chain and at the tool),
 // lumping their inertias, prismatic and continuous joints and tilted axes all
 // reproduce KDL, which keeps the fixed segments as they are.
 TEST(KdlUrdf, FixedJointsPrismaticAndTiltedAxesMatchKdl) {
-  compare_with_kdl(STIFFRT_TEST_DATA_DIR "/fixed_mid_chain.urdf", "base", "tool", 7u);
+  compare_with_kdl(STIFFRT_TEST_DATA_DIR "/fixed_mid_chain.urdf", STIFFRT_TEST_DATA_DIR "/fixed_mid_chain.urdf", "base",
+                   "tool", 7u);
 }
+
+struct ShippedArm {
+  const char* name;  // config/robots/<name>.yaml and .urdf
+  const char* base;
+  const char* tip;
+  int dof;
+};
+
+void PrintTo(const ShippedArm& a, std::ostream* os) { *os << a.name; }
+
+class ShippedArmVsKdl : public ::testing::TestWithParam<ShippedArm> {};
+
+// Property: each ready arm model (its YAML, which picks the chain of a
+// branching URDF with zero-mass frames, a lumped gripper body and ignored
+// fingers) gives KDL's FK, J, M, g and C q̇ along the same base → tip chain.
+TEST_P(ShippedArmVsKdl, ModelYamlMatchesKdl) {
+  const ShippedArm& a = GetParam();
+  const std::string dir = STIFFRT_CONFIG_DIR "/robots/";
+  EXPECT_EQ(load_robot_model(dir + a.name + ".yaml").dof(), a.dof);
+  compare_with_kdl(dir + a.name + ".yaml", dir + a.name + ".urdf", a.base, a.tip, 11u);
+}
+
+// Property: the bare URDF with the chain given from outside (what --base/--tip
+// and robot.base_link/tip_link hand the loader) matches KDL too.
+TEST_P(ShippedArmVsKdl, BareUrdfWithBaseAndTipMatchesKdl) {
+  const ShippedArm& a = GetParam();
+  const std::string urdf = STIFFRT_CONFIG_DIR "/robots/" + std::string(a.name) + ".urdf";
+  ChainChoice c;
+  c.base_link = a.base;
+  c.tip_link = a.tip;
+  compare_with_kdl(urdf, urdf, a.base, a.tip, 12u, c);
+}
+
+INSTANTIATE_TEST_SUITE_P(Arms, ShippedArmVsKdl,
+                         ::testing::Values(ShippedArm{"franka_panda", "panda_link0", "panda_hand_tcp", 7},
+                                           ShippedArm{"kuka_iiwa14", "iiwa_link_0", "iiwa_tcp", 7},
+                                           ShippedArm{"kinova_gen3", "base_link", "gen3_tcp", 7},
+                                           ShippedArm{"ur5e", "base_link", "ur5e_tcp", 6}),
+                         [](const ::testing::TestParamInfo<ShippedArm>& info) { return std::string(info.param.name); });
 
 }  // namespace
