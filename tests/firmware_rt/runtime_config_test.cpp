@@ -158,4 +158,19 @@ TEST(StiffnessCheck, AcceptsSpdWithinBoundsAndRejectsOtherwise) {
 }
 
 }  // namespace
+// robot.base_link / robot.tip_link land in the struct as given; absent, they
+// stay empty (the model file's own choice).
+TEST(RuntimeConfig, RobotBaseAndTipLinkAreRead) {
+  const std::string text =
+      "robot: {model: models/planar_2link.urdf, base_link: base, tip_link: tool}\n"
+      "joint_bus_map: models/planar_2link.urdf\n"
+      "controller: {stiffness: [500, 500, 500]}\n";
+  const auto c = parse_runtime_config(text, "inline.yaml", kData);
+  EXPECT_EQ(c.robot_base_link, "base");
+  EXPECT_EQ(c.robot_tip_link, "tool");
+  const auto d = load_runtime_config(kData + "/minimal_config.yaml");
+  EXPECT_TRUE(d.robot_base_link.empty());
+  EXPECT_TRUE(d.robot_tip_link.empty());
+}
+
 }  // namespace stiffrt::firmware_rt
