@@ -12,6 +12,6 @@ file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 # config and inputs, plane sections of the regions, SVG figures.
 file(GLOB STIFFRT_ANALYZE_HELPERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/svg_*.cpp)
 add_executable(stiffrt-analyze analyze_main.cpp ${STIFFRT_ANALYZE_COMMANDS} ${STIFFRT_ANALYZE_HELPERS}
-               analysis_setup.cpp region_section.cpp)
+               analysis_setup.cpp region_section.cpp trajectory_csv_reader.cpp)
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(stiffrt-analyze PRIVATE stiffrt_cli yaml-cpp)

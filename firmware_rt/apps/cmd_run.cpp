@@ -22,6 +22,7 @@
 #include "stiffrt/firmware_rt/runtime.hpp"
 #include "stiffrt/firmware_rt/telemetry_services.hpp"
 #include "subcommands.hpp"
+#include "trajectory_csv.hpp"
 
 namespace stiffrt::firmware_rt::app {
 namespace {
@@ -33,6 +34,7 @@ const std::vector<FlagSpec>& run_flags() {
       {"--lockstep", "", "virtual time: the simulated robot is advanced by the loop, as fast as the CPU allows"},
       {"--summary-json", "PATH", "write the run summary as JSON"},
       {"--record-can", "PATH", "write every frame sent and received in candump log format"},
+      {"--trajectory-csv", "PATH", "lockstep only: write t_s,mode,q1..qn every 10 ms of loop time as CSV"},
       {"--lcm-url", "URL", "LCM URL (overrides lcm.url)"},
       {"--help", "", "this text"},
   };
@@ -41,7 +43,7 @@ const std::vector<FlagSpec>& run_flags() {
 
 std::string usage() {
   return "usage: stiffrt [run] --config FILE [--seconds S] [--lockstep] [--summary-json PATH]\n"
-         "               [--record-can PATH] [--lcm-url URL]\n\n"
+         "               [--record-can PATH] [--trajectory-csv PATH] [--lcm-url URL]\n\n"
          "Runs the 1 kHz stiffness-control loop on the config's buses, or on the in-process\n"
          "simulated robot when the config has a `simulation` section. SIGINT/SIGTERM ramp the\n"
          "torque down, disable the drives, write the summary and exit 0.\n\nflags:\n" +
@@ -52,7 +54,7 @@ std::string usage() {
 // loop never sleeps, so SCHED_FIFO and pinning are skipped: a busy FIFO
 // thread would starve the machine.
 void rt_thread(Runtime& runtime, RtSetupOptions rt, bool lockstep, std::promise<RtSetupReport> setup,
-               std::atomic<bool>& done) {
+               std::atomic<bool>& done, TrajectoryCsv* trajectory) {
   if (lockstep) {
     rt.priority = 0;
     rt.cpu = -1;
@@ -64,7 +66,15 @@ void rt_thread(Runtime& runtime, RtSetupOptions rt, bool lockstep, std::promise<
     done.store(true);
     return;
   }
-  runtime.run();
+  if (trajectory != nullptr) {
+    // Lockstep only (checked at start-up): sample between ticks on this thread.
+    while (runtime.tick()) {
+      trajectory->after_tick(runtime.ticks(), static_cast<double>(runtime.ticks()) * runtime.period_s(), runtime.mode(),
+                             runtime.measured_q_rad());
+    }
+  } else {
+    runtime.run();
+  }
   done.store(true, std::memory_order_release);
 }
 
@@ -135,6 +145,12 @@ int run(const std::vector<std::string>& args) {
       std::ofstream probe(path, std::ios::app);  // creates, never truncates: the run overwrites it at the end
       if (!probe) throw UsageError("--summary-json " + path + ": cannot open for writing");
     }
+    if (flags.has("--trajectory-csv")) {
+      if (!options.lockstep) throw UsageError("--trajectory-csv needs --lockstep (it samples between virtual-time ticks)");
+      if (!flags.has("--seconds")) throw UsageError("--trajectory-csv needs --seconds S (its storage is reserved up front)");
+      std::ofstream probe(flags.value("--trajectory-csv"), std::ios::app);
+      if (!probe) throw UsageError("--trajectory-csv " + flags.value("--trajectory-csv") + ": cannot open for writing");
+    }
     // Before any other thread exists: they inherit this mask (rt.cpu pinned only).
     if (!options.lockstep) {
       if (const std::string w = keep_off_cpu(config.rt.cpu); !w.empty()) std::cerr << "stiffrt: warning: " << w << "\n";
@@ -147,6 +163,11 @@ int run(const std::vector<std::string>& args) {
       options.recorder = recorder.get();
     }
     auto runtime = std::make_unique<Runtime>(config, options);
+    std::unique_ptr<TrajectoryCsv> trajectory;
+    if (flags.has("--trajectory-csv")) {
+      const auto every = static_cast<std::uint64_t>(std::max(1L, std::lround(0.01 * config.loop.rate_hz)));
+      trajectory = std::make_unique<TrajectoryCsv>(runtime->model().dof(), options.max_ticks + 10 * every, every);
+    }
     TelemetryServices telemetry(config.lcm, flags.get("--lcm-url").value_or(""), runtime->telemetry_rings(),
                                 runtime->command_ring(), runtime->command_limits());
     if (!telemetry.warning().empty()) std::cerr << "stiffrt: warning: " << telemetry.warning() << "\n";
@@ -166,7 +187,8 @@ int run(const std::vector<std::string>& args) {
     std::atomic<bool> done{false};
     std::promise<RtSetupReport> setup;
     std::future<RtSetupReport> setup_result = setup.get_future();
-    std::thread loop(rt_thread, std::ref(*runtime), config.rt, options.lockstep, std::move(setup), std::ref(done));
+    std::thread loop(rt_thread, std::ref(*runtime), config.rt, options.lockstep, std::move(setup), std::ref(done),
+                     trajectory.get());
     try {
       const RtSetupReport report = setup_result.get();
       for (const auto& w : report.warnings) std::cerr << "stiffrt: warning: rt setup: " << w << "\n";
@@ -184,6 +206,11 @@ int run(const std::vector<std::string>& args) {
     summary.telemetry_dropped = telemetry.dropped();
     std::cout << format_summary_text(summary);
     if (flags.has("--summary-json")) write_summary_json(summary, flags.value("--summary-json"));
+    if (trajectory) {
+      trajectory->write(flags.value("--trajectory-csv"));
+      std::cout << "trajectory: " << trajectory->rows() << " rows written to " << flags.value("--trajectory-csv")
+                << (trajectory->dropped() ? ", " + std::to_string(trajectory->dropped()) + " dropped" : std::string()) << "\n";
+    }
     return kExitOk;
   } catch (const UsageError& e) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";

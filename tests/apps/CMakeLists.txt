@@ -13,3 +13,13 @@ target_compile_definitions(test_apps PRIVATE STIFFRT_ANALYZE_EXE="$<TARGET_FILE:
                            STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                            STIFFRT_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/core/data")
 gtest_discover_tests(test_apps DISCOVERY_TIMEOUT 60)
+
+# scripts/paper-figures with the built binaries into a scratch directory:
+# every SVG it writes (the paper's Fig. 2-11) must be well-formed.
+if(TARGET stiffrt)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME PaperFiguresScript.WritesWellFormedSvg
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_paper_figures.py ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE:stiffrt-analyze> $<TARGET_FILE:stiffrt> ${CMAKE_CURRENT_BINARY_DIR}/paper_figures)
+  set_tests_properties(PaperFiguresScript.WritesWellFormedSvg PROPERTIES TIMEOUT 900)
+endif()

@@ -1,0 +1,194 @@
+// stiffrt-analyze trajectory: the stiffness feasibility polytope along a
+// joint trajectory recorded by `stiffrt --lockstep --trajectory-csv` (the
+// paper's Fig. 11): SFP sections in the xy, xz and yz planes at the first
+// active pose (blue), the last (red) and poses between (grey), with σ
+// (eq. 8) and the SFP extent along the disturbance at both ends.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "analysis_setup.hpp"
+#include "stiffrt/core/force_polytope.hpp"
+#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/sfp.hpp"
+#include "stiffrt/core/workspace.hpp"
+#include "svg_trajectory.hpp"
+#include "trajectory_csv_reader.hpp"
+
+namespace stiffrt::core::cli {
+namespace {
+
+std::vector<FlagSpec> trajectory_flags() {
+  std::vector<FlagSpec> f = {
+      {"--config", "FILE", true, "analysis config (robot + Kc) or a bare robot model (then --kc)"},
+      {"--csv", "FILE", true, "joint trajectory from stiffrt --lockstep --trajectory-csv"},
+      {"--kc", "k11,k12,...", false, "Cartesian stiffness: m*m values row-major, or m values (diagonal)"},
+      {"--direction", "dx,dy[,dz]", false, "disturbance direction (any length > 0)"},
+      {"--samples", "N", false, "poses drawn, first and last included (default 12, 2..200)"},
+      {"--svg", "FILE", false, "write the figure (SFP sections: xy | xz | yz)"},
+      {"--json", "", false, "print one JSON object instead of text"},
+  };
+  for (FlagSpec& c : chain_flags()) f.push_back(std::move(c));
+  return f;
+}
+
+std::string usage() {
+  return "usage: stiffrt-analyze trajectory --config FILE --csv FILE [--kc ...] [--direction dx,dy,dz]\n"
+         "                                  [--samples N] [--svg FILE] [--json] [--base LINK --tip LINK]\n\n"
+         "Reads the joint trajectory of a lockstep run (stiffrt --trajectory-csv), keeps the rows in\n"
+         "mode active (the nullspace trajectory) and evaluates, at N poses spread evenly over them,\n"
+         "the SFP |W J^T Kc dx| <= 1 in the xy, xz and yz planes of the translation, sigma along\n"
+         "the direction (eq. 8) and the SFP extent along it. Text is in metres.\n\nflags:\n" +
+         flags_usage(trajectory_flags());
+}
+
+struct PoseFeasibility {
+  double t_s = 0.0;
+  double sigma_m = 0.0;
+  double sfp_extent_m = 0.0;
+  int sfp_joint = -1;  // 0-based
+};
+
+int run_trajectory(const std::vector<std::string>& args) {
+  const std::vector<FlagSpec> spec = trajectory_flags();
+  const Flags flags = parse_flags(args, spec);
+  if (flags.has("--help")) {
+    std::cout << usage();
+    return kExitOk;
+  }
+  const AnalysisConfig cfg = load_analysis_config(flags.value("--config"), chain_choice(flags));
+  const RobotModel& model = cfg.model;
+  if (model.task == TaskSpace::kPlanarXY) throw UsageError("trajectory: " + model.name + " is planar; it draws 3-D sections");
+  const int m = model.task_dim();
+  TaskMatrix Kc;
+  if (flags.has("--kc")) {
+    Kc = parse_stiffness(flags.value("--kc"), m, "--kc");
+  } else if (cfg.Kc) {
+    Kc = *cfg.Kc;
+  } else {
+    throw UsageError("--kc: required (the config " + cfg.source + " gives no stiffness_N_per_m)");
+  }
+  if (check_stiffness(Kc) != FeasibilityStatus::kOk) throw UsageError("--kc: Kc must be symmetric positive definite");
+  std::vector<double> dir;
+  if (flags.has("--direction")) {
+    dir = parse_number_list(flags.value("--direction"), "--direction");
+  } else if (cfg.direction) {
+    dir = *cfg.direction;
+  } else {
+    throw UsageError("--direction: required (the config gives none)");
+  }
+  if (dir.size() != 3 && static_cast<int>(dir.size()) != m) {
+    throw UsageError("--direction: " + std::to_string(dir.size()) + " values; expected 3 (a translation) or " +
+                     std::to_string(m));
+  }
+  TaskVector d = TaskVector::Zero(m);
+  for (std::size_t i = 0; i < dir.size(); ++i) d[static_cast<int>(i)] = dir[i];
+  if (!(d.norm() > 0.0)) throw UsageError("--direction: zero length");
+  d.normalize();
+  int samples = 12;
+  if (flags.has("--samples")) {
+    const std::vector<double> v = parse_number_list(flags.value("--samples"), "--samples");
+    if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < 2 || v[0] > 200) {
+      throw UsageError("--samples: expected one whole number from 2 to 200, got '" + flags.value("--samples") + "'");
+    }
+    samples = static_cast<int>(v[0]);
+  }
+
+  const std::string csv = flags.value("--csv");
+  std::vector<TrajectorySample> active;
+  for (auto& s : read_trajectory_csv(csv, model.dof())) {
+    if (s.mode == "active") active.push_back(std::move(s));
+  }
+  if (active.size() < 2) throw UsageError(csv + ": fewer than 2 rows in mode active; nothing to draw");
+  std::vector<std::size_t> picks;
+  const int k_max = std::min<int>(samples, static_cast<int>(active.size()));
+  for (int k = 0; k < k_max; ++k) {
+    picks.push_back(static_cast<std::size_t>(std::llround(static_cast<double>(k) * (active.size() - 1) / (k_max - 1))));
+  }
+
+  const JointVector limits = model.torque_limits();
+  const JointVector w_tau = torque_scaling(limits);
+  Workspace ws(model);
+  std::vector<TrajectoryPanel> panels;
+  for (const auto& pl : std::vector<std::array<int, 2>>{{0, 1}, {0, 2}, {1, 2}}) {
+    TrajectoryPanel p;
+    p.axes = pl;
+    p.plane = std::string(1, "xyz"[pl[0]]) + std::string(1, "xyz"[pl[1]]);
+    panels.push_back(p);
+  }
+  std::vector<PoseFeasibility> feas;
+  std::vector<double> times;
+  for (std::size_t idx : picks) {
+    const TrajectorySample& s = active[idx];
+    forward_kinematics(model, s.q, ws);
+    task_jacobian(model, ws);
+    PoseFeasibility f;
+    f.t_s = s.t_s;
+    TaskMatrix A;
+    sfe_matrix(ws.J, Kc, w_tau, A);
+    sfe_sigma(A, d, f.sigma_m);
+    sfp_extent(ws.J, Kc, w_tau, d, f.sfp_extent_m, f.sfp_joint);
+    feas.push_back(f);
+    times.push_back(s.t_s);
+    for (auto& p : panels) {
+      const Polytope poly = sfp_polytope(ws.J, Kc, limits, {p.axes[0], p.axes[1]});
+      std::vector<Eigen::Vector2d> v;
+      for (const auto& x : poly.vertices) v.emplace_back(x.x(), x.y());
+      order_convex_polygon(v);
+      p.sfp_m.push_back(std::move(v));
+    }
+  }
+  const PoseFeasibility& a = feas.front();
+  const PoseFeasibility& b = feas.back();
+  if (flags.has("--svg")) {
+    std::ostringstream title;
+    title << model.name << ": SFP along the nullspace trajectory, sigma " << std::setprecision(4) << a.sigma_m * 1000
+          << " -> " << b.sigma_m * 1000 << " mm, SFP extent " << a.sfp_extent_m * 1000 << " -> "
+          << b.sfp_extent_m * 1000 << " mm";
+    write_trajectory_svg(flags.value("--svg"), title.str(), panels, d, times);
+  }
+  if (flags.has("--json")) {
+    nlohmann::json out;
+    out["command"] = "trajectory";
+    out["config"] = cfg.source;
+    out["csv"] = csv;
+    out["model"] = model.name;
+    out["direction"] = to_json(d);
+    out["active_rows"] = active.size();
+    nlohmann::json poses = nlohmann::json::array();
+    for (const auto& f : feas) {
+      poses.push_back({{"t_s", f.t_s},
+                       {"sigma_m", f.sigma_m},
+                       {"sfp_extent_m", f.sfp_extent_m},
+                       {"sfp_limiting_joint", f.sfp_joint + 1}});
+    }
+    out["poses"] = poses;
+    out["sigma_initial_m"] = a.sigma_m;
+    out["sigma_final_m"] = b.sigma_m;
+    out["sfp_extent_initial_m"] = a.sfp_extent_m;
+    out["sfp_extent_final_m"] = b.sfp_extent_m;
+    std::cout << out.dump(2) << "\n";
+    return kExitOk;
+  }
+  std::ostringstream os;
+  os << std::setprecision(6);
+  os << "trajectory: " << model.name << ", " << active.size() << " active rows of " << csv << ", " << feas.size()
+     << " poses\n";
+  for (const auto& f : feas) {
+    os << "  t " << std::setw(8) << f.t_s << " s  sigma " << f.sigma_m << " m  SFP extent " << f.sfp_extent_m
+       << " m (joint " << f.sfp_joint + 1 << ")\n";
+  }
+  os << "  sigma along d        " << a.sigma_m << " -> " << b.sigma_m << " m  (eq. 8)\n";
+  os << "  SFP extent along d   " << a.sfp_extent_m << " -> " << b.sfp_extent_m << " m\n";
+  std::cout << os.str();
+  return kExitOk;
+}
+
+const bool kRegistered = register_subcommand(
+    {"trajectory", "SFP along a recorded joint trajectory (Fig. 11: xy/xz/yz, first blue, last red)", run_trajectory});
+
+}  // namespace
+}  // namespace stiffrt::core::cli
