@@ -166,7 +166,9 @@ int run(const std::vector<std::string>& args) {
     std::unique_ptr<TrajectoryCsv> trajectory;
     if (flags.has("--trajectory-csv")) {
       const auto every = static_cast<std::uint64_t>(std::max(1L, std::lround(0.01 * config.loop.rate_hz)));
-      trajectory = std::make_unique<TrajectoryCsv>(runtime->model().dof(), options.max_ticks + 10 * every, every);
+      // Room for the stop after max_ticks (ramp, disable): 5 s more than asked.
+      const auto stop_ticks = static_cast<std::uint64_t>(5.0 * config.loop.rate_hz);
+      trajectory = std::make_unique<TrajectoryCsv>(runtime->model().dof(), options.max_ticks + stop_ticks, every);
     }
     TelemetryServices telemetry(config.lcm, flags.get("--lcm-url").value_or(""), runtime->telemetry_rings(),
                                 runtime->command_ring(), runtime->command_limits());

@@ -1,8 +1,8 @@
 // The ready demos of the four arms (config/demo_<arm>_sim.yaml) as a user
-// runs them: `stiffrt --lockstep`, short, against the in-process simulated
-// robot. Each ends in the active mode without a fault, and σ along the push
-// at the end exceeds σ at the first active tick with a push direction (both
-// from the run summary JSON). The Gen3's continuous joints are reported as
+// runs them: `stiffrt --lockstep` against the in-process simulated robot,
+// for the demo's 20 s. Each ends in the active mode without a fault, and σ
+// along the push at the end exceeds σ at the first active tick with a push
+// direction (both from the run summary JSON). The Gen3's continuous joints are reported as
 // such and never trip a position-limit fault.
 #include <gtest/gtest.h>
 
@@ -33,11 +33,14 @@ nlohmann::json run_demo(const std::string& arm, const char* seconds) {
 
 class ArmDemoRun : public ::testing::TestWithParam<ArmDemo> {};
 
-// Property: 8 s of the demo (the push starts at 2 s) is fault-free, still
-// active when the stop begins, and the nullspace has grown σ along the push.
+// Property: the demo's 20 s (the push starts at 2 s; about 2 s of CPU in
+// lockstep) are fault-free, still active when the stop begins, and the
+// nullspace has grown σ along the push. (The iiwa's and the Gen3's σ first
+// dip while the push bends the arm; they end above the start only after
+// about 12 s.)
 TEST_P(ArmDemoRun, RunsFaultFreeAndSigmaGrows) {
   const ArmDemo& d = GetParam();
-  const nlohmann::json j = run_demo(d.arm, "8");
+  const nlohmann::json j = run_demo(d.arm, "20");
   EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
   EXPECT_EQ(j["final_mode"].get<std::string>(), "active");
   EXPECT_EQ(j["deadline_misses"].get<std::int64_t>(), 0);

@@ -4,3 +4,7 @@ robot: {model: ../../../../config/robots/franka_panda.urdf, tip_link: panda_thum
 joint_bus_map: ../../../../config/sim/franka_panda_joints.yaml
 controller: {stiffness: [1500, 1500, 1500, 20, 20, 20]}
 lcm: {url: 'memq://'}
+simulation:
+  model: ../../../../config/robots/franka_panda.yaml
+  joint_map: ../../../../config/sim/franka_panda_joints.yaml
+  rate_hz: 1000
