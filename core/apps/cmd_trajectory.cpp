@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #include "analysis_setup.hpp"
@@ -28,6 +29,7 @@ std::vector<FlagSpec> trajectory_flags() {
       {"--kc", "k11,k12,...", false, "Cartesian stiffness: m*m values row-major, or m values (diagonal)"},
       {"--direction", "dx,dy[,dz]", false, "disturbance direction (any length > 0)"},
       {"--samples", "N", false, "poses drawn, first and last included (default 12, 2..200)"},
+      {"--until", "S", false, "ignore rows after t = S seconds (e.g. the --seconds of the run: its stop ramp)"},
       {"--svg", "FILE", false, "write the figure (SFP sections: xy | xz | yz)"},
       {"--json", "", false, "print one JSON object instead of text"},
   };
@@ -37,7 +39,7 @@ std::vector<FlagSpec> trajectory_flags() {
 
 std::string usage() {
   return "usage: stiffrt-analyze trajectory --config FILE --csv FILE [--kc ...] [--direction dx,dy,dz]\n"
-         "                                  [--samples N] [--svg FILE] [--json] [--base LINK --tip LINK]\n\n"
+         "                                  [--samples N] [--until S] [--svg FILE] [--json] [--base LINK --tip LINK]\n\n"
          "Reads the joint trajectory of a lockstep run (stiffrt --trajectory-csv), keeps the rows in\n"
          "mode active (the nullspace trajectory) and evaluates, at N poses spread evenly over them,\n"
          "the SFP |W J^T Kc dx| <= 1 in the xy, xz and yz planes of the translation, sigma along\n"
@@ -97,10 +99,16 @@ int run_trajectory(const std::vector<std::string>& args) {
     samples = static_cast<int>(v[0]);
   }
 
+  double until_s = std::numeric_limits<double>::infinity();
+  if (flags.has("--until")) {
+    const std::vector<double> v = parse_number_list(flags.value("--until"), "--until");
+    if (v.size() != 1 || !(v[0] > 0.0)) throw UsageError("--until: expected one time in seconds > 0, got '" + flags.value("--until") + "'");
+    until_s = v[0];
+  }
   const std::string csv = flags.value("--csv");
   std::vector<TrajectorySample> active;
   for (auto& s : read_trajectory_csv(csv, model.dof())) {
-    if (s.mode == "active") active.push_back(std::move(s));
+    if (s.mode == "active" && s.t_s <= until_s + 1e-9) active.push_back(std::move(s));
   }
   if (active.size() < 2) throw UsageError(csv + ": fewer than 2 rows in mode active; nothing to draw");
   std::vector<std::size_t> picks;

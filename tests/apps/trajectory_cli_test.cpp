@@ -71,6 +71,14 @@ TEST(TrajectoryCli, SigmaAndSfpAtBothEndsAreTheClosedForm) {
   EXPECT_NEAR(j["sfp_extent_initial_m"].get<double>(), e0, 1e-12 * e0);
   EXPECT_NEAR(j["sigma_final_m"].get<double>(), s1, 1e-12 * s1);
   EXPECT_NEAR(j["sfp_extent_final_m"].get<double>(), e1, 1e-12 * e1);
+  // --until 0.04 drops the last active row: the final pose is t = 0.04.
+  const RunResult u = run_cli("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --until 0.04 --csv '" + csv + "' --json");
+  ASSERT_EQ(u.exit_code, 0) << u.err;
+  const auto k = nlohmann::json::parse(u.out);
+  EXPECT_EQ(k["active_rows"].get<int>(), 3);
+  double s2, e2;
+  closed_form(0.5, 0.55, s2, e2);
+  EXPECT_NEAR(k["sigma_final_m"].get<double>(), s2, 1e-12 * s2);
   std::filesystem::remove(csv);
 }
 
