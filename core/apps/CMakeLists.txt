@@ -21,5 +21,5 @@ file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 # Helpers of the figures: plane sections of the regions, SVG output.
 file(GLOB STIFFRT_ANALYZE_HELPERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/svg_*.cpp)
 add_executable(stiffrt-analyze analyze_main.cpp ${STIFFRT_ANALYZE_COMMANDS} ${STIFFRT_ANALYZE_HELPERS}
-               region_section.cpp)
+               region_section.cpp trajectory_csv_reader.cpp)
 target_link_libraries(stiffrt-analyze PRIVATE stiffrt_analysis)

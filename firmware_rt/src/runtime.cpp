@@ -74,6 +74,12 @@ RunSummary Runtime::summary() const {
   if (out.has_disturbance_direction) {
     for (int i = 0; i < out.disturbance_direction.size(); ++i) r.disturbance_direction.push_back(out.disturbance_direction[i]);
   }
+  // A joint without position limits (a URDF continuous joint: the model's
+  // default of +-1e9 rad) never faults on position; the summary names it.
+  for (int i = 0; i < p.model.dof(); ++i) {
+    const core::JointLimits& l = p.model.joints[static_cast<std::size_t>(i)].limits;
+    if (l.position_min <= -1e8 && l.position_max >= 1e8) r.continuous_joints.push_back(i + 1);
+  }
   if (p.options.recorder != nullptr) {
     r.can_frames_recorded = p.options.recorder->written();
     r.can_frames_dropped = p.options.recorder->dropped();

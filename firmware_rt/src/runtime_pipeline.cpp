@@ -13,7 +13,12 @@ namespace stiffrt::firmware_rt {
 namespace {
 
 core::RobotModel load_model(const RuntimeConfig& c) {
-  core::RobotModel model = core::load_robot_model(c.robot_model_path);
+  core::ChainChoice choice;
+  choice.base_link = c.robot_base_link;
+  choice.tip_link = c.robot_tip_link;
+  choice.base_origin = c.source_file + ": robot.base_link";
+  choice.tip_origin = c.source_file + ": robot.tip_link";
+  core::RobotModel model = core::load_robot_model(c.robot_model_path, choice);
   if (model.dof() > kMaxJoints) {
     throw ConfigError(c.source_file + ": robot.model: " + std::to_string(model.dof()) +
                       " joints; expected at most " + std::to_string(kMaxJoints));
