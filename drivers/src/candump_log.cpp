@@ -109,6 +109,11 @@ ParsedLine parse_candump_line(std::string_view line) noexcept {
   // id
   const std::size_t hash = frame.find('#');
   if (hash == std::string_view::npos) return error("frame has no '#' between id and data");
+  // CAN XL: can-utils writes "<5-digit VCID/prio>#<flags>:<SDT>:<AF>#<data>"
+  // (lib.c since 2024); drafts and some tools used '###'. Both are refused by name.
+  if (hash == 5 || frame.substr(hash).starts_with("###")) {
+    return error("CAN XL frame: stiffrt reads CAN CC and CAN FD frames only");
+  }
   if (hash != 3 && hash != 8) return error("id must have 3 (standard) or 8 (extended) hex digits");
   std::uint32_t id = 0;
   for (std::size_t k = 0; k < hash; ++k) {
@@ -135,9 +140,11 @@ ParsedLine parse_candump_line(std::string_view line) noexcept {
     if (data.empty()) return error("CAN FD frame needs a flags nibble after '##'");
     const int flags = hex_value(data[0]);
     if (flags < 0) return error("CAN FD flags nibble is not hex");
-    if (flags & ~0x3) return error("CAN FD flags nibble has bits other than BRS (1) and ESI (2)");
+    // Bit 4 is CANFD_FDF, which kernels since 6.0 set and candump prints
+    // (Debian 12: "124##5112233" for FD with BRS); older logs leave it out.
+    if (flags & 0x8) return error("CAN FD flags nibble has bit 8 set: only BRS (1), ESI (2) and FDF (4) exist");
     f.fd = true;
-    f.fd_flags = static_cast<std::uint8_t>(flags);
+    f.fd_flags = static_cast<std::uint8_t>(flags & (kFdFlagBrs | kFdFlagEsi));
     if (const auto why = parse_data(data.substr(1), kFdMaxLen, f); !why.empty()) return error(why);
     if (!is_valid_fd_length(f.len)) return error("CAN FD length must be 0..8, 12, 16, 20, 24, 32, 48 or 64");
   } else if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
@@ -205,7 +212,7 @@ std::size_t format_candump_line(const CanFrame& f, std::string_view interface, D
   } else {
     if (f.fd) {
       put('#');
-      put(kHex[f.fd_flags & 0xF]);
+      put(kHex[(f.fd_flags & (kFdFlagBrs | kFdFlagEsi)) | kFdFlagFdf]);  // as current candump writes it
     }
     for (std::size_t k = 0; k < f.len; ++k) {
       put(kHex[f.data[k] >> 4]);

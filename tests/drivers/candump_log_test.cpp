@@ -101,7 +101,7 @@ TEST(CandumpParse, MalformedLinesAreRejectedWithAReason) {
       "(1.000000) can0 123#000102030405060708",
       "(1.000000) can0 123##",
       "(1.000000) can0 123##X00",
-      "(1.000000) can0 123##4",
+      "(1.000000) can0 123##8",
       "(1.000000) can0 123##0000102030405060708",
       "(1.000000) can0 123#R9",
       "(1.000000) can0 123#Rx",
@@ -160,7 +160,8 @@ TEST(CandumpWrite, WritesTheDocumentedLines) {
   CanFrame fd = make(0x123, {0x11, 0x22, 0x33}, 1'000'000);
   fd.fd = true;
   fd.fd_flags = kFdFlagBrs;
-  EXPECT_EQ(format_candump_line(fd, "can0", Direction::kTx), "(0.001000) can0 123##1112233 T");
+  // FDF (4) | BRS (1): the nibble current candump writes for this frame.
+  EXPECT_EQ(format_candump_line(fd, "can0", Direction::kTx), "(0.001000) can0 123##5112233 T");
   CanFrame rtr = make(0x12345678, {});
   rtr.extended = true;
   rtr.rtr = true;
@@ -169,6 +170,72 @@ TEST(CandumpWrite, WritesTheDocumentedLines) {
   err.error = true;
   EXPECT_EQ(format_candump_line(err, "can0", Direction::kRx), "(0.000000) can0 20000040#0000000000000000 R");
   EXPECT_EQ(format_candump_line(make(0x5AA, {}), "can0"), "(0.000000) can0 5AA#");
+}
+
+// Lines as Debian 12's candump -l writes them (can-utils 2020.11 on kernel
+// 6.1, which sets CANFD_FDF = 4 on every received FD frame): FDF is in the
+// nibble, alone or with BRS 1 and ESI 2. Each nibble read by hand.
+TEST(CandumpParse, Debian12FdLinesCarryFdfInTheFlagsNibble) {
+  struct Case {
+    const char* line;
+    std::uint8_t flags;  // BRS/ESI as CanFrame keeps them
+    std::uint8_t len;
+  } cases[] = {
+      {"(1797458661.353860) vcan0 124##5112233", kFdFlagBrs, 3},
+      {"(1797458661.353861) vcan0 124##4112233", 0, 3},
+      {"(1797458661.353862) vcan0 124##6112233", kFdFlagEsi, 3},
+      {"(1797458661.353863) vcan0 124##7112233", kFdFlagBrs | kFdFlagEsi, 3},
+      {"(1797458661.353864) vcan0 12345678##5000102030405060708090A0B", kFdFlagBrs, 12},
+      {"(1797458661.353865) vcan0 124##4", 0, 0},
+  };
+  for (const auto& c : cases) {
+    const ParsedLine p = parse_candump_line(c.line);
+    ASSERT_EQ(p.kind, LineKind::kFrame) << c.line << ": " << p.error;
+    EXPECT_TRUE(p.frame.fd) << c.line;
+    EXPECT_EQ(p.frame.fd_flags, c.flags) << c.line;
+    EXPECT_EQ(p.frame.len, c.len) << c.line;
+    EXPECT_EQ(p.interface, "vcan0");
+  }
+  const ParsedLine p = parse_candump_line("(1797458661.353860) vcan0 124##5112233");
+  EXPECT_EQ(p.frame.id, 0x124u);
+  EXPECT_EQ(p.frame.timestamp_ns, 1797458661353860000LL);
+  EXPECT_EQ(p.frame.data[0], 0x11);
+  EXPECT_EQ(p.frame.data[2], 0x33);
+  // The same frame written by a tool that leaves FDF out is the same frame.
+  const ParsedLine legacy = parse_candump_line("(1797458661.353860) vcan0 124##1112233");
+  ASSERT_EQ(legacy.kind, LineKind::kFrame) << legacy.error;
+  EXPECT_TRUE(same_on_wire(p.frame, legacy.frame));
+  // And our writer gives back Debian's line.
+  EXPECT_EQ(format_candump_line(p.frame, p.interface), "(1797458661.353860) vcan0 124##5112233");
+  CanFrame esi = p.frame;
+  esi.fd_flags = kFdFlagEsi;
+  EXPECT_EQ(format_candump_line(esi, "vcan0"), "(1797458661.353860) vcan0 124##6112233");
+  esi.fd_flags = 0;
+  EXPECT_EQ(format_candump_line(esi, "vcan0"), "(1797458661.353860) vcan0 124##4112233");
+}
+
+// The nibble's 8 bit is no FD flag; CAN XL lines (either spelling) are
+// refused by name rather than misread as a classical frame.
+TEST(CandumpParse, UnknownFdFlagAndCanXlLinesAreRefusedWithTheReason) {
+  ParsedLine p = parse_candump_line("(1797458661.353860) vcan0 124##8112233");
+  ASSERT_EQ(p.kind, LineKind::kError);
+  EXPECT_NE(p.error.find("bit 8"), std::string_view::npos) << p.error;
+  p = parse_candump_line("(1797458661.353860) vcan0 124##D112233");
+  ASSERT_EQ(p.kind, LineKind::kError);
+  EXPECT_NE(p.error.find("FDF (4)"), std::string_view::npos) << p.error;
+  for (const char* xl : {"(1797458661.353860) vcan0 124###8000112233",
+                         "(1797458661.353860) xlcan0 00242#80:00:00000000#11223344"}) {
+    p = parse_candump_line(xl);
+    ASSERT_EQ(p.kind, LineKind::kError) << xl;
+    EXPECT_NE(p.error.find("CAN XL"), std::string_view::npos) << xl << ": " << p.error;
+  }
+  std::istringstream log("(1.000000) vcan0 124##5112233\n(1.000100) vcan0 124###8000112233\n");
+  try {
+    read_candump(log, "xl.log");
+    ADD_FAILURE() << "a CAN XL line was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("xl.log:2: CAN XL frame"), std::string::npos) << e.what();
+  }
 }
 
 TEST(CandumpWrite, InvalidFramesAndInterfaceNamesAreRefused) {

@@ -101,6 +101,36 @@ TEST(StiffrtCanTool, DecodePrintsJointValuesOverTime) {
   EXPECT_NE(r.out.find("1 on interfaces not in"), std::string::npos) << r.out;
 }
 
+// A log recorded by Debian 12's candump (FD lines with FDF in the nibble)
+// decodes; a CAN XL line stops it at that line.
+TEST(StiffrtCanTool, DecodeReadsDebian12FdLinesAndRefusesCanXl) {
+  const std::string log_path = temp_file("debian12.log");
+  {
+    std::FILE* f = std::fopen(log_path.c_str(), "w");
+    // reply of wrist_roll (bus c, drive 2) as above, then FD frames nobody maps
+    std::fputs("(1797458661.353000) c 000#02FFFFFFF000\n"
+               "(1797458661.353860) c 124##5112233\n"
+               "(1797458661.353870) c 124##7112233\n",
+               f);
+    std::fclose(f);
+  }
+  ToolRun r = run("decode " + log_path + " --config " + kArm7);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto rows = csv_rows(r.out);
+  ASSERT_EQ(rows.size(), 1u) << r.out;
+  EXPECT_EQ(rows[0][3], "wrist_roll");
+  EXPECT_DOUBLE_EQ(std::stod(rows[0][5]), -6.75);
+  {
+    std::FILE* f = std::fopen(log_path.c_str(), "a");
+    std::fputs("(1797458661.353900) c 124###8000112233\n", f);
+    std::fclose(f);
+  }
+  r = run("decode " + log_path + " --config " + kArm7);
+  std::filesystem::remove(log_path);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find(log_path + ":4: CAN XL frame"), std::string::npos) << r.out;
+}
+
 TEST(StiffrtCanTool, BadInputsGiveClearErrorsAndNonZeroExit) {
   ToolRun r = run("decode");
   EXPECT_EQ(r.status, 2);

@@ -118,6 +118,26 @@ TEST(ReplayCli, GoldenSessionPassesAndWritesAReplayableLog) {
   EXPECT_EQ(again.exit_code, 0) << again.out;
 }
 
+// A golden session with FD frames as Debian 12's candump writes them (FDF in
+// the flags nibble) on an interface outside the joint map still replays
+// bit-exact; a CAN XL line is refused at its line.
+TEST(ReplayCli, Debian12FdLinesAreReadAndCanXlIsRefused) {
+  const std::string cfg = kGolden + "/paper_4link_dropped_frames.yaml";
+  std::ifstream in(kGolden + "/paper_4link_dropped_frames.candump");
+  std::stringstream text;
+  text << in.rdbuf();
+  const fs::path log = fs::temp_directory_path() / ("stiffrt_replay_fd_" + std::to_string(::getpid()) + ".candump");
+  std::ofstream(log) << text.str() << "(0.000500) vcan9 124##5112233 R\n(0.000600) vcan9 124##4 R\n";
+  Cmd c = run("replay --config " + cfg + " --log " + log.string() + " --compare");
+  EXPECT_EQ(c.exit_code, 0) << c.out;
+  EXPECT_NE(c.out.find("compare: bit-exact"), std::string::npos) << c.out;
+  std::ofstream(log, std::ios::app) << "(0.000700) vcan9 124###8000112233 R\n";
+  c = run("replay --config " + cfg + " --log " + log.string());
+  fs::remove(log);
+  EXPECT_EQ(c.exit_code, 2) << c.out;
+  EXPECT_NE(c.out.find("CAN XL frame"), std::string::npos) << c.out;
+}
+
 TEST(ReplayCli, DivergenceAboveTheToleranceExitsOne) {
   // The same session against a config with another stiffness.
   std::ifstream in(kGolden + "/paper_4link_push.yaml");

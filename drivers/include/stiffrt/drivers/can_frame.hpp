@@ -10,6 +10,11 @@ namespace stiffrt::drivers {
 // CAN FD flags (the kernel's CANFD_BRS / CANFD_ESI bits).
 inline constexpr std::uint8_t kFdFlagBrs = 0x01;  // bit-rate switch
 inline constexpr std::uint8_t kFdFlagEsi = 0x02;  // error state indicator
+// The kernel's CANFD_FDF ("this is a CAN FD frame"), which kernels since 6.0
+// set on every received FD frame and candump prints in the flags nibble. A
+// CanFrame says the same with `fd`, so fd_flags never holds it; the candump
+// and socketcan code add it on the way out and drop it on the way in.
+inline constexpr std::uint8_t kFdFlagFdf = 0x04;
 
 inline constexpr std::uint32_t kStandardIdMask = 0x7FFu;
 inline constexpr std::uint32_t kExtendedIdMask = 0x1FFFFFFFu;

@@ -2,9 +2,15 @@
 // The `candump -l` log format, read by canplayer, log2asc and log2long:
 //   (1436509053.850870) can0 123#DEADBEEF
 //   (1436509053.850870) can0 12345678#R          extended id, RTR
-//   (1436509053.850870) can0 123##1112233        CAN FD, flags nibble 1 = BRS
+//   (1436509053.850870) can0 123##5112233        CAN FD, flags nibble 5 = FDF (4) | BRS (1)
+//   (1436509053.850870) can0 123##1112233        the same frame from a tool that leaves FDF out
 //   (1436509053.850870) can0 20000080#0000000000000000   error frame
 //   (1436509053.850870) can0 123#DEADBEEF T      direction (candump -x): T sent, R received
+// The grammar is can-utils' (lib.c parse_canframe / snprintf_canframe). The
+// flags nibble of a CAN FD frame carries BRS 1, ESI 2 and FDF 4 (CANFD_FDF,
+// which kernels since 6.0 set on every FD frame and candump prints, so Debian
+// 12 writes "##5" for BRS); the reader accepts it with or without FDF, the
+// writer always sets it, as current candump does. CAN XL lines are refused.
 // Lines not starting with '(' are comments. The reader rejects a malformed
 // frame line with file:line and the reason.
 #include <cstddef>
