@@ -3,6 +3,10 @@
 // vcan0 exists (skipped with the reason otherwise).
 #include <gtest/gtest.h>
 #include <linux/can.h>
+#include <linux/can/error.h>
+#include <net/if.h>
+#include <sys/socket.h>
+#include <time.h>
 #include <poll.h>
 #include <unistd.h>
 
@@ -10,6 +14,7 @@
 #include <cerrno>
 #include <cstring>
 #include <memory>
+#include <vector>
 
 #include "alloc_counter.hpp"
 #include "stiffrt/drivers/bus_uri.hpp"
@@ -180,17 +185,20 @@ TEST(UdpBus, KernelDropsAreCountedAsRxOverflow) {
   for (std::uint64_t k = 0; k < kSent; ++k) {
     ::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
   }
-  ::close(raw);
   ASSERT_TRUE(wait_readable(b.native_handle()));
   std::array<CanFrame, 16> rx{};
   std::uint64_t received = 0;
   while (const std::size_t n = b.receive(rx)) received += n;
+  // The kernel reports the drop count (SO_RXQ_OVFL) on the datagrams queued
+  // after the drops; the flooded ones were queued before them. So one more
+  // datagram, sent once the queue is drained, carries the count.
+  ::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  ::close(raw);
+  ASSERT_TRUE(wait_readable(b.native_handle()));
+  while (const std::size_t n = b.receive(rx)) received += n;
   EXPECT_EQ(b.stats().rx_malformed, 0u);
-  if (received < kSent && b.stats().rx_overflow == 0) {
-    GTEST_SKIP() << "this kernel dropped " << kSent - received
-                 << " datagrams without reporting them (no SO_RXQ_OVFL for UDP here)";
-  }
-  EXPECT_EQ(received + b.stats().rx_overflow, kSent);
+  EXPECT_LT(received, kSent + 1) << "no datagram was dropped: the flood did not overflow the 1-byte buffer";
+  EXPECT_EQ(received + b.stats().rx_overflow, kSent + 1);
 }
 
 TEST(UdpBus, APacketLargerThanTheReceiveBufferCountsAsOverflow) {
@@ -358,4 +366,156 @@ TEST(SocketCanLive, FdFramesNeedFdAndFiltersDropOtherIds) {
   std::array<CanFrame, 4> rx{};
   ASSERT_EQ(b->receive(rx), 1u);
   EXPECT_TRUE(same_on_wire(rx[0], fd));
+}
+
+// Every received frame of a socket, read until it stays quiet (bounded wait).
+namespace {
+std::vector<CanFrame> drain(CanBus& bus, std::size_t want) {
+  std::vector<CanFrame> got;
+  std::array<CanFrame, 8> rx{};
+  while (got.size() < want && wait_readable(dynamic_cast<SocketCanBus&>(bus).native_handle())) {
+    const std::size_t n = bus.receive(rx);
+    got.insert(got.end(), rx.begin(), rx.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+  return got;
+}
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
+// Extended ids and remote requests (standard and extended, with and without a
+// requested length) cross the kernel with their flags, in order.
+TEST(SocketCanLive, ExtendedAndRtrFramesKeepTheirFlags) {
+  std::string why;
+  auto a = open_live("socketcan:vcan0", why);
+  if (!a) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  auto b = open_live("socketcan:vcan0", why);
+  std::vector<CanFrame> sent(4);
+  sent[0].id = 0x1ABCDE12;
+  sent[0].extended = true;
+  sent[0].len = 8;
+  for (std::uint8_t k = 0; k < 8; ++k) sent[0].data[k] = static_cast<std::uint8_t>(0xF0 + k);
+  sent[1].id = 0x7FF;
+  sent[1].rtr = true;
+  sent[1].len = 3;
+  sent[2].id = 0x00000001;
+  sent[2].extended = true;
+  sent[2].rtr = true;
+  sent[3].id = 0x000;  // id 0, no data: the MIT reply id, smallest frame
+  for (const auto& f : sent) ASSERT_EQ(a->send(f), SendStatus::kOk);
+  const auto got = drain(*b, sent.size());
+  ASSERT_EQ(got.size(), sent.size());
+  for (std::size_t k = 0; k < sent.size(); ++k) EXPECT_TRUE(same_on_wire(got[k], sent[k])) << "frame " << k;
+  EXPECT_TRUE(got[0].extended && !got[0].rtr);
+  EXPECT_TRUE(got[1].rtr && !got[1].extended);
+  EXPECT_EQ(got[1].len, 3);
+  EXPECT_TRUE(got[2].rtr && got[2].extended);
+}
+
+// A socket with CAN_RAW_FD_FRAMES reads 16-byte (classical) and 72-byte (FD)
+// frames from one interface and tells them apart by the read size; BRS and
+// ESI survive, the kernel's FDF does not leak into fd_flags; a classical
+// socket never sees the FD frame. vcan0 must have MTU 72 (the guest sets it).
+TEST(SocketCanLive, FdSocketReadsBothMtusAndKeepsTheFlags) {
+  std::string why;
+  auto a = open_live("socketcan:vcan0?fd=1", why);
+  if (!a) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  auto b = open_live("socketcan:vcan0?fd=1", why);
+  auto classic = open_live("socketcan:vcan0", why);
+  CanFrame cc;
+  cc.id = 0x010;
+  cc.len = 8;
+  cc.data[7] = 0x55;
+  CanFrame fd;
+  fd.id = 0x011;
+  fd.fd = true;
+  fd.fd_flags = kFdFlagBrs | kFdFlagEsi;
+  fd.len = 64;
+  for (std::uint8_t k = 0; k < 64; ++k) fd.data[k] = k;
+  CanFrame fd12 = fd;
+  fd12.id = 0x012;
+  fd12.fd_flags = 0;
+  fd12.len = 12;
+  ASSERT_EQ(a->send(cc), SendStatus::kOk);
+  const SendStatus s = a->send(fd);
+  ASSERT_EQ(s, SendStatus::kOk) << "vcan0 needs `ip link set vcan0 mtu 72` for CAN FD";
+  ASSERT_EQ(a->send(fd12), SendStatus::kOk);
+  const auto got = drain(*b, 3);
+  ASSERT_EQ(got.size(), 3u);
+  EXPECT_TRUE(same_on_wire(got[0], cc));
+  EXPECT_FALSE(got[0].fd);
+  EXPECT_TRUE(same_on_wire(got[1], fd));
+  EXPECT_EQ(got[1].fd_flags, kFdFlagBrs | kFdFlagEsi);
+  EXPECT_TRUE(same_on_wire(got[2], fd12));
+  EXPECT_EQ(got[2].fd_flags, 0);
+  const auto only_cc = drain(*classic, 3);  // waits out the bound for the two FD frames
+  ASSERT_EQ(only_cc.size(), 1u);
+  EXPECT_TRUE(same_on_wire(only_cc[0], cc));
+}
+
+// Receive timestamps are the kernel's CLOCK_REALTIME (SO_TIMESTAMP): each
+// lies between the wall clock read before the send and after the read, and
+// they do not go backwards.
+TEST(SocketCanLive, ReceiveTimestampsAreRealtimeAndOrdered) {
+  std::string why;
+  auto a = open_live("socketcan:vcan0", why);
+  if (!a) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  auto b = open_live("socketcan:vcan0", why);
+  const std::int64_t before_ns = realtime_ns();
+  CanFrame f;
+  f.id = 0x020;
+  f.len = 1;
+  for (std::uint8_t k = 0; k < 10; ++k) {
+    f.data[0] = k;
+    ASSERT_EQ(a->send(f), SendStatus::kOk);
+  }
+  const auto got = drain(*b, 10);
+  const std::int64_t after_ns = realtime_ns();
+  ASSERT_EQ(got.size(), 10u);
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].data[0], k);
+    // SO_TIMESTAMP has microseconds: allow the truncation below `before`.
+    EXPECT_GE(got[k].timestamp_ns, before_ns - 1000) << k;
+    EXPECT_LE(got[k].timestamp_ns, after_ns) << k;
+    if (k > 0) {
+      EXPECT_GE(got[k].timestamp_ns, got[k - 1].timestamp_ns) << k;
+    }
+  }
+}
+
+// vcan has no controller, so it never makes an error frame itself; a frame
+// with CAN_ERR_FLAG written by a process is delivered like one to sockets
+// that asked for errors (CAN_RAW_ERR_FILTER), and the bus folds it into its
+// statistics and state: controller class, RX passive.
+TEST(SocketCanLive, InjectedErrorFramesReachTheErrorFilter) {
+  std::string why;
+  auto b = open_live("socketcan:vcan0", why);
+  if (!b) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  SocketCanOptions no_errors;
+  no_errors.error_frames = false;
+  SocketCanBus quiet("vcan0", no_errors);
+  const int raw = ::socket(PF_CAN, SOCK_RAW, CAN_RAW);
+  ASSERT_GE(raw, 0);
+  sockaddr_can addr{};
+  addr.can_family = AF_CAN;
+  addr.can_ifindex = static_cast<int>(if_nametoindex("vcan0"));
+  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  can_frame k{};
+  k.can_id = CAN_ERR_FLAG | CAN_ERR_CRTL;
+  k.len = CAN_ERR_DLC;
+  k.data[1] = CAN_ERR_CRTL_RX_PASSIVE;
+  ASSERT_EQ(::write(raw, &k, sizeof k), static_cast<ssize_t>(sizeof k)) << std::strerror(errno);
+  ::close(raw);
+  const auto got = drain(*b, 1);
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_TRUE(got[0].error);
+  EXPECT_EQ(got[0].id, static_cast<std::uint32_t>(CAN_ERR_CRTL));
+  EXPECT_EQ(b->stats().error_frames, 1u);
+  EXPECT_EQ(b->stats().frames_in, 0u);
+  EXPECT_EQ(b->stats().state, BusState::kPassive);
+  EXPECT_TRUE(drain(quiet, 1).empty());  // no CAN_RAW_ERR_FILTER, no error frames
 }
