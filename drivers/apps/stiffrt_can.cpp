@@ -54,7 +54,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
   const JointMapConfig& c = map.config();
   const auto records = read_candump_file(log_path);
   std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
-              "kd_Nm_s_per_rad,temperature_C,error_code\n");
+              "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
   for (const LogRecord& r : records) {
     const CanFrame& f = r.frame;
@@ -93,9 +93,14 @@ int decode(const std::string& log_path, const std::string& config_path) {
       if (q.has_velocity) std::printf("%.6g", q.velocity_rad_s);
       std::printf(",%.6g,,,", q.torque_Nm);
       if (q.has_status) {
-        std::printf("%.1f,%u\n", q.temperature_C, q.error_code);
+        std::printf("%.1f,%u,", q.temperature_C, q.error_code);
       } else {
-        std::printf(",%u\n", q.error_code);
+        std::printf(",%u,", q.error_code);
+      }
+      if (q.has_bus_voltage) {
+        std::printf("%.4f\n", q.bus_voltage_V);
+      } else {
+        std::printf("\n");
       }
       continue;
     }
@@ -110,7 +115,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
       const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                          : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                                    : "set_zero";
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
+      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
       continue;
     }
     MitCommand cmd;
@@ -121,7 +126,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     const JointConfig& jc = c.joints[*j];
     const double sign = jc.direction;
     // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,\n", t, r.interface.c_str(), *j + 1,
+    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,\n", t, r.interface.c_str(), *j + 1,
                 jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
                 sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
                 cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio);

@@ -73,6 +73,8 @@ JointFeedback JointBusMap::to_joint(std::size_t j, const DriveFeedback& d) const
   f.has_status = d.has_status;
   f.temperature_C = d.temperature_C;
   f.error_code = d.error_code;
+  f.has_bus_voltage = d.has_bus_voltage;
+  f.bus_voltage_V = d.bus_voltage_V;
   f.status_word = d.status_word;
   f.operational = d.operational;
   return f;

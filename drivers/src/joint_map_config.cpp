@@ -79,7 +79,7 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
   check_keys(n,
              {"position_min_rad", "position_max_rad", "velocity_min_rad_s", "velocity_max_rad_s",
               "kp_min_Nm_per_rad", "kp_max_Nm_per_rad", "kd_min_Nm_s_per_rad", "kd_max_Nm_s_per_rad",
-              "torque_min_Nm", "torque_max_Nm", "temperature_offset_C"},
+              "torque_min_Nm", "torque_max_Nm", "temperature_offset_C", "bus_voltage_min_V", "bus_voltage_max_V"},
              path, source);
   r.position_min_rad = get_double(n, "position_min_rad", r.position_min_rad, path, source);
   r.position_max_rad = get_double(n, "position_max_rad", r.position_max_rad, path, source);
@@ -92,6 +92,8 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
   r.torque_min_Nm = get_double(n, "torque_min_Nm", r.torque_min_Nm, path, source);
   r.torque_max_Nm = get_double(n, "torque_max_Nm", r.torque_max_Nm, path, source);
   r.temperature_offset_C = get_double(n, "temperature_offset_C", r.temperature_offset_C, path, source);
+  r.bus_voltage_min_V = get_double(n, "bus_voltage_min_V", r.bus_voltage_min_V, path, source);
+  r.bus_voltage_max_V = get_double(n, "bus_voltage_max_V", r.bus_voltage_max_V, path, source);
   const auto pair = [&](const char* lo, const char* hi, double a, double b) {
     if (!(a < b)) {
       std::ostringstream v;
@@ -103,6 +105,7 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
   pair("velocity_min_rad_s", "velocity_max_rad_s", r.velocity_min_rad_s, r.velocity_max_rad_s);
   pair("kp_min_Nm_per_rad", "kp_max_Nm_per_rad", r.kp_min_Nm_per_rad, r.kp_max_Nm_per_rad);
   pair("kd_min_Nm_s_per_rad", "kd_max_Nm_s_per_rad", r.kd_min_Nm_s_per_rad, r.kd_max_Nm_s_per_rad);
+  pair("bus_voltage_min_V", "bus_voltage_max_V", r.bus_voltage_min_V, r.bus_voltage_max_V);
   pair("torque_min_Nm", "torque_max_Nm", r.torque_min_Nm, r.torque_max_Nm);
   return r;
 }
@@ -187,8 +190,11 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
       }
     }
     jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source);
-    const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6 or 8");
-    if (reply != 6 && reply != 8) fail(source, path + "reply_len", show(j["reply_len"]), "6 or 8");
+    const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6, 7 or 8");
+    if (!is_mit_reply_length(static_cast<std::size_t>(reply < 0 ? 0 : reply))) {
+      fail(source, path + "reply_len", show(j["reply_len"]),
+           "6 (older bgkatz, SPIne), 7 (current bgkatz: + bus voltage) or 8 (CubeMars: + temperature, error)");
+    }
     jc.reply_len = static_cast<std::uint8_t>(reply);
     jc.kd_Nm_s_per_rad = get_double(j, "kd_Nm_s_per_rad", jc.kd_Nm_s_per_rad, path, source);
     if (jc.kd_Nm_s_per_rad < jc.ranges.kd_min_Nm_s_per_rad || jc.kd_Nm_s_per_rad > jc.ranges.kd_max_Nm_s_per_rad) {

@@ -17,8 +17,8 @@ MitMotorProtocol::MitMotorProtocol(std::uint8_t drive_id, std::uint32_t host_id,
   if (host_id > kStandardIdMask) {
     throw std::invalid_argument("mit: host id " + std::to_string(host_id) + " is not an 11-bit id");
   }
-  if (reply_len != 6 && reply_len != 8) {
-    throw std::invalid_argument("mit: reply length " + std::to_string(reply_len) + " must be 6 or 8");
+  if (!is_mit_reply_length(reply_len)) {
+    throw std::invalid_argument("mit: reply length " + std::to_string(reply_len) + " must be 6, 7 or 8");
   }
   if (const auto why = check_ranges(ranges); !why.empty()) {
     throw std::invalid_argument("mit: " + std::string(why));
@@ -44,6 +44,8 @@ DecodeStatus MitMotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback&
   out.has_status = r.has_status;
   out.temperature_C = r.temperature_C;
   out.error_code = r.error_code;
+  out.has_bus_voltage = r.has_bus_voltage;
+  out.bus_voltage_V = r.bus_voltage_V;
   return s;
 }
 

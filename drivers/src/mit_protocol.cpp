@@ -142,7 +142,8 @@ DecodeStatus MitCodec::decode_command(const CanFrame& f, const MitRanges& r, Mit
 }
 
 EncodeStatus MitCodec::encode_reply(const MitReply& reply, const MitRanges& r, std::uint32_t host_id,
-                                    bool with_status, CanFrame& out) noexcept {
+                                    std::uint8_t reply_len, CanFrame& out) noexcept {
+  const bool with_status = reply_len == 8;
   MitReply y = reply;
   EncodeStatus status = EncodeStatus::kOk;
   if (!std::isfinite(y.position_rad) || !std::isfinite(y.velocity_rad_s) || !std::isfinite(y.torque_Nm)) {
@@ -158,7 +159,7 @@ EncodeStatus MitCodec::encode_reply(const MitReply& reply, const MitRanges& r, s
   const std::uint32_t i = float_to_uint(y.torque_Nm, r.torque_min_Nm, r.torque_max_Nm, 12);
   out = CanFrame{};
   out.id = host_id & kStandardIdMask;
-  out.len = with_status ? 8 : 6;
+  out.len = is_mit_reply_length(reply_len) ? reply_len : 6;
   out.data[0] = y.drive_id;
   out.data[1] = static_cast<std::uint8_t>(p >> 8);
   out.data[2] = static_cast<std::uint8_t>(p & 0xFF);
@@ -169,13 +170,16 @@ EncodeStatus MitCodec::encode_reply(const MitReply& reply, const MitRanges& r, s
     const double t = std::isfinite(y.temperature_C) ? y.temperature_C - r.temperature_offset_C : 0.0;
     out.data[6] = static_cast<std::uint8_t>(std::clamp(std::lround(t), 0L, 255L));
     out.data[7] = y.error_code;
+  } else if (out.len == 7) {
+    const double vb = std::isfinite(y.bus_voltage_V) ? y.bus_voltage_V : r.bus_voltage_min_V;
+    out.data[6] = static_cast<std::uint8_t>(float_to_uint(vb, r.bus_voltage_min_V, r.bus_voltage_max_V, 8));
   }
   return status;
 }
 
 DecodeStatus MitCodec::decode_reply(const CanFrame& f, const MitRanges& r, MitReply& out) noexcept {
   if (!is_classical_data(f)) return DecodeStatus::kWrongKind;
-  if (f.len != 6 && f.len != 8) return DecodeStatus::kWrongLength;
+  if (!is_mit_reply_length(f.len)) return DecodeStatus::kWrongLength;
   const auto& d = f.data;
   const std::uint32_t p = (std::uint32_t{d[1]} << 8) | d[2];
   const std::uint32_t v = (std::uint32_t{d[3]} << 4) | (d[4] >> 4);
@@ -194,6 +198,8 @@ DecodeStatus MitCodec::decode_reply(const CanFrame& f, const MitRanges& r, MitRe
     out.error_code = 0;
     out.fault = MitFault::kNone;
   }
+  out.has_bus_voltage = f.len == 7;
+  out.bus_voltage_V = out.has_bus_voltage ? uint_to_float(d[6], r.bus_voltage_min_V, r.bus_voltage_max_V, 8) : 0.0;
   return DecodeStatus::kOk;
 }
 

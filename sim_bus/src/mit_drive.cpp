@@ -89,7 +89,8 @@ void MitDrive::handle(const CanFrame& frame, const JointMeasurement& meas, CanFr
   r.torque_Nm = to_motor_torque(meas.torque_Nm);
   r.has_status = joint_.reply_len == 8;
   r.temperature_C = 30.0;
-  MitCodec::encode_reply(r, joint_.ranges, host_id_, r.has_status, reply);
+  r.bus_voltage_V = 24.0;
+  MitCodec::encode_reply(r, joint_.ranges, host_id_, joint_.reply_len, reply);
   ++counters_.replies;
 }
 

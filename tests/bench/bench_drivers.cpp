@@ -31,7 +31,7 @@ std::array<CanFrame, 7> replies(const JointBusMap& map) {
     y.position_rad = 0.1 * static_cast<double>(j);
     y.velocity_rad_s = -0.2;
     y.torque_Nm = 1.5;
-    MitCodec::encode_reply(y, map.config().joints[j].ranges, 0, false, r[j]);
+    MitCodec::encode_reply(y, map.config().joints[j].ranges, 0, 6, r[j]);
     r[j].bus = static_cast<std::uint8_t>(map.config().joints[j].bus_index);
   }
   return r;
@@ -110,7 +110,7 @@ static void BM_LoopbackRoundTrip14FramesPerTick(benchmark::State& state) {
       y.drive_id = c.drive_id;
       y.torque_Nm = c.torque_Nm;
       CanFrame reply;
-      MitCodec::encode_reply(y, r, 0, false, reply);
+      MitCodec::encode_reply(y, r, 0, 6, reply);
       drive->send(reply);
     }
     const std::size_t m = host->receive(buf);

@@ -119,7 +119,7 @@ TEST(Cia402JointMap, EnableSequenceReachesOperationEnabled) {
         MitReply y;
         y.drive_id = 3;
         CanFrame r;
-        MitCodec::encode_reply(y, MitRanges{}, 16, false, r);
+        MitCodec::encode_reply(y, MitRanges{}, 16, 6, r);
         map.decode(r, tick);
       }
     }

@@ -67,7 +67,9 @@ TEST(JointMapConfig, ErrorsNameFileKeyValueAndExpectation) {
       {minimal(", gear_ratio: abc"), {"joints[0].gear_ratio", "'abc'", "finite number"}},
       {minimal(", zero_offset_rad: .nan"), {"joints[0].zero_offset_rad", "finite"}},
       {minimal(", protocol: canopen"), {"joints[0].protocol", "'canopen'", "mit"}},
-      {minimal(", reply_len: 7"), {"joints[0].reply_len", "'7'", "6 or 8"}},
+      {minimal(", reply_len: 9"), {"joints[0].reply_len", "'9'", "6 (older bgkatz, SPIne), 7 (current bgkatz"}},
+      {minimal(", reply_len: 5"), {"joints[0].reply_len", "'5'", "8 (CubeMars"}},
+      {minimal(", ranges: {bus_voltage_min_V: 40, bus_voltage_max_V: 0}"), {"ranges.bus_voltage_min_V", "min < max"}},
       {minimal(", ranges: {torque_min_Nm: 5, torque_max_Nm: -5}"), {"joints[0].ranges.torque_min_Nm", "min < max"}},
       {minimal(", ranges: {torque_max: 5}"), {"joints[0].ranges.torque_max", "known key"}},
       {minimal(", colour: red"), {"joints[0].colour", "'red'", "known key"}},
@@ -140,13 +142,32 @@ TEST(JointBusMap, EightByteReplyCarriesTemperatureAndCountsDriveFaults) {
   EXPECT_DOUBLE_EQ(j.torque_Nm, 2048.0 * 50.0 / 4095.0 - 25.0);
 }
 
+// A joint of current bgkatz firmware: reply_len 7 loads, the budget counts a
+// 7-byte reply, and its byte 6 reaches the joint as the bus voltage.
+TEST(JointBusMap, SevenByteReplyCarriesTheBusVoltage) {
+  JointMapConfig c = parse_joint_map(minimal(", reply_len: 7"), "arm.yaml");
+  ASSERT_EQ(c.joints[0].reply_len, 7);
+  JointBusMap map(std::move(c));
+  std::array<MotorProtocol::WireFrame, 4> wire{};
+  ASSERT_EQ(map.protocol(0).frames_per_tick(wire), 2u);
+  EXPECT_EQ(wire[1].len, 7);
+  // 0x99 = 153: 153 * 40 / 255 = 24 V exactly.
+  map.decode(bytes(0, {0x01, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 0x99}, 0), 0);
+  const JointFeedback& j = map.feedback(0);
+  ASSERT_TRUE(j.received);
+  EXPECT_TRUE(j.has_bus_voltage);
+  EXPECT_DOUBLE_EQ(j.bus_voltage_V, 24.0);
+  EXPECT_FALSE(j.has_status);
+  EXPECT_EQ(map.counters(0).wrong_length, 0u);
+}
+
 TEST(JointBusMap, UnexpectedFramesAreCountedAndNeverMarkAJointFresh) {
   JointBusMap map(load_joint_map(kArm7));
   map.decode(bytes(0x55, {1, 2, 3, 4, 5, 6}, 0), 0);            // nobody's id
   map.decode(bytes(0, {0x09, 0, 0, 0, 0, 0}, 0), 0);            // drive 9 not on bus a
   map.decode(bytes(0, {0x03, 0, 0, 0, 0, 0}, 1), 0);            // drive 3 is on bus a, not b
   map.decode(bytes(0, {0x01, 0, 0}, 0), 0);                     // drive 1, 3 bytes
-  map.decode(bytes(0, {0x01, 0, 0, 0, 0, 0, 0}, 0), 0);         // drive 1, 7 bytes
+  map.decode(bytes(0, {0x01, 0, 0, 0, 0}, 0), 0);               // drive 1, 5 bytes (7 is current bgkatz)
   map.decode(bytes(0, {}, 0), 0);                               // too short to name a drive
   CanFrame err = bytes(0x040, {0, 0, 0, 0, 0, 0, 0, 0}, 0);
   err.error = true;

@@ -35,7 +35,7 @@ struct SimDrives {
         y.position_rad = 0.5;
         if (MitCodec::decode_command(rx[i], j.ranges, c) == DecodeStatus::kOk) y.torque_Nm = c.torque_Nm;
         CanFrame reply;
-        MitCodec::encode_reply(y, j.ranges, config->buses[bus].host_id, j.reply_len == 8, reply);
+        MitCodec::encode_reply(y, j.ranges, config->buses[bus].host_id, j.reply_len, reply);
         node->send(reply);
       }
     }

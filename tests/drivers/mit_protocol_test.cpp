@@ -88,9 +88,58 @@ TEST(MitCodec, EightByteReplyCarriesTemperatureAndErrorCode) {
   EXPECT_EQ(y.fault, MitFault::kUnknown);
 }
 
+// Current bgkatz motorcontrol (Core/Src/can.c pack_reply) sends 7 bytes:
+// bytes 0..5 as ever, byte 6 = float_to_uint(vb, VB_MIN 0, VB_MAX 40, 8),
+// truncating: (int)(vb * 255 / 40). Vectors worked by hand from that packing,
+// with the Mini Cheetah ranges for p, v, t.
+TEST(MitCodec, SevenByteReplyCarriesTheBusVoltageAsBgkatzPacksIt) {
+  MitReply y;
+  // The reference reply plus vb = 24 V: 24 * 255 / 40 = 153.0 -> 0x99.
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 0x99}), kCheetah, y),
+            DecodeStatus::kOk);
+  EXPECT_EQ(y.drive_id, 1);
+  EXPECT_NEAR(y.position_rad, 32767.0 * 25.0 / 65535.0 - 12.5, 1e-12);
+  EXPECT_NEAR(y.velocity_rad_s, 2047.0 * 130.0 / 4095.0 - 65.0, 1e-12);
+  EXPECT_NEAR(y.torque_Nm, 2047.0 * 36.0 / 4095.0 - 18.0, 1e-12);
+  EXPECT_TRUE(y.has_bus_voltage);
+  EXPECT_DOUBLE_EQ(y.bus_voltage_V, 24.0);
+  EXPECT_FALSE(y.has_status);
+  EXPECT_EQ(y.fault, MitFault::kNone);
+  // 12 V: 12 * 255 / 40 = 76.5 -> 76 = 0x4C -> 76 * 40 / 255 V.
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 0x4C}), kCheetah, y),
+            DecodeStatus::kOk);
+  EXPECT_DOUBLE_EQ(y.bus_voltage_V, 76.0 * 40.0 / 255.0);
+  // The range ends: 0x00 = 0 V, 0xFF = 40 V.
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0, 0, 0, 0, 0, 0xFF}), kCheetah, y), DecodeStatus::kOk);
+  EXPECT_DOUBLE_EQ(y.bus_voltage_V, 40.0);
+  // The encoder (the simulated drive) packs the same bytes.
+  MitReply r;
+  r.drive_id = 1;
+  r.position_rad = 32767.0 * 25.0 / 65535.0 - 12.5;
+  r.velocity_rad_s = 2047.0 * 130.0 / 4095.0 - 65.0;
+  r.torque_Nm = 2047.0 * 36.0 / 4095.0 - 18.0;
+  r.bus_voltage_V = 12.0;
+  CanFrame f;
+  ASSERT_EQ(MitCodec::encode_reply(r, kCheetah, 0, 7, f), EncodeStatus::kOk);
+  ASSERT_EQ(f.len, 7);
+  EXPECT_EQ(f.data[6], 0x4C);
+  // A 6- or 8-byte reply has no bus voltage.
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF}), kCheetah, y), DecodeStatus::kOk);
+  EXPECT_FALSE(y.has_bus_voltage);
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0x7F, 0xFF, 0x7F, 0xF7, 0xFF, 0x99, 0}), kCheetah, y),
+            DecodeStatus::kOk);
+  EXPECT_FALSE(y.has_bus_voltage);
+  EXPECT_TRUE(y.has_status);
+  // Another voltage range from config (a 48 V drive build).
+  MitRanges hv = kCheetah;
+  hv.bus_voltage_max_V = 60.0;
+  ASSERT_EQ(MitCodec::decode_reply(frame_of(0, {0x01, 0, 0, 0, 0, 0, 0x88}), hv, y), DecodeStatus::kOk);
+  EXPECT_DOUBLE_EQ(y.bus_voltage_V, 136.0 * 60.0 / 255.0);
+}
+
 TEST(MitCodec, WrongLengthsAndKindsAreRejected) {
   MitReply y;
-  for (std::uint8_t len : {0, 1, 5, 7}) {
+  for (std::uint8_t len : {0, 1, 5}) {
     CanFrame f;
     f.len = len;
     EXPECT_EQ(MitCodec::decode_reply(f, kCheetah, y), DecodeStatus::kWrongLength) << int(len);
@@ -165,7 +214,7 @@ TEST(MitCodec, ReplyRoundTripIsWithinOneQuantisationStep) {
     y.temperature_C = 37;
     y.error_code = 3;
     CanFrame f;
-    ASSERT_EQ(MitCodec::encode_reply(y, kCheetah, 0, k % 2 == 0, f), EncodeStatus::kOk);
+    ASSERT_EQ(MitCodec::encode_reply(y, kCheetah, 0, k % 2 == 0 ? 8 : 6, f), EncodeStatus::kOk);
     MitReply d;
     ASSERT_EQ(MitCodec::decode_reply(f, kCheetah, d), DecodeStatus::kOk);
     EXPECT_EQ(d.drive_id, 4);
@@ -224,7 +273,7 @@ TEST(MitCodec, EncodeAndDecodeDoNotAllocate) {
   for (int k = 0; k < 100; ++k) {
     MitCodec::encode_command(MitCommand{1, 0.1 * k, 1, 2, 0.1, 0.5}, kCheetah, f);
     MitCodec::decode_command(f, kCheetah, c);
-    MitCodec::encode_reply(y, kCheetah, 0, true, f);
+    MitCodec::encode_reply(y, kCheetah, 0, 8, f);
     MitCodec::decode_reply(f, kCheetah, y);
   }
   EXPECT_EQ(counter.count(), 0u);

@@ -109,6 +109,7 @@ TEST(StiffrtCanTool, DecodeReadsDebian12FdLinesAndRefusesCanXl) {
     std::FILE* f = std::fopen(log_path.c_str(), "w");
     // reply of wrist_roll (bus c, drive 2) as above, then FD frames nobody maps
     std::fputs("(1797458661.353000) c 000#02FFFFFFF000\n"
+               "(1797458661.353500) c 000#02FFFFFFF00099\n"  // current bgkatz: + 24 V (0x99)
                "(1797458661.353860) c 124##5112233\n"
                "(1797458661.353870) c 124##7112233\n",
                f);
@@ -117,9 +118,12 @@ TEST(StiffrtCanTool, DecodeReadsDebian12FdLinesAndRefusesCanXl) {
   ToolRun r = run("decode " + log_path + " --config " + kArm7);
   ASSERT_EQ(r.status, 0) << r.out;
   const auto rows = csv_rows(r.out);
-  ASSERT_EQ(rows.size(), 1u) << r.out;
+  ASSERT_EQ(rows.size(), 2u) << r.out;
   EXPECT_EQ(rows[0][3], "wrist_roll");
   EXPECT_DOUBLE_EQ(std::stod(rows[0][5]), -6.75);
+  EXPECT_EQ(rows[0][12], "");  // 6-byte reply: no bus voltage
+  EXPECT_DOUBLE_EQ(std::stod(rows[1][5]), -6.75);
+  EXPECT_DOUBLE_EQ(std::stod(rows[1][12]), 24.0);
   {
     std::FILE* f = std::fopen(log_path.c_str(), "a");
     std::fputs("(1797458661.353900) c 124###8000112233\n", f);
@@ -128,7 +132,7 @@ TEST(StiffrtCanTool, DecodeReadsDebian12FdLinesAndRefusesCanXl) {
   r = run("decode " + log_path + " --config " + kArm7);
   std::filesystem::remove(log_path);
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find(log_path + ":4: CAN XL frame"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(log_path + ":5: CAN XL frame"), std::string::npos) << r.out;
 }
 
 TEST(StiffrtCanTool, BadInputsGiveClearErrorsAndNonZeroExit) {

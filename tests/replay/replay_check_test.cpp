@@ -49,7 +49,7 @@ CanFrame reply(const JointBusMap& map, std::size_t joint) {
   MitReply r;
   r.drive_id = static_cast<std::uint8_t>(joint + 1);
   CanFrame f;
-  MitCodec::encode_reply(r, map.config().joints[joint].ranges, 0, false, f);
+  MitCodec::encode_reply(r, map.config().joints[joint].ranges, 0, 6, f);
   return f;
 }
 

@@ -35,6 +35,8 @@ struct JointFeedback {
   bool has_status = false;
   double temperature_C = 0.0;
   std::uint8_t error_code = 0;        // last drive error code (0 = none)
+  bool has_bus_voltage = false;       // the drive reports its bus voltage (MIT 7-byte reply)
+  double bus_voltage_V = 0.0;         // drive-side, not transformed by the transmission
   std::uint16_t status_word = 0;      // CiA 402 statusword (0 for MIT)
   bool operational = false;           // the drive applies torque commands (MIT: after any reply)
 };

@@ -32,7 +32,10 @@ struct JointConfig {
   std::string protocol = "mit";       // "mit" or "cia402"
   MitRanges ranges;                   // mit only
   Cia402Params cia402;                // cia402 only: counts_per_rad, rated_torque_Nm, max_torque_permille
-  std::uint8_t reply_len = 6;         // 6 (bgkatz) or 8 (CubeMars: + temperature, error)
+  std::uint8_t reply_len = 6;         // 6 (older bgkatz builds, SPIne), 7 (current bgkatz
+                                      // motorcontrol: + bus voltage) or 8 (CubeMars: +
+                                      // temperature, error code); sets the bus budget and
+                                      // the simulated drive; the decoder reads any of them
   double kd_Nm_s_per_rad = 0.0;       // drive-side damping sent with every torque command
   int direction = 1;                  // +1 or -1
   double zero_offset_rad = 0.0;       // drive position at joint zero

@@ -3,6 +3,7 @@
 // AK series) as data: Command/Reply structs and static encode/decode over
 // CanFrame. Motor-side units (after the drive's own gearbox). Every range is a
 // per-motor value from config; the defaults are the Mini Cheetah ones.
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -20,6 +21,10 @@ struct MitRanges {
   // temperature_C = data[6] + temperature_offset_C on 8-byte replies; firmware
   // versions differ, so it is a config value.
   double temperature_offset_C = 0.0;
+  // Bus voltage in data[6] of a 7-byte reply (current bgkatz motorcontrol,
+  // Core/Src/can.c pack_reply: float_to_uint(vb, VB_MIN, VB_MAX, 8) with
+  // VB_MIN 0 V and VB_MAX 40 V in Core/Inc/can.h).
+  double bus_voltage_min_V = 0.0, bus_voltage_max_V = 40.0;
 };
 
 // Empty string when every range is finite with min < max, else what is wrong.
@@ -50,7 +55,14 @@ struct MitReply {
   double temperature_C = 0.0;
   std::uint8_t error_code = 0;
   MitFault fault = MitFault::kNone;
+  bool has_bus_voltage = false;  // 7-byte reply: bus voltage valid
+  double bus_voltage_V = 0.0;
 };
+
+// Reply lengths by firmware: 6 older bgkatz builds and the SPIne host code;
+// 7 current bgkatz motorcontrol (+ bus voltage); 8 CubeMars (+ temperature,
+// error code). Bytes 0..5 are the same in all three.
+constexpr bool is_mit_reply_length(std::size_t len) noexcept { return len >= 6 && len <= 8; }
 
 enum class MitSpecial : std::uint8_t { kEnterMotorMode, kExitMotorMode, kSetZero };
 
@@ -77,9 +89,10 @@ struct MitCodec {
   static void encode_special(std::uint8_t drive_id, MitSpecial kind, CanFrame& out) noexcept;
   static std::optional<MitSpecial> special_kind(const CanFrame& frame) noexcept;
 
-  // Reply frame: standard id = host_id; 6 bytes, or 8 with temperature/error.
+  // Reply frame: standard id = host_id; reply_len 6, 7 (+ bus voltage) or 8
+  // (+ temperature/error); any other length writes a 6-byte reply.
   static EncodeStatus encode_reply(const MitReply& reply, const MitRanges& ranges,
-                                   std::uint32_t host_id, bool with_status, CanFrame& out) noexcept;
+                                   std::uint32_t host_id, std::uint8_t reply_len, CanFrame& out) noexcept;
   static DecodeStatus decode_reply(const CanFrame& frame, const MitRanges& ranges,
                                    MitReply& out) noexcept;
   // The drive side (simulator): what a drive makes of a command frame.

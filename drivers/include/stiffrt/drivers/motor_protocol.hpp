@@ -28,6 +28,8 @@ struct DriveFeedback {
   bool has_status = false;
   double temperature_C = 0.0;
   std::uint8_t error_code = 0;  // 0 = no fault reported
+  bool has_bus_voltage = false;  // MIT 7-byte reply (current bgkatz firmware)
+  double bus_voltage_V = 0.0;
   std::uint16_t status_word = 0;  // CiA 402 statusword (0 for MIT)
   bool operational = true;      // the drive says it applies torque commands (MIT: assumed)
 };
