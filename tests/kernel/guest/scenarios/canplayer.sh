@@ -1,8 +1,8 @@
 # can-utils on the real bus: canplayer plays a golden session (buses a, b)
 # into vcan0/vcan1 at its recorded timing while candump records both; our
 # reader and decoder then make of the capture exactly what they make of the
-# golden log: the same frames in the same order, the same joint values (only
-# the timestamps differ: the capture has the kernel's).
+# golden log: the same frames in the same order on each bus, the same joint
+# values (only the timestamps differ: the capture has the kernel's).
 . /etc/stiffrt-env
 src=$STIFFRT_SOURCE_DIR
 golden=$src/tests/data/golden/paper_4link_push
@@ -21,10 +21,16 @@ sed -e 's/ vcan0 / a /' -e 's/ vcan1 / b /' /tmp/capture.log > /tmp/capture_ab.l
 "$STIFFRT_BIN_stiffrt_can" decode "$golden.candump" --config "$src/config/sim/paper_4link_joints.yaml" \
   2>/tmp/gold.err | cut -d, -f2- > /tmp/golden.csv || { cat /tmp/gold.err; exit 1; }
 cat /tmp/cap.err /tmp/gold.err
-rows=$(wc -l < /tmp/golden.csv)
-if ! cmp -s /tmp/capture.csv /tmp/golden.csv; then
-  echo "canplayer: decoded capture differs from the decoded golden log:"
-  diff /tmp/golden.csv /tmp/capture.csv | head -20
-  exit 1
-fi
-echo "canplayer: $rows decoded rows identical"
+# candump reads vcan0 and vcan1 through one socket each: the order within a
+# bus is the bus's, the interleaving of the two is not. Compare bus by bus.
+for bus in a b; do
+  grep "^$bus," /tmp/golden.csv > /tmp/golden_$bus.csv
+  grep "^$bus," /tmp/capture.csv > /tmp/capture_$bus.csv
+  rows=$(wc -l < /tmp/golden_$bus.csv)
+  if [ "$rows" -lt 1000 ] || ! cmp -s /tmp/capture_$bus.csv /tmp/golden_$bus.csv; then
+    echo "canplayer: bus $bus: decoded capture differs from the decoded golden log ($rows rows):"
+    diff /tmp/golden_$bus.csv /tmp/capture_$bus.csv | head -20
+    exit 1
+  fi
+  echo "canplayer: bus $bus: $rows decoded rows identical, in order"
+done

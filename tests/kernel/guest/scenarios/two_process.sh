@@ -14,8 +14,8 @@ mkdir -p $d
 sed -e "s|model: robots/|model: $src/config/robots/|" \
     -e "s|joint_bus_map: sim/|joint_bus_map: $src/config/sim/|" "$src/config/two_process_vcan.yaml" > $d/runtime.yaml
 sed -e "s|model: ../robots/|model: $src/config/robots/|" \
-    -e "s|joint_map: paper_4link_joints.yaml|joint_map: $src/config/sim/paper_4link_vcan_joints.yaml|" \
-    "$src/config/sim/paper_4link.yaml" > $d/sim.yaml
+    -e "s|joint_map: paper_4link_vcan_joints.yaml|joint_map: $src/config/sim/paper_4link_vcan_joints.yaml|" \
+    "$src/config/sim/paper_4link_vcan.yaml" > $d/sim.yaml
 candump -L -r 8388608 vcan0 vcan1 > $d/capture.log &
 dump=$!
 timeout 60 "$STIFFRT_BIN_stiffrt_sim" --config $d/sim.yaml --seconds 30 --bus socketcan:vcan0 --bus socketcan:vcan1 \
