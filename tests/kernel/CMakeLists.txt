@@ -13,7 +13,7 @@ set_tests_properties(kernel_guest_image PROPERTIES LABELS kernel FIXTURES_SETUP 
 
 # scenario name -> guest time limit in seconds (qemu is killed then; ctest's
 # TIMEOUT is 60 s more). vCPUs: 1, the two-process scenario 2.
-set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer)
+set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process)
 foreach(scenario ${STIFFRT_GUEST_SCENARIOS})
   set(smp 1)
   set(limit_s 240)

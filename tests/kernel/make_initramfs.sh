@@ -44,6 +44,7 @@ add_binary() {
 }
 : > "$root/etc/stiffrt-env"
 for b in "$@"; do
+  b=$(realpath "$b")  # the guest finds it at the same absolute path
   add_binary "$b"
   # STIFFRT_BIN_<name> for the guest scripts (stiffrt-sim -> STIFFRT_BIN_stiffrt_sim).
   echo "export STIFFRT_BIN_$(basename "$b" | tr -c 'A-Za-z0-9\n' _)=$b" >> "$root/etc/stiffrt-env"

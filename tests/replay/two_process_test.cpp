@@ -9,6 +9,10 @@
 //     stale_after_ticks + safety.stale_feedback_ticks of the last feedback — counted in ticks
 //     from the recorded log and the summary, not in wall time — and its
 //     commands after that are the bounded fault torque.
+// With STIFFRT_TWO_PROCESS_BUSES=socketcan (the kernel test guest,
+// tests/kernel) the same two runs go over vcan0/vcan1 with
+// config/two_process_vcan.yaml at its own rate and stiffness; every bound
+// below is in that config's ticks and springs.
 // Waiting is reading the loop's status lines from a pipe with a bounded
 // poll, never a sleep; no wall-clock duration is asserted.
 #include <gtest/gtest.h>
@@ -24,6 +28,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -143,17 +148,30 @@ class TwoProcessTest : public ::testing::Test {
                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    // Mirror the joint map's UDP ports onto free ones (runtime side p+1, simulator side p).
-    std::string map = slurp(kConfigDir + "/sim/paper_4link_joints.yaml");
-    for (const int port : {21000, 21001, 21002, 21003}) {
-      const std::uint16_t fresh = test::free_udp_port();
-      replace_all(map, "127.0.0.1:" + std::to_string(port), "127.0.0.1:" + std::to_string(fresh));
-      ports_.push_back(fresh);
+    const char* buses = std::getenv("STIFFRT_TWO_PROCESS_BUSES");
+    socketcan_ = buses != nullptr && std::string(buses) == "socketcan";
+    std::string map;
+    std::string rt;
+    if (socketcan_) {
+      map = slurp(kConfigDir + "/sim/paper_4link_vcan_joints.yaml");
+      rt = slurp(kConfigDir + "/two_process_vcan.yaml");
+      replace_all(rt, "joint_bus_map: sim/paper_4link_vcan_joints.yaml", "joint_bus_map: " + (dir_ / "joints.yaml").string());
+      replace_all(rt, "stale_feedback_ticks: 10 ", "stale_feedback_ticks: 50 ");
+      rate_hz_ = 100.0;
+      kc_N_per_m_ = 200.0;
+    } else {
+      // Mirror the joint map's UDP ports onto free ones (runtime side p+1, simulator side p).
+      map = slurp(kConfigDir + "/sim/paper_4link_joints.yaml");
+      for (const int port : {21000, 21001, 21002, 21003}) {
+        const std::uint16_t fresh = test::free_udp_port();
+        replace_all(map, "127.0.0.1:" + std::to_string(port), "127.0.0.1:" + std::to_string(fresh));
+        ports_.push_back(fresh);
+      }
+      rt = slurp(kConfigDir + "/two_process_4link.yaml");
+      replace_all(rt, "joint_bus_map: sim/paper_4link_joints.yaml", "joint_bus_map: " + (dir_ / "joints.yaml").string());
     }
     std::ofstream(dir_ / "joints.yaml") << map;
-    std::string rt = slurp(kConfigDir + "/two_process_4link.yaml");
     replace_all(rt, "model: robots/", "model: " + kConfigDir + "/robots/");
-    replace_all(rt, "joint_bus_map: sim/paper_4link_joints.yaml", "joint_bus_map: " + (dir_ / "joints.yaml").string());
     rt += "\nlcm: {url: \"memq://\", allow_without_telemetry: true}\n";
     replace_all(rt, "lcm:\n  allow_without_telemetry: true\n", "");
     // Neither process is real-time on a shared test machine: the simulator
@@ -162,9 +180,10 @@ class TwoProcessTest : public ::testing::Test {
     replace_all(rt, "stale_feedback_ticks: 5 ", "stale_feedback_ticks: 500 ");
     replace_all(rt, "missed_deadline_burst: 50 ", "missed_deadline_burst: 1000 ");
     std::ofstream(dir_ / "runtime.yaml") << rt;
-    std::string sim = slurp(kConfigDir + "/sim/paper_4link.yaml");
+    std::string sim = slurp(kConfigDir + (socketcan_ ? "/sim/paper_4link_vcan.yaml" : "/sim/paper_4link.yaml"));
     replace_all(sim, "model: ../robots/", "model: " + kConfigDir + "/robots/");
-    replace_all(sim, "joint_map: paper_4link_joints.yaml", "joint_map: " + (dir_ / "joints.yaml").string());
+    replace_all(sim, socketcan_ ? "joint_map: paper_4link_vcan_joints.yaml" : "joint_map: paper_4link_joints.yaml",
+                "joint_map: " + (dir_ / "joints.yaml").string());
     // The push of config/demo_4link_sim.yaml (2 cm at 1 cm/s): within what the arm holds without saturating.
     replace_all(sim, "amplitude: 0.05 ", "amplitude: 0.02 ");
     replace_all(sim, "rate: 0.025 ", "rate: 0.01 ");
@@ -179,8 +198,9 @@ class TwoProcessTest : public ::testing::Test {
     std::vector<std::string> args = {"--config", (dir_ / "sim.yaml").string(), "--seconds", "120"};
     for (std::size_t b = 0; b < 2; ++b) {
       args.push_back("--bus");
-      args.push_back("udp://127.0.0.1:" + std::to_string(ports_[2 * b]) + "?remote=127.0.0.1:" +
-                     std::to_string(ports_[2 * b + 1]));
+      args.push_back(socketcan_ ? "socketcan:vcan" + std::to_string(b)
+                                : "udp://127.0.0.1:" + std::to_string(ports_[2 * b]) + "?remote=127.0.0.1:" +
+                                      std::to_string(ports_[2 * b + 1]));
     }
     return spawn(STIFFRT_SIM_TOOL, args, dir_ / "sim.err", false, dir_ / "sim.out");
   }
@@ -210,6 +230,9 @@ class TwoProcessTest : public ::testing::Test {
 
   fs::path dir_;
   std::vector<std::uint16_t> ports_;
+  bool socketcan_ = false;       // over vcan0/vcan1 instead of UDP
+  double rate_hz_ = 1000.0;      // loop.rate_hz of the config in use
+  double kc_N_per_m_ = 1000.0;   // its controller.stiffness along y
 };
 
 }  // namespace
@@ -238,8 +261,8 @@ TEST_F(TwoProcessTest, RunOverUdpHoldsStiffnessWithoutFault) {
 
   const auto s = summary();
   EXPECT_TRUE(s["faults"].empty()) << s.dump(2);
-  EXPECT_GE(s["ticks"].get<double>(), 2500.0);
-  EXPECT_GE(s["active_ticks"].get<double>(), 1500.0);
+  EXPECT_GE(s["ticks"].get<double>(), 2.5 * rate_hz_);
+  EXPECT_GE(s["active_ticks"].get<double>(), 1.5 * rate_hz_);
   // Springs in series, at the end of the run (before the stop ramp): the
   // environment (k_env = 2000 N/m) pulls its anchor along +y, the controller
   // holds Kc = 1000 N/m about x0 (the tool at activation), so the tool has
@@ -255,12 +278,13 @@ TEST_F(TwoProcessTest, RunOverUdpHoldsStiffnessWithoutFault) {
     return Eigen::Vector3d(ws.X_W_tool.translation());
   };
   const Eigen::Vector3d e = tool_at(s["q_final_rad"]) - tool_at(s["q_initial_rad"]);
-  EXPECT_GE(e.y(), 0.9 * (2.0 / 3.0) * 0.015) << s.dump(2);
-  EXPECT_LE(e.y(), 1.1 * (2.0 / 3.0) * 0.02) << s.dump(2);
-  EXPECT_LE(std::abs(e.x()), 0.1 * (2.0 / 3.0) * 0.02) << s.dump(2);
+  const double give = 2000.0 / (2000.0 + kc_N_per_m_);  // k_env / (k_env + Kc)
+  EXPECT_GE(e.y(), 0.9 * give * 0.015) << s.dump(2);
+  EXPECT_LE(e.y(), 1.1 * give * 0.02) << s.dump(2);
+  EXPECT_LE(std::abs(e.x()), 0.1 * give * 0.02) << s.dump(2);
 
   const Session ses = session();
-  EXPECT_GE(ses.log.ticks.size(), 2500u);
+  EXPECT_GE(static_cast<double>(ses.log.ticks.size()), 2.5 * rate_hz_);
   const auto feedback = firmware_rt::feedback_per_tick(ses.log, *ses.map);
   const auto lim = firmware_rt::safety_limits_of(ses.config, ses.map->config(), torque_limits());
   const auto safety = firmware_rt::check_safety(firmware_rt::recorded_host_frames(ses.log), feedback, *ses.map, lim);
@@ -306,7 +330,7 @@ TEST_F(TwoProcessTest, KilledSimulatorFaultsTheLoopWithinTheStaleTicks) {
       if (b) last_feedback = static_cast<std::int64_t>(k);
     }
   }
-  ASSERT_GE(last_feedback, 1000);
+  ASSERT_GE(static_cast<double>(last_feedback), 1.0 * rate_hz_);
   // Feedback stays fresh for the map's stale_after_ticks, then the watchdog
   // allows safety.stale_feedback_ticks more: the configured budget.
   const int stale = static_cast<int>(ses.map->config().stale_after_ticks) + ses.config.safety.stale_feedback_ticks;
