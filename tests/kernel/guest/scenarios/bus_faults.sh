@@ -1,6 +1,8 @@
 # Bus faults the kernel produces that the tests on the build machine cannot:
 # a socketcan: interface that does not exist is refused at start-up (exit 2,
-# naming it).
+# naming it); `ip link set vcan0 down` under a running two-process session
+# (ENETDOWN on every write, no more replies): the loop faults with a reason
+# and ends normally, nothing crashes, and the simulator survives too.
 . /etc/stiffrt-env
 src=$STIFFRT_SOURCE_DIR
 rc_all=0
@@ -17,4 +19,41 @@ else
   echo "bus_faults: missing interface -> exit $rc (want 2 and the name)"
   rc_all=1
 fi
+
+# vcan0 down mid-run. The emulated loop misses deadlines in bursts: a large
+# burst budget keeps that from being the fault this checks.
+d=/tmp/down
+mkdir -p $d
+sed -e "s|model: robots/|model: $src/config/robots/|" -e "s|missed_deadline_burst: 50 |missed_deadline_burst: 100000 |" \
+    -e "s|joint_bus_map: sim/|joint_bus_map: $src/config/sim/|" "$src/config/two_process_vcan.yaml" > $d/runtime.yaml
+sed -e "s|model: ../robots/|model: $src/config/robots/|" \
+    -e "s|joint_map: paper_4link_vcan_joints.yaml|joint_map: $src/config/sim/paper_4link_vcan_joints.yaml|" \
+    "$src/config/sim/paper_4link_vcan.yaml" > $d/sim.yaml
+timeout 60 "$STIFFRT_BIN_stiffrt_sim" --config $d/sim.yaml --seconds 30 --bus socketcan:vcan0 --bus socketcan:vcan1 \
+  > $d/sim.out 2> $d/sim.err &
+sim=$!
+timeout 60 "$STIFFRT_BIN_stiffrt" --config $d/runtime.yaml --seconds 6 --summary-json $d/summary.json \
+  > $d/rt.out 2> $d/rt.err &
+rt=$!
+# Bounded poll for the loop's status line saying it is active (30 s at most).
+n=0
+until grep -q ' active' $d/rt.out 2>/dev/null || [ $n -ge 300 ]; do sleep 0.1; n=$((n + 1)); done
+grep -q ' active' $d/rt.out || { echo "bus_faults: the loop never went active"; cat $d/rt.out $d/rt.err; rc_all=1; }
+ip link set vcan0 down
+echo "bus_faults: vcan0 down"
+wait $rt
+rt_rc=$?
+ip link set vcan0 up
+kill $sim 2>/dev/null; wait $sim
+sim_rc=$?
+tail -3 $d/rt.out; tail -5 $d/rt.err
+reason=$(sed -n 's/^ *"reason": *"\([^"]*\)".*/\1/p' $d/summary.json | head -1)
+echo "bus_faults: vcan0 down -> loop exit $rt_rc, first fault: '${reason:-none}'; simulator exit $sim_rc"
+# Today the reason is the stale feedback of vcan0's joints (the runtime has
+# no bus-down fault of its own yet).
+if [ "$rt_rc" -ge 128 ] || [ "$rt_rc" = 124 ] || ! echo "$reason" | grep -q -E 'stale|bus'; then
+  echo "bus_faults: vcan0 down: want a stale-feedback or bus fault and a normal exit"
+  rc_all=1
+fi
+[ "$sim_rc" -ge 128 ] && [ "$sim_rc" != 143 ] && { echo "bus_faults: the simulator died ($sim_rc)"; rc_all=1; }
 exit $rc_all
