@@ -45,7 +45,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (MitCodec::decode_reply(f, r, y) == DecodeStatus::kOk) {
     if (!inside(y.position_rad, r.position_min_rad, r.position_max_rad) ||
         !inside(y.velocity_rad_s, r.velocity_min_rad_s, r.velocity_max_rad_s) ||
-        !inside(y.torque_Nm, r.torque_min_Nm, r.torque_max_Nm) || (f.len != 6 && f.len != 8)) {
+        !inside(y.torque_Nm, r.torque_min_Nm, r.torque_max_Nm) || !is_mit_reply_length(f.len) ||
+        y.has_bus_voltage != (f.len == 7) ||
+        (y.has_bus_voltage && !inside(y.bus_voltage_V, r.bus_voltage_min_V, r.bus_voltage_max_V))) {
       std::abort();
     }
   }
@@ -67,7 +69,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   m.decode(f, 1);
   for (std::size_t j = 0; j < kJoints; ++j) {
     const bool accepted = m.counters(j).replies != before[j];
-    if (accepted && (f.error || f.fd || f.rtr || f.extended || (f.len != 6 && f.len != 8))) std::abort();
+    if (accepted && (f.error || f.fd || f.rtr || f.extended || !is_mit_reply_length(f.len))) std::abort();
     const JointFeedback& fb = m.feedback(j);
     if (fb.received && (!std::isfinite(fb.position_rad) || !std::isfinite(fb.torque_Nm))) std::abort();
   }
