@@ -1,6 +1,7 @@
 // The per-tick path of the act stage: no heap, no locks, no exceptions.
 #include "act_stage.hpp"
 
+#include <algorithm>
 #include <utility>
 
 #include "stiffrt/firmware_rt/can_recorder.hpp"
@@ -54,8 +55,34 @@ void ActStage::run(TickRecord& r) noexcept {
   if (count > 0) {
     link_.buses().send(r.tx);
     if (recorder_ != nullptr) recorder_->record(r.tx, drivers::Direction::kTx, r.wake.woke_ns);
+    check_bus_failures(r);
   }
   if (is_control_torque(r.action)) safety_.after_torque(r);
+}
+
+void ActStage::check_bus_failures(TickRecord& r) noexcept {
+  drivers::BusSet& buses = link_.buses();
+  const std::size_t nb = std::min(buses.size(), kBusesTracked);
+  for (std::size_t b = 0; b < nb; ++b) {
+    bool sent_to_bus = false;
+    for (const auto& f : r.tx) sent_to_bus = sent_to_bus || f.bus == b;
+    const drivers::BusStats& st = buses.bus(b).stats();
+    const bool all_failed = sent_to_bus && st.io_errors > io_errors_seen_[b] && st.frames_out == frames_out_seen_[b];
+    io_errors_seen_[b] = st.io_errors;
+    frames_out_seen_[b] = st.frames_out;
+    if (!sent_to_bus) continue;
+    failed_ticks_[b] = all_failed ? failed_ticks_[b] + 1 : 0;
+    if (failed_ticks_[b] != kBusDownTicks || b >= map_.config().buses.size()) continue;
+    ReasonText reason;
+    reason.assign("bus ");
+    reason.append(map_.config().buses[b].name);
+    reason.append(" (");
+    reason.append(map_.config().buses[b].uri);
+    reason.append("): every frame failed with an I/O error for ");
+    reason.append_int(kBusDownTicks);
+    reason.append(" ticks (interface down?)");
+    safety_.raise_fault(r, reason.view());
+  }
 }
 
 std::size_t ActStage::limit_and_encode(TickRecord& r) noexcept {

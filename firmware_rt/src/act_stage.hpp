@@ -4,7 +4,11 @@
 // margin the last active tick predicted, not a fault) and rate limited; a
 // non-finite command repeats the previous torque and faults. The fault
 // torque bypasses the limiter (it is bounded by its own rule) and becomes
-// the limiter's previous output. Sent frames go to the CAN record.
+// the limiter's previous output. Sent frames go to the CAN record. A bus
+// on which every frame failed with an I/O error (ENETDOWN: `ip link set can0
+// down`, the adapter unplugged) for kBusDownTicks ticks in a row faults,
+// naming the bus, instead of leaving it to the stale-feedback watchdog while
+// the other buses' joints are commanded against frozen feedback.
 #include <array>
 #include <span>
 
@@ -20,6 +24,8 @@ namespace stiffrt::firmware_rt {
 class CanRecorder;
 
 inline constexpr std::size_t kTxFramesMax = 64;
+inline constexpr std::size_t kBusesTracked = 16;
+inline constexpr std::uint32_t kBusDownTicks = 2;
 
 class ActStage {
  public:
@@ -36,6 +42,7 @@ class ActStage {
  private:
   std::size_t limit_and_encode(TickRecord& r) noexcept;
   void warn_saturation_onset(const TickRecord& r, std::uint32_t onset) noexcept;
+  void check_bus_failures(TickRecord& r) noexcept;
 
   RobotLink& link_;
   drivers::JointBusMap& map_;
@@ -47,6 +54,9 @@ class ActStage {
   std::array<double, kMaxJoints> tau_sent_Nm_{};
   std::uint32_t saturated_mask_ = 0;  // joints clamped at their limit on the last limited tick
   std::array<drivers::CanFrame, kTxFramesMax> tx_{};
+  std::array<std::uint64_t, kBusesTracked> io_errors_seen_{};   // per bus, after the last send
+  std::array<std::uint64_t, kBusesTracked> frames_out_seen_{};
+  std::array<std::uint32_t, kBusesTracked> failed_ticks_{};     // consecutive ticks all sends failed
   int n_;
 };
 

@@ -49,12 +49,9 @@ sim_rc=$?
 tail -3 $d/rt.out; tail -5 $d/rt.err
 reason=$(sed -n 's/^ *"reason": *"\([^"]*\)".*/\1/p' $d/summary.json | head -1)
 echo "bus_faults: vcan0 down -> loop exit $rt_rc, first fault: '${reason:-none}'; simulator exit $sim_rc"
-# The runtime has no bus-down fault of its own yet: the fault seen is the
-# stale feedback of vcan0's joints, or, within that stale window (the loop
-# still commands vcan1's joints against frozen feedback of vcan0's), a joint
-# velocity limit on vcan1. Either is a latched fault with its reason.
-if [ "$rt_rc" -ge 128 ] || [ "$rt_rc" = 124 ] || [ -z "$reason" ]; then
-  echo "bus_faults: vcan0 down: want a fault with a reason and a normal exit"
+# The act stage faults when every frame to a bus failed for 2 ticks, naming it.
+if [ "$rt_rc" -ge 128 ] || [ "$rt_rc" = 124 ] || ! echo "$reason" | grep -q 'bus a (socketcan:vcan0)'; then
+  echo "bus_faults: vcan0 down: want the fault naming bus a (socketcan:vcan0) and a normal exit"
   rc_all=1
 fi
 [ "$sim_rc" -ge 128 ] && [ "$sim_rc" != 143 ] && { echo "bus_faults: the simulator died ($sim_rc)"; rc_all=1; }
