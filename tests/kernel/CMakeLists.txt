@@ -12,7 +12,9 @@ set_tests_properties(kernel_guest_image PROPERTIES LABELS kernel FIXTURES_SETUP 
                      SKIP_RETURN_CODE 77)
 
 # scenario name -> guest time limit in seconds (qemu is killed then; ctest's
-# TIMEOUT is 60 s more). vCPUs: 1, the two-process scenario 2.
+# TIMEOUT is 60 s more). vCPUs: 1, the two-process scenario 2. RUN_SERIAL: an
+# emulated guest wants the whole machine; beside other tests the 100 Hz
+# two-process loop missed enough deadlines to fail its tick count.
 set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process)
 foreach(scenario ${STIFFRT_GUEST_SCENARIOS})
   set(smp 1)
@@ -24,5 +26,5 @@ foreach(scenario ${STIFFRT_GUEST_SCENARIOS})
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_guest.sh ${STIFFRT_GUEST_IMAGE_DIR} ${scenario} ${limit_s} ${smp})
   math(EXPR ctest_limit_s "${limit_s} + 60")
   set_tests_properties(kernel_${scenario} PROPERTIES LABELS kernel FIXTURES_REQUIRED kernel_guest
-                       TIMEOUT ${ctest_limit_s} SKIP_RETURN_CODE 77 RESOURCE_LOCK kernel_guest_cpu)
+                       TIMEOUT ${ctest_limit_s} SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endforeach()
