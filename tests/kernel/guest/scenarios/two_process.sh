@@ -1,0 +1,47 @@
+# stiffrt-sim and stiffrt as two processes over vcan0/vcan1 (socketcan: URIs,
+# config/two_process_vcan.yaml at 100 Hz): the UDP two-process tests' checks
+# (no fault, the stiffness holds as springs in series; a killed simulator
+# faults the loop within the stale budget), then a session recorded by the
+# loop and by candump from outside, both replayed with the safety checks.
+. /etc/stiffrt-env
+src=$STIFFRT_SOURCE_DIR
+rc_all=0
+STIFFRT_TWO_PROCESS_BUSES=socketcan "$STIFFRT_BIN_test_two_process" --gtest_filter="TwoProcessTest.*" || rc_all=1
+
+# The outside capture: candump records while the two processes run.
+d=/tmp/session
+mkdir -p $d
+sed -e "s|model: robots/|model: $src/config/robots/|" \
+    -e "s|joint_bus_map: sim/|joint_bus_map: $src/config/sim/|" "$src/config/two_process_vcan.yaml" > $d/runtime.yaml
+sed -e "s|model: ../robots/|model: $src/config/robots/|" \
+    -e "s|joint_map: paper_4link_vcan_joints.yaml|joint_map: $src/config/sim/paper_4link_vcan_joints.yaml|" \
+    "$src/config/sim/paper_4link_vcan.yaml" > $d/sim.yaml
+candump -L -r 8388608 vcan0 vcan1 > $d/capture.log &
+dump=$!
+timeout 60 "$STIFFRT_BIN_stiffrt_sim" --config $d/sim.yaml --seconds 30 --bus socketcan:vcan0 --bus socketcan:vcan1 \
+  > $d/sim.out 2> $d/sim.err &
+sim=$!
+timeout 60 "$STIFFRT_BIN_stiffrt" --config $d/runtime.yaml --seconds 3 --summary-json $d/summary.json \
+  --record-can $d/own.candump > $d/rt.out 2> $d/rt.err
+rt=$?
+kill $sim; wait $sim
+kill $dump; wait $dump
+echo "two_process: loop exit $rt; capture $(grep -c '^(' $d/capture.log) frames, own record $(grep -c '^(' $d/own.candump)"
+tail -3 $d/rt.err
+[ "$rt" = 0 ] || rc_all=1
+# The replays: the safety checks must hold on both logs (exit 0 without
+# --compare). --compare is reported, not required: under emulation the loop
+# misses deadlines and sends nothing in some periods, which the replay's
+# one-command-set-per-tick model does not reproduce (docs/kernel-can.md).
+for log in own.candump capture.log; do
+  echo "--- replay of $log: safety checks"
+  "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log
+  r=$?
+  echo "two_process: replay of $log exit $r"
+  [ "$r" = 0 ] || rc_all=1
+  echo "--- replay of $log: --compare --torque-tolerance-Nm 0.05 (informational)"
+  "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log --compare --torque-tolerance-Nm 0.05 | grep -E '^compare|^result'
+done
+misses=$(sed -n 's/.*"deadline_misses": *\([0-9]*\).*/\1/p' $d/summary.json)
+echo "two_process: the recorded session had ${misses:-?} deadline misses"
+exit $rc_all
