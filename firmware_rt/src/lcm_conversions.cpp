@@ -62,6 +62,7 @@ stiffrt_lcm::timing_stats to_lcm(const TimingSample& s) {
   m.compute_max_us = s.timing.compute_max_us;
   m.deadline_misses = static_cast<std::int64_t>(s.timing.deadline_misses);
   m.ticks = static_cast<std::int64_t>(s.timing.ticks);
+  m.reanchors = static_cast<std::int64_t>(s.reanchors);
   m.telemetry_dropped = static_cast<std::int64_t>(s.telemetry_dropped);
   return m;
 }

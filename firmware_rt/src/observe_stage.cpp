@@ -65,6 +65,7 @@ void ObserveStage::publish(const TickRecord& r) noexcept {
     s.timing.compute_p50_us = compute_us_.percentile(50.0);
     s.timing.compute_p99_us = compute_us_.percentile(99.0);
     s.timing.compute_max_us = compute_us_.max_us();
+    s.reanchors = statistics_.reanchors();
     producer_.push(s);
   }
   if (ticks % status_every_ticks_ == 0) {

@@ -33,6 +33,8 @@ void RunStatistics::note_active(const TickRecord& r, const core::ControllerOutpu
   const double margin = out.sfr_margin.margin_m;
   was_active_ = true;
   ++active_ticks_;
+  if (out.reanchored) ++reanchors_;
+  incremental_difference_max_Nm_ = std::max(incremental_difference_max_Nm_, out.incremental_difference_Nm);
   // σ is measured along the disturbance direction, which an estimating
   // controller only knows once the push has moved the tool past its
   // threshold: the initial σ is the first one with a direction.
@@ -77,6 +79,8 @@ void RunStatistics::fill(RunSummary& s) const {
     s.saturations.push_back({i + 1, sat_ticks_[k], sat_first_tick_[k], sat_predicted_margin_m_[k], sat_predicted_joint_[k]});
   }
   s.active_ticks = active_ticks_;
+  s.reanchors = reanchors_;
+  s.incremental_difference_max_Nm = incremental_difference_max_Nm_;
 }
 
 }  // namespace stiffrt::firmware_rt

@@ -31,6 +31,9 @@ class RunStatistics {
   int last_margin_joint() const noexcept { return last_margin_joint_; }
   double last_sigma_m() const noexcept { return last_sigma_m_; }
   std::uint64_t saturated_ticks() const noexcept { return saturated_ticks_; }
+  // Active ticks on which eq. (3) was re-anchored to the direct law (its
+  // increment had drifted more than controller.reanchor_bound_Nm from it).
+  std::uint64_t reanchors() const noexcept { return reanchors_; }
 
   // The statistics' part of the summary (allocates; after the loop).
   void fill(RunSummary& s) const;
@@ -56,6 +59,8 @@ class RunStatistics {
   double last_margin_m_ = 0.0;
   int last_margin_joint_ = 0;
   double last_sigma_m_ = 0.0;
+  std::uint64_t reanchors_ = 0;
+  double incremental_difference_max_Nm_ = 0.0;  // max ‖τc,eq.(3) − Jᵀ Kc e‖∞ over active ticks
 };
 
 }  // namespace stiffrt::firmware_rt

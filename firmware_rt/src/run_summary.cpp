@@ -59,6 +59,10 @@ std::string summary_json(const RunSummary& s) {
         {"sfr_margin_final_m", number(s.sfr_margin_final_m)},
         {"disturbance_direction", s.disturbance_direction}}},
       {"ee_error_max_m", number(s.ee_error_max_m)},
+      {"incremental_law",
+       {{"reanchors", s.reanchors},
+        {"difference_max_Nm", number(s.incremental_difference_max_Nm)},
+        {"reanchor_bound_Nm", number(s.reanchor_bound_Nm)}}},
       {"q_initial_rad", s.q_initial_rad},
       {"q_final_rad", s.q_final_rad},
       {"saturations", saturations},
@@ -90,6 +94,9 @@ std::string format_summary_text(const RunSummary& s) {
   os << "sigma along the disturbance: " << mm(s.sigma_initial_m) << " -> " << mm(s.sigma_final_m)
      << "; predicted SFR margin: " << mm(s.sfr_margin_initial_m) << " -> " << mm(s.sfr_margin_final_m) << "\n";
   os << "largest end-effector displacement from x0: " << mm(s.ee_error_max_m) << "\n";
+  os << "eq. (3) re-anchored to the direct law on " << s.reanchors << " active ticks (largest difference "
+     << std::setprecision(4) << s.incremental_difference_max_Nm << " N·m, bound " << s.reanchor_bound_Nm
+     << " N·m)\n" << std::setprecision(1);
   os << "telemetry: " << s.telemetry_published << " published, " << s.telemetry_dropped << " dropped\n";
   if (s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
     os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped\n";

@@ -70,6 +70,7 @@ RunSummary Runtime::summary() const {
   r.step_us = pct(p.observe.compute_time());
   r.telemetry_dropped = p.rings->dropped();
   p.observe.statistics().fill(r);
+  r.reanchor_bound_Nm = p.controller.config().reanchor_bound_Nm;
   const auto& out = p.controller.output();
   if (out.has_disturbance_direction) {
     for (int i = 0; i < out.disturbance_direction.size(); ++i) r.disturbance_direction.push_back(out.disturbance_direction[i]);

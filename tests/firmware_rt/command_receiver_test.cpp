@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include <cmath>
 #include <lcm/lcm-cpp.hpp>
 #include <limits>
@@ -157,9 +159,17 @@ TEST_F(Fixture, ThreadDeliversCommands) {
   const Cmd reset = simple_command(1, Cmd::KIND_RESET);
   lcm.publish("X_COMMAND", &reset);
   ValidatedCommand v;
-  // Wait for the event, without a timing assertion: spin until the ring has it.
-  while (!accepted->try_pop(v)) std::this_thread::yield();
+  // Wait for the command without a timing assertion, but not forever: a
+  // receiver that never delivers fails here instead of hanging the suite.
+  // The bound is generous (10 s on a loaded machine; delivery takes micro-
+  // to milliseconds) and only decides between "delivered" and "lost".
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool delivered = false;
+  while (!(delivered = accepted->try_pop(v)) && std::chrono::steady_clock::now() < give_up) {
+    std::this_thread::yield();
+  }
   receiver.stop();
+  ASSERT_TRUE(delivered) << "the receiver thread delivered no command within 10 s";
   EXPECT_EQ(v.kind, CommandKind::kReset);
 }
 
@@ -184,7 +194,8 @@ TEST(CommandOverLcm, RejectionIsPublishedAsEvent) {
   lcm.publish(channels.command, &bad);
   receiver.poll(0);
   publisher.drain_once();
-  while (lcm.handleTimeout(0) > 0) {
+  // memq delivers synchronously; the bound only turns a runaway into a failure.
+  for (int i = 0; i < 1000 && lcm.handleTimeout(0) > 0; ++i) {
   }
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].seq, 0);

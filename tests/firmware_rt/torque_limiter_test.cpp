@@ -55,6 +55,38 @@ TEST(TorqueLimiter, NonFiniteCommandRepeatsPreviousOutput) {
   EXPECT_EQ(r.non_finite_mask, 0b11u);
 }
 
+// set_previous clamps the previous output to each joint's limit: the next
+// command is rate limited from the clamped value, not from the out-of-range one.
+TEST(TorqueLimiter, SetPreviousClampsToTheLimit) {
+  const std::array<double, 2> limits{10.0, 4.0};
+  TorqueLimiter limiter(limits, 1000.0, 1e-3);  // 1 N·m per tick
+  limiter.set_previous(std::array<double, 2>{25.0, -9.0});  // clamped to 10 and -4
+  std::array<double, 2> tau{10.0, 0.0};
+  const auto r = limiter.apply(tau);
+  EXPECT_EQ(tau[0], 10.0);  // from 10 (clamped), not from 25: no step, no rate limit
+  EXPECT_EQ(tau[1], -3.0);  // one 1 N·m step up from -4
+  EXPECT_EQ(r.rate_limited_mask, 0b10u);
+}
+
+// set_previous takes a non-finite entry as zero: the next output is rate
+// limited from 0 N·m, and nothing non-finite is kept as "previous".
+TEST(TorqueLimiter, SetPreviousTakesNonFiniteAsZero) {
+  const std::array<double, 3> limits{10.0, 10.0, 10.0};
+  TorqueLimiter limiter(limits, 1000.0, 1e-3);  // 1 N·m per tick
+  limiter.set_previous(std::array<double, 3>{std::numeric_limits<double>::quiet_NaN(),
+                                             std::numeric_limits<double>::infinity(), 5.0});
+  std::array<double, 3> tau{3.0, -3.0, 5.0};
+  limiter.apply(tau);
+  EXPECT_EQ(tau[0], 1.0);   // 0 + 1
+  EXPECT_EQ(tau[1], -1.0);  // 0 - 1
+  EXPECT_EQ(tau[2], 5.0);
+  // A non-finite command right after repeats that finite previous output.
+  std::array<double, 3> nan{std::numeric_limits<double>::quiet_NaN(), 0.0, 5.0};
+  const auto r = limiter.apply(nan);
+  EXPECT_EQ(nan[0], 1.0);
+  EXPECT_EQ(r.non_finite_mask, 0b1u);
+}
+
 // Bad limits are refused at start-up; apply() does not allocate.
 TEST(TorqueLimiter, RejectsBadLimitsAndDoesNotAllocate) {
   const std::array<double, 2> bad{10.0, 0.0};

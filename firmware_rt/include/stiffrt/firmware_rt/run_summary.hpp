@@ -61,6 +61,13 @@ struct RunSummary {
   std::vector<double> disturbance_direction;  // the last direction used (task coordinates)
   std::vector<JointSaturation> saturations;   // one per joint
   std::uint64_t active_ticks = 0;
+  // The incremental stiffness law, eq. (3): active ticks on which it was
+  // re-anchored to the direct law Jᵀ Kc e because the two differed by more
+  // than reanchor_bound_Nm (controller.reanchor_bound_Nm), and the largest
+  // difference seen before any re-anchor.
+  std::uint64_t reanchors = 0;
+  double incremental_difference_max_Nm = 0.0;
+  double reanchor_bound_Nm = 0.0;
   std::uint64_t can_frames_recorded = 0;
   std::uint64_t can_frames_dropped = 0;
 };

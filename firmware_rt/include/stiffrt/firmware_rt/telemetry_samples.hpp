@@ -44,6 +44,7 @@ struct TimingSample {
   double t_s = 0.0;
   TimingSummary timing{};
   std::uint64_t telemetry_dropped = 0;
+  std::uint64_t reanchors = 0;  // eq. (3) re-anchored to the direct law since start (RunSummary::reanchors)
 };
 
 // The rings between the RT loop (producer of the first four), the command
