@@ -4,10 +4,15 @@ find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 file(GLOB STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The start-up error base, header-only, shared by core and drivers (error/).
+add_library(stiffrt_error INTERFACE)
+add_library(stiffrt::error ALIAS stiffrt_error)
+target_include_directories(stiffrt_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/error/include)
+
 add_library(stiffrt_core STATIC ${STIFFRT_CORE_SOURCES})
 add_library(stiffrt::core ALIAS stiffrt_core)
 target_include_directories(stiffrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
+target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen stiffrt::error PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
 target_include_directories(stiffrt_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 set_target_properties(stiffrt_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

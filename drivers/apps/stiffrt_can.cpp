@@ -83,7 +83,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     if (claim.is_feedback && r.direction != Direction::kTx) {
       const auto j = claim.drive_id ? joint_of(c, *bus, *claim.drive_id) : std::nullopt;
       DriveFeedback d;
-      if (!j || map.protocol(*j).decode_feedback(f, d) != DecodeStatus::kOk) {
+      if (!j || map.protocol(*j).decode_feedback(f, d) != FeedbackStatus::kOk) {
         ++malformed;
         continue;
       }

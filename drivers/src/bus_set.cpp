@@ -12,7 +12,7 @@ BusSet BusSet::open(const JointMapConfig& config) {
     try {
       buses.push_back(open_bus(bc.uri));
     } catch (const BusOpenError& e) {
-      throw BusOpenError(e.failure(), config.source + ": buses[" + std::to_string(b) + "] (" + bc.name + "): " + e.what());
+      throw BusOpenError(e.failure(), config.source + ": buses[" + std::to_string(b) + "] (" + bc.name + "): " + e.what(), bc.uri);
     }
   }
   return BusSet(std::move(buses));

@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 
 #include <fstream>
@@ -246,7 +247,7 @@ std::vector<LogRecord> read_candump(std::istream& in, const std::string& source)
     if (p.kind == LineKind::kComment) continue;
     if (p.kind == LineKind::kError) {
       std::string shown = line.size() > 80 ? line.substr(0, 80) + "..." : line;
-      throw std::runtime_error(source + ":" + std::to_string(line_no) + ": " + std::string(p.error) + ": '" +
+      throw Error(ErrorKind::kLog, source + ":" + std::to_string(line_no) + ": " + std::string(p.error) + ": '" +
                                shown + "'");
     }
     records.push_back({p.frame, std::string(p.interface), p.direction});
@@ -256,16 +257,16 @@ std::vector<LogRecord> read_candump(std::istream& in, const std::string& source)
 
 std::vector<LogRecord> read_candump_file(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the candump log");
+  if (!in) throw Error(ErrorKind::kLog, path + ": cannot open the candump log", ErrorContext{path, {}, {}});
   return read_candump(in, path);
 }
 
 void write_candump_file(const std::string& path, std::span<const LogRecord> records) {
   std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot create the candump log");
+  if (!out) throw Error(ErrorKind::kIo, path + ": cannot create the candump log", ErrorContext{path, {}, {}});
   CandumpWriter w(out);
   for (const auto& r : records) w.write(r);
-  if (!out) throw std::runtime_error(path + ": write failed");
+  if (!out) throw Error(ErrorKind::kIo, path + ": write failed", ErrorContext{path, {}, {}});
 }
 
 }  // namespace stiffrt::drivers

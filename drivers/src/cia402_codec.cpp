@@ -71,23 +71,23 @@ void Cia402Codec::encode_rpdo1(std::uint8_t node_id, std::uint16_t controlword, 
   out.data[3] = static_cast<std::uint8_t>(t >> 8);
 }
 
-EncodeStatus Cia402Codec::torque_to_permille(double torque_Nm, double rated_torque_Nm, std::int16_t max_permille,
+CommandStatus Cia402Codec::torque_to_permille(double torque_Nm, double rated_torque_Nm, std::int16_t max_permille,
                                              std::int16_t& out) noexcept {
   if (!std::isfinite(torque_Nm) || !(rated_torque_Nm > 0.0)) {
     out = 0;
-    return EncodeStatus::kNonFinite;
+    return CommandStatus::kNonFinite;
   }
   const double limit = std::clamp<double>(std::abs(static_cast<double>(max_permille)), 0.0, 32767.0);
   const double pm = torque_Nm / rated_torque_Nm * 1000.0;
   const double clamped = std::clamp(pm, -limit, limit);
   out = static_cast<std::int16_t>(std::lround(clamped));
-  return clamped != pm ? EncodeStatus::kClamped : EncodeStatus::kOk;
+  return clamped != pm ? CommandStatus::kClamped : CommandStatus::kOk;
 }
 
-DecodeStatus Cia402Codec::decode_tpdo1(const CanFrame& f, Cia402Feedback& out) noexcept {
-  if (f.extended || f.rtr || f.error || f.fd) return DecodeStatus::kWrongKind;
-  if (f.id <= kCanopenTpdo1Base || f.id > kCanopenTpdo1Base + 0x7F) return DecodeStatus::kWrongKind;
-  if (f.len != 8) return DecodeStatus::kWrongLength;
+FeedbackStatus Cia402Codec::decode_tpdo1(const CanFrame& f, Cia402Feedback& out) noexcept {
+  if (f.extended || f.rtr || f.error || f.fd) return FeedbackStatus::kWrongKind;
+  if (f.id <= kCanopenTpdo1Base || f.id > kCanopenTpdo1Base + 0x7F) return FeedbackStatus::kWrongKind;
+  if (f.len != 8) return FeedbackStatus::kWrongLength;
   const auto& d = f.data;
   out.node_id = static_cast<std::uint8_t>(f.id - kCanopenTpdo1Base);
   out.statusword = static_cast<std::uint16_t>(d[0] | (d[1] << 8));
@@ -95,7 +95,7 @@ DecodeStatus Cia402Codec::decode_tpdo1(const CanFrame& f, Cia402Feedback& out) n
                                                   (static_cast<std::uint32_t>(d[4]) << 16) |
                                                   (static_cast<std::uint32_t>(d[5]) << 24));
   out.torque_permille = static_cast<std::int16_t>(static_cast<std::uint16_t>(d[6] | (d[7] << 8)));
-  return DecodeStatus::kOk;
+  return FeedbackStatus::kOk;
 }
 
 }  // namespace stiffrt::drivers

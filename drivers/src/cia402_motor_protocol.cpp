@@ -29,10 +29,10 @@ FeedbackClaim Cia402MotorProtocol::claim(const CanFrame& f) const noexcept {
   return c;
 }
 
-DecodeStatus Cia402MotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback& out) const noexcept {
+FeedbackStatus Cia402MotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback& out) const noexcept {
   Cia402Feedback fb;
-  const DecodeStatus s = Cia402Codec::decode_tpdo1(f, fb);
-  if (s != DecodeStatus::kOk) return s;
+  const FeedbackStatus s = Cia402Codec::decode_tpdo1(f, fb);
+  if (s != FeedbackStatus::kOk) return s;
   out = DriveFeedback{};
   out.drive_id = fb.node_id;
   out.position_rad = static_cast<double>(fb.position_counts) / params_.counts_per_rad;
@@ -46,9 +46,9 @@ DecodeStatus Cia402MotorProtocol::decode_feedback(const CanFrame& f, DriveFeedba
   return s;
 }
 
-EncodeStatus Cia402MotorProtocol::encode_torque(double torque_Nm, CanFrame& out) const noexcept {
+CommandStatus Cia402MotorProtocol::encode_torque(double torque_Nm, CanFrame& out) const noexcept {
   std::int16_t pm = 0;
-  const EncodeStatus s = Cia402Codec::torque_to_permille(torque_Nm, params_.rated_torque_Nm,
+  const CommandStatus s = Cia402Codec::torque_to_permille(torque_Nm, params_.rated_torque_Nm,
                                                          params_.max_torque_permille, pm);
   Cia402Codec::encode_rpdo1(node_id_, kControlEnableOperation, pm, out);
   return s;

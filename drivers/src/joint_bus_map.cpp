@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
 
 #include <algorithm>
@@ -14,10 +15,10 @@ JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(s
   validate(config_);
   budget_ = check_bus_budget(config_);
   if (policy == BudgetPolicy::kRefuse && budget_.refused()) {
-    throw std::runtime_error(config_.source + ": bus budget exceeded:\n" + budget_.summary() +
+    throw Error(ErrorKind::kConfig, config_.source + ": bus budget exceeded:\n" + budget_.summary() +
                              suggest_bus_split(config_).message);
   }
-  if (config_.joints.size() >= kNoJoint) throw std::runtime_error(config_.source + ": too many joints");
+  if (config_.joints.size() >= kNoJoint) throw Error(ErrorKind::kConfig, config_.source + ": too many joints");
   by_bus_and_id_.assign(config_.buses.size() * 256u, kNoJoint);
   joints_on_bus_.resize(config_.buses.size());
   bus_counters_.resize(config_.buses.size());
@@ -113,8 +114,8 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
       return;
     }
     DriveFeedback drive;
-    const DecodeStatus s = joint.protocol->decode_feedback(frame, drive);
-    if (s != DecodeStatus::kOk) {
+    const FeedbackStatus s = joint.protocol->decode_feedback(frame, drive);
+    if (s != FeedbackStatus::kOk) {
       ++joint.counters.wrong_length;
       return;
     }
@@ -139,11 +140,11 @@ std::size_t JointBusMap::encode_torques(std::span<const double> torque_Nm, std::
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     Joint& joint = joints_[j];
     const double tau = std::isfinite(torque_Nm[j]) ? drive_torque_Nm(j, torque_Nm[j]) : torque_Nm[j];
-    const EncodeStatus s = joint.protocol->encode_torque(tau, out[j]);
+    const CommandStatus s = joint.protocol->encode_torque(tau, out[j]);
     out[j].bus = static_cast<std::uint8_t>(joint.bus);
     ++joint.counters.commands;
-    if (s == EncodeStatus::kClamped) ++joint.counters.commands_clamped;
-    if (s == EncodeStatus::kNonFinite) ++joint.counters.commands_nonfinite;
+    if (s == CommandStatus::kClamped) ++joint.counters.commands_clamped;
+    if (s == CommandStatus::kNonFinite) ++joint.counters.commands_nonfinite;
   }
   return append_bus_frames(out, joints_.size());
 }

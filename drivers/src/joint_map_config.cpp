@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/drivers/joint_map_config.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -25,7 +26,8 @@ std::string with_joint_number(const std::string& key) {
 
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& value,
                        const std::string& expected) {
-  throw std::runtime_error(source + ": " + with_joint_number(key) + ": value '" + value + "': expected " + expected);
+  throw Error(ErrorKind::kConfig, source + ": " + with_joint_number(key) + ": value '" + value + "': expected " + expected,
+              ErrorContext{source, with_joint_number(key), {}});
 }
 
 std::string show(const YAML::Node& n) {
@@ -114,7 +116,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    throw Error(ErrorKind::kConfig, source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
   if (!root.IsMap()) fail(source, "<top level>", show(root), "a map with keys buses and joints");
   check_keys(root, {"tick_rate_hz", "stale_after_ticks", "buses", "joints"}, "", source);
@@ -208,7 +210,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 
 JointMapConfig load_joint_map(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the joint map config file");
+  if (!in) throw Error(ErrorKind::kConfig, path + ": cannot open the joint map config file");
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_joint_map(ss.str(), path);
@@ -267,7 +269,7 @@ std::unique_ptr<MotorProtocol> make_motor_protocol(const JointConfig& joint, con
                                               joint.kd_Nm_s_per_rad);
   }
   if (joint.protocol == "cia402") return std::make_unique<Cia402MotorProtocol>(joint.drive_id, joint.cia402);
-  throw std::runtime_error("joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit, cia402");
+  throw Error(ErrorKind::kConfig, "joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit, cia402");
 }
 
 }  // namespace stiffrt::drivers

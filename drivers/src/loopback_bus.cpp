@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/drivers/loopback_bus.hpp"
 
 #include <algorithm>
@@ -23,7 +24,7 @@ LoopbackNetwork::LoopbackNetwork(std::string name, LoopbackOptions options)
 std::unique_ptr<LoopbackBus> LoopbackNetwork::open_node() {
   auto it = std::find(nodes_.begin(), nodes_.end(), nullptr);
   if (it == nodes_.end() && nodes_.size() >= options_.max_nodes) {
-    throw std::runtime_error("loopback:" + name_ + ": already " + std::to_string(options_.max_nodes) +
+    throw Error(ErrorKind::kBus, "loopback:" + name_ + ": already " + std::to_string(options_.max_nodes) +
                              " nodes attached (max_nodes)");
   }
   std::unique_ptr<LoopbackBus> node(new LoopbackBus(shared_from_this(), options_.rx_capacity));

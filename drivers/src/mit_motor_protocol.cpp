@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/mit_motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 
@@ -33,10 +33,34 @@ FeedbackClaim MitMotorProtocol::claim(const CanFrame& f) const noexcept {
   return c;
 }
 
-DecodeStatus MitMotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback& out) const noexcept {
+namespace {
+
+FeedbackStatus neutral(DecodeStatus s) noexcept {
+  switch (s) {
+    case DecodeStatus::kOk: return FeedbackStatus::kOk;
+    case DecodeStatus::kWrongLength: return FeedbackStatus::kWrongLength;
+    case DecodeStatus::kWrongKind:
+    case DecodeStatus::kSpecial:  // an enter/exit/zero frame is not feedback
+      return FeedbackStatus::kWrongKind;
+  }
+  return FeedbackStatus::kWrongKind;
+}
+
+CommandStatus neutral(EncodeStatus s) noexcept {
+  switch (s) {
+    case EncodeStatus::kOk: return CommandStatus::kOk;
+    case EncodeStatus::kClamped: return CommandStatus::kClamped;
+    case EncodeStatus::kNonFinite: return CommandStatus::kNonFinite;
+  }
+  return CommandStatus::kNonFinite;
+}
+
+}  // namespace
+
+FeedbackStatus MitMotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback& out) const noexcept {
   MitReply r;
   const DecodeStatus s = MitCodec::decode_reply(f, ranges_, r);
-  if (s != DecodeStatus::kOk) return s;
+  if (s != DecodeStatus::kOk) return neutral(s);
   out.drive_id = r.drive_id;
   out.position_rad = r.position_rad;
   out.velocity_rad_s = r.velocity_rad_s;
@@ -44,10 +68,10 @@ DecodeStatus MitMotorProtocol::decode_feedback(const CanFrame& f, DriveFeedback&
   out.has_status = r.has_status;
   out.temperature_C = r.temperature_C;
   out.error_code = r.error_code;
-  return s;
+  return FeedbackStatus::kOk;
 }
 
-EncodeStatus MitMotorProtocol::encode_torque(double torque_Nm, CanFrame& out) const noexcept {
+CommandStatus MitMotorProtocol::encode_torque(double torque_Nm, CanFrame& out) const noexcept {
   MitCommand c;
   c.drive_id = drive_id_;
   // Pure torque: position/velocity are irrelevant with kp = 0; optional
@@ -57,7 +81,7 @@ EncodeStatus MitMotorProtocol::encode_torque(double torque_Nm, CanFrame& out) co
   c.kp_Nm_per_rad = ranges_.kp_min_Nm_per_rad;
   c.kd_Nm_s_per_rad = kd_Nm_s_per_rad_;
   c.torque_Nm = torque_Nm;
-  return MitCodec::encode_command(c, ranges_, out);
+  return neutral(MitCodec::encode_command(c, ranges_, out));
 }
 
 std::size_t MitMotorProtocol::enable_frames(std::span<CanFrame> out, const DriveFeedback* /*last*/,

@@ -121,6 +121,9 @@ int replay(const std::vector<std::string>& args) {
     map.emplace(load_joint_map_config(config), drivers::BudgetPolicy::kWarnOnly);
     log = split_into_ticks(records, *map, config.loop.period_ns(), log_path);
     run = replay_through_runtime(config, log, options);
+  } catch (const stiffrt::Error& e) {  // config, model, log, bus: the text names file and line or key
+    std::cerr << "stiffrt replay: error: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "stiffrt replay: error: " << e.what() << "\n";
     return kExitUsage;

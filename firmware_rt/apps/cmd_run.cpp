@@ -190,6 +190,11 @@ int run(const std::vector<std::string>& args) {
   } catch (const UsageError& e) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
     return kExitUsage;
+  } catch (const stiffrt::Error& e) {
+    // Every start-up error (config, model, bus, LCM, RT setup, files): its
+    // text names file, key, value and what was expected.
+    std::cerr << "stiffrt: error: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "stiffrt: error: " << e.what() << "\n";
     return kExitUsage;

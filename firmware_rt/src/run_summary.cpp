@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/firmware_rt/run_summary.hpp"
 
 #include <cmath>
@@ -73,10 +74,10 @@ std::string summary_json(const RunSummary& s) {
 
 void write_summary_json(const RunSummary& s, const std::string& path) {
   std::ofstream f(path);
-  if (!f) throw std::runtime_error("--summary-json " + path + ": cannot open for writing");
+  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": cannot open for writing");
   f << summary_json(s);
   f.close();
-  if (!f) throw std::runtime_error("--summary-json " + path + ": write failed");
+  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": write failed");
 }
 
 std::string format_summary_text(const RunSummary& s) {

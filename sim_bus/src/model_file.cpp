@@ -1,5 +1,6 @@
 // The one place that turns a model path into a RobotModel, so that the
 // simulator picks up core's loader (branch core-io) the moment it is merged.
+#include "stiffrt/error.hpp"
 #include <stdexcept>
 
 #include "stiffrt/sim_bus/simulator.hpp"
@@ -20,7 +21,7 @@ core::RobotModel load_model_file(const std::string& path, const std::string& con
   if (path.starts_with("builtin:")) {
     core::RobotModel m = builtin_model(path.substr(8));
     if (m.joints.empty()) {
-      throw std::runtime_error(config_source + ": model: value '" + path +
+      throw Error(ErrorKind::kConfig, config_source + ": model: value '" + path +
                                "': expected builtin:paper_2link, builtin:paper_4link or a model file");
     }
     return m;
@@ -28,7 +29,7 @@ core::RobotModel load_model_file(const std::string& path, const std::string& con
 #if STIFFRT_SIM_HAVE_MODEL_LOADER
   return core::load_robot_model(path);
 #else
-  throw std::runtime_error(config_source + ": model: value '" + path +
+  throw Error(ErrorKind::kConfig, config_source + ": model: value '" + path +
                            "': expected a builtin: model (this build has no model file loader: "
                            "stiffrt::core::load_robot_model is not merged yet)");
 #endif

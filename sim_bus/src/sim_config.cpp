@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -21,7 +22,8 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& expected) const {
-    throw std::runtime_error(source_ + ": " + key + ": value '" + value + "': expected " + expected);
+    throw Error(ErrorKind::kConfig, source_ + ": " + key + ": value '" + value + "': expected " + expected,
+                ErrorContext{source_, key, {}});
   }
 
   static std::string show(const YAML::Node& n) {
@@ -299,7 +301,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
 
 SimConfig load_sim_config(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open: expected a readable simulator config (YAML)");
+  if (!in) throw Error(ErrorKind::kConfig, path + ": cannot open: expected a readable simulator config (YAML)");
   std::stringstream ss;
   ss << in.rdbuf();
   const std::filesystem::path p(path);

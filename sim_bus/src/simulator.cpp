@@ -1,3 +1,4 @@
+#include "stiffrt/error.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 
 #include <cmath>
@@ -24,7 +25,7 @@ PlantOptions plant_options(const SimConfig& c) {
 }
 
 [[noreturn]] void fail(const SimConfig& c, const std::string& what) {
-  throw std::runtime_error(c.source + ": " + what);
+  throw Error(ErrorKind::kConfig, c.source + ": " + what);
 }
 
 }  // namespace
@@ -94,7 +95,7 @@ void Simulator::reset() {
 
 void Simulator::attach(std::span<drivers::CanBus* const> buses) {
   if (buses.size() != map_.buses.size()) {
-    throw std::runtime_error(config_.source + ": expected " + std::to_string(map_.buses.size()) +
+    throw Error(ErrorKind::kConfig, config_.source + ": expected " + std::to_string(map_.buses.size()) +
                              " bus(es) (the joint map's), got " + std::to_string(buses.size()));
   }
   buses_.assign(buses.begin(), buses.end());

@@ -37,7 +37,7 @@ TEST(Cia402Codec, Tpdo1DecodesStatusPositionAndTorque) {
   f.len = 8;
   f.data = {0x27, 0x06, 0x45, 0x23, 0x01, 0x00, 0xF4, 0x01};
   Cia402Feedback fb;
-  ASSERT_EQ(Cia402Codec::decode_tpdo1(f, fb), DecodeStatus::kOk);
+  ASSERT_EQ(Cia402Codec::decode_tpdo1(f, fb), FeedbackStatus::kOk);
   EXPECT_EQ(fb.node_id, 2);
   EXPECT_EQ(fb.statusword, 0x0627);
   EXPECT_EQ(fb.position_counts, 74565);
@@ -45,14 +45,14 @@ TEST(Cia402Codec, Tpdo1DecodesStatusPositionAndTorque) {
   EXPECT_EQ(Cia402Codec::state_of(fb.statusword), Cia402State::kOperationEnabled);
   // Negative position: 0xFFFFFFFE = -2.
   f.data = {0x40, 0x00, 0xFE, 0xFF, 0xFF, 0xFF, 0x00, 0x80};
-  ASSERT_EQ(Cia402Codec::decode_tpdo1(f, fb), DecodeStatus::kOk);
+  ASSERT_EQ(Cia402Codec::decode_tpdo1(f, fb), FeedbackStatus::kOk);
   EXPECT_EQ(fb.position_counts, -2);
   EXPECT_EQ(fb.torque_permille, -32768);
   f.len = 6;
-  EXPECT_EQ(Cia402Codec::decode_tpdo1(f, fb), DecodeStatus::kWrongLength);
+  EXPECT_EQ(Cia402Codec::decode_tpdo1(f, fb), FeedbackStatus::kWrongLength);
   f.len = 8;
   f.id = 0x282;  // TPDO2
-  EXPECT_EQ(Cia402Codec::decode_tpdo1(f, fb), DecodeStatus::kWrongKind);
+  EXPECT_EQ(Cia402Codec::decode_tpdo1(f, fb), FeedbackStatus::kWrongKind);
 }
 
 TEST(Cia402Codec, StatuswordMasksGiveTheDocumentedStates) {
@@ -79,13 +79,13 @@ TEST(Cia402Codec, ControlwordSequenceLeadsToOperationEnabled) {
 
 TEST(Cia402Codec, TorqueToPermilleClampsAndRejectsNaN) {
   std::int16_t pm = 0;
-  EXPECT_EQ(Cia402Codec::torque_to_permille(2.5, 10.0, 1000, pm), EncodeStatus::kOk);
+  EXPECT_EQ(Cia402Codec::torque_to_permille(2.5, 10.0, 1000, pm), CommandStatus::kOk);
   EXPECT_EQ(pm, 250);
-  EXPECT_EQ(Cia402Codec::torque_to_permille(-30.0, 10.0, 1500, pm), EncodeStatus::kClamped);
+  EXPECT_EQ(Cia402Codec::torque_to_permille(-30.0, 10.0, 1500, pm), CommandStatus::kClamped);
   EXPECT_EQ(pm, -1500);
-  EXPECT_EQ(Cia402Codec::torque_to_permille(std::nan(""), 10.0, 1000, pm), EncodeStatus::kNonFinite);
+  EXPECT_EQ(Cia402Codec::torque_to_permille(std::nan(""), 10.0, 1000, pm), CommandStatus::kNonFinite);
   EXPECT_EQ(pm, 0);
-  EXPECT_EQ(Cia402Codec::torque_to_permille(1.0, 0.0, 1000, pm), EncodeStatus::kNonFinite);
+  EXPECT_EQ(Cia402Codec::torque_to_permille(1.0, 0.0, 1000, pm), CommandStatus::kNonFinite);
 }
 
 TEST(Cia402Codec, EncodeAndDecodeDoNotAllocate) {

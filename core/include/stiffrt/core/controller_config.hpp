@@ -3,6 +3,7 @@
 // start-up by validate(), which throws ControllerConfigError naming the field,
 // the element, the value and what was expected. Units are SI; the task space
 // is the model's (m = 2 planar, 3 position, 6 pose: rows 4–6 are rotational).
+#include "stiffrt/error.hpp"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -12,9 +13,10 @@
 
 namespace stiffrt::core {
 
-class ControllerConfigError : public std::invalid_argument {
+class ControllerConfigError : public Error {
  public:
-  using std::invalid_argument::invalid_argument;
+  explicit ControllerConfigError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kConfig, message, std::move(context)) {}
 };
 
 // One fixed term of the nullspace cost V = Σ wᵢ σᵢ² (eq. 9): a task direction

@@ -13,6 +13,7 @@
 //  - links[k] is the inertia of link k+1, the link moved by joint k, in that
 //    link's frame. The base's inertia never matters and is not stored.
 //  - The tool point/frame is X_last_tool in the frame of the last link.
+#include "stiffrt/error.hpp"
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,9 +50,10 @@ struct LinkInertia {
 
 // Thrown by loaders and validate() with a message naming the source, the
 // element and the offending value. Never thrown on the per-tick path.
-class ModelError : public std::runtime_error {
+class ModelError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ModelError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kModel, message, std::move(context)) {}
 };
 
 struct RobotModel {

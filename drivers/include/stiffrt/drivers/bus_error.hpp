@@ -1,6 +1,7 @@
 #pragma once
 // The start-up error of opening a bus, with a reason a caller (or a test that
 // has to skip) can tell apart.
+#include "stiffrt/error.hpp"
 #include <stdexcept>
 #include <string>
 
@@ -13,10 +14,10 @@ enum class BusOpenFailure {
   kSystem,        // any other failing system call (bind, setsockopt, ...)
 };
 
-class BusOpenError : public std::runtime_error {
+class BusOpenError : public Error {
  public:
-  BusOpenError(BusOpenFailure failure, const std::string& message)
-      : std::runtime_error(message), failure_(failure) {}
+  BusOpenError(BusOpenFailure failure, const std::string& message, std::string uri = {})
+      : Error(ErrorKind::kBus, message, ErrorContext{{}, {}, std::move(uri)}), failure_(failure) {}
   BusOpenFailure failure() const noexcept { return failure_; }
 
  private:

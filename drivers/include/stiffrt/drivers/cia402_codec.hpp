@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/protocol_status.hpp"
 
 namespace stiffrt::drivers {
 
@@ -59,10 +59,10 @@ struct Cia402Codec {
                            CanFrame& out) noexcept;
   // Torque in N m -> per mille of the rated torque, clamped to +-max_permille
   // and to INT16. NaN gives 0. Returns kClamped/kNonFinite like the MIT codec.
-  static EncodeStatus torque_to_permille(double torque_Nm, double rated_torque_Nm, std::int16_t max_permille,
+  static CommandStatus torque_to_permille(double torque_Nm, double rated_torque_Nm, std::int16_t max_permille,
                                          std::int16_t& out) noexcept;
   // TPDO1: statusword (2) + position actual (4) + torque actual (2) = 8 bytes.
-  static DecodeStatus decode_tpdo1(const CanFrame& frame, Cia402Feedback& out) noexcept;
+  static FeedbackStatus decode_tpdo1(const CanFrame& frame, Cia402Feedback& out) noexcept;
 };
 
 }  // namespace stiffrt::drivers

@@ -20,8 +20,8 @@ class Cia402MotorProtocol final : public MotorProtocol {
 
   std::string_view name() const noexcept override { return "cia402"; }
   FeedbackClaim claim(const CanFrame& frame) const noexcept override;
-  DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept override;
-  EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept override;
+  FeedbackStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept override;
+  CommandStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept override;
   // Before any feedback: NMT start + shutdown; then one controlword step per
   // tick toward operation enabled (fault reset on alternate ticks).
   std::size_t enable_frames(std::span<CanFrame> out, const DriveFeedback* last,

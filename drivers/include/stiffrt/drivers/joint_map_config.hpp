@@ -10,6 +10,8 @@
 
 #include "stiffrt/drivers/cia402_motor_protocol.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/mit_motor_protocol.hpp"
+#include "stiffrt/drivers/mit_protocol.hpp"
 #include "stiffrt/drivers/motor_protocol.hpp"
 
 namespace stiffrt::drivers {

@@ -14,7 +14,7 @@
 #include <string_view>
 
 #include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/protocol_status.hpp"
 
 namespace stiffrt::drivers {
 
@@ -45,9 +45,9 @@ class MotorProtocol {
 
   // Does `frame` look like this protocol's feedback, and from which drive?
   virtual FeedbackClaim claim(const CanFrame& frame) const noexcept = 0;
-  virtual DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept = 0;
+  virtual FeedbackStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept = 0;
   // One torque command (drive-side torque) for this protocol's drive.
-  virtual EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept = 0;
+  virtual CommandStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept = 0;
 
   // Start-up / shut-down sequences; return the number of frames written.
   // enable_frames is sent every tick until the drive is operational: `last`
@@ -69,33 +69,6 @@ class MotorProtocol {
   // Which drive this instance talks to, and the largest torque it can command.
   virtual std::uint8_t drive_id() const noexcept = 0;
   virtual double max_abs_torque_Nm() const noexcept = 0;
-};
-
-// MIT motor mode with per-motor ranges; replies come on `host_id`.
-class MitMotorProtocol final : public MotorProtocol {
- public:
-  MitMotorProtocol(std::uint8_t drive_id, std::uint32_t host_id, const MitRanges& ranges,
-                   std::uint8_t reply_len, double kd_Nm_s_per_rad = 0.0);
-
-  std::string_view name() const noexcept override { return "mit"; }
-  FeedbackClaim claim(const CanFrame& frame) const noexcept override;
-  DecodeStatus decode_feedback(const CanFrame& frame, DriveFeedback& out) const noexcept override;
-  EncodeStatus encode_torque(double torque_Nm, CanFrame& out) const noexcept override;
-  std::size_t enable_frames(std::span<CanFrame> out, const DriveFeedback* last,
-                            std::uint64_t tick) const noexcept override;
-  std::size_t disable_frames(std::span<CanFrame> out) const noexcept override;
-  std::size_t set_zero_frames(std::span<CanFrame> out) const noexcept override;
-  std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept override;
-  std::uint8_t drive_id() const noexcept override { return drive_id_; }
-  double max_abs_torque_Nm() const noexcept override;
-  const MitRanges& ranges() const noexcept { return ranges_; }
-
- private:
-  std::uint8_t drive_id_;
-  std::uint32_t host_id_;
-  MitRanges ranges_;
-  std::uint8_t reply_len_;
-  double kd_Nm_s_per_rad_;
 };
 
 }  // namespace stiffrt::drivers

@@ -7,6 +7,7 @@
 // batch, so a crash loses at most the frames still in the ring, never a line
 // already written. The interface name of a frame is its bus's name in the
 // joint map; timestamps are the loop's clock at the tick.
+#include "stiffrt/error.hpp"
 #include <atomic>
 #include <cstdint>
 #include <cstdio>
@@ -23,9 +24,10 @@
 
 namespace stiffrt::firmware_rt {
 
-class CanRecordError : public std::runtime_error {
+class CanRecordError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CanRecordError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kIo, message, std::move(context)) {}
 };
 
 struct RecordedFrame {

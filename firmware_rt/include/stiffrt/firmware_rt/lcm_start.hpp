@@ -3,6 +3,7 @@
 // message says exactly why and how to fix it (most often: no multicast route
 // for udpm), and the config (lcm.allow_without_telemetry) decides whether the
 // runtime goes on without telemetry.
+#include "stiffrt/error.hpp"
 #include <lcm/lcm-cpp.hpp>
 
 #include <memory>
@@ -13,9 +14,10 @@ namespace stiffrt::firmware_rt {
 
 struct LcmConfig;
 
-class TelemetryStartError : public std::runtime_error {
+class TelemetryStartError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit TelemetryStartError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kLcm, message, std::move(context)) {}
 };
 
 struct LcmStart {

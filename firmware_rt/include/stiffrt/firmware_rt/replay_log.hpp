@@ -16,6 +16,7 @@
 //
 // Interfaces: a line's interface is a bus of the joint map when it equals
 // the bus name or the device of its URI (socketcan:can0 → can0).
+#include "stiffrt/error.hpp"
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -28,9 +29,10 @@
 
 namespace stiffrt::firmware_rt {
 
-class ReplayError : public std::runtime_error {
+class ReplayError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ReplayError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kLog, message, std::move(context)) {}
 };
 
 struct ReplayTickFrames {

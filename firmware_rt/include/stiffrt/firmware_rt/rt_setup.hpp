@@ -8,6 +8,7 @@
 //
 // Every syscall goes through RtSyscalls so tests can make any step fail
 // without needing (or lacking) privileges.
+#include "stiffrt/error.hpp"
 #include <cstddef>
 #include <optional>
 #include <stdexcept>
@@ -50,9 +51,10 @@ struct RtSetupReport {
   std::vector<std::string> warnings;  // best_effort: one line per failed step
 };
 
-class RtSetupError : public std::runtime_error {
+class RtSetupError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit RtSetupError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kRtSetup, message, std::move(context)) {}
 };
 
 // Runs the steps on the calling thread. Start-up only (allocates, may throw).

@@ -3,6 +3,7 @@
 // Every key, its type, unit, default and range: firmware_rt/CONFIG.md.
 // Any problem throws ConfigError naming the file, the key path (e.g.
 // `controller.stiffness`), the value and what was expected.
+#include "stiffrt/error.hpp"
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -14,9 +15,10 @@
 
 namespace stiffrt::firmware_rt {
 
-class ConfigError : public std::runtime_error {
+class ConfigError : public Error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& message, ErrorContext context = {})
+      : Error(ErrorKind::kConfig, message, std::move(context)) {}
 };
 
 struct NullspaceConfig {
