@@ -1,4 +1,4 @@
-# The README's LWR demo: the 7-DOF KUKA LWR 4-like arm holding a Cartesian
+# The LWR demo of README.md and scripts/demo: the 7-DOF KUKA LWR 4-like arm holding a Cartesian
 # stiffness at its flange, against the in-process simulated robot (sim_bus) on
 # three loopback buses. From t = 2 s the environment pushes the flange down
 # (a force along -z ramping to 20 N in 1 s). The controller is not told where

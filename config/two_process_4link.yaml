@@ -1,7 +1,7 @@
 # The paper's 4-link arm (config/demo_4link_sim.yaml) against a simulated
 # robot in ANOTHER process, over the UDP bus (cannelloni format) on loopback,
 # in real time — the same way the loop talks to drives on can0. Start the
-# robot first, then the loop (README "Two processes"):
+# robot first, then the loop (docs/simulation.md, "Two processes"):
 #   stiffrt-sim --config config/sim/paper_4link.yaml \
 #     --bus "udp://127.0.0.1:21000?remote=127.0.0.1:21001" \
 #     --bus "udp://127.0.0.1:21002?remote=127.0.0.1:21003"

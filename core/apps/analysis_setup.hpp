@@ -12,7 +12,7 @@
 //      resolution: pinv | dyn               # default redundancy resolution (optional)
 //      configurations:                      # named poses in degrees (optional)
 //        A: [10, 110]
-//  - or a bare robot model (URDF or model YAML, see README "Robot models");
+//  - or a bare robot model (URDF or model YAML, see docs/configuration.md);
 //    then --kc is required.
 // Command-line flags override the config (--kc, --direction, --resolution);
 // --q-deg and --pose NAME choose the pose (exactly one of them).

@@ -1,6 +1,6 @@
 // YAML → RobotModel: compact planar and standard-DH chains, and a YAML that
 // names a URDF and chooses the chain and task. Strict: every key is known,
-// every value is checked; the schema is in README.md (## Robot models).
+// every value is checked; the schema is in docs/configuration.md (## Robot model files).
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>

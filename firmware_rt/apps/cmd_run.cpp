@@ -28,7 +28,7 @@ namespace {
 
 const std::vector<FlagSpec>& run_flags() {
   static const std::vector<FlagSpec> spec = {
-      {"--config", "FILE", "runtime config (YAML, firmware_rt/CONFIG.md); required"},
+      {"--config", "FILE", "runtime config (YAML, docs/configuration.md); required"},
       {"--seconds", "S", "stop after S seconds of loop time (default: until SIGINT/SIGTERM)"},
       {"--lockstep", "", "virtual time: the simulated robot is advanced by the loop, as fast as the CPU allows"},
       {"--summary-json", "PATH", "write the run summary as JSON"},

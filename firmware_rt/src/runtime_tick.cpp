@@ -1,6 +1,6 @@
 // The per-tick path of Runtime. Nothing in this file allocates, locks,
 // throws or prints: fixed buffers, SPSC rings, counters, and the safety state
-// machine (tests/firmware_rt/runtime_alloc_test.cpp counts the heap).
+// machine (tests/firmware_rt/runtime_loop_test.cpp counts the heap).
 #include <algorithm>
 #include <cmath>
 

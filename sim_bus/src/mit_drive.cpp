@@ -64,7 +64,7 @@ void MitDrive::handle(const CanFrame& frame, const JointMeasurement& meas, CanFr
         break;
       case MitSpecial::kSetZero:
         // The current position becomes zero (real firmware does this only
-        // outside motor mode; we accept it either way and say so in README).
+        // outside motor mode; we accept it either way and say so in docs/simulation.md).
         zero_shift_rad_ += to_motor_position(meas.position_rad);
         break;
     }

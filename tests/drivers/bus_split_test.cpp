@@ -24,7 +24,7 @@ JointMapConfig arm(int n, std::uint32_t bitrate = 1'000'000, bool with_light_bus
 }
 }  // namespace
 
-// An MIT joint costs 135 + 115 = 250 bit-times per tick (bus_budget_test), the
+// An MIT joint costs 135 + 115 = 250 bit-times per tick (BusBudget tests in joint_bus_map_test.cpp), the
 // bus has 1000 at 1 Mbit/s and 1 kHz: 3 joints per bus with 25 % headroom, 4
 // at 100 %. 7 joints: ceil(7/3) = 3 buses (3 + 3 + 1), at least ceil(7/4) = 2.
 TEST(BusSplit, SevenJointsOnOneBusSplitIntoThreeThatFit) {

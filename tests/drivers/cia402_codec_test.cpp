@@ -1,4 +1,4 @@
-// CiA 402 CST codec: frames against hand-annotated bytes (PROTOCOLS.md ids
+// CiA 402 CST codec: frames against hand-annotated bytes (docs/can-and-drivers.md ids
 // and object layout), statusword masks, the enable sequence.
 #include <gtest/gtest.h>
 

@@ -263,7 +263,7 @@ TEST(JointBusMap, DecodeEncodeAndFreshnessDoNotAllocate) {
   EXPECT_EQ(counter.count(), 0u);
 }
 
-// PROTOCOLS.md: 135 bits for 8 bytes, 115 for 6 (11-bit ids, worst-case stuffing).
+// docs/can-and-drivers.md: 135 bits for 8 bytes, 115 for 6 (11-bit ids, worst-case stuffing).
 TEST(BusBudget, WorstCaseFrameBitsFollowTheFormula) {
   EXPECT_EQ(worst_case_frame_bits(8, false), 135u);
   EXPECT_EQ(worst_case_frame_bits(6, false), 115u);

@@ -1,4 +1,4 @@
-// MIT motor-mode codec: golden bytes from PROTOCOLS.md annotated by hand,
+// MIT motor-mode codec: golden bytes from docs/can-and-drivers.md annotated by hand,
 // properties of the float/uint packing, clamping and the collision cap.
 #include <gtest/gtest.h>
 

@@ -100,7 +100,7 @@ TEST(RuntimeConfig, GoodConfigLoadsEveryValue) {
   EXPECT_NE(c.simulation_yaml.find("disturbance"), std::string::npos);
 }
 
-// Only the required keys: every optional key takes the default CONFIG.md documents.
+// Only the required keys: every optional key takes the default docs/configuration.md documents.
 TEST(RuntimeConfig, MinimalConfigTakesDocumentedDefaults) {
   const auto c = load_runtime_config(kData + "/minimal_config.yaml");
   EXPECT_FALSE(c.joint_bus_map_path.empty());

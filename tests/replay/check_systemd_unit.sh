@@ -1,7 +1,7 @@
 #!/bin/sh
 # The shipped unit parses for systemd (systemd-analyze verify, with ExecStart
 # pointed at an existing program since stiffrt is not installed here), restarts
-# nothing, and grants exactly the two capabilities the README names.
+# nothing, and grants exactly the two capabilities docs/deployment.md names.
 # Exit 77 (ctest: skipped) without systemd-analyze.
 set -eu
 unit="$1"

@@ -42,7 +42,7 @@ TEST(MitDrive, LawMatchesTheMitFormulaInMotorSpace) {
   CanFrame frame;
   MitCodec::encode_command(cmd, jc.ranges, frame);
   drive.handle(frame, {}, reply);
-  // Decode the wire fields by hand from the PROTOCOLS.md bit layout.
+  // Decode the wire fields by hand from the docs/can-and-drivers.md bit layout.
   const auto& d = frame.data;
   const std::uint32_t p = (d[0] << 8) | d[1];
   const std::uint32_t v = (d[2] << 4) | (d[3] >> 4);

@@ -5,7 +5,7 @@
 //  - A compact chain YAML (`kinematics: planar` or `kinematics: dh`).
 //  - A YAML that names a URDF (`urdf: file.urdf`, relative to the YAML) and
 //    chooses base/tip link, task space, gravity and limit overrides.
-// The schema is documented in README.md (## Robot models).
+// The schema is documented in docs/configuration.md (## Robot model files).
 //
 // Every function throws ModelError naming the file, the element (link, joint
 // or YAML key, with its line) and the offending value; nothing partially

@@ -1,6 +1,6 @@
 #pragma once
 // CANopen CiA 402 cyclic synchronous torque behind the MotorProtocol seam,
-// with the PDO mapping of PROTOCOLS.md: RPDO1 = controlword + target torque,
+// with the PDO mapping of docs/can-and-drivers.md: RPDO1 = controlword + target torque,
 // TPDO1 = statusword + position actual + torque actual, both synchronous; one
 // SYNC per bus per tick. TPDO1 carries no velocity (has_velocity = false).
 #include "stiffrt/drivers/cia402_codec.hpp"

@@ -1,9 +1,11 @@
 #pragma once
 // The seam between the joint bus map (and so the loop) and one drive protocol.
 // The map holds one MotorProtocol per joint, made at start-up by
-// make_motor_protocol(); a second protocol (CANopen CiA 402 cyclic synchronous
-// torque) is one more subclass and one more name in the factory, nothing in
-// the loop changes. All per-tick methods are noexcept and allocation-free.
+// make_motor_protocol(). Two protocols sit behind it today: MIT motor mode
+// (mit_protocol.hpp) and CANopen CiA 402 cyclic synchronous torque
+// (cia402_motor_protocol.hpp); each is a subclass and a name in the factory,
+// and the loop does not know which one it drives. All per-tick methods are
+// noexcept and allocation-free.
 // Per-bus frames (CiA 402 SYNC) and enable sequences that advance on the
 // drive's feedback over several ticks are part of the seam.
 #include <cstddef>

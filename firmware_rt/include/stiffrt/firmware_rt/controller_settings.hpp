@@ -1,6 +1,6 @@
 #pragma once
 // The runtime config's `controller` section as core's ControllerConfig: the
-// one place where the YAML keys (firmware_rt/CONFIG.md) meet the control law
+// one place where the YAML keys (docs/configuration.md) meet the control law
 // (core/include/stiffrt/core/controller_config.hpp). Start-up only.
 #include "stiffrt/core/controller_config.hpp"
 #include "stiffrt/core/robot_model.hpp"

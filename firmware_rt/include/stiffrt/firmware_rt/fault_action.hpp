@@ -1,5 +1,5 @@
 #pragma once
-// The configured safe torque while in fault (DESIGN.md): damping only,
+// The configured safe torque while in fault (docs/architecture.md): damping only,
 // bounded to a fraction of each joint's torque limit, or zero torque. Either
 // way the loop then tells the drives to leave motor mode.
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Real-time setup of the calling thread, driven by policy (DESIGN.md):
+// Real-time setup of the calling thread, driven by policy (docs/architecture.md):
 //   enforce     — every step must succeed, else throw RtSetupError naming the
 //                 step, the errno and the fix;
 //   best_effort — try every step, collect one warning per failed step, go on.

@@ -67,7 +67,7 @@ struct RunSummary {
 
 // Multi-line human summary (ends with a newline).
 std::string format_summary_text(const RunSummary& s);
-// The --summary-json object (keys in README "Running the runtime").
+// The --summary-json object (keys in docs/deployment.md, "Running the runtime").
 std::string summary_json(const RunSummary& s);
 // Writes summary_json to path; throws std::runtime_error naming the path.
 void write_summary_json(const RunSummary& s, const std::string& path);

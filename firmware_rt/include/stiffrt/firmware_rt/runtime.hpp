@@ -19,7 +19,7 @@
 // robot is advanced by the loop (bit-for-bit reproducible, as fast as the CPU
 // allows).
 //
-// Safety (DESIGN.md): boot → connect → hold → active → fault → shutdown, a
+// Safety (docs/architecture.md): boot → connect → hold → active → fault → shutdown, a
 // reason on every transition (EVENT channel, and the summary). The
 // equilibrium x0 is captured at the current pose on entering hold and again
 // on entering active, so activation never jumps; the nullspace law (eq. 10)

@@ -1,6 +1,6 @@
 #pragma once
 // The runtime's one YAML config, loaded and validated strictly at start-up.
-// Every key, its type, unit, default and range: firmware_rt/CONFIG.md.
+// Every key, its type, unit, default and range: docs/configuration.md.
 // Any problem throws ConfigError naming the file, the key path (e.g.
 // `controller.stiffness`), the value and what was expected.
 #include <cstdint>

@@ -1,5 +1,5 @@
 #pragma once
-// The safety state machine of DESIGN.md:
+// The safety state machine of docs/architecture.md:
 //
 //   boot ──start──▶ connect ──feedback_fresh──▶ hold ──request_active──▶ active
 //                     ▲                          ▲ └──────request_hold───────┘

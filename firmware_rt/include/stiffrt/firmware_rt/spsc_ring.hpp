@@ -3,7 +3,7 @@
 //
 // One thread calls try_push, one other thread calls try_pop; neither ever
 // waits. When the ring is full try_push drops the item and counts it, so the
-// real-time producer never blocks on a slow consumer (DESIGN.md, RT rules).
+// real-time producer never blocks on a slow consumer (docs/architecture.md, RT rules).
 //
 // Indices are free-running 64-bit counters (they never wrap in practice) kept
 // on separate cache lines so the producer and the consumer do not false-share.

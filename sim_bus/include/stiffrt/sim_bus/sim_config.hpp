@@ -1,7 +1,7 @@
 #pragma once
 // Everything the simulator is configured with, as plain structs with defaults,
 // and the strict YAML loader (unknown keys are errors). The schema is in
-// README.md (## Simulated robot (sim_bus)).
+// docs/simulation.md (## Config).
 #include <cstdint>
 #include <string>
 #include <vector>
