@@ -39,3 +39,10 @@ if(STIFFRT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+# Install rules, the CMake and pkg-config package, the Debian package (cpack).
+include(stiffrt_install)
+include(stiffrt_package)
+if(STIFFRT_BUILD_TESTS)
+  add_subdirectory(tests/package)
+endif()

@@ -4,7 +4,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
 file(GLOB STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(stiffrt_core STATIC ${STIFFRT_CORE_SOURCES})
+add_library(stiffrt_core ${STIFFRT_CORE_SOURCES})
 add_library(stiffrt::core ALIAS stiffrt_core)
 target_include_directories(stiffrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES})

@@ -4,7 +4,7 @@
 find_package(yaml-cpp REQUIRED)
 
 file(GLOB STIFFRT_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(stiffrt_drivers STATIC ${STIFFRT_DRIVERS_SOURCES})
+add_library(stiffrt_drivers ${STIFFRT_DRIVERS_SOURCES})
 add_library(stiffrt::drivers ALIAS stiffrt_drivers)
 target_include_directories(stiffrt_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stiffrt_drivers PRIVATE yaml-cpp)

@@ -58,7 +58,7 @@ endif()
 
 # --- The library.
 file(GLOB FIRMWARE_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(stiffrt_firmware_rt_lib STATIC ${FIRMWARE_RT_SOURCES})
+add_library(stiffrt_firmware_rt_lib ${FIRMWARE_RT_SOURCES})
 add_library(stiffrt::firmware_rt_lib ALIAS stiffrt_firmware_rt_lib)
 add_dependencies(stiffrt_firmware_rt_lib stiffrt_lcm_cpp)  # generated headers before any source
 target_include_directories(stiffrt_firmware_rt_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include

@@ -3,7 +3,7 @@
 find_package(yaml-cpp REQUIRED)
 
 file(GLOB STIFFRT_SIM_BUS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(stiffrt_sim_bus STATIC ${STIFFRT_SIM_BUS_SOURCES})
+add_library(stiffrt_sim_bus ${STIFFRT_SIM_BUS_SOURCES})
 add_library(stiffrt::sim_bus ALIAS stiffrt_sim_bus)
 target_include_directories(stiffrt_sim_bus PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stiffrt_sim_bus PUBLIC stiffrt::core stiffrt::drivers Eigen3::Eigen PRIVATE yaml-cpp)

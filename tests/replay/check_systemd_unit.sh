@@ -8,7 +8,7 @@ unit="$1"
 command -v systemd-analyze >/dev/null 2>&1 || { echo "systemd-analyze not installed"; exit 77; }
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-sed 's#/usr/local/bin/stiffrt#/bin/true#' "$unit" > "$tmp/stiffrt.service"
+sed 's#/usr/bin/stiffrt#/bin/true#' "$unit" > "$tmp/stiffrt.service"
 systemd-analyze verify "$tmp/stiffrt.service"
 grep -qx 'Restart=no' "$unit" || { echo "$unit: expected Restart=no"; exit 1; }
 grep -qx 'AmbientCapabilities=CAP_SYS_NICE CAP_IPC_LOCK' "$unit" || { echo "$unit: expected the two ambient capabilities"; exit 1; }

@@ -1,0 +1,28 @@
+#!/bin/sh
+# cmake --install of the build tree into a fresh prefix; the layout a
+# consumer relies on is there.
+set -eu
+build=$1 prefix=$2
+rm -rf "$prefix"
+cmake --install "$build" --prefix "$prefix" > "$prefix.log" 2>&1 || { cat "$prefix.log"; exit 1; }
+fail=0
+for f in bin/stiffrt bin/stiffrt-sim bin/stiffrt-can bin/stiffrt-analyze bin/stiffrt-lcm-spy \
+         lib/cmake/stiffrt/stiffrtConfig.cmake lib/cmake/stiffrt/stiffrtConfigVersion.cmake \
+         include/stiffrt/core/sfe.hpp include/stiffrt/drivers/can_bus.hpp \
+         include/stiffrt/sim_bus/simulator.hpp include/stiffrt/firmware_rt/runtime.hpp \
+         include/stiffrt_lcm/joint_state.hpp share/stiffrt/lcmtypes/joint_state.lcm \
+         share/java/stiffrt_lcm.jar share/stiffrt/config/demo_4link_sim.yaml \
+         share/stiffrt/config/robots/kuka_lwr4.urdf; do
+  [ -e "$prefix/$f" ] || { echo "missing in the install tree: $f"; fail=1; }
+done
+for pc in stiffrt-core stiffrt-drivers stiffrt-sim-bus stiffrt-firmware-rt; do
+  ls "$prefix"/lib*/pkgconfig/$pc.pc "$prefix"/lib/*/pkgconfig/$pc.pc 2>/dev/null | grep -q . ||
+    { echo "missing in the install tree: $pc.pc"; fail=1; }
+done
+# Nothing may land outside the prefix (the system files follow it).
+if grep -v "^-- Up-to-date: $prefix\|^-- Installing: $prefix\|^-- Install configuration" "$prefix.log" | grep -q .; then
+  echo "install wrote outside $prefix:"; grep -v "$prefix" "$prefix.log"; fail=1
+fi
+[ -f "$prefix/lib/systemd/system/stiffrt.service" ] || { echo "unit not under the prefix"; fail=1; }
+[ $fail -eq 0 ] && echo "ok: install tree $prefix"
+exit $fail
