@@ -8,8 +8,14 @@
 #   include/stiffrt/<area>/      public headers; include/stiffrt_lcm/ generated LCM types
 #   share/stiffrt/config/        demo, analysis and simulator configs, robot models
 #   share/stiffrt/lcmtypes/      the .lcm message definitions
-#   share/java/stiffrt_lcm.jar   the LCM types for Java (lcm-spy)
+#   share/java/stiffrt-lcm.jar   the LCM types for Java (lcm-spy), a link to the versioned jar
 #   share/doc/stiffrt/           README, LICENSE, docs/
+# Debian's multiarch library directory under every prefix, not only /usr
+# (GNUInstallDirs' default): the .deb is staged from a build configured for
+# /usr/local, and /usr/local/lib/<multiarch> is on Debian's search paths too.
+if(CMAKE_LIBRARY_ARCHITECTURE AND NOT DEFINED CACHE{CMAKE_INSTALL_LIBDIR} AND EXISTS /etc/debian_version)
+  set(CMAKE_INSTALL_LIBDIR lib/${CMAKE_LIBRARY_ARCHITECTURE} CACHE PATH "Object code libraries (lib)")
+endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
@@ -102,7 +108,12 @@ if(TARGET stiffrt_lcm_types)
           FILES_MATCHING PATTERN "*.lcm")
 endif()
 if(TARGET stiffrt_lcm_jar)
+  # Named as Debian's Java policy wants: stiffrt-lcm-<version>.jar, and the
+  # unversioned stiffrt-lcm.jar as a symbolic link to it.
   install(FILES ${CMAKE_BINARY_DIR}/stiffrt_lcm.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java
+          RENAME stiffrt-lcm-${PROJECT_VERSION}.jar COMPONENT stiffrt)
+  file(CREATE_LINK stiffrt-lcm-${PROJECT_VERSION}.jar ${CMAKE_CURRENT_BINARY_DIR}/stiffrt-lcm.jar SYMBOLIC)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/stiffrt-lcm.jar DESTINATION ${CMAKE_INSTALL_DATADIR}/java
           COMPONENT stiffrt)
 endif()
 

@@ -1,7 +1,7 @@
 # The Debian package of stiffrt, made by CPack from the install rules
 # (cmake/stiffrt_install.cmake):
 #   cmake --build build/release && (cd build/release && cpack -G DEB)
-#   → build/release/stiffrt_<version>_amd64.deb
+#   → build/release/stiffrt_<version>-<revision>_amd64.deb (version from project())
 # One binary package for the robot PC: the programs, their man pages, the
 # configs and robot models, the systemd/networkd files (not enabled), the
 # site config /etc/stiffrt/robot.yaml (a conffile), and what a program
@@ -12,7 +12,11 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME stiffrt)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_VENDOR "stiffrt developers")
-set(CPACK_PACKAGE_CONTACT "stiffrt developers <stiffrt@localhost>")
+# The address is a placeholder (.invalid, RFC 2606) until the project has a
+# list; set STIFFRT_DEB_MAINTAINER to publish packages.
+set(STIFFRT_DEB_MAINTAINER "stiffrt maintainers <maintainers@stiffrt.invalid>" CACHE STRING
+    "Maintainer field of the Debian package")
+set(CPACK_PACKAGE_CONTACT "${STIFFRT_DEB_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "real-time Cartesian stiffness control runtime for torque-controlled arms")
 set(CPACK_PACKAGE_DESCRIPTION "stiffrt runs a Cartesian stiffness controller at 1 kHz on CAN drives
 (MIT motor mode, CANopen CiA 402) and computes at every tick how far the
@@ -23,13 +27,16 @@ CAN log and bus budget tools (stiffrt-can), the feasibility analysis CLI
 (stiffrt-analyze), an lcm-spy launcher for its telemetry, configs and
 robot models, a systemd unit, and the headers, libraries, CMake and
 pkg-config files to build against it.")
-set(CPACK_PACKAGE_HOMEPAGE_URL "https://stiffrt.invalid/")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_STRIP_FILES ON)
 
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)            # stiffrt_<version>_<arch>.deb
-set(CPACK_DEBIAN_PACKAGE_RELEASE "")
+# Version <project version>-<Debian revision>: the package is a packaging of
+# the upstream tree, not a native Debian package, so its changelog is
+# changelog.Debian.gz (as lintian wants for such a package).
+set(STIFFRT_DEB_REVISION 1 CACHE STRING "Debian revision of the package version")
+set(CPACK_DEBIAN_PACKAGE_RELEASE ${STIFFRT_DEB_REVISION})
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)            # stiffrt_<version>-<revision>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

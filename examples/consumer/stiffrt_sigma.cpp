@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
     const core::FeasibilityStatus status = core::sfe_sigma(A, d, sigma_m);  // eq. (8)
     if (status != core::FeasibilityStatus::kOk && status != core::FeasibilityStatus::kUnbounded)
       throw std::invalid_argument(std::string("sigma: ") + core::to_string(status));
-    std::printf("sigma_m %.9g\n", sigma_m);
+    std::printf("sigma_m %.15g\n", sigma_m);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "stiffrt_sigma: error: %s\n", e.what());

@@ -5,7 +5,7 @@
 set(_pkg_dir ${CMAKE_CURRENT_BINARY_DIR})
 set(_prefix ${_pkg_dir}/prefix)
 set(_deb_dir ${_pkg_dir}/deb)
-set(_deb ${_deb_dir}/stiffrt_${PROJECT_VERSION}_amd64.deb)
+set(_deb ${_deb_dir}/stiffrt_${PROJECT_VERSION}-${STIFFRT_DEB_REVISION}_amd64.deb)
 
 add_test(NAME package_install_tree
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_tree.sh ${CMAKE_BINARY_DIR} ${_prefix})

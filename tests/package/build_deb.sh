@@ -1,5 +1,5 @@
 #!/bin/sh
-# cpack makes stiffrt_<version>_amd64.deb from this build tree; its control
+# cpack makes stiffrt_<version>-<revision>_amd64.deb from this build tree; its control
 # data says what the issue asks: Depends from the shared libraries
 # (dpkg-shlibdeps), the site config as a conffile, a postinst.
 set -eu
@@ -16,6 +16,7 @@ for lib in libc6 libstdc++6 libyaml-cpp0.7 liblcm1; do
 done
 [ "$(dpkg-deb -f "$deb" Version)" = "$(basename "$deb" | sed 's/^stiffrt_\([^_]*\)_.*/\1/')" ] ||
   { echo "Version field differs from the file name"; fail=1; }
+[ "$(dpkg-deb -f "$deb" Package)" = stiffrt ] || { echo "Package is not stiffrt"; fail=1; }
 [ "$(dpkg-deb -f "$deb" Architecture)" = amd64 ] || { echo "Architecture is not amd64"; fail=1; }
 ctrl=$(mktemp -d); trap 'rm -rf "$ctrl"' EXIT
 dpkg-deb -e "$deb" "$ctrl"

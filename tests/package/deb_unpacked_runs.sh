@@ -19,7 +19,7 @@ check usr/share/doc/stiffrt/copyright
 check usr/share/doc/stiffrt/changelog.Debian.gz
 check usr/share/doc/stiffrt/docs/deployment.md
 check usr/share/stiffrt/config/robots/kuka_lwr4.urdf
-check usr/share/java/stiffrt_lcm.jar
+check usr/share/java/stiffrt-lcm.jar
 # Not enabled: nothing in the package links the unit into a target.
 if find "$root/etc" "$root/lib" -path '*wants*' | grep -q .; then echo "the unit is enabled"; fail=1; fi
 # Every path the unit names exists in the package, or is made by systemd.
@@ -38,15 +38,16 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 python3 - "$tmp/summary.json" <<'PY' || fail=1
 import json, sys
 s = json.load(open(sys.argv[1]))
-# 2 s at 1 kHz; the loop reaches active (after activate_after_s) and ends in shutdown, no fault.
-ok = s["ticks"] == 2000 and s["final_mode"] == "active" and s["end_mode"] == "shutdown" and not s["faults"]
+# 2 s at 1 kHz (then the stop ramp); the loop reaches active (after
+# loop.activate_after_s) and ends in shutdown, with no fault.
+ok = s["ticks"] >= 2000 and s["active_ticks"] > 0 and s["final_mode"] == "active" and s["end_mode"] == "shutdown" and not s["faults"]
 print("summary:", s["ticks"], s["final_mode"], s["end_mode"], s["faults"])
 sys.exit(0 if ok else 1)
 PY
 # The site config parses and its model loads; it then needs can0, which the
 # test machine does not have: exit 2 naming the bus, not the config.
 set +e
-"$bin/stiffrt" --config "$root/etc/stiffrt/robot.yaml" --lockstep --seconds 0.01 > "$tmp/site.txt" 2>&1
+"$bin/stiffrt" --config "$root/etc/stiffrt/robot.yaml" --seconds 0.01 > "$tmp/site.txt" 2>&1
 rc=$?
 set -e
 if [ $rc -ne 2 ] || ! grep -q "can0" "$tmp/site.txt"; then
@@ -68,6 +69,6 @@ set -e
 [ $rc -eq 2 ] && grep -q "expected 2" "$tmp/sim.txt" || { echo "stiffrt-sim with one --bus: rc=$rc"; cat "$tmp/sim.txt"; fail=1; }
 "$bin/stiffrt-lcm-spy" --help > /dev/null || { echo "stiffrt-lcm-spy --help failed"; fail=1; }
 # The launcher finds the packaged type jar relative to itself.
-grep -q 'share/java/stiffrt_lcm.jar' "$bin/stiffrt-lcm-spy" || fail=1
+grep -q 'share/java/stiffrt-lcm.jar' "$bin/stiffrt-lcm-spy" || fail=1
 [ $fail -eq 0 ] && echo "ok: unpacked $deb runs"
 exit $fail

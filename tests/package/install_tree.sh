@@ -7,13 +7,17 @@ rm -rf "$prefix"
 cmake --install "$build" --prefix "$prefix" > "$prefix.log" 2>&1 || { cat "$prefix.log"; exit 1; }
 fail=0
 for f in bin/stiffrt bin/stiffrt-sim bin/stiffrt-can bin/stiffrt-analyze bin/stiffrt-lcm-spy \
-         lib/cmake/stiffrt/stiffrtConfig.cmake lib/cmake/stiffrt/stiffrtConfigVersion.cmake \
          include/stiffrt/core/sfe.hpp include/stiffrt/drivers/can_bus.hpp \
          include/stiffrt/sim_bus/simulator.hpp include/stiffrt/firmware_rt/runtime.hpp \
          include/stiffrt_lcm/joint_state.hpp share/stiffrt/lcmtypes/joint_state.lcm \
-         share/java/stiffrt_lcm.jar share/stiffrt/config/demo_4link_sim.yaml \
+         share/java/stiffrt-lcm.jar share/stiffrt/config/demo_4link_sim.yaml \
          share/stiffrt/config/robots/kuka_lwr4.urdf; do
   [ -e "$prefix/$f" ] || { echo "missing in the install tree: $f"; fail=1; }
+done
+# The library directory: lib/ or Debian's lib/<multiarch>/.
+libdir=$(dirname "$(ls "$prefix"/lib/libstiffrt_core.* "$prefix"/lib/*/libstiffrt_core.* 2>/dev/null | head -n1)")
+for f in cmake/stiffrt/stiffrtConfig.cmake cmake/stiffrt/stiffrtConfigVersion.cmake cmake/stiffrt/stiffrtTargets.cmake; do
+  [ -e "$libdir/$f" ] || { echo "missing in the install tree: $libdir/$f"; fail=1; }
 done
 for pc in stiffrt-core stiffrt-drivers stiffrt-sim-bus stiffrt-firmware-rt; do
   ls "$prefix"/lib*/pkgconfig/$pc.pc "$prefix"/lib/*/pkgconfig/$pc.pc 2>/dev/null | grep -q . ||
