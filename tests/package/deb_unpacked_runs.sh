@@ -68,7 +68,12 @@ rc=$?
 set -e
 [ $rc -eq 2 ] && grep -q "expected 2" "$tmp/sim.txt" || { echo "stiffrt-sim with one --bus: rc=$rc"; cat "$tmp/sim.txt"; fail=1; }
 "$bin/stiffrt-lcm-spy" --help > /dev/null || { echo "stiffrt-lcm-spy --help failed"; fail=1; }
-# The launcher finds the packaged type jar relative to itself.
-grep -q 'share/java/stiffrt-lcm.jar' "$bin/stiffrt-lcm-spy" || fail=1
+# The launcher's class path: the packaged type jar (found relative to the
+# launcher), lcm.jar and jchart2d; lcm-spy's decoding and plotting classes load
+# from it (headless: no display needed).
+cp=$("$bin/stiffrt-lcm-spy" --classpath) || { echo "stiffrt-lcm-spy --classpath failed"; fail=1; }
+echo "$cp" | grep -q "^/usr/share/java/lcm.jar:$root/usr/share/java/stiffrt-lcm.jar:/usr/share/java/jchart2d.jar$" ||
+  { echo "class path: $cp"; fail=1; }
+java -Djava.awt.headless=true -cp "$cp" "$(dirname "$0")/LoadSpyClasses.java" || { echo "lcm-spy classes"; fail=1; }
 [ $fail -eq 0 ] && echo "ok: unpacked $deb runs"
 exit $fail
