@@ -23,6 +23,19 @@ if(STIFFRT_SANITIZE)
   add_link_options(-fsanitize=${STIFFRT_SANITIZE})
 endif()
 
+# Python bindings (python/): on by default when pybind11 (Debian pybind11-dev)
+# is installed. Debian's interpreter, so that its numpy is the one imported.
+if(NOT DEFINED PYTHON_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the stiffrt module and its tests")
+endif()
+# Off under sanitizers: an instrumented module cannot load into a plain interpreter.
+find_package(pybind11 2.6 CONFIG QUIET)
+set(STIFFRT_PYTHON_DEFAULT ${pybind11_FOUND})
+if(STIFFRT_SANITIZE)
+  set(STIFFRT_PYTHON_DEFAULT OFF)
+endif()
+option(STIFFRT_BUILD_PYTHON "Build the Python module stiffrt (python/, needs pybind11)" ${STIFFRT_PYTHON_DEFAULT})
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
@@ -38,6 +51,13 @@ endforeach()
 if(STIFFRT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(STIFFRT_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "STIFFRT_BUILD_PYTHON is ON but pybind11 was not found (apt-get install pybind11-dev)")
+  endif()
+  add_subdirectory(python)
 endif()
 
 # Install rules, the CMake and pkg-config package, the Debian package (cpack).

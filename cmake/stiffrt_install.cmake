@@ -63,17 +63,19 @@ function(stiffrt_make_exportable target export_name)
 endfunction()
 
 # --- Libraries -----------------------------------------------------------------
-# area folder : library target : exported name (stiffrt::<name>)
+# source folder : library target : exported name (stiffrt::<name>). The public
+# headers of a folder F are F/include/stiffrt/<last part of F>/.
 set(_stiffrt_export_libs
   "core:stiffrt_core:core"
   "drivers:stiffrt_drivers:drivers"
   "sim_bus:stiffrt_sim_bus:sim_bus"
-  "firmware_rt:stiffrt_lcm_types:lcm_types"
-  "firmware_rt:stiffrt_firmware_rt_lib:firmware_rt")
+  "-:stiffrt_lcm_types:lcm_types"
+  "firmware_rt:stiffrt_firmware_rt_lib:firmware_rt"
+  "firmware_rt/sim_link:stiffrt_sim_link:sim_link")
 set(STIFFRT_EXPORTED_TARGETS "")
 foreach(entry IN LISTS _stiffrt_export_libs)
   string(REPLACE ":" ";" parts "${entry}")
-  list(GET parts 0 area)
+  list(GET parts 0 folder)
   list(GET parts 1 target)
   list(GET parts 2 name)
   if(NOT TARGET ${target})
@@ -85,8 +87,9 @@ foreach(entry IN LISTS _stiffrt_export_libs)
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT stiffrt
     RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT stiffrt
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${area}/include/stiffrt/${area})
-    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${area}/include/stiffrt/${area}
+  get_filename_component(leaf ${folder} NAME)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf})
+    install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf}
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stiffrt COMPONENT stiffrt)
   endif()
   list(APPEND STIFFRT_EXPORTED_TARGETS ${name})
@@ -234,12 +237,10 @@ if(TARGET stiffrt_sim_bus)
     "-lstiffrt_sim_bus" "stiffrt-core, stiffrt-drivers, eigen3" "yaml-cpp" "")
 endif()
 if(TARGET stiffrt_firmware_rt_lib)
-  # Its public link interface names the other stiffrt libraries it composes.
-  get_target_property(_fw_links stiffrt_firmware_rt_lib INTERFACE_LINK_LIBRARIES)
-  set(_fw_requires "stiffrt-core, stiffrt-drivers, eigen3, lcm")
-  if("${_fw_links}" MATCHES "sim_bus")
-    string(APPEND _fw_requires ", stiffrt-sim-bus")
-  endif()
   stiffrt_pkg_config(stiffrt-firmware-rt "stiffrt firmware_rt: the 1 kHz runtime as a library"
-    "-lstiffrt_firmware_rt_lib -pthread" "${_fw_requires}" "yaml-cpp, nlohmann_json" "")
+    "-lstiffrt_firmware_rt_lib -pthread" "stiffrt-core, stiffrt-drivers, eigen3, lcm" "yaml-cpp, nlohmann_json" "")
+endif()
+if(TARGET stiffrt_sim_link)
+  stiffrt_pkg_config(stiffrt-sim-link "stiffrt sim_link: the in-process simulated robot behind the runtime's RobotLink"
+    "-lstiffrt_sim_link" "stiffrt-firmware-rt, stiffrt-sim-bus" "" "")
 endif()

@@ -9,6 +9,7 @@ fail=0
 for f in bin/stiffrt bin/stiffrt-sim bin/stiffrt-can bin/stiffrt-analyze bin/stiffrt-lcm-spy \
          include/stiffrt/core/sfe.hpp include/stiffrt/drivers/can_bus.hpp \
          include/stiffrt/sim_bus/simulator.hpp include/stiffrt/firmware_rt/runtime.hpp \
+         include/stiffrt/sim_link/simulated_link.hpp \
          include/stiffrt_lcm/joint_state.hpp share/stiffrt/lcmtypes/joint_state.lcm \
          share/java/stiffrt-lcm.jar share/stiffrt/config/demo_4link_sim.yaml \
          share/stiffrt/config/robots/kuka_lwr4.urdf; do
@@ -19,7 +20,7 @@ libdir=$(dirname "$(ls "$prefix"/lib/libstiffrt_core.* "$prefix"/lib/*/libstiffr
 for f in cmake/stiffrt/stiffrtConfig.cmake cmake/stiffrt/stiffrtConfigVersion.cmake cmake/stiffrt/stiffrtTargets.cmake; do
   [ -e "$libdir/$f" ] || { echo "missing in the install tree: $libdir/$f"; fail=1; }
 done
-for pc in stiffrt-core stiffrt-drivers stiffrt-sim-bus stiffrt-firmware-rt; do
+for pc in stiffrt-core stiffrt-drivers stiffrt-sim-bus stiffrt-firmware-rt stiffrt-sim-link; do
   ls "$prefix"/lib*/pkgconfig/$pc.pc "$prefix"/lib/*/pkgconfig/$pc.pc 2>/dev/null | grep -q . ||
     { echo "missing in the install tree: $pc.pc"; fail=1; }
 done
