@@ -41,12 +41,24 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
-# Beyond the shared libraries: adduser for the postinst. Recommended: the
+# Beyond the shared libraries: adduser for the postinst, Python for the module. Recommended: the
 # Java side of stiffrt-lcm-spy (with jchart2d for its plots), and the -dev
 # packages that find_package(stiffrt) and the pkg-config files name. They
 # are not Depends because a robot PC that only runs stiffrt needs none of
 # them; find_package says which one is missing.
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "adduser")
+# The Python module (python/, when built) is an extension for one CPython
+# version and imports numpy.
+if(TARGET stiffrt_python)
+  if(PYTHON_VERSION_MAJOR AND PYTHON_VERSION_MINOR)
+    math(EXPR _stiffrt_py_next "${PYTHON_VERSION_MINOR} + 1")
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS
+      ", python3 (>= ${PYTHON_VERSION_MAJOR}.${PYTHON_VERSION_MINOR}~), python3 (<< ${PYTHON_VERSION_MAJOR}.${_stiffrt_py_next})")
+  else()
+    string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3")
+  endif()
+  string(APPEND CPACK_DEBIAN_PACKAGE_DEPENDS ", python3-numpy")
+endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
   "liblcm-java, default-jre | java-runtime, libjchart2d-java, libeigen3-dev (>= 3.4), libyaml-cpp-dev, liburdfdom-dev, liblcm-dev, nlohmann-json3-dev")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils, liblcm-bin, linux-image-rt-amd64")

@@ -75,5 +75,9 @@ cp=$("$bin/stiffrt-lcm-spy" --classpath) || { echo "stiffrt-lcm-spy --classpath 
 echo "$cp" | grep -q "^/usr/share/java/lcm.jar:$root/usr/share/java/stiffrt-lcm.jar:/usr/share/java/jchart2d.jar$" ||
   { echo "class path: $cp"; fail=1; }
 java -Djava.awt.headless=true -cp "$cp" "$(dirname "$0")/LoadSpyClasses.java" || { echo "lcm-spy classes"; fail=1; }
+# The Python module, when the build made one, imports from the unpacked tree.
+if ls "$root"/usr/lib/python3/dist-packages/stiffrt*.so > /dev/null 2>&1; then
+  PYTHONPATH=$root/usr/lib/python3/dist-packages python3 -c "import stiffrt" || { echo "import stiffrt failed"; fail=1; }
+fi
 [ $fail -eq 0 ] && echo "ok: unpacked $deb runs"
 exit $fail
