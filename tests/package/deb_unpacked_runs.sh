@@ -29,6 +29,7 @@ grep -q -- '--config /etc/stiffrt/robot.yaml' "$root/lib/systemd/system/stiffrt.
   { echo "the unit does not run /etc/stiffrt/robot.yaml"; fail=1; }
 doc=$(sed -n 's#^Documentation=.*file://\([^ ]*\).*#\1#p' "$root/lib/systemd/system/stiffrt.service")
 check "${doc#/}"
+grep -q '^Documentation=man:stiffrt(1) ' "$root/lib/systemd/system/stiffrt.service" || { echo "no man: reference"; fail=1; }
 
 bin=$root/usr/bin share=$root/usr/share/stiffrt
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
