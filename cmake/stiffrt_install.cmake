@@ -59,6 +59,11 @@ function(stiffrt_make_exportable target export_name)
   if(type STREQUAL "SHARED_LIBRARY")
     set_target_properties(${target} PROPERTIES
       VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+    # A run path applies to a binary's direct dependencies only: each library
+    # finds the stiffrt libraries it needs next to itself.
+    if(STIFFRT_INSTALL_RPATH)
+      set_target_properties(${target} PROPERTIES INSTALL_RPATH "$ORIGIN")
+    endif()
   endif()
 endfunction()
 
