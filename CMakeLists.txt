@@ -59,3 +59,10 @@ if(STIFFRT_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists
   endif()
   add_subdirectory(python)
 endif()
+
+# Install rules, the CMake and pkg-config package, the Debian package (cpack).
+include(stiffrt_install)
+include(stiffrt_package)
+if(STIFFRT_BUILD_TESTS)
+  add_subdirectory(tests/package)
+endif()

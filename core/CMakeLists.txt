@@ -9,7 +9,7 @@ add_library(stiffrt_error INTERFACE)
 add_library(stiffrt::error ALIAS stiffrt_error)
 target_include_directories(stiffrt_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/error/include)
 
-add_library(stiffrt_core STATIC ${STIFFRT_CORE_SOURCES})
+add_library(stiffrt_core ${STIFFRT_CORE_SOURCES})
 add_library(stiffrt::core ALIAS stiffrt_core)
 target_include_directories(stiffrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen stiffrt::error PRIVATE yaml-cpp tinyxml2 ${urdfdom_LIBRARIES})  # tinyxml2: URDF pre-pass (libtinyxml2-dev)

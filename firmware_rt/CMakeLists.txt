@@ -58,7 +58,7 @@ endif()
 
 # --- The library.
 file(GLOB FIRMWARE_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(stiffrt_firmware_rt_lib STATIC ${FIRMWARE_RT_SOURCES})
+add_library(stiffrt_firmware_rt_lib ${FIRMWARE_RT_SOURCES})
 add_library(stiffrt::firmware_rt_lib ALIAS stiffrt_firmware_rt_lib)
 add_dependencies(stiffrt_firmware_rt_lib stiffrt_lcm_cpp)  # generated headers before any source
 target_include_directories(stiffrt_firmware_rt_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
@@ -77,7 +77,7 @@ target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::driv
 # (sim_bus stays free of the runtime, the runtime free of sim_bus). The
 # executable and the tests link it.
 file(GLOB STIFFRT_SIM_LINK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim_link/src/*.cpp)
-add_library(stiffrt_sim_link STATIC ${STIFFRT_SIM_LINK_SOURCES})
+add_library(stiffrt_sim_link ${STIFFRT_SIM_LINK_SOURCES})
 add_library(stiffrt::sim_link ALIAS stiffrt_sim_link)
 target_include_directories(stiffrt_sim_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sim_link/include)
 target_link_libraries(stiffrt_sim_link PUBLIC stiffrt::firmware_rt_lib stiffrt::sim_bus)

@@ -1,5 +1,5 @@
 #pragma once
-// Stage 2, safety: the state machine of DESIGN.md with the stop folded in,
+// Stage 2, safety: the state machine of docs/architecture.md with the stop folded in,
 // the watchdogs, and the operator's mode commands. Its run() decides the
 // tick's action (TickRecord::action); mode entries do their entry work here
 // (x0 captured on hold and active, watchdog and previous torque reset on
