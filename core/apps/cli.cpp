@@ -1,5 +1,7 @@
 #include "cli.hpp"
 
+#include "stiffrt/common/strict_number.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -73,14 +75,13 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
     const auto b = item.find_first_not_of(" \t");
     const auto e = item.find_last_not_of(" \t");
     item = b == std::string::npos ? "" : item.substr(b, e - b + 1);
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end != item.c_str() + item.size() || errno == ERANGE || !std::isfinite(v)) {
+    // The shared strict decimal parser: strtod would take "0x10" and "inf".
+    const std::optional<double> v = common::parse_decimal(item);
+    if (!v) {
       throw UsageError(flag + ": item " + std::to_string(out.size() + 1) + " '" + item +
-                       "' is not a finite number (expected a comma-separated list like 10,110)");
+                       "' is not a finite decimal number (expected a comma-separated list like 10,110)");
     }
-    out.push_back(v);
+    out.push_back(*v);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "flags.hpp"
+#include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/firmware_rt/replay.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
@@ -52,18 +53,16 @@ std::string usage() {
 }
 
 std::int64_t parse_tick(const std::string& text) {
-  std::int64_t v = -1;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size() || v < 0) {
+  const std::int64_t v = common::parse_decimal_integer(text).value_or(-1);
+  if (v < 0) {
     throw UsageError("--stop-tick: '" + text + "' is not a tick number (an integer >= 0)");
   }
   return v;
 }
 
 double parse_tolerance(const std::string& text) {
-  double v = -1.0;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size() || !(v >= 0.0) || v > 1e6) {
+  const double v = common::parse_decimal(text).value_or(-1.0);
+  if (!(v >= 0.0) || v > 1e6) {
     throw UsageError("--torque-tolerance-Nm: '" + text + "' is not a torque in [0, 1e6] N·m");
   }
   return v;

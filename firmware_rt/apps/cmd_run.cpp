@@ -111,12 +111,15 @@ int run(const std::vector<std::string>& args) {
     return kExitUsage;
   }
 
-  // Block the stop signals in every thread; the main thread takes them with sigtimedwait.
+  // The stop signals keep their default action (end the process) through
+  // the whole start-up: reading a config, a model or a log, opening buses.
+  // They are blocked only just before the first thread starts (every thread
+  // inherits the mask), and from then on the main thread takes them with
+  // sigtimedwait and stops the loop cleanly.
   sigset_t signals;
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   try {
     const RuntimeConfig config = load_runtime_config(flags.value("--config"));
@@ -127,7 +130,15 @@ int run(const std::vector<std::string>& args) {
     }
     if (flags.has("--seconds")) {
       const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
-      options.max_ticks = static_cast<std::uint64_t>(std::llround(s * config.loop.rate_hz));
+      // max_ticks 0 means "no limit": a positive duration must never round to it.
+      const long long ticks = std::llround(s * config.loop.rate_hz);
+      if (ticks < 1) {
+        std::ostringstream os;
+        os << "--seconds: got '" << flags.value("--seconds") << "', which is less than one tick at "
+           << config.loop.rate_hz << " Hz; expected at least " << 0.5 / config.loop.rate_hz << " s";
+        throw UsageError(os.str());
+      }
+      options.max_ticks = static_cast<std::uint64_t>(ticks);
     }
     // An unwritable --summary-json must fail now, not after the run it was to record.
     if (flags.has("--summary-json")) {
@@ -160,6 +171,7 @@ int run(const std::vector<std::string>& args) {
       std::istringstream report(format_kernel_report(inspect_kernel("/", config.rt.cpu)));
       for (std::string line; std::getline(report, line);) std::cout << "stiffrt: " << line << "\n";
     }
+    pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread exists (see above)
     telemetry.start();
     if (recorder) recorder->start();
 

@@ -1,7 +1,8 @@
 #include "flags.hpp"
 
-#include <cmath>
 #include <sstream>
+
+#include "stiffrt/common/strict_number.hpp"
 
 namespace stiffrt::firmware_rt::app {
 
@@ -50,19 +51,14 @@ std::string flags_usage(const std::vector<FlagSpec>& spec) {
 }
 
 double parse_positive_number(const std::string& flag, const std::string& text, double max) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(v) || v <= 0.0 || v > max) {
+  // Strict decimal: stod would take "0x10" as 16 and " 5" as 5.
+  const std::optional<double> v = common::parse_decimal(text);
+  if (!v || *v <= 0.0 || *v > max) {
     std::ostringstream os;
-    os << flag << ": got '" << text << "'; expected a number > 0 and <= " << max;
+    os << flag << ": got '" << text << "'; expected a decimal number > 0 and <= " << max;
     throw UsageError(os.str());
   }
-  return v;
+  return *v;
 }
 
 }  // namespace stiffrt::firmware_rt::app

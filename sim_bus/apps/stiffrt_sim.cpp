@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 
@@ -36,9 +37,9 @@ int bad(const std::string& what) {
 }
 
 bool parse_double(const std::string& s, double& out) {
-  const char* end = s.data() + s.size();
-  const auto r = std::from_chars(s.data(), end, out);
-  return r.ec == std::errc() && r.ptr == end && std::isfinite(out);
+  const std::optional<double> v = stiffrt::common::parse_decimal(s);  // the shared strict flag number
+  if (v) out = *v;
+  return v.has_value();
 }
 
 std::int64_t now_ns() {
