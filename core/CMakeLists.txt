@@ -7,7 +7,7 @@ file(GLOB STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src
 add_library(stiffrt_core STATIC ${STIFFRT_CORE_SOURCES})
 add_library(stiffrt::core ALIAS stiffrt_core)
 target_include_directories(stiffrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen PRIVATE yaml-cpp ${urdfdom_LIBRARIES})
+target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen PRIVATE stiffrt::common yaml-cpp ${urdfdom_LIBRARIES})
 target_include_directories(stiffrt_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 set_target_properties(stiffrt_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

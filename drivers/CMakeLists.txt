@@ -7,7 +7,7 @@ file(GLOB STIFFRT_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/
 add_library(stiffrt_drivers STATIC ${STIFFRT_DRIVERS_SOURCES})
 add_library(stiffrt::drivers ALIAS stiffrt_drivers)
 target_include_directories(stiffrt_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stiffrt_drivers PRIVATE yaml-cpp)
+target_link_libraries(stiffrt_drivers PRIVATE stiffrt::common yaml-cpp)
 set_target_properties(stiffrt_drivers PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/CMakeLists.txt)

@@ -70,7 +70,7 @@ target_link_libraries(stiffrt_firmware_rt_lib
 # The loop composes core (controller), drivers (buses, codecs) and, for the
 # in-process simulated robot, sim_bus.
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers stiffrt::sim_bus
+target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::common stiffrt::core stiffrt::drivers stiffrt::sim_bus
                       PRIVATE nlohmann_json::nlohmann_json)
 
 # --- The executable. Every apps/*.cpp joins it, so a subcommand file

@@ -10,6 +10,8 @@
 #include <Eigen/SVD>
 #include <yaml-cpp/yaml.h>
 
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
 #include "stiffrt/core/sfe.hpp"
@@ -25,13 +27,10 @@ namespace {
 
 double yaml_number(const std::string& file, const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) config_error(file, node, key + ": expected a number");
-  try {
-    const double v = node.as<double>();
-    if (!std::isfinite(v)) config_error(file, node, key + ": expected a finite number, got '" + node.Scalar() + "'");
-    return v;
-  } catch (const YAML::Exception&) {
-    config_error(file, node, key + ": expected a number, got '" + node.Scalar() + "'");
-  }
+  if (common::is_quoted(node)) config_error(file, node, key + ": expected a number, got the quoted string \"" + node.Scalar() + "\"");
+  const std::optional<double> v = common::yaml_number(node);
+  if (!v) config_error(file, node, key + ": expected a finite decimal number, got '" + node.Scalar() + "'");
+  return *v;
 }
 
 std::vector<double> yaml_number_list(const std::string& file, const YAML::Node& node, const std::string& key) {
@@ -52,13 +51,11 @@ RedundancyResolution parse_resolution(const std::string& text, const std::string
 bool looks_like_analysis_config(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".urdf" || ext == ".xml") return false;
-  std::ifstream in(path);
-  if (!in) return false;
   try {
-    const YAML::Node root = YAML::Load(in);
+    const YAML::Node root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config"), path);
     return root.IsMap() && root["robot"];
-  } catch (const YAML::Exception&) {
-    return false;  // let the model loader report it
+  } catch (const std::exception&) {
+    return false;  // let the model loader report it (it reads through the same strict loader)
   }
 }
 
@@ -102,7 +99,9 @@ void check_stiffness_or_throw(const TaskMatrix& K, int m, const std::string& wha
 AnalysisConfig load_analysis_config(const std::string& path) {
   AnalysisConfig cfg;
   cfg.source = path;
-  if (!std::ifstream(path)) throw UsageError(path + ": cannot open the config file for reading");
+  if (const std::string problem = common::regular_file_problem(path); !problem.empty()) {
+    throw UsageError(path + ": config: " + problem + "; expected a readable regular file");
+  }
   if (!looks_like_analysis_config(path)) {
     cfg.robot_path = path;
     cfg.model = load_robot_model(path);
@@ -110,9 +109,9 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   }
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    throw UsageError(path + ": not valid YAML: " + e.what());
+    root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config"), path);
+  } catch (const std::exception& e) {
+    throw UsageError(e.what());
   }
   static const std::set<std::string> kKeys = {"robot", "stiffness_N_per_m", "direction", "resolution",
                                               "configurations"};
@@ -128,7 +127,9 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   std::filesystem::path robot_path(robot.Scalar());
   if (robot_path.is_relative()) robot_path = std::filesystem::path(path).parent_path() / robot_path;
   cfg.robot_path = robot_path.lexically_normal().string();
-  if (!std::ifstream(cfg.robot_path)) config_error(path, robot, "robot: cannot open '" + cfg.robot_path + "'");
+  if (const std::string problem = common::regular_file_problem(cfg.robot_path); !problem.empty()) {
+    config_error(path, robot, "robot: '" + cfg.robot_path + "': " + problem);
+  }
   cfg.model = load_robot_model(cfg.robot_path);
   const int m = cfg.model.task_dim();
   const int n = cfg.model.dof();

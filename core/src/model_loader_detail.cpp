@@ -1,7 +1,6 @@
 #include "model_loader_detail.hpp"
 
-#include <fstream>
-#include <iterator>
+#include "stiffrt/common/bounded_file.hpp"
 
 namespace stiffrt::core::detail {
 
@@ -17,11 +16,11 @@ std::string num(double v) {
 }
 
 std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) model_fail(path, "file", "cannot be opened for reading (missing or no permission)");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) model_fail(path, "file", "read error");
-  return text;
+  try {
+    return common::read_bounded_file(path, common::kMaxModelBytes, "model file");
+  } catch (const common::FileReadError& e) {
+    throw ModelError(e.what());
+  }
 }
 
 namespace {

@@ -35,6 +35,12 @@ std::string link_label(const RobotModel& m, int i) {
   return os.str();
 }
 
+std::string num_text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 std::string str(const Eigen::Vector3d& v) {
   std::ostringstream os;
   os << "(" << v.x() << ", " << v.y() << ", " << v.z() << ")";
@@ -62,6 +68,15 @@ void check_frame(const RobotModel& m, const std::string& element, const Eigen::I
 
 }  // namespace
 
+// Plausibility bounds on physical quantities. A value past them is a typo or
+// an attack, never a robot: a torque limit of 1e300 N·m makes every torque
+// check vacuous. The bounds are generous (a 1000 kg-payload industrial arm
+// has joint torques near 3e4 N·m; Jupiter's surface gravity is 24.8 m/s²).
+constexpr double kMaxGravity_mps2 = 100.0;
+constexpr double kMaxTorqueLimit_Nm = 1e5;
+constexpr double kMaxVelocityLimit_rad_s = 1e3;
+constexpr double kMaxLinkMass_kg = 1e4;
+
 void RobotModel::validate() const {
   const int n = dof();
   if (n < 1 || n > kMaxDof) {
@@ -73,6 +88,10 @@ void RobotModel::validate() const {
   }
   if (task == TaskSpace::kPlanarXY && n < 2) fail(*this, "task", "planar_xy needs at least 2 joints");
   if (!gravity_W.allFinite()) fail(*this, "gravity", str(gravity_W) + " is not finite");
+  if (gravity_W.norm() > kMaxGravity_mps2) {
+    fail(*this, "gravity", str(gravity_W) + " m/s² is implausible; expected a norm <= " + num_text(kMaxGravity_mps2) +
+                               " m/s²");
+  }
   check_frame(*this, "base frame", X_W_base);
   check_frame(*this, "tool frame", X_last_tool);
   for (int i = 0; i < n; ++i) {
@@ -84,6 +103,14 @@ void RobotModel::validate() const {
     check_frame(*this, label + " origin", j.X_parent_joint);
     if (!(j.limits.torque_max_Nm > 0.0) || !std::isfinite(j.limits.torque_max_Nm)) {
       fail(*this, label, "torque limit " + std::to_string(j.limits.torque_max_Nm) + " must be > 0 and finite");
+    }
+    if (j.limits.torque_max_Nm > kMaxTorqueLimit_Nm) {
+      fail(*this, label, "torque limit " + num_text(j.limits.torque_max_Nm) + " N·m is implausible; expected <= " +
+                             num_text(kMaxTorqueLimit_Nm) + " N·m");
+    }
+    if (j.limits.velocity_max > kMaxVelocityLimit_rad_s && std::isfinite(j.limits.velocity_max)) {
+      fail(*this, label, "velocity limit " + num_text(j.limits.velocity_max) + " is implausible; expected <= " +
+                             num_text(kMaxVelocityLimit_rad_s) + " rad/s (or m/s)");
     }
     if (!(j.limits.velocity_max > 0.0)) {
       fail(*this, label, "velocity limit " + std::to_string(j.limits.velocity_max) + " must be > 0");
@@ -105,6 +132,10 @@ void RobotModel::validate() const {
     const std::string label = link_label(*this, i);
     if (!(l.mass_kg > 0.0) || !std::isfinite(l.mass_kg)) {
       fail(*this, label, "mass " + std::to_string(l.mass_kg) + " kg must be > 0");
+    }
+    if (l.mass_kg > kMaxLinkMass_kg) {
+      fail(*this, label, "mass " + num_text(l.mass_kg) + " kg is implausible; expected <= " +
+                             num_text(kMaxLinkMass_kg) + " kg");
     }
     if (!l.com_m.allFinite()) fail(*this, label, "centre of mass " + str(l.com_m) + " is not finite");
     const Eigen::Matrix3d& I = l.inertia_com_kgm2;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "model_loader_detail.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
 namespace stiffrt::core {
@@ -55,11 +56,10 @@ struct Node {
   }
   double number() const {
     if (!node.IsScalar()) fail("expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-      fail("value '" + node.Scalar() + "' is not a finite number");
-    }
-    return v;
+    if (common::is_quoted(node)) fail("value \"" + node.Scalar() + "\" is quoted (a string); expected a number");
+    const std::optional<double> v = common::yaml_number(node);
+    if (!v) fail("value '" + node.Scalar() + "' is not a finite number");
+    return *v;
   }
   double positive() const {
     const double v = number();
@@ -268,9 +268,9 @@ RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir) {
 RobotModel parse_yaml_model(const std::string& yaml, const std::string& source, const std::string& base_dir) {
   YAML::Node doc;
   try {
-    doc = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    model_fail(source, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+    doc = common::load_strict_yaml(yaml, source);
+  } catch (const common::StrictYamlError& e) {
+    throw ModelError(e.what());
   }
   const Node root{source, doc, ""};
   if (!doc.IsMap()) root.fail("expected a YAML mapping (a robot model) at the top level");

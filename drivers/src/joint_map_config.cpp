@@ -7,6 +7,10 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::drivers {
 namespace {
@@ -39,6 +43,19 @@ T get(const YAML::Node& parent, const std::string& key, const std::string& path,
       const std::string& expected) {
   const YAML::Node n = parent[key];
   if (!n.IsDefined() || !n.IsScalar()) fail(source, path + key, show(n), expected);
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    // Numbers strictly: a quoted "1000" is a string, hexadecimal and .inf are refused.
+    if (common::is_quoted(n)) fail(source, path + key, "\"" + n.Scalar() + "\" (quoted)", expected);
+    if constexpr (std::is_floating_point_v<T>) {
+      const auto v = common::yaml_number(n);
+      if (!v) fail(source, path + key, show(n), expected);
+      return static_cast<T>(*v);
+    } else {
+      const auto v = common::yaml_integer(n);
+      if (!v) fail(source, path + key, show(n), expected);
+      return static_cast<T>(*v);
+    }
+  }
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
@@ -112,9 +129,9 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
 JointMapConfig parse_joint_map(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw std::runtime_error(source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
+    root = common::load_strict_yaml(text, source);
+  } catch (const common::StrictYamlError& e) {
+    throw std::runtime_error(e.what());
   }
   if (!root.IsMap()) fail(source, "<top level>", show(root), "a map with keys buses and joints");
   check_keys(root, {"tick_rate_hz", "stale_after_ticks", "buses", "joints"}, "", source);
@@ -207,11 +224,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 }
 
 JointMapConfig load_joint_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the joint map config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_joint_map(ss.str(), path);
+  return parse_joint_map(common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config"), path);
 }
 
 void validate(JointMapConfig& c) {

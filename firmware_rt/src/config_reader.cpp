@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt::detail {
@@ -49,15 +50,10 @@ void ConfigReader::require_map(const YAML::Node& node, const std::string& path) 
 
 void ConfigReader::only_keys(const YAML::Node& map, const std::string& path,
                              std::initializer_list<std::string_view> allowed) const {
-  std::vector<std::string> seen;
+  // Repeated keys never get here: common::load_strict_yaml refuses them for
+  // the whole tree, with their lines.
   for (const auto& entry : map) {
     const std::string key = entry.first.Scalar();
-    // yaml-cpp keeps both entries of a repeated key and lookups see the
-    // first; a silently ignored second value is exactly what strictness is for.
-    if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
-      fail(join(path, key), "duplicate key", "each key at most once per section");
-    }
-    seen.push_back(key);
     bool known = false;
     for (auto a : allowed) known = known || key == a;
     if (!known) {
@@ -69,13 +65,18 @@ void ConfigReader::only_keys(const YAML::Node& map, const std::string& path,
 }
 
 double ConfigReader::to_number(const YAML::Node& node, const std::string& path, const std::string& expected) const {
-  double value = 0.0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, value)) {
+  // A quoted "1000" is a string; .nan/.inf and hexadecimal are not what a
+  // person means by a physical quantity (common::yaml_number).
+  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + node.Scalar() + "\"", expected);
+  const std::optional<double> value = common::yaml_number(node);
+  if (!value) {
+    double loose = 0.0;
+    if (node.IsScalar() && YAML::convert<double>::decode(node, loose) && !std::isfinite(loose)) {
+      fail(path, "not finite: got " + show(node), expected);
+    }
     fail(path, "wrong type: got " + show(node), expected);
   }
-  // yaml-cpp accepts .nan/.inf; a config value must be a real number.
-  if (!std::isfinite(value)) fail(path, "not finite: got " + show(node), expected);
-  return value;
+  return *value;
 }
 
 double ConfigReader::number(const YAML::Node& map, const std::string& parent, std::string_view key,
@@ -102,10 +103,10 @@ long long ConfigReader::integer(const YAML::Node& map, const std::string& parent
     if (!fallback) fail(path, "missing required key", expected);
     return *fallback;
   }
-  long long v = 0;
-  if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v)) {
-    fail(path, "wrong type: got " + show(node), expected);
-  }
+  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + node.Scalar() + "\"", expected);
+  const std::optional<std::int64_t> parsed = common::yaml_integer(node);
+  if (!parsed) fail(path, "wrong type: got " + show(node), expected);
+  const long long v = *parsed;
   if (v < min || v > max) fail(path, "out of range: got " + show(node), expected);
   return v;
 }
@@ -116,7 +117,7 @@ bool ConfigReader::boolean(const YAML::Node& map, const std::string& parent, std
   const YAML::Node node = map[std::string(key)];
   if (!node.IsDefined() || node.IsNull()) return fallback;
   bool v = false;
-  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
+  if (!node.IsScalar() || common::is_quoted(node) || !YAML::convert<bool>::decode(node, v)) {
     fail(path, "wrong type: got " + show(node), "true or false");
   }
   return v;

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "config_reader.hpp"
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -25,10 +27,10 @@ std::string existing_file(const ConfigReader& r, const std::string& base_dir, co
                           const std::string& value) {
   if (value.empty()) r.fail(key_path, "empty path", "a path to an existing file");
   const std::string full = resolve(base_dir, value);
-  std::error_code ec;
-  if (!fs::is_regular_file(full, ec)) {
-    r.fail(key_path, "file not found: '" + value + "' (resolved to " + full + ")",
-           "a path to an existing file (relative paths are relative to the config file)");
+  // The real problem, not "not found", for a directory, FIFO or device.
+  if (const std::string problem = common::regular_file_problem(full); !problem.empty()) {
+    r.fail(key_path, problem + ": '" + value + "' (resolved to " + full + ")",
+           "a path to an existing regular file (relative paths are relative to the config file)");
   }
   return full;
 }
@@ -222,11 +224,9 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   const ConfigReader r(source_name);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ": line " + std::to_string(e.mark.line + 1) + ", column " +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg +
-                      "; expected a YAML mapping of sections");
+    root = common::load_strict_yaml(yaml_text, source_name);
+  } catch (const common::StrictYamlError& e) {
+    throw ConfigError(e.what());
   }
   if (!root.IsDefined() || root.IsNull()) r.fail("", "file is empty", "a YAML mapping with at least robot, "
                                                                      "joint_bus_map and controller");
@@ -272,11 +272,13 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
 }
 
 RuntimeConfig load_runtime_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file; expected a readable YAML file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_runtime_config(text.str(), path, fs::path(path).parent_path().string());
+  std::string text;
+  try {
+    text = common::read_bounded_file(path, common::kMaxConfigBytes, "config");
+  } catch (const common::FileReadError& e) {
+    throw ConfigError(e.what());
+  }
+  return parse_runtime_config(text, path, fs::path(path).parent_path().string());
 }
 
 }  // namespace stiffrt::firmware_rt

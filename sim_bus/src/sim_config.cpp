@@ -10,6 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
+
 namespace stiffrt::sim_bus {
 namespace {
 
@@ -50,14 +53,10 @@ class Reader {
     const std::string full = join(path, key);
     std::string what = expected ? expected : range_text(min, max);
     if (!n.IsScalar()) fail(full, show(n), what);
-    double x = 0.0;
-    try {
-      x = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(full, show(n), what);
-    }
-    if (!std::isfinite(x) || x < min || x > max) fail(full, show(n), what);
-    return x;
+    if (common::is_quoted(n)) fail(full, "\"" + n.Scalar() + "\" (quoted, a string)", what);
+    const std::optional<double> x = common::yaml_number(n);
+    if (!x || *x < min || *x > max) fail(full, show(n), what);
+    return *x;
   }
 
   std::uint64_t integer(const YAML::Node& parent, const std::string& path, const std::string& key,
@@ -67,11 +66,18 @@ class Reader {
     const std::string full = join(path, key);
     const std::string what = "an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "]";
     if (!n.IsScalar() || n.Scalar().empty() || n.Scalar()[0] == '-') fail(full, show(n), what);
+    if (common::is_quoted(n)) fail(full, "\"" + n.Scalar() + "\" (quoted, a string)", what);
     std::uint64_t x = 0;
-    try {
-      x = n.as<std::uint64_t>();
-    } catch (const YAML::Exception&) {
-      fail(full, show(n), what);
+    if (const auto v = common::yaml_integer(n)) {
+      x = static_cast<std::uint64_t>(*v);
+    } else {
+      // Beyond INT64_MAX (a seed may use all 64 bits): decimal digits only.
+      try {
+        if (n.Scalar().find_first_not_of("0123456789") != std::string::npos) throw YAML::Exception({}, "");
+        x = n.as<std::uint64_t>();
+      } catch (const YAML::Exception&) {
+        fail(full, show(n), what);
+      }
     }
     if (x < min || x > max) fail(full, show(n), what);
     return x;
@@ -81,7 +87,7 @@ class Reader {
     const YAML::Node n = parent[key];
     if (!n.IsDefined()) return fallback;
     try {
-      if (n.IsScalar()) return n.as<bool>();
+      if (n.IsScalar() && !common::is_quoted(n)) return n.as<bool>();
     } catch (const YAML::Exception&) {
     }
     fail(join(path, key), show(n), "true or false");
@@ -114,14 +120,9 @@ class Reader {
     std::vector<double> out;
     for (std::size_t i = 0; i < n.size(); ++i) {
       const std::string item = key + "[" + std::to_string(i) + "]";
-      double x = 0.0;
-      try {
-        x = n[i].as<double>();
-      } catch (const YAML::Exception&) {
-        fail(item, show(n[i]), "a finite number");
-      }
-      if (!std::isfinite(x)) fail(item, show(n[i]), "a finite number");
-      out.push_back(x);
+      const std::optional<double> x = common::yaml_number(n[i]);
+      if (!x) fail(item, show(n[i]) + (common::is_quoted(n[i]) ? " (quoted, a string)" : ""), "a finite number");
+      out.push_back(*x);
     }
     return out;
   }
@@ -251,9 +252,9 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
   const Reader r(source_name);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    r.fail("<document>", "line " + std::to_string(e.mark.line + 1), "valid YAML (" + e.msg + ")");
+    root = common::load_strict_yaml(yaml_text, source_name);
+  } catch (const common::StrictYamlError& e) {
+    throw std::runtime_error(e.what());
   }
   r.check_map(root, "", {"model", "joint_map", "rate_hz", "substeps", "seed", "initial_q", "initial_qd", "actuator",
                          "sensors", "end_stops", "friction", "drive", "environment", "faults"});
@@ -298,12 +299,9 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
 }
 
 SimConfig load_sim_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open: expected a readable simulator config (YAML)");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = common::read_bounded_file(path, common::kMaxConfigBytes, "simulator config");
   const std::filesystem::path p(path);
-  return parse_sim_config(ss.str(), path, p.has_parent_path() ? p.parent_path().string() : ".");
+  return parse_sim_config(text, path, p.has_parent_path() ? p.parent_path().string() : ".");
 }
 
 }  // namespace stiffrt::sim_bus

@@ -43,6 +43,18 @@ Simulator::Simulator(core::RobotModel model, drivers::JointMapConfig joint_map, 
   if (config_.substeps < 1) {
     fail(config_, "substeps: value '" + std::to_string(config_.substeps) + "': expected an integer ≥ 1");
   }
+  // A fault on a joint the arm does not have would never be injected: the
+  // run would look like a passed fault test.
+  const std::pair<const char*, const JointFault*> joint_faults[] = {{"silent", &config_.faults.silent},
+                                                                    {"stuck", &config_.faults.stuck},
+                                                                    {"encoder_jump", &config_.faults.encoder_jump},
+                                                                    {"torque_spike", &config_.faults.torque_spike}};
+  for (const auto& [name, fault] : joint_faults) {
+    if (fault->joint >= static_cast<int>(n)) {
+      fail(config_, std::string("faults.") + name + ".joint: value '" + std::to_string(fault->joint + 1) +
+                        "': expected a joint of this arm, 1.." + std::to_string(n));
+    }
+  }
   period_s_ = 1.0 / config_.rate_hz;
   drive_lookup_.assign(map_.buses.size() * 128u, kNoJoint);
   for (std::size_t j = 0; j < n; ++j) {

@@ -1,0 +1,48 @@
+#pragma once
+// The one YAML loader every stiffrt reader uses (runtime config and its
+// inline sections, joint maps, simulator configs, model YAML, analysis
+// configs). yaml-cpp on its own keeps both entries of a repeated key and
+// every lookup sees the first, so `faults:` written twice silently loses the
+// second; it also reads only the first of several documents. The loader
+// walks the whole tree once, with the Mark line numbers yaml-cpp records,
+// and refuses:
+//   - a key given twice in one mapping ("line 12: key 'faults' given twice,
+//     first at line 4");
+//   - a second document (`---` followed by content);
+//   - a key with no value (`torque_rate_Nm_s:` or `~`/null), which readers
+//     would otherwise take for "absent" and fill with the default: leave the
+//     key out to take the default;
+//   - a key that is not a scalar, flow nesting deeper than kMaxYamlDepth and
+//     more than kMaxYamlNodes nodes (alias bombs).
+// Errors are StrictYamlError "<source>:<line>: <problem>; expected <what>".
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace stiffrt::common {
+
+inline constexpr int kMaxYamlDepth = 64;
+inline constexpr std::size_t kMaxYamlNodes = 1'000'000;
+
+class StrictYamlError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The single document in `text` (a Null node for an empty text).
+YAML::Node load_strict_yaml(const std::string& text, const std::string& source);
+
+// A scalar the user quoted ("1000" or '1000'): a string, never a number.
+bool is_quoted(const YAML::Node& node);
+// A plain (unquoted) scalar in strict decimal notation (strict_number.hpp),
+// or nullopt: quoted, not a scalar, hexadecimal, .inf/.nan, not a number.
+std::optional<double> yaml_number(const YAML::Node& node);
+// Integers also in YAML's hexadecimal form (0x7FF), as CAN ids are written.
+std::optional<std::int64_t> yaml_integer(const YAML::Node& node);
+// 1-based line of a node for messages, 0 when yaml-cpp has none.
+int yaml_line(const YAML::Node& node);
+
+}  // namespace stiffrt::common
