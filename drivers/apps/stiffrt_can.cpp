@@ -22,7 +22,8 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "usage:\n"
                "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
-               "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n");
+               "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
+               "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n");
   return 2;
 }
 
@@ -53,6 +54,12 @@ int decode(const std::string& log_path, const std::string& config_path) {
   const JointBusMap map(load_joint_map(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
   const auto records = read_candump_file(log_path);
+  // An empty, binary or all-comment file holds no frame: that is bad input,
+  // not an empty result.
+  if (records.empty()) {
+    throw std::runtime_error(log_path + ": no candump frame lines (\"(seconds.micros) iface id#data\"); "
+                             "expected a candump -l log");
+  }
   std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
               "kd_Nm_s_per_rad,temperature_C,error_code\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
@@ -147,6 +154,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--config") {
       if (i + 1 >= argc) return usage("--config needs a FILE");
+      if (!config.empty()) return usage("--config given twice");
       config = argv[++i];
     } else if (a == "--help" || a == "-h") {
       return usage(nullptr);
@@ -170,7 +178,8 @@ int main(int argc, char** argv) {
     }
     return usage(("unknown command " + cmd).c_str());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "stiffrt-can: %s\n", e.what());
-    return 1;
+    // Bad input (a config, a log, a file that is not one): exit 2 like the other tools.
+    std::fprintf(stderr, "stiffrt-can: error: %s\n", e.what());
+    return 2;
   }
 }

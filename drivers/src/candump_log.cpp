@@ -3,7 +3,10 @@
 #include <fstream>
 #include <istream>
 #include <ostream>
+#include <sstream>
 #include <stdexcept>
+
+#include "stiffrt/common/bounded_file.hpp"
 
 namespace stiffrt::drivers {
 namespace {
@@ -249,14 +252,15 @@ std::vector<LogRecord> read_candump(std::istream& in, const std::string& source)
       throw std::runtime_error(source + ":" + std::to_string(line_no) + ": " + std::string(p.error) + ": '" +
                                shown + "'");
     }
-    records.push_back({p.frame, std::string(p.interface), p.direction});
+    records.push_back({p.frame, std::string(p.interface), p.direction, line_no});
   }
   return records;
 }
 
 std::vector<LogRecord> read_candump_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the candump log");
+  // The shared bounded reader: refuses /dev/zero, FIFOs and directories and
+  // caps the size, so that a hostile path fails fast with its real problem.
+  std::istringstream in(common::read_bounded_file(path, common::kMaxLogBytes, "candump log"));
   return read_candump(in, path);
 }
 
