@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include "stiffrt/drivers/cia402_codec.hpp"
@@ -17,6 +18,12 @@ using drivers::JointMapConfig;
 namespace {
 
 // "socketcan:can0?fd=1" -> "can0"; other URIs have no device name.
+std::string seconds_text(std::int64_t t_ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", static_cast<double>(t_ns) * 1e-9);
+  return buf;
+}
+
 std::string uri_device(const std::string& uri) {
   const std::string prefix = "socketcan:";
   if (uri.rfind(prefix, 0) != 0) return {};
@@ -65,18 +72,36 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   struct Classified {
     CanFrame frame;
     bool to_host;
+    std::size_t line;
+  };
+  const auto at_line = [&](std::size_t line) {
+    std::string out = source;
+    if (line > 0) {
+      out += ':';
+      out += std::to_string(line);
+    }
+    return out;
   };
   std::vector<Classified> frames;
   frames.reserve(records.size());
   std::string seen_interfaces;
-  for (const auto& r : records) {
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const auto& r = records[i];
+    // A recorded loop's clock never runs backwards; a log that does is not
+    // one run, and replaying it would report its jumps as the loop's faults.
+    if (i > 0 && r.frame.timestamp_ns < records[i - 1].frame.timestamp_ns) {
+      throw ReplayError(at_line(r.line) + ": timestamp " + seconds_text(r.frame.timestamp_ns) +
+                        " s goes backwards (the line before says " +
+                        seconds_text(records[i - 1].frame.timestamp_ns) +
+                        " s); expected a log in time order (one recorded run)");
+    }
     const auto bus = bus_of_interface(map.config(), r.interface);
     if (!bus) {
       ++out.frames_other_interfaces;
       if (seen_interfaces.find(" " + r.interface + " ") == std::string::npos) seen_interfaces += " " + r.interface + " ";
       continue;
     }
-    Classified c{r.frame, false};
+    Classified c{r.frame, false, r.line};
     c.frame.bus = static_cast<std::uint8_t>(*bus);
     if (c.frame.error) {
       ++out.error_frames;
@@ -119,6 +144,14 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     if (frames[i].to_host) continue;
     const CanFrame& f = frames[i].frame;
     std::int64_t k = std::max<std::int64_t>(nominal_tick(f.timestamp_ns), current);
+    // Ticks are stored densely: memory must follow the frames, not the time
+    // span. A recorded loop sends every tick, so a long silence on the host
+    // side means the log is not one run (or was cut and pasted).
+    if (k - std::max<std::int64_t>(current, 0) > kMaxReplayGapTicks) {
+      throw ReplayError(at_line(frames[i].line) + ": " + std::to_string(k - std::max<std::int64_t>(current, 0)) +
+                        " ticks after the host's previous frame, more than the " + std::to_string(kMaxReplayGapTicks) +
+                        " ticks a replay accepts between two host→drive frames; expected one recorded run");
+    }
     const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
     if (k == current && std::find(in_current.begin(), in_current.end(), key) != in_current.end()) ++k;
     if (k != current) in_current.clear();

@@ -25,6 +25,7 @@ struct LogRecord {
   CanFrame frame;            // timestamp_ns from the log (microsecond resolution)
   std::string interface;     // e.g. "can0"
   Direction direction = Direction::kUnknown;
+  std::size_t line = 0;      // 1-based line in the log it was read from (0: not from a file)
 };
 
 enum class LineKind : std::uint8_t { kFrame, kComment, kError };

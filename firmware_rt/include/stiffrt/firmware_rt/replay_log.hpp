@@ -48,8 +48,14 @@ struct TickedLog {
   std::size_t error_frames = 0;
 };
 
+// The longest silence between two host→drive frames a replay accepts. The
+// ticks are stored densely, so without it one line appended a day later
+// would allocate 86 million ticks.
+inline constexpr std::int64_t kMaxReplayGapTicks = 10'000;
+
 // Throws ReplayError naming the log when no frame is on a bus of the map or
-// no host→drive frame gives the ticks.
+// no host→drive frame gives the ticks; naming LOG:LINE when a timestamp goes
+// backwards or the host falls silent for more than kMaxReplayGapTicks.
 TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const drivers::JointBusMap& map,
                            std::int64_t period_ns, const std::string& source);
 
