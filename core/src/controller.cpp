@@ -60,6 +60,11 @@ Controller::Controller(const RobotModel& model, const ControllerConfig& config)
   for (auto& d : cost_.directions) d = TaskVector::Zero(m_);
   cost_.weights.fill(0.0);
 
+  kc_applied_ = config_.stiffness;
+  kc_from_ = config_.stiffness;
+  kc_to_ = config_.stiffness;
+  kc_ref_norm_sq_ = config_.stiffness.squaredNorm();
+
   q_prev_ = JointVector::Zero(n_);
   J_prev_ = TaskJacobian::Zero(m_, n_);
   f_prev_ = TaskVector::Zero(m_);
@@ -228,6 +233,30 @@ void Controller::compute_damping(const TaskMatrix& Kc, bool have_lambda, const J
   out_.tau_damping_Nm.noalias() = -ws_.J.transpose() * u_;
 }
 
+const TaskMatrix& Controller::ramp_stiffness(const TaskMatrix& requested, double dt_s) {
+  if (!(config_.stiffness_ramp_s > 0.0)) {
+    kc_applied_ = requested;
+    kc_from_ = requested;
+    kc_to_ = requested;
+    return kc_applied_;
+  }
+  if (requested != kc_to_) {  // a new target: blend from where we are
+    kc_from_ = kc_applied_;
+    kc_to_ = requested;
+    kc_ramp_elapsed_s_ = 0.0;
+  }
+  if (kc_applied_ != kc_to_) {
+    kc_ramp_elapsed_s_ += dt_s;
+    const double s = std::min(1.0, kc_ramp_elapsed_s_ / config_.stiffness_ramp_s);
+    if (s >= 1.0) {
+      kc_applied_ = kc_to_;
+    } else {
+      kc_applied_ = kc_from_ + s * (kc_to_ - kc_from_);
+    }
+  }
+  return kc_applied_;
+}
+
 void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& q, const JointVector& qd) {
   // Terms of eq. (9): [disturbance direction], then the fixed ones.
   cost_.count = 0;
@@ -262,6 +291,14 @@ void Controller::compute_nullspace(const TaskMatrix& Kc, const JointVector& q, c
     }
     out_.cost_V += cost_.weights[t] * sigma_sq;
   }
+
+  // σ² and so ∂V/∂q scale as Kc⁻² (uniform Kc → c Kc gives σ → σ / c): a
+  // commanded Kc ten times softer than the configured one would make the
+  // gradient step a hundred times larger and drive the self-motion into the
+  // velocity limit. Normalise it to the configured Kc, so that k_N means the
+  // same step for any commanded stiffness (factor exactly 1 at Kc_config).
+  if (kc_ref_norm_sq_ > 0.0) grad_V_ *= Kc.squaredNorm() / kc_ref_norm_sq_;
+  if (!grad_V_.allFinite()) grad_V_.setZero();  // overflow (absurd Kc): no climb rather than inf torque
 
   // eq. (10) plus nullspace damping, both through the dynamically consistent
   // projector so neither accelerates the end effector. N = 0 when the
@@ -310,7 +347,7 @@ const ControllerOutput& Controller::step(const ControllerInputs& in) {
     fault(bad);
     return out_;
   }
-  const TaskMatrix& Kc = in.stiffness ? *in.stiffness : config_.stiffness;
+  const TaskMatrix& Kc = ramp_stiffness(in.stiffness ? *in.stiffness : config_.stiffness, in.dt_s);
   const EquilibriumPose& x0 = in.equilibrium ? *in.equilibrium : equilibrium_;
   const JointVector& q = in.q_rad;
   const JointVector& qd = in.qd_rad_s;

@@ -117,6 +117,7 @@ void ControllerConfig::validate(const RobotModel& model) const {
   require_nonnegative(model, "damping_ratio", damping_ratio);
 
   require_nonnegative(model, "nullspace_gain", nullspace_gain);
+  require_nonnegative(model, "stiffness_ramp_s", stiffness_ramp_s);
   require_nonnegative(model, "joint_limit_zone_rad", joint_limit_zone_rad);
   if (!(joint_limit_frequency_Hz > 0.0) || !std::isfinite(joint_limit_frequency_Hz)) {
     fail(model, "joint_limit_frequency_Hz", "got " + num(joint_limit_frequency_Hz) + ", expected a finite number > 0");

@@ -49,6 +49,7 @@ core::ControllerConfig make_controller_config(const RuntimeConfig& config, const
   c.stiffness = ctl.stiffness;
   c.damping.resize(0, 0);  // D from damping_ratio and the task inertia
   c.damping_ratio = ctl.damping_ratio;
+  c.stiffness_ramp_s = ctl.stiffness_ramp_s;
   c.nullspace_gain = ctl.nullspace.gain;
   c.nullspace_damping = core::JointVector::Constant(n, ctl.nullspace.damping_Nms_rad);
   c.joint_limit_zone_rad = ctl.nullspace.joint_limit_zone_rad;

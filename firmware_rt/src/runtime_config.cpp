@@ -74,11 +74,12 @@ void read_controller(const ConfigReader& r, const YAML::Node& root, RuntimeConfi
   const YAML::Node node = root[p];
   if (!node.IsDefined()) r.fail(p, "missing required section", "a mapping with at least `stiffness`");
   r.require_map(node, p);
-  r.only_keys(node, p, {"stiffness", "damping_ratio", "nullspace", "torque_loop", "disturbance_direction",
+  r.only_keys(node, p, {"stiffness", "damping_ratio", "stiffness_ramp_s", "nullspace", "torque_loop", "disturbance_direction",
                         "gravity_compensation"});
   auto& ctl = c.controller;
   ctl.stiffness = read_stiffness(r, node["stiffness"], "controller.stiffness", c.limits.stiffness);
   ctl.damping_ratio = r.number(node, p, "damping_ratio", 0.7, {0.0, 2.0});
+  ctl.stiffness_ramp_s = r.number(node, p, "stiffness_ramp_s", 0.2, {0.0, 10.0});
 
   const int m = ctl.task_dim();
   ctl.gravity_compensation = r.boolean(node, p, "gravity_compensation", true);
@@ -134,12 +135,17 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   const YAML::Node node = root[p];
   if (!node.IsDefined()) return;
   r.require_map(node, p);
-  r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad"});
+  r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad",
+                        "translational_stiffness_min_N_m", "rotational_stiffness_min_Nm_rad"});
   c.limits.torque_rate_Nm_s = r.number(node, p, "torque_rate_Nm_s", 500.0, {0.0, 1e6, false, true});
   c.limits.stiffness.translational_max_N_m =
       r.number(node, p, "translational_stiffness_max_N_m", 1e4, {0.0, 1e7, false, true});
   c.limits.stiffness.rotational_max_Nm_rad =
       r.number(node, p, "rotational_stiffness_max_Nm_rad", 1e3, {0.0, 1e6, false, true});
+  c.limits.stiffness.translational_min_N_m = r.number(node, p, "translational_stiffness_min_N_m", 10.0,
+                                                      {0.0, c.limits.stiffness.translational_max_N_m, false, true});
+  c.limits.stiffness.rotational_min_Nm_rad = r.number(node, p, "rotational_stiffness_min_Nm_rad", 1.0,
+                                                      {0.0, c.limits.stiffness.rotational_max_Nm_rad, false, true});
 }
 
 void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

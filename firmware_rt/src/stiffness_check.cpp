@@ -1,6 +1,7 @@
 #include "stiffrt/firmware_rt/stiffness_check.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -36,6 +37,24 @@ std::optional<std::string> stiffness_problem(const StiffnessMatrix& kc, const St
   if (!(min_eigenvalue > 0.0)) {
     why << "not positive definite: smallest eigenvalue is " << min_eigenvalue;
     return why.str();
+  }
+  // Softest direction of each block (translation N/m, rotation N·m/rad).
+  const Eigen::Index nt = std::min<Eigen::Index>(m, 3);
+  const auto block_min = [&](Eigen::Index first, Eigen::Index size) {
+    Eigen::SelfAdjointEigenSolver<StiffnessMatrix> e(kc.block(first, first, size, size), Eigen::EigenvaluesOnly);
+    return e.eigenvalues().minCoeff();
+  };
+  if (const double t = block_min(0, nt); t < bounds.translational_min_N_m) {
+    why << "translational stiffness too soft: smallest eigenvalue " << t << " N/m is below the bound "
+        << bounds.translational_min_N_m << " (limits.translational_stiffness_min_N_m)";
+    return why.str();
+  }
+  if (m > 3) {
+    if (const double r = block_min(3, m - 3); r < bounds.rotational_min_Nm_rad) {
+      why << "rotational stiffness too soft: smallest eigenvalue " << r << " N·m/rad is below the bound "
+          << bounds.rotational_min_Nm_rad << " (limits.rotational_stiffness_min_Nm_rad)";
+      return why.str();
+    }
   }
   for (Eigen::Index i = 0; i < m; ++i) {
     const bool translational = i < 3;

@@ -167,6 +167,7 @@ class Controller {
   void anchor(const JointVector& q);
   void compute_damping(const TaskMatrix& Kc, bool have_lambda, const JointVector& qd);
   void compute_nullspace(const TaskMatrix& Kc, const JointVector& q, const JointVector& qd);
+  const TaskMatrix& ramp_stiffness(const TaskMatrix& requested, double dt_s);
   void add_joint_limit_avoidance(const JointVector& q, const JointVector& qd);
   void compute_feasibility(const TaskMatrix& Kc);
 
@@ -208,6 +209,14 @@ class Controller {
   TaskVector u_;
   JointVector grad_term_;
   JointVector grad_V_;
+  // Kc in force and its ramp (config_.stiffness_ramp_s) toward the last
+  // requested one: applied = from + s (to − from), s = min(1, t / ramp).
+  TaskMatrix kc_applied_;
+  TaskMatrix kc_from_;
+  TaskMatrix kc_to_;
+  double kc_ramp_elapsed_s_ = 0.0;
+  // ‖Kc_config‖_F², the reference the nullspace gradient is normalised to.
+  double kc_ref_norm_sq_ = 1.0;
   JointVector tmp_n_;
   JointVector tau_now_paper_;
   TaskVector tmp_m_;

@@ -28,6 +28,11 @@ struct ControllerConfig {
   // Kc: m x m, symmetric positive definite; N/m for translation, N·m/rad for
   // rotation (off-diagonal translation/rotation blocks in N/rad = N·m/m).
   TaskMatrix stiffness;
+  // A Kc passed per tick (ControllerInputs::stiffness) that differs from the
+  // one in force is reached by a straight-line blend over this time, not in
+  // one step: a jump in Kc is a jump in f = Kc e. 0 applies it at once. Every
+  // blend point is a convex combination of SPD matrices, so SPD itself.
+  double stiffness_ramp_s = 0.0;  // ≥ 0 (s)
 
   // Cartesian damping D (m x m, symmetric positive semi-definite; N·s/m and
   // N·m·s/rad). Empty: D = diag(2 ζ sqrt(Kc_ii Λ_ii)) from damping_ratio ζ and

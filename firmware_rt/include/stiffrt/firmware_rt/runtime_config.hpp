@@ -41,6 +41,7 @@ struct TorqueLoopConfig {
 struct ControllerConfig {
   StiffnessMatrix stiffness;  // Kc, m x m, SPD [N/m | N·m/rad]
   double damping_ratio = 0.7;
+  double stiffness_ramp_s = 0.2;  // a commanded Kc is blended in over this time (0: at once)
   NullspaceConfig nullspace;
   TorqueLoopConfig torque_loop;
   // Fixed disturbance direction (m entries, any non-zero length); empty: the

@@ -17,6 +17,11 @@ using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskDim, 1>;
 struct StiffnessBounds {
   double translational_max_N_m = 1.0e4;
   double rotational_max_Nm_rad = 1.0e3;
+  // Lower bounds on the smallest eigenvalue of the translational (rows 1-3)
+  // and rotational (rows 4-6) blocks: a Kc of 1e-300 makes σ infinite and
+  // the nullspace term (∝ Kc⁻²) unbounded.
+  double translational_min_N_m = 10.0;
+  double rotational_min_Nm_rad = 1.0;
 };
 
 // nullopt when Kc is acceptable, else what is wrong (for an error message).
