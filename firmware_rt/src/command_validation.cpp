@@ -1,6 +1,8 @@
 #include "stiffrt/firmware_rt/command_validation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stiffrt_lcm/command.hpp>
 #include <stiffrt_lcm/event.hpp>
 
@@ -72,17 +74,38 @@ CommandCheck validate_command(const stiffrt_lcm::command& msg, const CommandLimi
         return reject(msg, kind, "direction has " + dim_text(msg.m) + " entries, expected " + dim_text(m) +
                                      " (the configured task dimension)");
       }
-      double norm2 = 0.0;
+      // A direction has no length: normalise on the scaled vector d / max|dᵢ|,
+      // whose norm lies in [1, √m], so that neither [1e308, 1e308] (Σdᵢ²
+      // overflows to inf and d/‖d‖ to 0) nor [1e-200, 0] (underflows to 0)
+      // loses it.
+      double scale = 0.0;
       for (int i = 0; i < m; ++i) {
         const double v = msg.direction[static_cast<std::size_t>(i)];
         if (!std::isfinite(v)) return reject(msg, kind, "direction entry " + std::to_string(i + 1) + " is not finite");
+        scale = std::max(scale, std::abs(v));
+      }
+      if (!(scale >= std::numeric_limits<double>::min())) {
+        return reject(msg, kind, "direction is zero (or subnormal, largest |entry| " + std::to_string(scale) +
+                                     "); expected a non-zero vector");
+      }
+      double norm2 = 0.0;
+      for (int i = 0; i < m; ++i) {
+        const double v = msg.direction[static_cast<std::size_t>(i)] / scale;
         norm2 += v * v;
       }
       const double norm = std::sqrt(norm2);
-      if (!(norm > 1e-9)) return reject(msg, kind, "direction is zero (norm " + std::to_string(norm) + "); expected a non-zero vector");
       ok.command.kind = CommandKind::kSetDisturbanceDirection;
       ok.command.m = m;
-      for (int i = 0; i < m; ++i) ok.command.direction[static_cast<std::size_t>(i)] = msg.direction[static_cast<std::size_t>(i)] / norm;
+      double check2 = 0.0;
+      for (int i = 0; i < m; ++i) {
+        const double u = msg.direction[static_cast<std::size_t>(i)] / scale / norm;
+        ok.command.direction[static_cast<std::size_t>(i)] = u;
+        check2 += u * u;
+      }
+      // Belt and braces: what reaches the loop is a finite unit vector.
+      if (!std::isfinite(check2) || std::abs(check2 - 1.0) > 1e-9) {
+        return reject(msg, kind, "direction is not finite after normalising; expected a finite non-zero vector");
+      }
       return ok;
     }
     case stiffrt_lcm::command::KIND_REQUEST_MODE: {
