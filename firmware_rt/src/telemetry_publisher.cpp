@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "lcm_conversions.hpp"
+#include "stiffrt/firmware_rt/can_recorder.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -27,20 +28,36 @@ void TelemetryPublisher::send(const std::string& channel, const Message& message
 std::size_t TelemetryPublisher::drain_once() {
   std::size_t count = 0;
   // Events first: they are rare and matter most.
+  // The loop's events first, so that the mode they carry is known before the
+  // command thread's events are stamped with it: the command thread cannot
+  // see the loop's mode, and left alone its events said "boot → boot".
   EventSample event;
-  for (EventRing* ring : {&rings_.events, &rings_.command_events}) {
-    while (ring->try_pop(event)) {
-      send(channels_.event, detail::to_lcm(event, event_seq_++));
-      ++count;
-    }
+  while (rings_.events.try_pop(event)) {
+    loop_mode_ = event.mode;
+    send(channels_.event, detail::to_lcm(event, event_seq_++));
+    ++count;
+  }
+  while (rings_.command_events.try_pop(event)) {
+    event.from_mode = loop_mode_;
+    event.mode = loop_mode_;
+    send(channels_.event, detail::to_lcm(event, event_seq_++));
+    ++count;
   }
   TimingSample timing;
   while (rings_.timing.try_pop(timing)) {
-    send(channels_.timing, detail::to_lcm(timing));
+    stiffrt_lcm::timing_stats m = detail::to_lcm(timing);
+    m.telemetry_publish_failures = static_cast<std::int64_t>(failures_.load(std::memory_order_relaxed));
+    if (const CanRecorder* r = recorder_.load(std::memory_order_acquire)) {
+      m.can_record_written = static_cast<std::int64_t>(r->written());
+      m.can_record_dropped = static_cast<std::int64_t>(r->dropped());
+      m.can_record_write_errors = static_cast<std::int64_t>(r->write_errors());
+    }
+    send(channels_.timing, m);
     ++count;
   }
   JointStateSample joint;
   while (rings_.joint_state.try_pop(joint)) {
+    loop_mode_ = joint.mode;
     send(channels_.joint_state, detail::to_lcm(joint));
     ++count;
   }

@@ -18,6 +18,8 @@
 
 namespace stiffrt::firmware_rt {
 
+class CanRecorder;
+
 class TelemetryPublisher {
  public:
   // lcm may be null. Neither lcm nor rings may go away before the publisher.
@@ -37,6 +39,9 @@ class TelemetryPublisher {
   std::uint64_t published() const noexcept { return published_.load(std::memory_order_relaxed); }
   std::uint64_t publish_failures() const noexcept { return failures_.load(std::memory_order_relaxed); }
   std::uint64_t unpublished() const noexcept { return unpublished_.load(std::memory_order_relaxed); }
+  // Its counters go into every timing_stats message; set before start(),
+  // the recorder outliving stop().
+  void watch_recorder(const CanRecorder* recorder) noexcept { recorder_.store(recorder, std::memory_order_release); }
   std::uint64_t dropped() const noexcept { return rings_.dropped(); }
 
  private:
@@ -48,6 +53,8 @@ class TelemetryPublisher {
   ChannelNames channels_;
   std::int64_t event_seq_ = 0;
   std::atomic<std::uint64_t> published_{0}, failures_{0}, unpublished_{0};
+  std::atomic<const CanRecorder*> recorder_{nullptr};
+  Mode loop_mode_ = Mode::kBoot;  // the loop's mode as its last event or joint state said
   std::atomic<bool> running_{false};
   std::thread thread_;
 };
