@@ -45,7 +45,8 @@ std::string usage() {
          "Runs the 1 kHz stiffness-control loop on the config's buses, or on the in-process\n"
          "simulated robot when the config has a `simulation` section. SIGINT/SIGTERM ramp the\n"
          "torque down, disable the drives, write the summary and exit 0.\n\nflags:\n" +
-         flags_usage(run_flags()) + "\nexit codes: 0 run completed, 2 bad flag, config or start-up failure\n";
+         flags_usage(run_flags()) + "\nexit codes: 0 run completed, 2 bad flag, config or start-up failure, 3 run completed but the\n"
+         "--record-can log is incomplete (write errors or dropped frames; see the summary)\n";
 }
 
 // The RT thread's setup (policy from the config) and loop. In lockstep the
@@ -69,7 +70,7 @@ void rt_thread(Runtime& runtime, RtSetupOptions rt, bool lockstep, std::promise<
 }
 
 // Status about twice a second and signals, until the RT thread is done.
-void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& signals) {
+void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& signals, const CanRecorder* recorder) {
   using clock = std::chrono::steady_clock;
   auto last_print = clock::now();
   std::int64_t last_tick = 0;
@@ -90,7 +91,13 @@ void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& 
     const double dt = std::chrono::duration<double>(now - last_print).count();
     if (latest && dt >= 0.5) {
       const double rate = static_cast<double>(latest->tick - last_tick) / dt;
-      std::cout << format_status_line(*latest, rate) << std::endl;
+      std::string line = format_status_line(*latest, rate);
+      // A record with holes says so on every line from the first hole on.
+      if (recorder != nullptr && (recorder->write_errors() > 0 || recorder->dropped() > 0)) {
+        line += " | CAN record INCOMPLETE: " + std::to_string(recorder->write_errors()) + " write errors, " +
+                std::to_string(recorder->dropped()) + " dropped";
+      }
+      std::cout << line << std::endl;
       last_tick = latest->tick;
       last_print = now;
     }
@@ -172,6 +179,7 @@ int run(const std::vector<std::string>& args) {
       for (std::string line; std::getline(report, line);) std::cout << "stiffrt: " << line << "\n";
     }
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread exists (see above)
+    if (recorder) telemetry.watch_recorder(recorder.get());
     telemetry.start();
     if (recorder) recorder->start();
 
@@ -186,7 +194,7 @@ int run(const std::vector<std::string>& args) {
       loop.join();
       throw;
     }
-    supervise(*runtime, done, signals);
+    supervise(*runtime, done, signals, recorder.get());
     loop.join();
     if (recorder) recorder->stop();
     telemetry.stop();
@@ -194,8 +202,34 @@ int run(const std::vector<std::string>& args) {
     RunSummary summary = runtime->summary();
     summary.telemetry_published = telemetry.published();
     summary.telemetry_dropped = telemetry.dropped();
+    summary.telemetry_publish_failures = telemetry.publish_failures();
+    summary.telemetry_unpublished = telemetry.unpublished();
+    summary.commands_accepted = telemetry.commands_accepted();
+    summary.commands_rejected = telemetry.commands_rejected();
+    if (recorder) {
+      summary.can_recording = true;
+      summary.can_frames_recorded = recorder->written();
+      summary.can_frames_dropped = recorder->dropped();
+      summary.can_record_write_errors = recorder->write_errors();
+    }
+    // The loop has stopped: its buses and map may be read from this thread.
+    for (std::size_t b = 0; b < runtime->link().buses().size(); ++b) {
+      const drivers::BusStats& st = runtime->link().buses().bus(b).stats();
+      summary.bus_rx_foreign += st.rx_foreign;
+      summary.bus_rx_malformed += st.rx_malformed;
+    }
+    for (std::size_t j = 0; j < runtime->joint_map().joint_count(); ++j) {
+      summary.drive_error_replies += runtime->joint_map().counters(j).drive_faults;
+      summary.drive_over_temperature_replies += runtime->joint_map().counters(j).over_temperature;
+    }
     std::cout << format_summary_text(summary);
     if (flags.has("--summary-json")) write_summary_json(summary, flags.value("--summary-json"));
+    if (summary.can_record_incomplete()) {
+      std::cerr << "stiffrt: error: --record-can " << flags.value("--record-can") << ": the record is incomplete ("
+                << summary.can_record_write_errors << " write errors, " << summary.can_frames_dropped
+                << " frames dropped); exit code " << kExitRecordIncomplete << "\n";
+      return kExitRecordIncomplete;
+    }
     return kExitOk;
   } catch (const UsageError& e) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";

@@ -12,6 +12,9 @@ namespace stiffrt::firmware_rt::app {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitUsage = 2;
+// The run completed, but its --record-can log lacks frames (write errors or
+// ring drops): the loop went on, the record is not the whole run.
+inline constexpr int kExitRecordIncomplete = 3;
 
 class UsageError : public std::runtime_error {
  public:

@@ -54,8 +54,14 @@ std::size_t CanRecorder::drain_once() {
     ++lines;
   }
   if (lines > 0) {
-    // Whole lines reach the file before the next batch: nothing written is lost.
-    if (std::fflush(file_) != 0) write_errors_.fetch_add(1, std::memory_order_relaxed);
+    // Whole lines reach the file before the next batch: nothing written is
+    // lost. A failed flush (a full disk, /dev/full) leaves the batch's lines
+    // unconfirmed: they count as write errors, not as written.
+    if (std::fflush(file_) != 0) {
+      write_errors_.fetch_add(lines, std::memory_order_relaxed);
+      std::clearerr(file_);
+      return 0;
+    }
     written_.fetch_add(lines, std::memory_order_relaxed);
   }
   return lines;

@@ -63,6 +63,10 @@ stiffrt_lcm::timing_stats to_lcm(const TimingSample& s) {
   m.deadline_misses = static_cast<std::int64_t>(s.timing.deadline_misses);
   m.ticks = static_cast<std::int64_t>(s.timing.ticks);
   m.telemetry_dropped = static_cast<std::int64_t>(s.telemetry_dropped);
+  m.telemetry_publish_failures = 0;  // the publisher fills these four
+  m.can_record_written = 0;
+  m.can_record_dropped = 0;
+  m.can_record_write_errors = 0;
   return m;
 }
 

@@ -62,7 +62,20 @@ std::string summary_json(const RunSummary& s) {
       {"q_initial_rad", s.q_initial_rad},
       {"q_final_rad", s.q_final_rad},
       {"saturations", saturations},
-      {"can_record", {{"written", s.can_frames_recorded}, {"dropped", s.can_frames_dropped}}},
+      {"can_record",
+       {{"written", s.can_frames_recorded},
+        {"dropped", s.can_frames_dropped},
+        {"write_errors", s.can_record_write_errors},
+        {"incomplete", s.can_record_incomplete()}}},
+      {"counters",
+       {{"telemetry_publish_failures", s.telemetry_publish_failures},
+        {"telemetry_unpublished", s.telemetry_unpublished},
+        {"commands_accepted", s.commands_accepted},
+        {"commands_rejected", s.commands_rejected},
+        {"bus_rx_foreign", s.bus_rx_foreign},
+        {"bus_rx_malformed", s.bus_rx_malformed},
+        {"drive_error_replies", s.drive_error_replies},
+        {"drive_over_temperature_replies", s.drive_over_temperature_replies}}},
   };
   return out.dump(2) + "\n";
 }
@@ -91,8 +104,22 @@ std::string format_summary_text(const RunSummary& s) {
      << "; predicted SFR margin: " << mm(s.sfr_margin_initial_m) << " -> " << mm(s.sfr_margin_final_m) << "\n";
   os << "largest end-effector displacement from x0: " << mm(s.ee_error_max_m) << "\n";
   os << "telemetry: " << s.telemetry_published << " published, " << s.telemetry_dropped << " dropped\n";
-  if (s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
-    os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped\n";
+  if (s.can_recording || s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
+    os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped, "
+       << s.can_record_write_errors << " write errors"
+       << (s.can_record_incomplete() ? " - RECORD INCOMPLETE (frames missing from the file)" : "") << "\n";
+  }
+  if (s.telemetry_publish_failures > 0) os << "telemetry: " << s.telemetry_publish_failures << " publish failures\n";
+  if (s.commands_accepted > 0 || s.commands_rejected > 0) {
+    os << "commands: " << s.commands_accepted << " accepted, " << s.commands_rejected << " rejected\n";
+  }
+  if (s.bus_rx_foreign > 0 || s.bus_rx_malformed > 0) {
+    os << "buses: " << s.bus_rx_foreign << " datagrams from senders other than the configured peer (dropped), "
+       << s.bus_rx_malformed << " malformed\n";
+  }
+  if (s.drive_error_replies > 0 || s.drive_over_temperature_replies > 0) {
+    os << "drives: " << s.drive_error_replies << " replies with an error code, " << s.drive_over_temperature_replies
+       << " above max_temperature_C\n";
   }
   for (const auto& j : s.saturations) {
     if (j.ticks == 0) continue;

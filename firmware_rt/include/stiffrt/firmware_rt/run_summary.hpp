@@ -63,6 +63,23 @@ struct RunSummary {
   std::uint64_t active_ticks = 0;
   std::uint64_t can_frames_recorded = 0;
   std::uint64_t can_frames_dropped = 0;
+  // Integrity counters read after the loop (cmd_run): a record or a stream
+  // of telemetry with holes must say so.
+  bool can_recording = false;                 // --record-can was given
+  std::uint64_t can_record_write_errors = 0;  // lines that did not reach the file (full disk, /dev/full)
+  std::uint64_t telemetry_publish_failures = 0;  // lcm publish() returned an error
+  std::uint64_t telemetry_unpublished = 0;       // samples with LCM off
+  std::uint64_t commands_accepted = 0;
+  std::uint64_t commands_rejected = 0;
+  std::uint64_t bus_rx_foreign = 0;          // datagrams from a sender other than the configured peer (udp)
+  std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
+  std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code
+  std::uint64_t drive_over_temperature_replies = 0;  // feedback above a joint's max_temperature_C
+  // The record lacks frames (write errors or ring drops): the run went on,
+  // but its log is incomplete (exit code kExitRecordIncomplete).
+  bool can_record_incomplete() const noexcept {
+    return can_recording && (can_record_write_errors > 0 || can_frames_dropped > 0);
+  }
 };
 
 // Multi-line human summary (ends with a newline).

@@ -32,6 +32,13 @@ class TelemetryServices {
   const std::string& url() const noexcept { return config_.url; }
   std::uint64_t published() const noexcept { return publisher_->published(); }
   std::uint64_t dropped() const noexcept { return publisher_->dropped(); }
+  std::uint64_t publish_failures() const noexcept { return publisher_->publish_failures(); }
+  std::uint64_t unpublished() const noexcept { return publisher_->unpublished(); }
+  std::uint64_t commands_accepted() const noexcept { return receiver_ ? receiver_->accepted_count() : 0; }
+  std::uint64_t commands_rejected() const noexcept { return receiver_ ? receiver_->rejected_count() : 0; }
+  // Counters the publisher adds to every timing_stats message (the CAN
+  // recorder's); the watched object must outlive the services' threads.
+  void watch_recorder(const CanRecorder* recorder) noexcept { publisher_->watch_recorder(recorder); }
   bool commands_enabled() const noexcept { return receiver_ != nullptr; }
 
  private:
