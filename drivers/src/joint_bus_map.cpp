@@ -125,6 +125,10 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
     joint.feedback.timestamp_ns = frame.timestamp_ns;
     ++joint.counters.replies;
     if (drive.error_code != 0) ++joint.counters.drive_faults;
+    const double t_max = config_.joints[j].max_temperature_C;
+    if (t_max > 0.0 && joint.feedback.has_status && joint.feedback.temperature_C > t_max) {
+      ++joint.counters.over_temperature;
+    }
     return;
   }
   ++bus.unknown_id;
@@ -190,6 +194,14 @@ std::size_t JointBusMap::disable_frames(std::span<CanFrame> out) const noexcept 
     n += k;
   }
   return append_bus_frames(out, n);
+}
+
+bool JointBusMap::drive_status_fault(std::size_t joint) const noexcept {
+  const JointFeedback& f = joints_[joint].feedback;
+  const JointConfig& c = config_.joints[joint];
+  if (!f.received || !f.has_status) return false;
+  if (c.fault_on_drive_error && f.error_code != 0) return true;
+  return c.max_temperature_C > 0.0 && f.temperature_C > c.max_temperature_C;
 }
 
 }  // namespace stiffrt::drivers

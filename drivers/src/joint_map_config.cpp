@@ -173,7 +173,8 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     const YAML::Node j = joints[i];
     if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
     check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
-                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"},
+                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille",
+                   "max_temperature_C", "fault_on_drive_error"},
                path, source);
     JointConfig jc;
     jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
@@ -217,6 +218,16 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     jc.zero_offset_rad = get_double(j, "zero_offset_rad", jc.zero_offset_rad, path, source);
     jc.gear_ratio = get_double(j, "gear_ratio", jc.gear_ratio, path, source);
     if (!(jc.gear_ratio > 0.0)) fail(source, path + "gear_ratio", show(j["gear_ratio"]), "a ratio > 0");
+    jc.max_temperature_C = get_double(j, "max_temperature_C", jc.max_temperature_C, path, source);
+    if (jc.max_temperature_C < 0.0 || jc.max_temperature_C > 200.0) {
+      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+           "a temperature in [0, 200] °C (0: not checked)");
+    }
+    if (jc.max_temperature_C > 0.0 && jc.reply_len != 8) {
+      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+           "reply_len: 8 (only 8-byte MIT replies carry a temperature)");
+    }
+    jc.fault_on_drive_error = get_or<bool>(j, "fault_on_drive_error", jc.fault_on_drive_error, path, source, "true or false");
     c.joints.push_back(jc);
   }
   validate(c);

@@ -109,6 +109,9 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
     iovec iov{packet_.data(), packet_.size()};
     alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
     msghdr msg{};
+    sockaddr_in from{};
+    msg.msg_name = &from;
+    msg.msg_namelen = sizeof from;
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
     msg.msg_control = control;
@@ -127,6 +130,14 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
         stats_.rx_overflow += drops - kernel_drops_seen_;  // cumulative in the kernel
         kernel_drops_seen_ = drops;
       }
+    }
+    // Only the configured peer speaks for the drives: a datagram from any
+    // other address or port (a forged MIT reply from a third process) is
+    // dropped and counted, never decoded as feedback.
+    if (msg.msg_namelen < sizeof from || from.sin_family != AF_INET ||
+        from.sin_addr.s_addr != remote_.sin_addr.s_addr || from.sin_port != remote_.sin_port) {
+      ++stats_.rx_foreign;
+      continue;
     }
     timespec now{};
     clock_gettime(CLOCK_REALTIME, &now);

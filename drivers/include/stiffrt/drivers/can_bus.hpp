@@ -31,6 +31,7 @@ struct BusStats {
   std::uint64_t tx_invalid = 0;       // frames refused because is_valid() was false
   std::uint64_t rx_overflow = 0;      // frames lost before we read them
   std::uint64_t rx_malformed = 0;     // undecodable input (bad packet, short read)
+  std::uint64_t rx_foreign = 0;       // datagrams from a sender other than the configured peer (udp), dropped
   std::uint64_t io_errors = 0;        // other socket errors
   std::uint64_t error_frames = 0;     // error frames received, all classes
   std::array<std::uint64_t, kErrorClassCount> error_frames_by_class{};

@@ -44,6 +44,7 @@ struct JointCounters {
   std::uint64_t wrong_length = 0;     // replies naming this joint with a bad length
   std::uint64_t stale_ticks = 0;      // update_freshness() calls that found it stale
   std::uint64_t drive_faults = 0;     // replies with a non-zero error code
+  std::uint64_t over_temperature = 0;  // replies above JointConfig::max_temperature_C
   std::uint64_t commands = 0;         // torque commands encoded
   std::uint64_t commands_clamped = 0;   // outside the motor torque range
   std::uint64_t commands_nonfinite = 0;  // NaN/inf torque: limp command sent
@@ -86,6 +87,10 @@ class JointBusMap {
   const JointFeedback& feedback(std::size_t joint) const noexcept { return joints_[joint].feedback; }
   std::uint64_t age_ticks(std::size_t joint, std::uint64_t tick) const noexcept;  // kNeverReceived if never
   bool fresh(std::size_t joint, std::uint64_t tick) const noexcept;
+  // The joint's last reply reports a drive problem its config says to fault
+  // on: an error code (fault_on_drive_error) or a temperature above
+  // max_temperature_C. For the loop's safety checks; noexcept, no heap.
+  bool drive_status_fault(std::size_t joint) const noexcept;
   bool all_fresh(std::uint64_t tick) const noexcept;
   const JointCounters& counters(std::size_t joint) const noexcept { return joints_[joint].counters; }
   const MapBusCounters& bus_counters(std::size_t bus) const noexcept { return bus_counters_[bus]; }

@@ -37,6 +37,12 @@ struct JointConfig {
   int direction = 1;                  // +1 or -1
   double zero_offset_rad = 0.0;       // drive position at joint zero
   double gear_ratio = 1.0;            // external transmission, drive turns per joint turn
+  // Drive status in 8-byte MIT replies (reply_len 8): replies above this
+  // temperature are counted (JointCounters::over_temperature); 0 = not checked.
+  double max_temperature_C = 0.0;
+  // A reply with a non-zero error code (always counted, drive_faults) makes
+  // the joint's feedback unhealthy (JointBusMap::drive_status_fault) when set.
+  bool fault_on_drive_error = true;
 };
 
 struct JointMapConfig {
