@@ -15,7 +15,7 @@ target_compile_definitions(test_support PRIVATE STIFFRT_NETNS_RUN="${PROJECT_SOU
 gtest_discover_tests(test_support)
 
 # One folder of tests per area; each joins once it exists.
-foreach(area core drivers sim_bus firmware_rt replay fuzz apps)
+foreach(area core drivers sim_bus firmware_rt replay fuzz apps hostile)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

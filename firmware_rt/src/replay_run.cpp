@@ -9,6 +9,8 @@
 #include <sstream>
 #include <yaml-cpp/yaml.h>
 
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/drivers/can_bus.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
@@ -20,11 +22,11 @@ using drivers::CanFrame;
 namespace {
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ReplayError(path + ": cannot read the joint map");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  try {
+    return common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config");
+  } catch (const common::FileReadError& e) {
+    throw ReplayError(e.what());
+  }
 }
 
 bool is_disable_frame(const HostFrameView& v) {
@@ -44,7 +46,12 @@ RuntimeConfig replay_config(const RuntimeConfig& config, const std::string& bus_
   RuntimeConfig out = config;
   const std::string text =
       config.joint_bus_map_path.empty() ? config.joint_bus_map_yaml : read_text(config.joint_bus_map_path);
-  YAML::Node map = YAML::Load(text);
+  YAML::Node map;
+  try {
+    map = common::load_strict_yaml(text, config.source_file + " (joint_bus_map)");
+  } catch (const common::StrictYamlError& e) {
+    throw ReplayError(e.what());
+  }
   YAML::Node buses = map["buses"];
   if (!buses || !buses.IsSequence()) {
     throw ReplayError(config.source_file + ": joint_bus_map: no buses list to replay on");

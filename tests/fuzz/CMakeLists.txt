@@ -1,5 +1,7 @@
 # Fuzz targets for the parsers that read outside input: the candump reader,
-# the MIT decoder (and the joint map behind it) and the cannelloni decoder.
+# the MIT decoder (and the joint map behind it), the cannelloni decoder, the
+# config readers (runtime, joint map, simulator, model YAML) and the LCM
+# command decoder.
 #
 #   clang:  cmake -B build/fuzz -DSTIFFRT_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++
 #           -> real libFuzzer binaries (ASan + UBSan), each also run briefly by ctest
@@ -48,4 +50,28 @@ foreach(name ${STIFFRT_FUZZ_TARGETS})
     add_test(NAME ${test_name} COMMAND ${target} ${corpus})
   endif()
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 60 LABELS fuzz)
+endforeach()
+
+# The readers behind firmware_rt: every config reader (through the shared
+# strict YAML loader) and the LCM command decoder. They link the whole
+# runtime library; under libFuzzer only the target file is instrumented for
+# coverage (the libraries still run under ASan/UBSan through the target).
+foreach(name config command)
+  set(target fuzz_${name})
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  if(libfuzzer)
+    add_executable(${target} ${target}.cpp)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+    set(test_name ${target}_libfuzzer)
+    set(work ${CMAKE_CURRENT_BINARY_DIR}/work_${name})
+    file(MAKE_DIRECTORY ${work})
+    add_test(NAME ${test_name} COMMAND ${target} -runs=20000 -seed=1 ${work} ${corpus})
+  else()
+    add_executable(${target} ${target}.cpp replay_main.cpp)
+    set(test_name ${target}_smoke)
+    add_test(NAME ${test_name} COMMAND ${target} ${corpus})
+  endif()
+  target_link_libraries(${target} PRIVATE stiffrt::firmware_rt_lib)
+  set_tests_properties(${test_name} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endforeach()

@@ -1,0 +1,326 @@
+// The hostile table, process part: each row gives the real executable a
+// hostile or careless input and names the exit code and the words of the
+// one-line error (or summary) it must produce. Rows are grouped by the
+// mechanism that refuses them (docs/hostile-inputs.md):
+//   strict YAML loader   duplicate keys anywhere, second documents, empty/null values, nesting
+//   strict numbers       quoted numbers, hexadecimal, .inf, flags like --seconds 0x10
+//   bounded reader       /dev/zero, FIFOs, directories, oversize files - for configs, models, logs
+//   plausibility         physical quantities (torque limit, gravity, Kc) and faults on absent joints
+//   replay/log checks    time going backwards, silences, empty/binary logs
+//   integrity counters   --record-can to a full device
+// Every command runs under `timeout 20`: a hang is exit 124, a failure.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "subprocess.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kConfigDir = STIFFRT_CONFIG_DIR;
+
+std::string dir() {
+  static const std::string d = [] {
+    const std::string p = ::testing::TempDir() + "/hostile_" + std::to_string(::getpid());
+    fs::create_directories(p);
+    return p;
+  }();
+  return d;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string write(const std::string& name, const std::string& text) {
+  const std::string path = dir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error("test setup: '" + from + "' not in the text");
+  return text.replace(at, from.size(), to);
+}
+
+// The 4-link demo with absolute paths, so that copies can live anywhere.
+std::string demo_text() {
+  std::string t = slurp(kConfigDir + "/demo_4link_sim.yaml");
+  for (const std::string k : {"model: robots/", "joint_bus_map: sim/", "joint_map: sim/"}) {
+    const std::string prefix = k.substr(0, k.find(' ') + 1);
+    const std::string rel = k.substr(k.find(' ') + 1);
+    std::size_t at = 0;
+    while ((at = t.find(k, at)) != std::string::npos) {
+      t.replace(at, k.size(), prefix + kConfigDir + "/" + rel);
+      at += k.size();
+    }
+  }
+  return t;
+}
+
+// A config whose model (or joint map) is a modified copy of the shipped one.
+std::string demo_with_model(const std::string& name, const std::string& model_text) {
+  const std::string model = write(name + "_model.yaml", model_text);
+  std::string t = demo_text();
+  t = replace(t, "model: " + kConfigDir + "/robots/paper_4link.yaml", "model: " + model);
+  return write(name + ".yaml", t);
+}
+std::string demo_with_joint_map(const std::string& name, const std::string& map_text) {
+  const std::string map = write(name + "_joints.yaml", map_text);
+  const std::string t = replace(demo_text(), "joint_bus_map: " + kConfigDir + "/sim/paper_4link_joints.yaml",
+                                "joint_bus_map: " + map);
+  return write(name + ".yaml", t);
+}
+std::string model_text() { return slurp(kConfigDir + "/robots/paper_4link.yaml"); }
+std::string joint_map_text() { return slurp(kConfigDir + "/sim/paper_4link_joints.yaml"); }
+
+std::vector<std::string> run_args(const std::string& config, std::vector<std::string> extra = {"--lockstep",
+                                                                                               "--seconds", "0.01"}) {
+  std::vector<std::string> a = {"/usr/bin/timeout", "20", STIFFRT_BIN, "--config", config};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
+// A short recorded run of the demo, the base of the log rows.
+std::string recorded_log() {
+  static const std::string path = [] {
+    const std::string log = dir() + "/recorded.log";
+    const auto r = stiffrt::test::run(
+        {STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml", "--lockstep", "--seconds", "0.2",
+         "--record-can", log},
+        "record");
+    if (r.exit_code != 0) throw std::runtime_error("test setup: recording failed: " + r.err);
+    return log;
+  }();
+  return path;
+}
+std::vector<std::string> lines_of(const std::string& path) {
+  std::vector<std::string> v;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) v.push_back(l);
+  return v;
+}
+std::string join_lines(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& l : v) s += l + "\n";
+  return s;
+}
+// "(1234.567890) a 001#..." -> the same line at t + dt seconds.
+std::string shifted(const std::string& line, double dt_s) {
+  const auto close = line.find(')');
+  const double t = std::stod(line.substr(1, close - 1)) + dt_s;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "(%.6f", t);
+  return buf + line.substr(close);
+}
+std::vector<std::string> replay_args(const std::string& log) {
+  return {"/usr/bin/timeout", "20", STIFFRT_BIN, "replay", "--config", kConfigDir + "/demo_4link_sim.yaml",
+          "--log", log};
+}
+std::vector<std::string> decode_args(const std::string& log) {
+  return {"/usr/bin/timeout", "20", STIFFRT_CAN_BIN, "decode", log, "--config",
+          kConfigDir + "/sim/paper_4link_joints.yaml"};
+}
+
+struct Row {
+  std::string name;
+  std::function<std::vector<std::string>()> command;  // builds its files, returns argv
+  int exit_code;
+  std::string words;  // must appear in stderr (or stdout)
+};
+
+std::vector<Row> table() {
+  return {
+      // ---- strict YAML loader: duplicates, documents, empty values, nesting
+      {"DuplicateFaultsInSimulation",
+       [] { return run_args(write("dup_faults.yaml", demo_text() + "  faults: {corrupt: {rate: 0.001}}\n"
+                                                                   "  faults: {silent: {joint: 2}}\n")); },
+       2, "key 'faults' given twice"},
+      {"DuplicateKeyInController",
+       [] { return run_args(write("dup_ctl.yaml", replace(demo_text(), "  damping_ratio: 0.7\n",
+                                                          "  damping_ratio: 0.7\n  damping_ratio: 0.1\n"))); },
+       2, "key 'damping_ratio' given twice"},
+      {"DuplicateKeyInJointMapFile",
+       [] { return run_args(demo_with_joint_map("dup_map", replace(joint_map_text(), "stale_after_ticks: 3\n",
+                                                                   "stale_after_ticks: 3\nstale_after_ticks: 9\n"))); },
+       2, "key 'stale_after_ticks' given twice"},
+      {"DuplicateKeyInModelYaml",
+       [] { return run_args(demo_with_model("dup_model", model_text() + "name: twice\n")); }, 2, "given twice"},
+      {"DuplicateKeyInsideAFlowMap",
+       [] { return run_args(write("dup_flow.yaml", replace(demo_text(), "actuator: {time_constant_s: 0.0005}",
+                                                           "actuator: {time_constant_s: 0.0005, time_constant_s: 0}"))); },
+       2, "given twice"},
+      {"SecondYamlDocument",
+       [] { return run_args(write("two_docs.yaml", demo_text() + "\n---\nrobot: {model: other.yaml}\n")); }, 2,
+       "a second YAML document"},
+      {"EmptyValueTakesNoDefault",
+       [] { return run_args(write("empty_value.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s:"))); },
+       2, "'torque_rate_Nm_s' has no value"},
+      {"NullValueTakesNoDefault",
+       [] { return run_args(write("null_value.yaml", replace(demo_text(), "damping_ratio: 0.7", "damping_ratio: ~"))); },
+       2, "'damping_ratio' has no value"},
+      {"EmptyValueInSimulation",
+       [] { return run_args(write("empty_sim.yaml", replace(demo_text(), "  seed: 1", "  seed:"))); }, 2,
+       "'seed' has no value"},
+      {"DeepFlowNesting",
+       [] { return run_args(write("deep.yaml", demo_text() + "x: " + std::string(200, '[') + std::string(200, ']') + "\n")); },
+       2, "nesting deeper than 64"},
+      // ---- strict numbers
+      {"QuotedNumberInLimits",
+       [] { return run_args(write("quoted.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: \"200\""))); },
+       2, "quoted"},
+      {"QuotedNumberInSimulation",
+       [] { return run_args(write("quoted_sim.yaml", replace(demo_text(), "substeps: 10", "substeps: '10'"))); }, 2,
+       "quoted"},
+      {"QuotedNumberInJointMap",
+       [] { return run_args(demo_with_joint_map("quoted_map", replace(joint_map_text(), "drive_id: 1}", "drive_id: \"1\"}"))); },
+       2, "quoted"},
+      {"QuotedNumberInModel",
+       [] { return run_args(demo_with_model("quoted_model", replace(model_text(), "torque_limit_Nm: 5.0", "torque_limit_Nm: \"5.0\""))); },
+       2, "quoted"},
+      {"HexadecimalDoubleInConfig",
+       [] { return run_args(write("hex.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: 0xC8"))); },
+       2, "limits.torque_rate_Nm_s"},
+      {"SecondsHexadecimal", [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "0x10"}); },
+       2, "--seconds: got '0x10'"},
+      {"SecondsLeadingBlank", [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", " 5"}); },
+       2, "--seconds"},
+      {"SecondsInfinite", [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "inf"}); },
+       2, "--seconds"},
+      {"SecondsBelowOneTick",
+       [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "0.0001"}); }, 2,
+       "less than one tick"},
+      {"SecondsOneTickEnds",  // the positive control: a tiny duration ends the run
+       [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "0.001"}); }, 0,
+       "ticks 1 at 1000"},
+      {"SimulatorSecondsHexadecimal",
+       [] {
+         return std::vector<std::string>{"/usr/bin/timeout", "20", STIFFRT_SIM_BIN, "--config",
+                                         kConfigDir + "/sim/paper_4link.yaml", "--bus", "loopback:a", "--bus",
+                                         "loopback:b", "--seconds", "0x10"};
+       },
+       2, "--seconds"},
+      // ---- plausibility and cross-checks
+      {"FaultOnAJointTheArmLacks",
+       [] { return run_args(write("joint9.yaml", demo_text() + "  faults: {silent: {joint: 9}}\n")); }, 2,
+       "faults.silent.joint: value '9': expected a joint of this arm, 1..4"},
+      {"TorqueLimit1e300",
+       [] { return run_args(demo_with_model("torque_1e300", replace(model_text(), "torque_limit_Nm: 5.0", "torque_limit_Nm: 1e300"))); },
+       2, "implausible"},
+      {"Gravity1e300",
+       [] {
+         std::string m = model_text();
+         const auto at = m.find("gravity_mps2:");
+         m.replace(at, m.find('\n', at) - at, "gravity_mps2: [0, -1e300, 0]");
+         return run_args(demo_with_model("gravity_1e300", m));
+       },
+       2, "gravity"},
+      {"StiffnessBelowTheLowerBound",
+       [] { return run_args(write("soft.yaml", replace(demo_text(), "stiffness: [[1000, 0], [0, 1000]]", "stiffness: [[1, 0], [0, 1]]"))); },
+       2, "too soft"},
+      {"TemperatureLimitWithoutStatusReplies",
+       [] { return run_args(demo_with_joint_map("temp6", replace(joint_map_text(), "drive_id: 1}", "drive_id: 1, max_temperature_C: 80}"))); },
+       2, "reply_len: 8"},
+      // ---- the bounded reader: not a regular file, too large
+      {"ConfigIsDevZeroSymlink",
+       [] {
+         const std::string p = dir() + "/zero.yaml";
+         fs::remove(p);
+         fs::create_symlink("/dev/zero", p);
+         return run_args(p);
+       },
+       2, "is a character device"},
+      {"ConfigIsAFifo",
+       [] {
+         const std::string p = dir() + "/fifo.yaml";
+         fs::remove(p);
+         ::mkfifo(p.c_str(), 0600);
+         return run_args(p);
+       },
+       2, "is a FIFO"},
+      {"ConfigIsADirectory", [] { return run_args(dir()); }, 2, "is a directory"},
+      {"ConfigLargerThanTheCap",
+       [] { return run_args(write("huge.yaml", "# " + std::string(5u << 20, 'x') + "\n")); }, 2, "4 MiB cap"},
+      {"ModelIsADirectory",
+       [] { return run_args(write("model_dir.yaml", replace(demo_text(), "model: " + kConfigDir + "/robots/paper_4link.yaml", "model: " + dir()))); },
+       2, "is a directory"},
+      {"ModelIsAFifo",
+       [] {
+         const std::string p = dir() + "/model_fifo.yaml";
+         fs::remove(p);
+         ::mkfifo(p.c_str(), 0600);
+         return run_args(write("model_fifo_cfg.yaml", replace(demo_text(), "model: " + kConfigDir + "/robots/paper_4link.yaml", "model: " + p)));
+       },
+       2, "is a FIFO"},
+      {"JointMapIsDevZero",
+       [] { return run_args(write("map_zero.yaml", replace(demo_text(), "joint_bus_map: " + kConfigDir + "/sim/paper_4link_joints.yaml", "joint_bus_map: /dev/zero"))); },
+       2, "character device"},
+      {"SimulatorConfigIsDevZero",
+       [] {
+         return std::vector<std::string>{"/usr/bin/timeout", "20", STIFFRT_SIM_BIN, "--config", "/dev/zero", "--bus",
+                                         "loopback:a"};
+       },
+       2, "character device"},
+      // ---- logs: stiffrt-can decode and stiffrt replay
+      {"DecodeDevZero", [] { return decode_args("/dev/zero"); }, 2, "character device"},
+      {"DecodeEmptyFile", [] { return decode_args(write("empty.log", "")); }, 2, "no candump frame lines"},
+      {"DecodeBinaryFile",
+       [] { return decode_args(write("binary.log", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14) + "\n")); }, 2,
+       "no candump frame lines"},
+      {"DecodeMalformedLine", [] { return decode_args(write("malformed.log", "(1.000000) a 001#zz\n")); }, 2, "malformed.log:1"},
+      {"DecodeDirectory", [] { return decode_args(dir()); }, 2, "is a directory"},
+      {"ReplayDevZero", [] { return replay_args("/dev/zero"); }, 2, "character device"},
+      {"ReplayTimestampBackwards",
+       [] {
+         auto l = lines_of(recorded_log());
+         l[20] = shifted(l[20], -1.0);
+         return replay_args(write("backwards.log", join_lines(l)));
+       },
+       2, "goes backwards"},
+      {"ReplayLineOneDayLater",
+       [] {
+         auto l = lines_of(recorded_log());
+         l.push_back(shifted(l.front(), 86400.0));  // one valid host frame, a day later
+         return replay_args(write("one_day.log", join_lines(l)));
+       },
+       2, "ticks after the host's previous frame"},
+      // ---- integrity counters
+      {"RecordToDevFull",
+       [] {
+         return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "0.2", "--record-can", "/dev/full"});
+       },
+       3, "the record is incomplete"},
+  };
+}
+
+class Hostile : public ::testing::TestWithParam<Row> {};
+
+TEST_P(Hostile, GivesItsExitCodeAndItsWords) {
+  const Row& row = GetParam();
+  const auto r = stiffrt::test::run(row.command(), row.name);
+  EXPECT_EQ(r.exit_code, row.exit_code) << "stderr: " << r.err << "\nstdout (tail): "
+                                        << r.out.substr(r.out.size() > 600 ? r.out.size() - 600 : 0);
+  EXPECT_NE((r.err + r.out).find(row.words), std::string::npos)
+      << "expected the words '" << row.words << "'; stderr: " << r.err;
+  // One clear line, not a flood (a run's summary goes to stdout).
+  if (row.exit_code == 2) EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(table()),
+                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+
+}  // namespace
