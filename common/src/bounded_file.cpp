@@ -35,32 +35,57 @@ struct Fd {
   throw FileReadError(path + ": " + std::string(what) + ": " + problem + "; expected a readable regular file");
 }
 
+// Opens path for reading without blocking; fd < 0 and the problem otherwise.
+// The problem words are shared by regular_file_problem and read_bounded_file.
+struct Opened {
+  int fd = -1;
+  bool cannot_open = false;  // the open itself failed (else: opened, wrong kind)
+  std::string problem;
+  struct stat st {};
+};
+
+Opened open_regular(const std::string& path) {
+  Opened o;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) {
+    const int e = errno;
+    o.cannot_open = true;
+    o.problem = e == ENOENT ? "file not found" : e == EACCES ? "permission denied" : std::strerror(e);
+    return o;
+  }
+  if (::fstat(fd, &o.st) != 0) {
+    o.problem = std::string("cannot stat: ") + std::strerror(errno);
+    ::close(fd);
+    return o;
+  }
+  if (!S_ISREG(o.st.st_mode)) {
+    o.problem = "is " + kind_of(o.st.st_mode);
+    ::close(fd);
+    return o;
+  }
+  o.fd = fd;
+  return o;
+}
+
 }  // namespace
 
 std::string regular_file_problem(const std::string& path) {
-  try {
-    read_bounded_file(path, 0, "file");  // 0: open and check only, read nothing
-  } catch (const FileReadError& e) {
-    const std::string m = e.what();
-    const std::string head = path + ": file: ";
-    return m.starts_with(head) ? m.substr(head.size()) : m;
-  }
-  return "";
+  Opened o = open_regular(path);
+  if (o.fd >= 0) ::close(o.fd);
+  return o.problem;
 }
 
 std::string read_bounded_file(const std::string& path, std::size_t max_bytes, std::string_view what) {
-  const bool check_only = max_bytes == 0;
-  Fd f{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
-  if (f.fd < 0) {
-    const int e = errno;
-    if (e == ENOENT) fail(path, what, "no such file");
-    if (e == EACCES) fail(path, what, "permission denied");
-    fail(path, what, std::string("cannot open: ") + std::strerror(e));
+  Opened o = open_regular(path);
+  if (o.fd < 0) {
+    if (o.cannot_open) {
+      throw FileReadError(path + ": cannot open " + std::string(what) + ": " + o.problem +
+                          "; expected a readable regular file");
+    }
+    fail(path, what, o.problem);
   }
-  struct stat st {};
-  if (::fstat(f.fd, &st) != 0) fail(path, what, std::string("cannot stat: ") + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) fail(path, what, "is " + kind_of(st.st_mode));
-  if (check_only) return {};
+  Fd f{o.fd};
+  const struct stat& st = o.st;
   if (static_cast<unsigned long long>(st.st_size) > max_bytes) {
     throw FileReadError(path + ": " + std::string(what) + ": " + std::to_string(st.st_size) +
                         " bytes is larger than the " + mib(max_bytes) + " cap for a " + std::string(what) +

@@ -10,10 +10,11 @@ namespace stiffrt::common {
 
 namespace {
 
+// "FILE: line N" - the form every stiffrt config error starts with.
 std::string at(const std::string& source, int line) {
   std::string out = source;
   if (line > 0) {
-    out += ':';
+    out += ": line ";
     out += std::to_string(line);
   }
   return out;
@@ -117,8 +118,9 @@ YAML::Node load_strict_yaml(const std::string& text, const std::string& source) 
   try {
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
-    throw StrictYamlError(at(source, e.mark.line >= 0 ? e.mark.line + 1 : 0) + ": not valid YAML: " + e.msg +
-                          "; expected a YAML mapping");
+    std::string where = at(source, e.mark.line >= 0 ? e.mark.line + 1 : 0);
+    if (e.mark.line >= 0) where += ", column " + std::to_string(e.mark.column + 1);
+    throw StrictYamlError(where + ": not valid YAML: " + e.msg + "; expected a YAML mapping");
   }
   if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
   if (docs.size() > 1) {

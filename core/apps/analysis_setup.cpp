@@ -52,7 +52,7 @@ bool looks_like_analysis_config(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext == ".urdf" || ext == ".xml") return false;
   try {
-    const YAML::Node root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config"), path);
+    const YAML::Node root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config file"), path);
     return root.IsMap() && root["robot"];
   } catch (const std::exception&) {
     return false;  // let the model loader report it (it reads through the same strict loader)
@@ -100,7 +100,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   AnalysisConfig cfg;
   cfg.source = path;
   if (const std::string problem = common::regular_file_problem(path); !problem.empty()) {
-    throw UsageError(path + ": config: " + problem + "; expected a readable regular file");
+    throw UsageError(path + ": cannot open the config file: " + problem + "; expected a readable regular file");
   }
   if (!looks_like_analysis_config(path)) {
     cfg.robot_path = path;
@@ -109,7 +109,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   }
   YAML::Node root;
   try {
-    root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config"), path);
+    root = common::load_strict_yaml(common::read_bounded_file(path, common::kMaxConfigBytes, "config file"), path);
   } catch (const std::exception& e) {
     throw UsageError(e.what());
   }
@@ -128,7 +128,7 @@ AnalysisConfig load_analysis_config(const std::string& path) {
   if (robot_path.is_relative()) robot_path = std::filesystem::path(path).parent_path() / robot_path;
   cfg.robot_path = robot_path.lexically_normal().string();
   if (const std::string problem = common::regular_file_problem(cfg.robot_path); !problem.empty()) {
-    config_error(path, robot, "robot: '" + cfg.robot_path + "': " + problem);
+    config_error(path, robot, "robot: cannot open '" + cfg.robot_path + "': " + problem);
   }
   cfg.model = load_robot_model(cfg.robot_path);
   const int m = cfg.model.task_dim();

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "model_loader_detail.hpp"
+#include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
@@ -254,7 +255,10 @@ RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir) {
   try {
     xml = detail::read_text_file(path.string());
   } catch (const ModelError&) {
-    urdf.fail("URDF file '" + path.string() + "' cannot be opened for reading");
+    // The real problem (a directory, a FIFO, too large), not only "cannot".
+    const std::string problem = common::regular_file_problem(path.string());
+    urdf.fail("URDF file '" + path.string() + "' cannot be opened for reading: " +
+              (problem.empty() ? std::string("larger than the model cap or unreadable") : problem));
   }
   // Errors inside the URDF name both files.
   RobotModel model = parse_urdf_model(xml, root.source + " (urdf " + path.string() + ")", opt);

@@ -235,7 +235,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 }
 
 JointMapConfig load_joint_map(const std::string& path) {
-  return parse_joint_map(common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config"), path);
+  return parse_joint_map(common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config file"), path);
 }
 
 void validate(JointMapConfig& c) {

@@ -23,7 +23,7 @@ namespace {
 
 std::string read_text(const std::string& path) {
   try {
-    return common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config");
+    return common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config file");
   } catch (const common::FileReadError& e) {
     throw ReplayError(e.what());
   }

@@ -30,7 +30,7 @@ std::string existing_file(const ConfigReader& r, const std::string& base_dir, co
   // The real problem, not "not found", for a directory, FIFO or device.
   if (const std::string problem = common::regular_file_problem(full); !problem.empty()) {
     r.fail(key_path, problem + ": '" + value + "' (resolved to " + full + ")",
-           "a path to an existing regular file (relative paths are relative to the config file)");
+           "a path to an existing file (relative paths are relative to the config file)");
   }
   return full;
 }
@@ -280,7 +280,7 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
 RuntimeConfig load_runtime_config(const std::string& path) {
   std::string text;
   try {
-    text = common::read_bounded_file(path, common::kMaxConfigBytes, "config");
+    text = common::read_bounded_file(path, common::kMaxConfigBytes, "config file");
   } catch (const common::FileReadError& e) {
     throw ConfigError(e.what());
   }

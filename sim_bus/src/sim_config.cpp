@@ -299,7 +299,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
 }
 
 SimConfig load_sim_config(const std::string& path) {
-  const std::string text = common::read_bounded_file(path, common::kMaxConfigBytes, "simulator config");
+  const std::string text = common::read_bounded_file(path, common::kMaxConfigBytes, "simulator config file");
   const std::filesystem::path p(path);
   return parse_sim_config(text, path, p.has_parent_path() ? p.parent_path().string() : ".");
 }

@@ -26,7 +26,7 @@ TEST(AnalyzeModel, NonNumberAngleIsExit2) {
 }
 
 TEST(AnalyzeModel, UnreadableFileIsExit2) {
-  expect_bad_input("model --config /nonexistent/robot.yaml --q-deg 1,2", "/nonexistent/robot.yaml: file: cannot be opened");
+  expect_bad_input("model --config /nonexistent/robot.yaml --q-deg 1,2", "/nonexistent/robot.yaml: cannot open");
 }
 
 TEST(AnalyzeModel, BadModelIsExit2NamingElementAndValue) {

@@ -322,8 +322,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"missing_link.yaml", {"joints[1]", "missing required key 'link'"}},
         BadFile{"not_a_number.yaml", {"joints[1].length_m (line 7)", "'long'", "not a finite number"}},
         BadFile{"bad_task.yaml", {"task (line 3)", "'planar_xz'", "planar_xy, position_3d or pose_6d"}},
-        BadFile{"syntax_error.yaml", {"line", "YAML syntax error"}},
-        BadFile{"does_not_exist.yaml", {"cannot be opened"}}),
+        BadFile{"syntax_error.yaml", {"line", "not valid YAML"}},
+        BadFile{"does_not_exist.yaml", {"cannot open", "file not found"}}),
     [](const ::testing::TestParamInfo<BadFile>& info) {
       std::string n = info.param.file;
       for (char& c : n) {

@@ -81,7 +81,7 @@ TEST(JointMapConfig, ErrorsNameFileKeyValueAndExpectation) {
        {"joints[1].drive_id (joint 2)", "'1'", "not used by another joint"}},
       {"buses:\n  - {name: a}\njoints:\n  - {bus: a, drive_id: 1}\n", {"buses[0].uri", "<missing>", "URI"}},
       {"joints:\n  - {bus: a, drive_id: 1}\n", {"buses", "<missing>", "non-empty list"}},
-      {"buses: [\n", {"arm.yaml", "YAML syntax error"}},
+      {"buses: [\n", {"arm.yaml", "not valid YAML"}},
       {"tick_rate_hz: -1\n" + minimal(""), {"tick_rate_hz", "'-1'", "> 0"}},
       {"stale_after_ticks: 0\n" + minimal(""), {"stale_after_ticks", "'0'", "1..1000000"}},
   };

@@ -28,13 +28,15 @@ class FileReadError : public std::runtime_error {
 };
 
 // The whole content of the regular file at `path`, at most max_bytes.
-// `what` names the file's role in messages ("config", "model", "candump log").
-// FileReadError "<path>: <what>: <problem>; expected ..." otherwise: missing,
-// no permission, a directory, a FIFO, a device, larger than the cap.
+// `what` names the file's role in messages ("config file", "model file").
+// FileReadError otherwise: "<path>: cannot open <what>: file not found" (or
+// permission denied), "<path>: <what>: is a directory" (a FIFO, a character
+// device ...), "<path>: <what>: N bytes is larger than the 4 MiB cap".
 std::string read_bounded_file(const std::string& path, std::size_t max_bytes, std::string_view what);
 
 // "" when `path` names a readable regular file, else the problem in the same
-// words read_bounded_file would use (for checks at config time).
+// words read_bounded_file uses ("file not found", "is a directory", ...), for
+// checks at config time.
 std::string regular_file_problem(const std::string& path);
 
 }  // namespace stiffrt::common

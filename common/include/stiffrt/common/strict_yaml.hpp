@@ -6,15 +6,15 @@
 // second; it also reads only the first of several documents. The loader
 // walks the whole tree once, with the Mark line numbers yaml-cpp records,
 // and refuses:
-//   - a key given twice in one mapping ("line 12: key 'faults' given twice,
-//     first at line 4");
+//   - a key given twice in one mapping ("FILE: line 12: key 'faults' given
+//     twice (first at line 4)");
 //   - a second document (`---` followed by content);
 //   - a key with no value (`torque_rate_Nm_s:` or `~`/null), which readers
 //     would otherwise take for "absent" and fill with the default: leave the
 //     key out to take the default;
 //   - a key that is not a scalar, flow nesting deeper than kMaxYamlDepth and
 //     more than kMaxYamlNodes nodes (alias bombs).
-// Errors are StrictYamlError "<source>:<line>: <problem>; expected <what>".
+// Errors are StrictYamlError "<source>: line <n>: <problem>; expected <what>".
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>

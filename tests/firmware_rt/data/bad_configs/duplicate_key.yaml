@@ -1,4 +1,4 @@
-# expect: controller.stiffness: duplicate key; expected each key at most once per section
+# expect: line 6: key 'stiffness' given twice (first at line 5); expected each key at most once per mapping
 robot: {model: ../models/planar_2link.urdf}
 joint_bus_map: {joints: []}
 controller:
