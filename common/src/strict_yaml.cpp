@@ -106,6 +106,44 @@ class Walker {
 
 }  // namespace
 
+namespace {
+void emit_node(YAML::Emitter& out, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      out << YAML::BeginMap;
+      for (const auto& kv : n) {
+        out << YAML::Key;
+        emit_node(out, kv.first);
+        out << YAML::Value;
+        emit_node(out, kv.second);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Sequence:
+      out << YAML::BeginSeq;
+      for (const auto& item : n) emit_node(out, item);
+      out << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Scalar:
+      if (is_quoted(n)) {
+        out << YAML::DoubleQuoted << n.Scalar();
+      } else {
+        out << n.Scalar();
+      }
+      break;
+    default:
+      out << YAML::Null;
+      break;
+  }
+}
+}  // namespace
+
+std::string emit_yaml(const YAML::Node& node) {
+  YAML::Emitter out;
+  emit_node(out, node);
+  return out.c_str();
+}
+
 int yaml_line(const YAML::Node& node) {
   if (!node.IsDefined()) return 0;
   const YAML::Mark m = node.Mark();

@@ -115,7 +115,8 @@ int replay(const std::vector<std::string>& args) {
   std::optional<drivers::JointBusMap> map;
   try {
     config = load_runtime_config(flags.value("--config"));
-    if (!std::filesystem::is_regular_file(log_path)) throw ReplayError(log_path + ": no such log file");
+    // read_candump_file goes through the bounded reader: a missing file, a
+    // directory, a FIFO or /dev/zero is refused there with its real problem.
     const auto records = drivers::read_candump_file(log_path);  // "LOG:LINE: reason" on a malformed line
     map.emplace(load_joint_map_config(config), drivers::BudgetPolicy::kWarnOnly);
     log = split_into_ticks(records, *map, config.loop.period_ns(), log_path);

@@ -255,9 +255,7 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   } else if (map.IsScalar()) {
     c.joint_bus_map_path = existing_file(r, base_dir, "joint_bus_map", map.Scalar());
   } else if (map.IsMap() || map.IsSequence()) {
-    YAML::Emitter out;
-    out << map;
-    c.joint_bus_map_yaml = out.c_str();  // the drivers' parser validates the content
+    c.joint_bus_map_yaml = common::emit_yaml(map);  // the drivers' parser validates the content
   }
 
   // Order matters: loop (rate) and limits (Kc bounds) feed checks in controller.
@@ -270,9 +268,7 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
 
   if (const YAML::Node sim = root["simulation"]; sim.IsDefined() && !sim.IsNull()) {
     r.require_map(sim, "simulation");
-    YAML::Emitter out;
-    out << sim;
-    c.simulation_yaml = out.c_str();
+    c.simulation_yaml = common::emit_yaml(sim);  // quoting kept: sim_bus refuses "10" as strictly
   }
   return c;
 }

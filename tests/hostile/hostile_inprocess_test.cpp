@@ -10,6 +10,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
+#include <span>
+#include <stdexcept>
 #include <stiffrt_lcm/command.hpp>
 #include <stiffrt_lcm/event.hpp>
 #include <string>
@@ -84,7 +87,9 @@ TEST_P(HostileCommand, IsAcceptedOnlyAsAFiniteUnitDirectionOrABoundedKc) {
   limits.task_dim = 2;
   const CommandCheck check = validate_command(make(row, 2), limits);
   EXPECT_EQ(check.accepted, row.accepted) << check.rejection;
-  if (!row.accepted) EXPECT_NE(check.rejection.find(row.words), std::string::npos) << check.rejection;
+  if (!row.accepted) {
+    EXPECT_NE(check.rejection.find(row.words), std::string::npos) << check.rejection;
+  }
   if (check.accepted && row.kind == stiffrt_lcm::command::KIND_SET_DISTURBANCE_DIRECTION) {
     // What reaches the loop: finite, unit, the direction given (equal entries -> 1/√2 each).
     const TaskVector d = check.command.direction_vector();
@@ -187,8 +192,12 @@ TEST(HostileDatagram, ForgedRepliesFromAThirdProcessAreCountedNotDecoded) {
   o.remote_port = peer.port;
   drivers::UdpBus bus(o);
   const auto packet = mit_reply_packet();
-  for (int i = 0; i < 600; ++i) intruder.send_to(bus.local_port(), packet);  // the 600 forged replies
-  EXPECT_EQ(drain(bus), 0u);
+  // The 600 forged replies, in batches the socket buffer holds.
+  for (int batch = 0; batch < 6; ++batch) {
+    for (int i = 0; i < 100; ++i) intruder.send_to(bus.local_port(), packet);
+    EXPECT_EQ(drain(bus), 0u);
+  }
+  ASSERT_EQ(bus.stats().rx_overflow, 0u);
   EXPECT_EQ(bus.stats().rx_foreign, 600u);
   EXPECT_EQ(bus.stats().frames_in, 0u);
   peer.send_to(bus.local_port(), packet);  // the configured peer still gets through

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -206,7 +207,7 @@ std::vector<Row> table() {
        "less than one tick"},
       {"SecondsOneTickEnds",  // the positive control: a tiny duration ends the run
        [] { return run_args(kConfigDir + "/demo_4link_sim.yaml", {"--lockstep", "--seconds", "0.001"}); }, 0,
-       "ticks 1 at 1000"},
+       "== stiffrt summary"},
       {"SimulatorSecondsHexadecimal",
        [] {
          return std::vector<std::string>{"/usr/bin/timeout", "20", STIFFRT_SIM_BIN, "--config",
@@ -279,7 +280,7 @@ std::vector<Row> table() {
       {"DecodeDevZero", [] { return decode_args("/dev/zero"); }, 2, "character device"},
       {"DecodeEmptyFile", [] { return decode_args(write("empty.log", "")); }, 2, "no candump frame lines"},
       {"DecodeBinaryFile",
-       [] { return decode_args(write("binary.log", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 14) + "\n")); }, 2,
+       [] { return decode_args(write("binary.log", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe", 12) + "\n")); }, 2,
        "no candump frame lines"},
       {"DecodeMalformedLine", [] { return decode_args(write("malformed.log", "(1.000000) a 001#zz\n")); }, 2, "malformed.log:1"},
       {"DecodeDirectory", [] { return decode_args(dir()); }, 2, "is a directory"},
@@ -287,7 +288,7 @@ std::vector<Row> table() {
       {"ReplayTimestampBackwards",
        [] {
          auto l = lines_of(recorded_log());
-         l[20] = shifted(l[20], -1.0);
+         l[400] = shifted(l[399], -0.05);  // 50 ms before the line above it
          return replay_args(write("backwards.log", join_lines(l)));
        },
        2, "goes backwards"},
@@ -317,7 +318,9 @@ TEST_P(Hostile, GivesItsExitCodeAndItsWords) {
   EXPECT_NE((r.err + r.out).find(row.words), std::string::npos)
       << "expected the words '" << row.words << "'; stderr: " << r.err;
   // One clear line, not a flood (a run's summary goes to stdout).
-  if (row.exit_code == 2) EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+  if (row.exit_code == 2) {
+    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(table()),

@@ -42,6 +42,12 @@ bool is_quoted(const YAML::Node& node);
 std::optional<double> yaml_number(const YAML::Node& node);
 // Integers also in YAML's hexadecimal form (0x7FF), as CAN ids are written.
 std::optional<std::int64_t> yaml_integer(const YAML::Node& node);
+// A node as YAML text that keeps which scalars were quoted, so that a
+// section handed on as text (the runtime config's `simulation` and inline
+// `joint_bus_map`) is read by its own reader as strictly as the file was:
+// yaml-cpp's emitter would write '10' back as a plain 10.
+std::string emit_yaml(const YAML::Node& node);
+
 // 1-based line of a node for messages, 0 when yaml-cpp has none.
 int yaml_line(const YAML::Node& node);
 
