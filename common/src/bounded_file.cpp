@@ -21,7 +21,9 @@ std::string kind_of(mode_t mode) {
   return "not a regular file";
 }
 
-std::string mib(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+std::string mib(std::size_t bytes) {
+  return bytes >= (1u << 20) ? std::to_string(bytes >> 20) + " MiB" : std::to_string(bytes) + " bytes";
+}
 
 // Closes the descriptor on every path out, exceptions included.
 struct Fd {

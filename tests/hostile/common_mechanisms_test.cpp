@@ -1,0 +1,118 @@
+// The three shared mechanisms the hostile table relies on, checked directly:
+// strict decimal numbers, the strict YAML loader and the bounded reader.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_number.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
+
+namespace stiffrt::common {
+namespace {
+
+std::string error_of(const std::string& yaml) {
+  try {
+    load_strict_yaml(yaml, "t.yaml");
+  } catch (const StrictYamlError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Property: only plain decimal text is a number; the value is exact for
+// numbers a person writes.
+TEST(StrictNumber, AcceptsDecimalAndRefusesTheRest) {
+  EXPECT_EQ(parse_decimal("1000"), 1000.0);
+  EXPECT_EQ(parse_decimal("-2.5"), -2.5);
+  EXPECT_EQ(parse_decimal("+3"), 3.0);
+  EXPECT_EQ(parse_decimal("1e-3"), 0.001);
+  for (const char* bad : {"0x10", "0X10", " 5", "5 ", "inf", "-inf", "nan", "1e999", "", "+", "1..2", "e5", "1e",
+                          "++1", "1,5", "0x1p3"}) {
+    EXPECT_FALSE(parse_decimal(bad).has_value()) << "'" << bad << "'";
+  }
+  EXPECT_EQ(parse_decimal_integer("-9223372036854775808"), INT64_MIN);
+  EXPECT_FALSE(parse_decimal_integer("9223372036854775808").has_value());
+  EXPECT_FALSE(parse_decimal_integer("1.0").has_value());
+}
+
+// Property: a repeated key is found at any depth, with both lines (1-based).
+TEST(StrictYaml, DuplicateKeyNamesItsLineAndTheFirst) {
+  const std::string e = error_of("a: 1\nb:\n  c: 1\n  d: [1, 2]\n  c: 2\n");
+  EXPECT_NE(e.find("t.yaml: line 5: key 'c' given twice (first at line 3)"), std::string::npos) << e;
+  EXPECT_NE(error_of("- {x: 1, x: 2}\n").find("key 'x' given twice"), std::string::npos);
+  EXPECT_EQ(error_of("a: {x: 1}\nb: {x: 1}\n"), "");  // the same key in two mappings is fine
+}
+
+TEST(StrictYaml, RefusesSecondDocumentsNullValuesAndDeepNesting) {
+  EXPECT_NE(error_of("a: 1\n---\nb: 2\n").find("a second YAML document"), std::string::npos);
+  EXPECT_EQ(error_of("---\na: 1\n"), "");  // one document with its start marker
+  EXPECT_NE(error_of("a:\n").find("line 1: key 'a' has no value"), std::string::npos);
+  EXPECT_NE(error_of("a: ~\n").find("has no value"), std::string::npos);
+  EXPECT_NE(error_of("a: null\n").find("has no value"), std::string::npos);
+  EXPECT_NE(error_of("a: [1, ~]\n").find("empty (null) list item"), std::string::npos);
+  EXPECT_NE(error_of("a: " + std::string(65, '[') + std::string(65, ']') + "\n").find("nesting deeper"),
+            std::string::npos);
+  EXPECT_EQ(error_of("a: " + std::string(60, '[') + std::string(60, ']') + "\n"), "");
+  EXPECT_EQ(error_of("a: '[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[['\n"), "");  // quoted
+}
+
+TEST(StrictYaml, QuotedScalarsAreNotNumbers) {
+  const YAML::Node n = load_strict_yaml("a: \"1000\"\nb: '5'\nc: 1000\nd: 0x7FF\ne: .inf\n", "t.yaml");
+  EXPECT_TRUE(is_quoted(n["a"]));
+  EXPECT_FALSE(yaml_number(n["a"]).has_value());
+  EXPECT_FALSE(yaml_number(n["b"]).has_value());
+  EXPECT_EQ(yaml_number(n["c"]), 1000.0);
+  EXPECT_EQ(yaml_integer(n["d"]), 0x7FF);
+  EXPECT_FALSE(yaml_number(n["d"]).has_value());
+  EXPECT_FALSE(yaml_number(n["e"]).has_value());
+  // emit_yaml keeps the quoting, so a section handed on as text stays strict.
+  const YAML::Node again = load_strict_yaml(emit_yaml(n), "t2.yaml");
+  EXPECT_TRUE(is_quoted(again["a"]));
+  EXPECT_FALSE(is_quoted(again["c"]));
+}
+
+struct TempDir {
+  std::string path = ::testing::TempDir() + "/common_mech_" + std::to_string(::getpid());
+  TempDir() { std::filesystem::create_directories(path); }
+  ~TempDir() { std::filesystem::remove_all(path); }
+};
+
+std::string read_error(const std::string& path, std::size_t cap) {
+  try {
+    read_bounded_file(path, cap, "config file");
+  } catch (const FileReadError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Property: the cap is exact (a file of cap bytes reads whole, one more is
+// refused naming the cap), and non-regular files are refused by kind
+// without blocking (a FIFO with no writer returns at once).
+TEST(BoundedFile, CapIsExactAndNonRegularFilesAreNamed) {
+  TempDir d;
+  const std::string f = d.path + "/f.yaml";
+  std::ofstream(f) << std::string(100, 'x');
+  EXPECT_EQ(read_bounded_file(f, 100, "config file"), std::string(100, 'x'));
+  EXPECT_NE(read_error(f, 99).find("100 bytes is larger than the 99 bytes cap"), std::string::npos) << read_error(f, 99);
+  const std::string fifo = d.path + "/fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_NE(read_error(fifo, 1000).find("is a FIFO"), std::string::npos);
+  EXPECT_NE(read_error(d.path, 1000).find("is a directory"), std::string::npos);
+  EXPECT_NE(read_error("/dev/zero", 1000).find("is a character device"), std::string::npos);
+  const std::string link = d.path + "/zero.yaml";
+  std::filesystem::create_symlink("/dev/zero", link);
+  EXPECT_NE(read_error(link, 1000).find("is a character device"), std::string::npos);
+  EXPECT_NE(read_error(d.path + "/missing", 1000).find("cannot open config file: file not found"), std::string::npos);
+  EXPECT_EQ(regular_file_problem(f), "");
+  EXPECT_EQ(regular_file_problem(fifo), "is a FIFO (named pipe)");
+}
+
+}  // namespace
+}  // namespace stiffrt::common
