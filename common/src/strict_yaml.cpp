@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <map>
+#include <string_view>
 #include <vector>
 
 #include "stiffrt/common/strict_number.hpp"
@@ -42,8 +43,9 @@ void check_flow_depth(const std::string& text, const std::string& source) {
     }
     if (c == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t' || text[i - 1] == '\n')) {
       comment = true;
-    } else if ((c == '"' || c == '\'') && depth > 0) {
-      quote = c;  // quotes matter for depth only inside flow collections
+    } else if ((c == '"' || c == '\'') &&
+               (i == 0 || std::string_view(" \t\n:[{,-").find(text[i - 1]) != std::string_view::npos)) {
+      quote = c;  // a quoted scalar starts here (an apostrophe inside a word does not)
     } else if (c == '[' || c == '{') {
       if (++depth > kMaxYamlDepth) {
         throw StrictYamlError(at(source, line) + ": nesting deeper than " + std::to_string(kMaxYamlDepth) +

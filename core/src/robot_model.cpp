@@ -74,7 +74,6 @@ void check_frame(const RobotModel& m, const std::string& element, const Eigen::I
 // has joint torques near 3e4 N·m; Jupiter's surface gravity is 24.8 m/s²).
 constexpr double kMaxGravity_mps2 = 100.0;
 constexpr double kMaxTorqueLimit_Nm = 1e5;
-constexpr double kMaxVelocityLimit_rad_s = 1e3;
 constexpr double kMaxLinkMass_kg = 1e4;
 
 void RobotModel::validate() const {
@@ -107,10 +106,6 @@ void RobotModel::validate() const {
     if (j.limits.torque_max_Nm > kMaxTorqueLimit_Nm) {
       fail(*this, label, "torque limit " + num_text(j.limits.torque_max_Nm) + " N·m is implausible; expected <= " +
                              num_text(kMaxTorqueLimit_Nm) + " N·m");
-    }
-    if (j.limits.velocity_max > kMaxVelocityLimit_rad_s && std::isfinite(j.limits.velocity_max)) {
-      fail(*this, label, "velocity limit " + num_text(j.limits.velocity_max) + " is implausible; expected <= " +
-                             num_text(kMaxVelocityLimit_rad_s) + " rad/s (or m/s)");
     }
     if (!(j.limits.velocity_max > 0.0)) {
       fail(*this, label, "velocity limit " + std::to_string(j.limits.velocity_max) + " must be > 0");
