@@ -26,6 +26,7 @@ ControlStage::ControlStage(const RuntimeConfig& config, const core::RobotModel& 
   for (int i = 0; i < n_; ++i) {
     tau_limit_Nm_[static_cast<std::size_t>(i)] = model.joints[static_cast<std::size_t>(i)].limits.torque_max_Nm;
   }
+  fault_.max_step_Nm = config.limits.torque_rate_Nm_s * static_cast<double>(config.loop.period_ns()) * 1e-9;
 }
 
 void ControlStage::run(TickRecord& r) noexcept {
@@ -56,6 +57,9 @@ void ControlStage::run(TickRecord& r) noexcept {
   if (r.action == TickAction::kFaultTorque) {
     fault_torque(fault_, std::span<const double>(r.inputs.qd_rad_s.data(), n),
                  std::span<const double>(tau_limit_Nm_.data(), n), tau);
+    // From the torque last sent, at the rate the replay checks: the safety
+    // action must never itself break a safety rule.
+    limit_fault_step(fault_, last_sent_Nm_.first(n), tau);
   }
 }
 

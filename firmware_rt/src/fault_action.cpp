@@ -18,6 +18,18 @@ void fault_torque(const FaultActionConfig& config, std::span<const double> qd_ra
   }
 }
 
+void limit_fault_step(const FaultActionConfig& config, std::span<const double> previous_Nm,
+                      std::span<double> tau_out_Nm) noexcept {
+  const double step = config.max_step_Nm;
+  if (!(step >= 0.0)) return;
+  const std::size_t n = std::min(previous_Nm.size(), tau_out_Nm.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double prev = previous_Nm[i];
+    if (!std::isfinite(prev)) continue;
+    tau_out_Nm[i] = prev + std::clamp(tau_out_Nm[i] - prev, -step, step);
+  }
+}
+
 const char* to_string(FaultAction action) noexcept {
   return action == FaultAction::kZeroTorque ? "zero_torque" : "damping_only";
 }

@@ -157,6 +157,24 @@ void SafetyStage::plan_control(TickRecord& r) noexcept {
     r.action = fault_action(r);
     return;
   }
+  // A drive that reports an error code or overheats (8-byte MIT replies),
+  // when its joint map entry says to fault on it (fault_on_drive_error,
+  // max_temperature_C): counted by the map, acted on here.
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!map_.drive_status_fault(k)) continue;
+    const auto& f = map_.feedback(k);
+    ReasonText reason;
+    reason.assign("joint ");
+    reason.append_int(static_cast<long long>(k) + 1);
+    reason.append(" drive reports error code ");
+    reason.append_int(f.error_code);
+    reason.append(" at ");
+    reason.append_number(f.temperature_C);
+    reason.append(" C (joint map fault_on_drive_error / max_temperature_C)");
+    raise_fault(r, reason.view());
+    r.action = fault_action(r);
+    return;
+  }
   r.action = machine_.mode() == Mode::kHold ? TickAction::kHoldTorque : TickAction::kActiveTorque;
   r.stale_mask = verdict.stale_mask;
   r.may_activate = true;

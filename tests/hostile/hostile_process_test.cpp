@@ -137,6 +137,20 @@ std::vector<std::string> decode_args(const std::string& log) {
           kConfigDir + "/sim/paper_4link_joints.yaml"};
 }
 
+// A lockstep run of the demo with one `faults:` kind, recorded; the row
+// then replays the record, whose safety checks (torque limits and rate) must
+// pass: the fault action may not break a safety rule itself.
+std::vector<std::string> record_fault_then_replay(const std::string& name, const std::string& faults,
+                                                  const std::string& seconds) {
+  const std::string config = write(name + ".yaml", demo_text() + "  faults: " + faults + "\n");
+  const std::string log = dir() + "/" + name + ".log";
+  const auto r = stiffrt::test::run({"/usr/bin/timeout", "120", STIFFRT_BIN, "--config", config, "--lockstep",
+                                     "--seconds", seconds, "--record-can", log},
+                                    name + "_record");
+  if (r.exit_code != 0) throw std::runtime_error("recording " + name + " failed: " + r.err);
+  return {"/usr/bin/timeout", "120", STIFFRT_BIN, "replay", "--config", config, "--log", log};
+}
+
 struct Row {
   std::string name;
   std::function<std::vector<std::string>()> command;  // builds its files, returns argv
@@ -299,6 +313,25 @@ std::vector<Row> table() {
          return replay_args(write("one_day.log", join_lines(l)));
        },
        2, "ticks after the host's previous frame"},
+      // ---- every fault kind: the recorded log passes the replay's safety checks
+      {"FaultCorruptPassesReplay", [] { return record_fault_then_replay("f_corrupt", "{corrupt: {rate: 0.001}}", "60"); }, 0, ""},
+      {"FaultDropPassesReplay", [] { return record_fault_then_replay("f_drop", "{drop: {rate: 0.01, burst: 3}}", "5"); }, 0, ""},
+      {"FaultLatePassesReplay", [] { return record_fault_then_replay("f_late", "{late: {rate: 0.01, ticks: 2}}", "5"); }, 0, ""},
+      {"FaultSilentPassesReplay",
+       [] { return record_fault_then_replay("f_silent", "{silent: {joint: 2, start_tick: 1500}}", "5"); }, 0, ""},
+      {"FaultStuckPassesReplay",
+       [] { return record_fault_then_replay("f_stuck", "{stuck: {joint: 2, start_tick: 1500}}", "5"); }, 0, ""},
+      {"FaultEncoderJumpPassesReplay",
+       [] { return record_fault_then_replay("f_jump", "{encoder_jump: {joint: 3, start_tick: 1500, jump_rad: 0.5}}", "5"); },
+       0, ""},
+      {"FaultTorqueSpikePassesReplay",
+       [] {
+         return record_fault_then_replay("f_spike",
+                                         "{torque_spike: {joint: 3, start_tick: 1500, duration_ticks: 5, spike_Nm: 2.0}}", "5");
+       },
+       0, ""},
+      {"FaultBusDownPassesReplay",
+       [] { return record_fault_then_replay("f_bus", "{bus_down: {start_tick: 1500, duration_ticks: 50}}", "5"); }, 0, ""},
       // ---- integrity counters
       {"RecordToDevFull",
        [] {
