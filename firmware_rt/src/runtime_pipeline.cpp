@@ -3,6 +3,8 @@
 // (tests/firmware_rt/runtime_loop_test.cpp counts the heap).
 #include "runtime_pipeline.hpp"
 
+#include <sstream>
+
 #include <cmath>
 #include <string>
 
@@ -94,8 +96,19 @@ TickRecord sized_record(const core::RobotModel& model) {
 }  // namespace
 
 drivers::JointMapConfig load_joint_map_config(const RuntimeConfig& c) {
-  if (!c.joint_bus_map_path.empty()) return drivers::load_joint_map(c.joint_bus_map_path);
-  return drivers::parse_joint_map(c.joint_bus_map_yaml, c.source_file + " (joint_bus_map)");
+  drivers::JointMapConfig m = !c.joint_bus_map_path.empty()
+                                  ? drivers::load_joint_map(c.joint_bus_map_path)
+                                  : drivers::parse_joint_map(c.joint_bus_map_yaml, c.source_file + " (joint_bus_map)");
+  // The bus budget (JointBusMap) is checked at the map's tick rate: a map
+  // at 100 Hz passed at 17.5 % and then ran at 1000 Hz, 175 % of the bus.
+  // One rate for both, or the budget means nothing.
+  if (std::abs(m.tick_rate_hz - c.loop.rate_hz) > 1e-9 * c.loop.rate_hz) {
+    std::ostringstream os;
+    os << m.source << ": tick_rate_hz: " << m.tick_rate_hz << " Hz differs from loop.rate_hz " << c.loop.rate_hz
+       << " Hz in " << c.source_file << "; expected the loop's rate (the bus budget is checked at it)";
+    throw ConfigError(os.str());
+  }
+  return m;
 }
 
 Runtime::Pipeline::Pipeline(const RuntimeConfig& cfg, const RuntimeOptions& opt)

@@ -247,6 +247,9 @@ std::vector<Row> table() {
       {"StiffnessBelowTheLowerBound",
        [] { return run_args(write("soft.yaml", replace(demo_text(), "stiffness: [[1000, 0], [0, 1000]]", "stiffness: [[1, 0], [0, 1]]"))); },
        2, "too soft"},
+      {"JointMapTickRateIsNotTheLoopRate",  // the budget would be checked at 100 Hz and run at 1000 Hz
+       [] { return run_args(demo_with_joint_map("rate100", replace(joint_map_text(), "tick_rate_hz: 1000", "tick_rate_hz: 100"))); },
+       2, "tick_rate_hz: 100 Hz differs from loop.rate_hz 1000"},
       {"TemperatureLimitWithoutStatusReplies",
        [] { return run_args(demo_with_joint_map("temp6", replace(joint_map_text(), "drive_id: 1}", "drive_id: 1, max_temperature_C: 80}"))); },
        2, "reply_len: 8"},
