@@ -144,13 +144,14 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     if (frames[i].to_host) continue;
     const CanFrame& f = frames[i].frame;
     std::int64_t k = std::max<std::int64_t>(nominal_tick(f.timestamp_ns), current);
-    // Ticks are stored densely: memory must follow the frames, not the time
-    // span. A recorded loop sends every tick, so a long silence on the host
-    // side means the log is not one run (or was cut and pasted).
-    if (k - std::max<std::int64_t>(current, 0) > kMaxReplayGapTicks) {
-      throw ReplayError(at_line(frames[i].line) + ": " + std::to_string(k - std::max<std::int64_t>(current, 0)) +
-                        " ticks after the host's previous frame, more than the " + std::to_string(kMaxReplayGapTicks) +
-                        " ticks a replay accepts between two host→drive frames; expected one recorded run");
+    // Ticks are stored densely (and each is run by the replay): cap the
+    // span, so that one line appended a day later is refused with its line
+    // instead of allocating 86 million ticks. A gap as such is legitimate: a
+    // loop latched in fault sends nothing until its stop.
+    if (k > kMaxReplayTicks) {
+      throw ReplayError(at_line(frames[i].line) + ": this frame falls in tick " + std::to_string(k) +
+                        ", beyond the replay's cap of " + std::to_string(kMaxReplayTicks) +
+                        " ticks after the first host frame; expected a shorter recorded run");
     }
     const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
     if (k == current && std::find(in_current.begin(), in_current.end(), key) != in_current.end()) ++k;

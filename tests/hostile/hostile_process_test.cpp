@@ -315,7 +315,7 @@ std::vector<Row> table() {
          l.push_back(shifted(l.front(), 86400.0));  // one valid host frame, a day later
          return replay_args(write("one_day.log", join_lines(l)));
        },
-       2, "ticks after the host's previous frame"},
+       2, "beyond the replay's cap of 2000000 ticks"},
       // ---- every fault kind: the recorded log passes the replay's safety checks
       {"FaultCorruptPassesReplay", [] { return record_fault_then_replay("f_corrupt", "{corrupt: {rate: 0.001}}", "60"); }, 0, ""},
       {"FaultDropPassesReplay", [] { return record_fault_then_replay("f_drop", "{drop: {rate: 0.01, burst: 3}}", "5"); }, 0, ""},

@@ -48,14 +48,15 @@ struct TickedLog {
   std::size_t error_frames = 0;
 };
 
-// The longest silence between two host→drive frames a replay accepts. The
-// ticks are stored densely, so without it one line appended a day later
-// would allocate 86 million ticks.
-inline constexpr std::int64_t kMaxReplayGapTicks = 10'000;
+// The longest span a replay accepts, in ticks after the first host→drive
+// frame (2e6: 33 min at 1 kHz, about 110 MB of ticks). The ticks are stored
+// densely, so without it one line appended a day later would allocate 86
+// million ticks.
+inline constexpr std::int64_t kMaxReplayTicks = 2'000'000;
 
 // Throws ReplayError naming the log when no frame is on a bus of the map or
 // no host→drive frame gives the ticks; naming LOG:LINE when a timestamp goes
-// backwards or the host falls silent for more than kMaxReplayGapTicks.
+// backwards or a frame falls beyond kMaxReplayTicks.
 TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const drivers::JointBusMap& map,
                            std::int64_t period_ns, const std::string& source);
 
