@@ -25,8 +25,17 @@ void limit_fault_step(const FaultActionConfig& config, std::span<const double> p
   const std::size_t n = std::min(previous_Nm.size(), tau_out_Nm.size());
   for (std::size_t i = 0; i < n; ++i) {
     const double prev = previous_Nm[i];
+    const double target = tau_out_Nm[i];  // already within the fault bound
     if (!std::isfinite(prev)) continue;
-    tau_out_Nm[i] = prev + std::clamp(tau_out_Nm[i] - prev, -step, step);
+    // Two moves keep the torque-rate rule: one toward zero (|τ| no larger
+    // than before, with the target's sign, so the action still damps: the
+    // safe torque applies at once), or a step of at most max_step. Take the
+    // one closer to the target: a fault entered from a large active torque
+    // drops into the bound at once, a corrupt velocity sample that asks for
+    // more torque gets it one step per tick.
+    const double toward_zero = std::copysign(std::min(std::abs(target), std::abs(prev)), target);
+    const double stepped = prev + std::clamp(target - prev, -step, step);
+    tau_out_Nm[i] = std::abs(toward_zero - target) <= std::abs(stepped - target) ? toward_zero : stepped;
   }
 }
 

@@ -146,8 +146,14 @@ TEST(UdpBus, MalformedDatagramsAreCountedNotDelivered) {
   const auto pa = test_port(2), pb = test_port(3);
   auto b = open_bus("udp://127.0.0.1:" + std::to_string(pb) + "?remote=127.0.0.1:" + std::to_string(pa));
   auto& udp_b = dynamic_cast<UdpBus&>(*b);
-  // A raw socket stands in for a broken peer.
+  // A raw socket on the configured remote port stands in for a broken peer
+  // (datagrams from any other port are dropped as foreign before decoding).
   const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in from{};
+  from.sin_family = AF_INET;
+  from.sin_port = htons(pa);
+  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(pb);
@@ -170,6 +176,11 @@ TEST(UdpBus, KernelDropsAreCountedAsRxOverflow) {
   o.socket_rx_buffer_bytes = 1;  // the kernel rounds up to its minimum
   UdpBus b(o);
   const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in from{};  // from the configured peer: others are dropped as foreign
+  from.sin_family = AF_INET;
+  from.sin_port = htons(o.remote_port);
+  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(o.local_port);

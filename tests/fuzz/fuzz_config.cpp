@@ -15,22 +15,35 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  // Base dir /nonexistent: a path value in the input cannot reach real files.
-  try {
-    (void)stiffrt::firmware_rt::parse_runtime_config(text, "fuzz.yaml", "/nonexistent");
-  } catch (const stiffrt::firmware_rt::ConfigError&) {
-  }
-  try {
-    (void)stiffrt::drivers::parse_joint_map(text, "fuzz_joints.yaml");
-  } catch (const std::runtime_error&) {
-  }
-  try {
-    (void)stiffrt::sim_bus::parse_sim_config(text, "fuzz_sim.yaml", "/nonexistent");
-  } catch (const std::runtime_error&) {
-  }
-  try {
-    (void)stiffrt::core::parse_yaml_model(text, "fuzz_model.yaml", "/nonexistent");
-  } catch (const stiffrt::core::ModelError&) {
+  // One reader per input, chosen by the length (mutations change it, so
+  // every reader sees every seed's variants): four per input made the smoke
+  // run too slow for ctest. Base dir /nonexistent: a path value in the input
+  // cannot reach real files.
+  switch (size % 4) {
+    case 0:
+      try {
+        (void)stiffrt::firmware_rt::parse_runtime_config(text, "fuzz.yaml", "/nonexistent");
+      } catch (const stiffrt::firmware_rt::ConfigError&) {
+      }
+      break;
+    case 1:
+      try {
+        (void)stiffrt::drivers::parse_joint_map(text, "fuzz_joints.yaml");
+      } catch (const std::runtime_error&) {
+      }
+      break;
+    case 2:
+      try {
+        (void)stiffrt::sim_bus::parse_sim_config(text, "fuzz_sim.yaml", "/nonexistent");
+      } catch (const std::runtime_error&) {
+      }
+      break;
+    default:
+      try {
+        (void)stiffrt::core::parse_yaml_model(text, "fuzz_model.yaml", "/nonexistent");
+      } catch (const stiffrt::core::ModelError&) {
+      }
+      break;
   }
   return 0;
 }

@@ -114,7 +114,7 @@ TEST(SimConfig, BadInputNamesFileKeyAndValue) {
       {"model: m\njoint_map: j\nfaults: {meteor: {}}\n", "faults.meteor", "<map>"},
       {"model: m\njoint_map: j\nfaults: {encoder_jump: {joint: 1, spike_Nm: 2}}\n", "faults.encoder_jump.spike_Nm", "'2'"},
       {"[1, 2]\n", "<document>", "<list>"},
-      {"model: [unclosed\n", "<document>", "line"},
+      {"model: [unclosed\n", "line 2, column 1", "not valid YAML"},  // the shared strict loader's words
   };
   for (const BadCase& c : cases) {
     const std::string e = error_of(c.yaml);

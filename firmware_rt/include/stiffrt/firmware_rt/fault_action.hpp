@@ -25,8 +25,11 @@ struct FaultActionConfig {
 void fault_torque(const FaultActionConfig& config, std::span<const double> qd_rad_s,
                   std::span<const double> tau_limit_Nm, std::span<double> tau_out_Nm) noexcept;
 
-// Moves tau_out_Nm toward its value by at most config.max_step_Nm from
-// previous_Nm (the torque last sent), joint by joint. RT-safe.
+// From previous_Nm (the torque last sent) toward tau_out_Nm (the fault
+// torque), joint by joint, by a move the torque-rate rule allows: a step of
+// at most config.max_step_Nm, or one that does not grow |τ| (into the fault
+// bound, which `stiffrt replay` accepts as the safe torque applying at once).
+// RT-safe.
 void limit_fault_step(const FaultActionConfig& config, std::span<const double> previous_Nm,
                       std::span<double> tau_out_Nm) noexcept;
 
