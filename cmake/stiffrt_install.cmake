@@ -72,6 +72,7 @@ endfunction()
 # headers of a folder F are F/include/stiffrt/<last part of F>/.
 set(_stiffrt_export_libs
   "core/error:stiffrt_error:error"
+  "common:stiffrt_common:common"
   "core:stiffrt_core:core"
   "drivers:stiffrt_drivers:drivers"
   "sim_bus:stiffrt_sim_bus:sim_bus"
@@ -236,11 +237,11 @@ endfunction()
 
 if(TARGET stiffrt_core)
   stiffrt_pkg_config(stiffrt-core "stiffrt core: robot model, dynamics, stiffness feasibility, controller"
-    "-lstiffrt_core" "eigen3" "yaml-cpp, urdfdom" "")
+    "-lstiffrt_core" "eigen3" "yaml-cpp, urdfdom, tinyxml2" "-lstiffrt_common")
 endif()
 if(TARGET stiffrt_drivers)
   stiffrt_pkg_config(stiffrt-drivers "stiffrt drivers: CAN buses, candump logs, MIT and CiA 402 codecs"
-    "-lstiffrt_drivers" "" "yaml-cpp" "")
+    "-lstiffrt_drivers" "" "yaml-cpp" "-lstiffrt_common")
 endif()
 if(TARGET stiffrt_sim_bus)
   stiffrt_pkg_config(stiffrt-sim-bus "stiffrt sim_bus: a simulated robot on the CAN bus"

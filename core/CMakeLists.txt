@@ -12,7 +12,7 @@ target_include_directories(stiffrt_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/e
 add_library(stiffrt_core ${STIFFRT_CORE_SOURCES})
 add_library(stiffrt::core ALIAS stiffrt_core)
 target_include_directories(stiffrt_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen stiffrt::error PRIVATE yaml-cpp tinyxml2 ${urdfdom_LIBRARIES})  # tinyxml2: URDF pre-pass (libtinyxml2-dev)
+target_link_libraries(stiffrt_core PUBLIC Eigen3::Eigen stiffrt::error PRIVATE stiffrt::common yaml-cpp tinyxml2 ${urdfdom_LIBRARIES})  # tinyxml2: URDF pre-pass (libtinyxml2-dev)
 target_include_directories(stiffrt_core SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 set_target_properties(stiffrt_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -70,7 +70,7 @@ target_link_libraries(stiffrt_firmware_rt_lib
 # The loop composes core (controller) and drivers (buses, codecs); it never
 # links the simulator (the robot is behind the RobotLink interface).
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::core stiffrt::drivers
+target_link_libraries(stiffrt_firmware_rt_lib PUBLIC stiffrt::common stiffrt::core stiffrt::drivers
                       PRIVATE nlohmann_json::nlohmann_json)
 
 # --- The in-process simulated robot behind RobotLink: an adapter of its own

@@ -9,7 +9,7 @@ endif()
 pybind11_add_module(stiffrt_python MODULE src/module.cpp src/capacity.cpp)
 set_target_properties(stiffrt_python PROPERTIES OUTPUT_NAME stiffrt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(stiffrt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis)
+target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis stiffrt::common)
 
 # Debian's path for architecture-dependent modules (with the /usr prefix of a
 # package: /usr/lib/python3/dist-packages).

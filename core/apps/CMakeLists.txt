@@ -10,11 +10,11 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(stiffrt_cli STATIC cli.cpp)
 target_include_directories(stiffrt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(stiffrt_cli PUBLIC stiffrt::core nlohmann_json::nlohmann_json)
+target_link_libraries(stiffrt_cli PUBLIC stiffrt::common stiffrt::core nlohmann_json::nlohmann_json)
 set_target_properties(stiffrt_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(stiffrt_analysis STATIC analysis_report.cpp analysis_setup.cpp)
-target_link_libraries(stiffrt_analysis PUBLIC stiffrt_cli PRIVATE yaml-cpp)
+target_link_libraries(stiffrt_analysis PUBLIC stiffrt_cli PRIVATE stiffrt::common yaml-cpp)
 set_target_properties(stiffrt_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)

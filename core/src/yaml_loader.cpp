@@ -8,6 +8,8 @@
 #include <set>
 
 #include "model_loader_detail.hpp"
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
 namespace stiffrt::core {
@@ -55,11 +57,10 @@ struct Node {
   }
   double number() const {
     if (!node.IsScalar()) fail("expected a number");
-    double v = 0.0;
-    if (!YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-      fail("value '" + node.Scalar() + "' is not a finite number");
-    }
-    return v;
+    if (common::is_quoted(node)) fail("value \"" + node.Scalar() + "\" is quoted (a string); expected a number");
+    const std::optional<double> v = common::yaml_number(node);
+    if (!v) fail("value '" + node.Scalar() + "' is not a finite number");
+    return *v;
   }
   double positive() const {
     const double v = number();
@@ -257,7 +258,10 @@ RobotModel parse_urdf_reference(const Node& root, const std::string& base_dir, c
   try {
     xml = detail::read_text_file(path.string());
   } catch (const ModelError&) {
-    urdf.fail("URDF file '" + path.string() + "' cannot be opened for reading");
+    // The real problem (a directory, a FIFO, too large), not only "cannot".
+    const std::string problem = common::regular_file_problem(path.string());
+    urdf.fail("URDF file '" + path.string() + "' cannot be opened for reading: " +
+              (problem.empty() ? std::string("larger than the model cap or unreadable") : problem));
   }
   // Errors inside the URDF name both files.
   RobotModel model = parse_urdf_model(xml, root.source + " (urdf " + path.string() + ")", opt);
@@ -272,9 +276,9 @@ RobotModel parse_yaml_model(const std::string& yaml, const std::string& source, 
                             const ChainChoice& choice) {
   YAML::Node doc;
   try {
-    doc = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    model_fail(source, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
+    doc = common::load_strict_yaml(yaml, source);
+  } catch (const common::StrictYamlError& e) {
+    throw ModelError(e.what());
   }
   const Node root{source, doc, ""};
   if (!doc.IsMap()) root.fail("expected a YAML mapping (a robot model) at the top level");

@@ -8,6 +8,10 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
+
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::drivers {
 namespace {
@@ -41,6 +45,19 @@ T get(const YAML::Node& parent, const std::string& key, const std::string& path,
       const std::string& expected) {
   const YAML::Node n = parent[key];
   if (!n.IsDefined() || !n.IsScalar()) fail(source, path + key, show(n), expected);
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    // Numbers strictly: a quoted "1000" is a string, hexadecimal and .inf are refused.
+    if (common::is_quoted(n)) fail(source, path + key, "\"" + n.Scalar() + "\" (quoted)", expected);
+    if constexpr (std::is_floating_point_v<T>) {
+      const auto v = common::yaml_number(n);
+      if (!v) fail(source, path + key, show(n), expected);
+      return static_cast<T>(*v);
+    } else {
+      const auto v = common::yaml_integer(n);
+      if (!v) fail(source, path + key, show(n), expected);
+      return static_cast<T>(*v);
+    }
+  }
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
@@ -117,7 +134,7 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
 JointMapConfig parse_joint_map(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = common::load_strict_yaml(text, source);
   } catch (const YAML::ParserException& e) {
     throw Error(ErrorKind::kConfig, source + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   }
@@ -161,7 +178,8 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     const YAML::Node j = joints[i];
     if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
     check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
-                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"},
+                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille",
+                   "max_temperature_C", "fault_on_drive_error"},
                path, source);
     JointConfig jc;
     jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
@@ -208,6 +226,16 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     jc.zero_offset_rad = get_double(j, "zero_offset_rad", jc.zero_offset_rad, path, source);
     jc.gear_ratio = get_double(j, "gear_ratio", jc.gear_ratio, path, source);
     if (!(jc.gear_ratio > 0.0)) fail(source, path + "gear_ratio", show(j["gear_ratio"]), "a ratio > 0");
+    jc.max_temperature_C = get_double(j, "max_temperature_C", jc.max_temperature_C, path, source);
+    if (jc.max_temperature_C < 0.0 || jc.max_temperature_C > 200.0) {
+      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+           "a temperature in [0, 200] °C (0: not checked)");
+    }
+    if (jc.max_temperature_C > 0.0 && jc.reply_len != 8) {
+      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+           "reply_len: 8 (only 8-byte MIT replies carry a temperature)");
+    }
+    jc.fault_on_drive_error = get_or<bool>(j, "fault_on_drive_error", jc.fault_on_drive_error, path, source, "true or false");
     c.joints.push_back(jc);
   }
   validate(c);
@@ -215,11 +243,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 }
 
 JointMapConfig load_joint_map(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorKind::kConfig, path + ": cannot open the joint map config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_joint_map(ss.str(), path);
+  return parse_joint_map(common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config file"), path);
 }
 
 void validate(JointMapConfig& c) {

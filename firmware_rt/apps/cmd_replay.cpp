@@ -14,6 +14,7 @@
 #include <string>
 
 #include "flags.hpp"
+#include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/firmware_rt/replay.hpp"
 #include "stiffrt/firmware_rt/runtime.hpp"
@@ -52,18 +53,16 @@ std::string usage() {
 }
 
 std::int64_t parse_tick(const std::string& text) {
-  std::int64_t v = -1;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size() || v < 0) {
+  const std::int64_t v = common::parse_decimal_integer(text).value_or(-1);
+  if (v < 0) {
     throw UsageError("--stop-tick: '" + text + "' is not a tick number (an integer >= 0)");
   }
   return v;
 }
 
 double parse_tolerance(const std::string& text) {
-  double v = -1.0;
-  const auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-  if (ec != std::errc() || p != text.data() + text.size() || !(v >= 0.0) || v > 1e6) {
+  const double v = common::parse_decimal(text).value_or(-1.0);
+  if (!(v >= 0.0) || v > 1e6) {
     throw UsageError("--torque-tolerance-Nm: '" + text + "' is not a torque in [0, 1e6] N·m");
   }
   return v;
@@ -116,7 +115,8 @@ int replay(const std::vector<std::string>& args) {
   std::optional<drivers::JointBusMap> map;
   try {
     config = load_runtime_config(flags.value("--config"));
-    if (!std::filesystem::is_regular_file(log_path)) throw ReplayError(log_path + ": no such log file");
+    // read_candump_file goes through the bounded reader: a missing file, a
+    // directory, a FIFO or /dev/zero is refused there with its real problem.
     const auto records = drivers::read_candump_file(log_path);  // "LOG:LINE: reason" on a malformed line
     map.emplace(load_joint_map_config(config), drivers::BudgetPolicy::kWarnOnly);
     log = split_into_ticks(records, *map, config.loop.period_ns(), log_path);

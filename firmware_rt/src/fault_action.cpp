@@ -18,6 +18,27 @@ void fault_torque(const FaultActionConfig& config, std::span<const double> qd_ra
   }
 }
 
+void limit_fault_step(const FaultActionConfig& config, std::span<const double> previous_Nm,
+                      std::span<double> tau_out_Nm) noexcept {
+  const double step = config.max_step_Nm;
+  if (!(step >= 0.0)) return;
+  const std::size_t n = std::min(previous_Nm.size(), tau_out_Nm.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const double prev = previous_Nm[i];
+    const double target = tau_out_Nm[i];  // already within the fault bound
+    if (!std::isfinite(prev)) continue;
+    // Two moves keep the torque-rate rule: one toward zero (|τ| no larger
+    // than before, with the target's sign, so the action still damps: the
+    // safe torque applies at once), or a step of at most max_step. Take the
+    // one closer to the target: a fault entered from a large active torque
+    // drops into the bound at once, a corrupt velocity sample that asks for
+    // more torque gets it one step per tick.
+    const double toward_zero = std::copysign(std::min(std::abs(target), std::abs(prev)), target);
+    const double stepped = prev + std::clamp(target - prev, -step, step);
+    tau_out_Nm[i] = std::abs(toward_zero - target) <= std::abs(stepped - target) ? toward_zero : stepped;
+  }
+}
+
 const char* to_string(FaultAction action) noexcept {
   return action == FaultAction::kZeroTorque ? "zero_torque" : "damping_only";
 }

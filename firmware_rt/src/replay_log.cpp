@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
+#include <utility>
 
 #include "stiffrt/drivers/cia402_codec.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
@@ -17,6 +20,12 @@ using drivers::JointMapConfig;
 namespace {
 
 // "socketcan:can0?fd=1" -> "can0"; other URIs have no device name.
+std::string seconds_text(std::int64_t t_ns) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", static_cast<double>(t_ns) * 1e-9);
+  return buf;
+}
+
 std::string uri_device(const std::string& uri) {
   const std::string prefix = "socketcan:";
   if (uri.rfind(prefix, 0) != 0) return {};
@@ -65,18 +74,44 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   struct Classified {
     CanFrame frame;
     bool to_host;
+    std::size_t line;
+  };
+  const auto at_line = [&](std::size_t line) {
+    std::string out = source;
+    if (line > 0) {
+      out += ':';
+      out += std::to_string(line);
+    }
+    return out;
   };
   std::vector<Classified> frames;
   frames.reserve(records.size());
   std::string seen_interfaces;
-  for (const auto& r : records) {
+  std::vector<std::optional<std::pair<std::int64_t, std::size_t>>> last_on_bus(map.config().buses.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    const auto& r = records[i];
     const auto bus = bus_of_interface(map.config(), r.interface);
     if (!bus) {
+      // Not replayed, so its clock does not matter (another interface of a
+      // `candump any` capture may be stamped by another socket).
       ++out.frames_other_interfaces;
       if (seen_interfaces.find(" " + r.interface + " ") == std::string::npos) seen_interfaces += " " + r.interface + " ";
       continue;
     }
-    Classified c{r.frame, false};
+    // One interface's clock never runs backwards; a log in which it does is
+    // not one run, and replaying it would report its jumps as the loop's
+    // faults. Across interfaces a capture by another process (`candump -l
+    // vcan0 vcan1`) may interleave a few microseconds out of order: those
+    // frames are put in time order below.
+    const std::size_t b = *bus;
+    if (last_on_bus[b] && r.frame.timestamp_ns < last_on_bus[b]->first) {
+      throw ReplayError(at_line(r.line) + ": timestamp " + seconds_text(r.frame.timestamp_ns) + " s on " + r.interface +
+                        " goes backwards (line " + std::to_string(last_on_bus[b]->second) + " says " +
+                        seconds_text(last_on_bus[b]->first) +
+                        " s); expected a log in time order (one recorded run)");
+    }
+    last_on_bus[b] = std::make_pair(r.frame.timestamp_ns, r.line);
+    Classified c{r.frame, false, r.line};
     c.frame.bus = static_cast<std::uint8_t>(*bus);
     if (c.frame.error) {
       ++out.error_frames;
@@ -90,6 +125,8 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     }
     frames.push_back(c);
   }
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const Classified& a, const Classified& b) { return a.frame.timestamp_ns < b.frame.timestamp_ns; });
   out.frames = frames.size();
   if (frames.empty()) {
     std::string buses;
@@ -119,6 +156,15 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     if (frames[i].to_host) continue;
     const CanFrame& f = frames[i].frame;
     std::int64_t k = std::max<std::int64_t>(nominal_tick(f.timestamp_ns), current);
+    // Ticks are stored densely (and each is run by the replay): cap the
+    // span, so that one line appended a day later is refused with its line
+    // instead of allocating 86 million ticks. A gap as such is legitimate: a
+    // loop latched in fault sends nothing until its stop.
+    if (k > kMaxReplayTicks) {
+      throw ReplayError(at_line(frames[i].line) + ": this frame falls in tick " + std::to_string(k) +
+                        ", beyond the replay's cap of " + std::to_string(kMaxReplayTicks) +
+                        " ticks after the first host frame; expected a shorter recorded run");
+    }
     const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
     if (k == current && std::find(in_current.begin(), in_current.end(), key) != in_current.end()) ++k;
     if (k != current) in_current.clear();

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "config_reader.hpp"
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -25,9 +27,9 @@ std::string existing_file(const ConfigReader& r, const std::string& base_dir, co
                           const std::string& value) {
   if (value.empty()) r.fail(key_path, "empty path", "a path to an existing file");
   const std::string full = resolve(base_dir, value);
-  std::error_code ec;
-  if (!fs::is_regular_file(full, ec)) {
-    r.fail(key_path, "file not found: '" + value + "' (resolved to " + full + ")",
+  // The real problem, not "not found", for a directory, FIFO or device.
+  if (const std::string problem = common::regular_file_problem(full); !problem.empty()) {
+    r.fail(key_path, problem + ": '" + value + "' (resolved to " + full + ")",
            "a path to an existing file (relative paths are relative to the config file)");
   }
   return full;
@@ -72,11 +74,12 @@ void read_controller(const ConfigReader& r, const YAML::Node& root, RuntimeConfi
   const YAML::Node node = root[p];
   if (!node.IsDefined()) r.fail(p, "missing required section", "a mapping with at least `stiffness`");
   r.require_map(node, p);
-  r.only_keys(node, p, {"stiffness", "damping_ratio", "nullspace", "torque_loop", "disturbance_direction",
+  r.only_keys(node, p, {"stiffness", "damping_ratio", "stiffness_ramp_s", "nullspace", "torque_loop", "disturbance_direction",
                         "gravity_compensation"});
   auto& ctl = c.controller;
   ctl.stiffness = read_stiffness(r, node["stiffness"], "controller.stiffness", c.limits.stiffness);
   ctl.damping_ratio = r.number(node, p, "damping_ratio", 0.7, {0.0, 2.0});
+  ctl.stiffness_ramp_s = r.number(node, p, "stiffness_ramp_s", 0.2, {0.0, 10.0});
 
   const int m = ctl.task_dim();
   ctl.gravity_compensation = r.boolean(node, p, "gravity_compensation", true);
@@ -132,12 +135,17 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   const YAML::Node node = root[p];
   if (!node.IsDefined()) return;
   r.require_map(node, p);
-  r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad"});
+  r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad",
+                        "translational_stiffness_min_N_m", "rotational_stiffness_min_Nm_rad"});
   c.limits.torque_rate_Nm_s = r.number(node, p, "torque_rate_Nm_s", 500.0, {0.0, 1e6, false, true});
   c.limits.stiffness.translational_max_N_m =
       r.number(node, p, "translational_stiffness_max_N_m", 1e4, {0.0, 1e7, false, true});
   c.limits.stiffness.rotational_max_Nm_rad =
       r.number(node, p, "rotational_stiffness_max_Nm_rad", 1e3, {0.0, 1e6, false, true});
+  c.limits.stiffness.translational_min_N_m = r.number(node, p, "translational_stiffness_min_N_m", 10.0,
+                                                      {0.0, c.limits.stiffness.translational_max_N_m, false, true});
+  c.limits.stiffness.rotational_min_Nm_rad = r.number(node, p, "rotational_stiffness_min_Nm_rad", 1.0,
+                                                      {0.0, c.limits.stiffness.rotational_max_Nm_rad, false, true});
 }
 
 void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
@@ -222,11 +230,9 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   const ConfigReader r(source_name);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(source_name + ": line " + std::to_string(e.mark.line + 1) + ", column " +
-                      std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg +
-                      "; expected a YAML mapping of sections");
+    root = common::load_strict_yaml(yaml_text, source_name);
+  } catch (const common::StrictYamlError& e) {
+    throw ConfigError(e.what());
   }
   if (!root.IsDefined() || root.IsNull()) r.fail("", "file is empty", "a YAML mapping with at least robot, "
                                                                      "joint_bus_map and controller");
@@ -251,9 +257,7 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   } else if (map.IsScalar()) {
     c.joint_bus_map_path = existing_file(r, base_dir, "joint_bus_map", map.Scalar());
   } else if (map.IsMap() || map.IsSequence()) {
-    YAML::Emitter out;
-    out << map;
-    c.joint_bus_map_yaml = out.c_str();  // the drivers' parser validates the content
+    c.joint_bus_map_yaml = common::emit_yaml(map);  // the drivers' parser validates the content
   }
 
   // Order matters: loop (rate) and limits (Kc bounds) feed checks in controller.
@@ -266,19 +270,19 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
 
   if (const YAML::Node sim = root["simulation"]; sim.IsDefined() && !sim.IsNull()) {
     r.require_map(sim, "simulation");
-    YAML::Emitter out;
-    out << sim;
-    c.simulation_yaml = out.c_str();
+    c.simulation_yaml = common::emit_yaml(sim);  // quoting kept: sim_bus refuses "10" as strictly
   }
   return c;
 }
 
 RuntimeConfig load_runtime_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path + ": cannot open config file; expected a readable YAML file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_runtime_config(text.str(), path, fs::path(path).parent_path().string());
+  std::string text;
+  try {
+    text = common::read_bounded_file(path, common::kMaxConfigBytes, "config file");
+  } catch (const common::FileReadError& e) {
+    throw ConfigError(e.what());
+  }
+  return parse_runtime_config(text, path, fs::path(path).parent_path().string());
 }
 
 }  // namespace stiffrt::firmware_rt

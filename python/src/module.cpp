@@ -18,6 +18,8 @@
 #include <sstream>
 #include <string>
 
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/error.hpp"
 #include "analysis_report.hpp"
 #include "analysis_setup.hpp"
 #include "capacity.hpp"
@@ -241,7 +243,13 @@ bool is_urdf(const std::string& path) {
 
 std::shared_ptr<Model> load_model(const std::string& path, const std::optional<std::string>& base,
                                   const std::optional<std::string>& tip) {
-  if (!std::ifstream(path)) throw FileNotFound(path + ": cannot open the config file for reading");
+  // The CLI's words (analysis_setup.cpp): the shared check names the real
+  // problem (file not found, a directory, a FIFO ...).
+  if (const std::string problem = common::regular_file_problem(path); !problem.empty()) {
+    const std::string message = path + ": cannot open the config file: " + problem + "; expected a readable regular file";
+    if (problem == "file not found") throw FileNotFound(message);
+    throw std::invalid_argument(message);
+  }
   auto model = std::make_shared<Model>();
   model->source = path;
   if (base || tip) {
@@ -432,6 +440,8 @@ PYBIND11_MODULE(stiffrt, m) {
     } catch (const core::cli::UsageError& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const core::ModelError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const stiffrt::Error& e) {  // every start-up error: config, model, file
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const std::invalid_argument& e) {
       PyErr_SetString(PyExc_ValueError, e.what());

@@ -20,13 +20,13 @@ TEST(AnalyzeModel, WrongNumberOfAnglesIsExit2) {
 }
 
 TEST(AnalyzeModel, NonNumberAngleIsExit2) {
-  expect_bad_input("model " + k2Link + " --q-deg 10,abc", "item 2 'abc' is not a finite number");
-  expect_bad_input("model " + k2Link + " --q-deg 10,", "item 2 '' is not a finite number");
+  expect_bad_input("model " + k2Link + " --q-deg 10,abc", "item 2 'abc' is not a finite decimal number");
+  expect_bad_input("model " + k2Link + " --q-deg 10,", "item 2 '' is not a finite decimal number");
   expect_bad_input("model " + k2Link + " --q-deg 10,inf", "'inf'");
 }
 
 TEST(AnalyzeModel, UnreadableFileIsExit2) {
-  expect_bad_input("model --config /nonexistent/robot.yaml --q-deg 1,2", "/nonexistent/robot.yaml: file: cannot be opened");
+  expect_bad_input("model --config /nonexistent/robot.yaml --q-deg 1,2", "/nonexistent/robot.yaml: cannot open");
 }
 
 TEST(AnalyzeModel, BadModelIsExit2NamingElementAndValue) {

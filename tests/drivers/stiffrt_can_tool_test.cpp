@@ -131,7 +131,7 @@ TEST(StiffrtCanTool, DecodeReadsDebian12FdLinesAndRefusesCanXl) {
   }
   r = run("decode " + log_path + " --config " + kArm7);
   std::filesystem::remove(log_path);
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // bad input exits 2, like every tool
   EXPECT_NE(r.out.find(log_path + ":5: CAN XL frame"), std::string::npos) << r.out;
 }
 
@@ -144,7 +144,7 @@ TEST(StiffrtCanTool, BadInputsGiveClearErrorsAndNonZeroExit) {
   r = run("frobnicate --config " + kArm7);
   EXPECT_EQ(r.status, 2);
   r = run("decode /nonexistent.log --config " + kArm7);
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // bad input exits 2, like every tool
   EXPECT_NE(r.out.find("/nonexistent.log: cannot open"), std::string::npos) << r.out;
   const std::string bad = temp_file("bad.log");
   {
@@ -154,7 +154,7 @@ TEST(StiffrtCanTool, BadInputsGiveClearErrorsAndNonZeroExit) {
   }
   r = run("decode " + bad + " --config " + kArm7);
   std::filesystem::remove(bad);
-  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.status, 2);  // bad input exits 2, like every tool
   EXPECT_NE(r.out.find(bad + ":2: timestamp needs exactly 6 digits"), std::string::npos) << r.out;
 }
 

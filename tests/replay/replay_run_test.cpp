@@ -169,7 +169,7 @@ TEST(ReplayCli, BadInputExitsTwoNamingTheProblem) {
   } cases[] = {
       {"replay --log x.candump", "missing required flag --config"},
       {"replay --config " + cfg, "missing required flag --log"},
-      {"replay --config " + cfg + " --log /nonexistent.candump", "/nonexistent.candump: no such log file"},
+      {"replay --config " + cfg + " --log /nonexistent.candump", "/nonexistent.candump: cannot open candump log: file not found"},
       {"replay --config " + cfg + " --log " + bad.string(), bad.string() + ":2:"},
       {"replay --config /nonexistent.yaml --log " + bad.string(), "/nonexistent.yaml"},
       {"replay --config " + cfg + " --log " + bad.string() + " --bogus", "--bogus"},
