@@ -294,3 +294,59 @@ TEST(ReplaySafety, ShortGapNeedsNoReaction) {
   EXPECT_FALSE(r.gaps[0].needs_reaction);
   EXPECT_TRUE(r.violations.empty());
 }
+
+namespace {
+JointBusMap two_bus_map() {
+  return JointBusMap(parse_joint_map(R"(
+tick_rate_hz: 1000
+buses:
+  - {name: a, uri: "socketcan:vcan0", bitrate_bps: 1000000, host_id: 0}
+  - {name: b, uri: "socketcan:vcan1", bitrate_bps: 1000000, host_id: 0}
+joints:
+  - {name: shoulder, bus: a, drive_id: 1}
+  - {name: elbow, bus: b, drive_id: 2}
+)", "two_bus.yaml"));
+}
+
+LogRecord on(const std::string& interface, CanFrame f, std::int64_t t) {
+  f.timestamp_ns = t;
+  return {f, interface, Direction::kUnknown};
+}
+}  // namespace
+
+// A capture by another process (candump -l vcan0 vcan1) may print the two
+// interfaces a few microseconds out of order: each interface's own clock is in
+// order, so the log replays, in time order.
+TEST(ReplayLog, InterfacesInterleavedOutOfOrderAreOrderedInTime) {
+  const JointBusMap map = two_bus_map();
+  std::vector<LogRecord> log;
+  for (int k = 0; k < 3; ++k) {
+    const std::int64_t t = kT0 + k * kPeriod;
+    log.push_back(on("vcan1", command(map, 1, 1.0), t + 30'000));  // printed first, stamped later
+    log.push_back(on("vcan0", command(map, 0, 1.0), t));
+    log.push_back(on("vcan1", reply(map, 1), t + 430'000));
+    log.push_back(on("vcan0", reply(map, 0), t + 400'000));
+  }
+  const TickedLog ticked = split_into_ticks(log, map, kPeriod, "capture.log");
+  ASSERT_EQ(ticked.ticks.size(), 3u);
+  for (const auto& tick : ticked.ticks) EXPECT_EQ(tick.from_host.size(), 2u);
+  EXPECT_EQ(ticked.t0_ns, kT0);  // the earliest host frame, not the first line
+}
+
+// One interface's clock running backwards is not one recorded run: refused
+// with the line, never replayed.
+TEST(ReplayLog, OneInterfaceGoingBackwardsIsRefusedWithItsLine) {
+  const JointBusMap map = two_bus_map();
+  std::vector<LogRecord> log = {on("vcan0", command(map, 0, 1.0), kT0 + kPeriod),
+                                on("vcan1", command(map, 1, 1.0), kT0 + kPeriod),
+                                on("vcan0", command(map, 0, 1.0), kT0)};
+  for (std::size_t i = 0; i < log.size(); ++i) log[i].line = i + 1;
+  try {
+    split_into_ticks(log, map, kPeriod, "capture.log");
+    FAIL() << "a backwards timestamp on vcan0 was accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("capture.log:3"), std::string::npos) << what;
+    EXPECT_NE(what.find("on vcan0 goes backwards (line 1"), std::string::npos) << what;
+  }
+}
