@@ -231,16 +231,6 @@ py::array_t<double> to_numpy(const Eigen::MatrixBase<Derived>& m, bool as_vector
 
 // ---- the analysis -------------------------------------------------------------
 
-bool is_urdf(const std::string& path) {
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext == ".urdf" || ext == ".xml") return true;
-  std::ifstream in(path);
-  char c = 0;
-  while (in.get(c) && std::isspace(static_cast<unsigned char>(c))) {
-  }
-  return c == '<';
-}
-
 std::shared_ptr<Model> load_model(const std::string& path, const std::optional<std::string>& base,
                                   const std::optional<std::string>& tip) {
   // The CLI's words (analysis_setup.cpp): the shared check names the real
@@ -252,20 +242,14 @@ std::shared_ptr<Model> load_model(const std::string& path, const std::optional<s
   }
   auto model = std::make_shared<Model>();
   model->source = path;
-  if (base || tip) {
-    // The loader picks the chain of a URDF; a model YAML names its own
-    // (base_link/tip_link keys) and an analysis config names a model file.
-    if (!is_urdf(path)) {
-      throw cli::UsageError(path + ": base/tip choose the chain of a URDF file; this is a YAML file, which names " +
-                            "its chain itself (base_link/tip_link keys of a model YAML)");
-    }
-    core::UrdfChainOptions options;
-    if (base) options.base_link = *base;
-    if (tip) options.tip_link = *tip;
-    model->robot = core::load_urdf_model(path, options);
-    return model;
-  }
-  cli::AnalysisConfig cfg = cli::load_analysis_config(path);
+  // base/tip choose the chain of a URDF-based model (a .urdf, or a model YAML
+  // naming one), as --base/--tip do for stiffrt-analyze.
+  core::ChainChoice choice;
+  if (base) choice.base_link = *base;
+  if (tip) choice.tip_link = *tip;
+  choice.base_origin = "base";
+  choice.tip_origin = "tip";
+  cli::AnalysisConfig cfg = cli::load_analysis_config(path, choice);
   model->robot = std::move(cfg.model);
   if (cfg.robot_path != path) {  // an analysis config: keep what it chose
     py::dict extra;

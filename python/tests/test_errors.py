@@ -125,8 +125,11 @@ def test_base_tip():
     np.testing.assert_array_equal(same.torque_limits_Nm, full.torque_limits_Nm)
     with pytest.raises(ValueError, match="no_such_link"):
         stiffrt.load_model(urdf, tip="no_such_link")
-    with pytest.raises(ValueError, match="base/tip choose the chain of a URDF"):
-        stiffrt.load_model(str(CONFIG_DIR / "robots" / "kuka_lwr4.yaml"), tip="lwr_flange")
+    # A model YAML naming a URDF takes the same choice; a planar chain has no links.
+    yaml_model = stiffrt.load_model(str(CONFIG_DIR / "robots" / "kuka_lwr4.yaml"), tip="lwr_flange")
+    assert yaml_model.dof == 7
+    with pytest.raises(ValueError, match="tip"):
+        stiffrt.load_model(str(CONFIG_DIR / "robots" / "paper_2link.yaml"), tip="lwr_flange")
 
 
 def test_model_attributes(two):
