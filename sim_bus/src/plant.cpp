@@ -25,6 +25,20 @@ Plant::Plant(core::RobotModel model, const PlantOptions& options)
     q_min_[i] = j.limits.position_min;
     q_max_[i] = j.limits.position_max;
   }
+  armature_ = JointVector::Zero(n_);
+  const std::vector<double>& arm = options_.actuator.armature_kgm2;
+  if (!arm.empty()) {
+    if (static_cast<int>(arm.size()) != n_) {
+      throw std::invalid_argument("sim_bus::Plant: actuator.armature_kgm2 has " + std::to_string(arm.size()) +
+                                  " values, expected " + std::to_string(n_));
+    }
+    for (int i = 0; i < n_; ++i) {
+      if (!(arm[static_cast<std::size_t>(i)] >= 0.0)) {
+        throw std::invalid_argument("sim_bus::Plant: actuator.armature_kgm2[" + std::to_string(i) + "] must be >= 0");
+      }
+      armature_[i] = arm[static_cast<std::size_t>(i)];
+    }
+  }
   if (env_.direction_W.norm() > 0.0) env_.direction_W.normalize();
   reset(JointVector::Zero(n_), JointVector::Zero(n_));
 }
@@ -105,6 +119,8 @@ void Plant::step(TorqueSource& source, double dt_s, int substeps) noexcept {
       if (q_[i] > q_max_[i]) stop = k_stop * (q_max_[i] - q_[i]) - d_stop * qd_[i];
       rhs_[i] = tau_act_[i] + stop + tau_ext_[i] - friction - ws_.c[i] - ws_.g[i];
     }
+    // The drives' reflected rotor inertia rides on the joint axes: M + diag(armature).
+    ws_.M.diagonal() += armature_;
     ldlt_.compute(ws_.M);
     qdd_ = ldlt_.solve(rhs_);
     // Semi-implicit Euler: velocity first, then position with the new velocity.

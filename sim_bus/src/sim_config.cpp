@@ -270,8 +270,13 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
   c.initial_q = r.list(root, "", "initial_q");
   c.initial_qd = r.list(root, "", "initial_qd");
   if (const YAML::Node n = root["actuator"]; n.IsDefined()) {
-    r.check_map(n, "actuator", {"time_constant_s"});
+    r.check_map(n, "actuator", {"time_constant_s", "armature_kgm2"});
     c.actuator.time_constant_s = r.number(n, "actuator", "time_constant_s", 0.0, 0.0, 10.0);
+    c.actuator.armature_kgm2 = r.list(n, "actuator", "armature_kgm2");
+    for (std::size_t i = 0; i < c.actuator.armature_kgm2.size(); ++i) {
+      const double a = c.actuator.armature_kgm2[i];
+      if (!(a >= 0.0)) r.fail("actuator.armature_kgm2[" + std::to_string(i) + "]", std::to_string(a), "a number ≥ 0 (kg·m²)");
+    }
   }
   if (const YAML::Node n = root["sensors"]; n.IsDefined()) {
     r.check_map(n, "sensors", {"torque_noise_Nm", "velocity_noise_rad_s", "encoder_counts_per_rev"});

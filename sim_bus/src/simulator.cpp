@@ -28,10 +28,24 @@ PlantOptions plant_options(const SimConfig& c) {
   throw Error(ErrorKind::kConfig, c.source + ": " + what);
 }
 
+// The model, once its joint count is checked against the per-joint lists of
+// the config the plant takes (before the plant is built from them).
+core::RobotModel checked_model(core::RobotModel model, const SimConfig& c) {
+  const std::size_t n = static_cast<std::size_t>(model.dof());
+  const std::size_t k = c.actuator.armature_kgm2.size();
+  if (k != 0 && k != n) {
+    fail(c, "actuator.armature_kgm2: " + std::to_string(k) + " values: expected " + std::to_string(n) +
+                " (one per joint of the model)");
+  }
+  return model;
+}
+
 }  // namespace
 
 Simulator::Simulator(core::RobotModel model, drivers::JointMapConfig joint_map, SimConfig config)
-    : map_(std::move(joint_map)), config_(std::move(config)), plant_(std::move(model), plant_options(config_)) {
+    : map_(std::move(joint_map)),
+      config_(std::move(config)),
+      plant_(checked_model(std::move(model), config_), plant_options(config_)) {
   drivers::validate(map_);
   const auto n = static_cast<std::size_t>(plant_.dof());
   if (map_.joints.size() != n) {

@@ -1,4 +1,5 @@
-// The ready demos of the four arms (config/demo_<arm>_sim.yaml) as a user
+// The ready demos of the four arms (config/demo_<arm>_sim.yaml) and the
+// paper's LWR experiment (config/paper_lwr4_experiment_sim.yaml) as a user
 // runs them: `stiffrt --lockstep` against the in-process simulated robot,
 // for the demo's 20 s. Each ends in the active mode without a fault, and σ
 // along the push at the end exceeds σ at the first active tick with a push
@@ -16,15 +17,16 @@
 namespace {
 
 struct ArmDemo {
-  const char* arm;
+  const char* arm;                     // the test's name
+  const char* config;                  // under config/
   std::vector<int> continuous_joints;  // 1-based, from the model file
 };
 
 void PrintTo(const ArmDemo& d, std::ostream* os) { *os << d.arm; }
 
-nlohmann::json run_demo(const std::string& arm, const char* seconds) {
+nlohmann::json run_demo(const std::string& arm, const std::string& config, const char* seconds) {
   const std::string json_path = ::testing::TempDir() + "stiffrt_demo_" + arm + ".json";
-  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_CONFIG_DIR) + "/demo_" + arm + "_sim.yaml",
+  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_CONFIG_DIR) + "/" + config,
                                      "--lockstep", "--seconds", seconds, "--lcm-url", "memq://", "--summary-json", json_path},
                                     "stiffrt_demo_" + arm);
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -40,7 +42,7 @@ class ArmDemoRun : public ::testing::TestWithParam<ArmDemo> {};
 // about 12 s.)
 TEST_P(ArmDemoRun, RunsFaultFreeAndSigmaGrows) {
   const ArmDemo& d = GetParam();
-  const nlohmann::json j = run_demo(d.arm, "20");
+  const nlohmann::json j = run_demo(d.arm, d.config, "20");
   EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
   EXPECT_EQ(j["final_mode"].get<std::string>(), "active");
   EXPECT_EQ(j["deadline_misses"].get<std::int64_t>(), 0);
@@ -52,8 +54,12 @@ TEST_P(ArmDemoRun, RunsFaultFreeAndSigmaGrows) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Arms, ArmDemoRun,
-                         ::testing::Values(ArmDemo{"franka_panda", {}}, ArmDemo{"kuka_iiwa14", {}},
-                                           ArmDemo{"kinova_gen3", {1, 3, 5, 7}}, ArmDemo{"ur5e", {}}),
+                         ::testing::Values(ArmDemo{"franka_panda", "demo_franka_panda_sim.yaml", {}},
+                                           ArmDemo{"kuka_iiwa14", "demo_kuka_iiwa14_sim.yaml", {}},
+                                           ArmDemo{"kinova_gen3", "demo_kinova_gen3_sim.yaml", {1, 3, 5, 7}},
+                                           ArmDemo{"ur5e", "demo_ur5e_sim.yaml", {}},
+                                           // The paper's LWR experiment (Fig. 11): Kc 3 kN/m, 0.3 kN·m/rad.
+                                           ArmDemo{"paper_lwr4_experiment", "paper_lwr4_experiment_sim.yaml", {}}),
                          [](const ::testing::TestParamInfo<ArmDemo>& info) { return std::string(info.param.arm); });
 
 // Property: the Gen3 demo started with its continuous joints 1 and 3 one turn

@@ -141,6 +141,42 @@ TEST(Plant, SmallTorqueStepsGiveTheAccelerationsMInversePredicts) {
   }
 }
 
+// Armature a adds to the diagonal of M: from rest, a small torque step δτ
+// accelerates the arm by (M + diag(a))⁻¹ δτ (solved here with Eigen's LU),
+// and a wrong-length or negative armature is refused at construction.
+TEST(Plant, ArmatureAddsToTheDiagonalOfM) {
+  std::mt19937 rng(17);
+  const core::RobotModel model = test::make_random_chain(7, 71u, core::TaskSpace::kPose6D, false);
+  const JointVector q0 = test::random_q(model, rng);
+  core::Workspace ws(model);
+  core::mass_matrix(model, q0, ws);
+  core::gravity_torque(model, q0, ws);
+  JointVector a(7);
+  a << 0.2, 0.2, 0.1, 0.1, 0.05, 0.03, 0.03;
+  PlantOptions opts = test::bare_plant();
+  opts.actuator.armature_kgm2.assign(a.data(), a.data() + 7);
+  const Eigen::MatrixXd M_arm = Eigen::MatrixXd(ws.M) + Eigen::MatrixXd(a.asDiagonal());
+  for (int trial = 0; trial < 5; ++trial) {
+    const JointVector dtau = test::random_joint_vector(7, 0.2, rng);
+    Plant plant(model, opts);
+    plant.reset(q0, JointVector::Zero(7));
+    ConstantTorque src(JointVector(ws.g + dtau));
+    const double dt = 1e-5;
+    plant.step(src, dt, 1);
+    const Eigen::VectorXd predicted = M_arm.fullPivLu().solve(Eigen::VectorXd(dtau));
+    const Eigen::VectorXd without = Eigen::MatrixXd(ws.M).fullPivLu().solve(Eigen::VectorXd(dtau));
+    const Eigen::VectorXd measured = Eigen::VectorXd(plant.qd()) / dt;
+    EXPECT_LT((measured - predicted).norm(), 1e-8 * (1.0 + predicted.norm()));
+    EXPECT_GT((measured - without).norm(), 1e-3 * without.norm());  // the armature did change the motion
+  }
+  PlantOptions short_list = opts;
+  short_list.actuator.armature_kgm2.pop_back();
+  EXPECT_THROW(Plant(model, short_list), std::invalid_argument);
+  PlantOptions negative = opts;
+  negative.actuator.armature_kgm2[3] = -0.1;
+  EXPECT_THROW(Plant(model, negative), std::invalid_argument);
+}
+
 // The first-order actuator lag follows 1 − exp(−t/T) exactly.
 TEST(Plant, ActuatorLagIsFirstOrder) {
   const core::RobotModel model = test::make_paper_4link();

@@ -41,7 +41,7 @@ rate_hz: 500
 substeps: 4
 seed: 99
 initial_q: [0.1, -0.2]
-actuator: {time_constant_s: 0.001}
+actuator: {time_constant_s: 0.001, armature_kgm2: [0.5, 0.25]}
 sensors: {torque_noise_Nm: 0.1, velocity_noise_rad_s: 0.01, encoder_counts_per_rev: 4096}
 end_stops: {stiffness_Nm_per_rad: 100, damping_Nm_s_per_rad: 1}
 friction: {enabled: false}
@@ -63,6 +63,7 @@ faults:
   EXPECT_EQ(c.substeps, 4);
   EXPECT_EQ(c.seed, 99u);
   EXPECT_EQ(c.initial_q, (std::vector<double>{0.1, -0.2}));
+  EXPECT_EQ(c.actuator.armature_kgm2, (std::vector<double>{0.5, 0.25}));
   EXPECT_EQ(c.sensors.encoder_counts_per_rev, 4096u);
   EXPECT_FALSE(c.friction.enabled);
   EXPECT_EQ(c.drive.watchdog_ticks, 7u);
@@ -97,6 +98,9 @@ TEST(SimConfig, BadInputNamesFileKeyAndValue) {
       {"model: m\n", "joint_map", "<missing>"},
       {"model: m\njoint_map: j\ninitial_q: [0, nan]\n", "initial_q[1]", "'nan'"},
       {"model: m\njoint_map: j\nsensors: {torque_noise_Nm: -1}\n", "sensors.torque_noise_Nm", "'-1'"},
+      {"model: m\njoint_map: j\nactuator: {armature_kgm2: [0.1, -0.2]}\n", "actuator.armature_kgm2[1]", "'-0.2"},
+      {"model: m\njoint_map: j\nactuator: {armature_kgm2: [0.1, x]}\n", "actuator.armature_kgm2[1]", "'x'"},
+      {"model: m\njoint_map: j\nactuator: {armature_kgm2: 0.1}\n", "actuator.armature_kgm2", "'0.1'"},
       {"model: m\njoint_map: j\nfriction: {enabled: maybe}\n", "friction.enabled", "'maybe'"},
       {"model: m\njoint_map: j\nenvironment: {type: wall}\n", "environment.type", "'wall'"},
       {"model: m\njoint_map: j\nenvironment: {type: force, direction: [0, 0, 0], profile: constant}\n",
@@ -160,6 +164,22 @@ TEST(SimConfig, ReadyConfigsMakeASimulator) {
   for (const auto& r : kReady) {
     const auto sim = make_simulator(load_sim_config(kConfigDir + r.file));
     EXPECT_EQ(sim->joint_count(), r.joints) << r.file;
+  }
+}
+
+// An armature list must have one value per joint of the model: the error
+// names the key, the count and the joint count.
+TEST(SimConfig, ArmatureOfTheWrongLengthIsRefused) {
+  SimConfig c = load_sim_config(kDataDir + "/planar2.yaml");
+  c.actuator.armature_kgm2 = {0.1, 0.1, 0.1};
+  try {
+    (void)make_simulator(c);
+    FAIL() << "three armature values on a 2-joint arm accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("actuator.armature_kgm2"), std::string::npos) << what;
+    EXPECT_NE(what.find("3 values"), std::string::npos) << what;
+    EXPECT_NE(what.find("expected 2"), std::string::npos) << what;
   }
 }
 

@@ -91,7 +91,7 @@ class Plant {
   PlantOptions options_;
   EnvironmentConfig env_;
   Eigen::Vector3d anchor_W_ = Eigen::Vector3d::Zero();
-  JointVector tau_limit_, viscous_, coulomb_, q_min_, q_max_;
+  JointVector tau_limit_, viscous_, coulomb_, q_min_, q_max_, armature_;
   JointVector q_, qd_, qdd_, tau_cmd_, tau_act_, tau_ext_, rhs_;
   Eigen::Vector3d f_ext_W_ = Eigen::Vector3d::Zero();
   Eigen::Isometry3d X_W_tool_ = Eigen::Isometry3d::Identity();

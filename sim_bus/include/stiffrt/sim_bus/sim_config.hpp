@@ -43,6 +43,10 @@ struct EnvironmentConfig {
 
 struct ActuatorConfig {
   double time_constant_s = 0.0;  // first-order torque lag; 0 = none
+  // Reflected rotor inertia of each drive (N² · J_rotor, kg·m² joint side;
+  // kg for a prismatic joint), added to the diagonal of M: the armature the
+  // link model does not contain. Empty = none; else one value ≥ 0 per joint.
+  std::vector<double> armature_kgm2;
 };
 
 struct SensorConfig {
