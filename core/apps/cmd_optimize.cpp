@@ -2,6 +2,7 @@
 // (eq. 9–11) from one pose — the redundant joints turn the arm so that the
 // SFE extent σ (eq. 8) along the disturbance direction grows while the end
 // effector stays put; reports σ and the SFR extent before and after.
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -23,16 +24,53 @@ std::vector<FlagSpec> optimize_flags() {
   auto f = analysis_flags();
   f.push_back({"--iterations", "N", false, "largest number of optimiser iterations (default 200)"});
   f.push_back({"--svg", "FILE", false, "write the figure (both arms | both regions)"});
+  f.push_back({"--planes", "xy[,xz,yz]", false, "spatial tasks: the planes the figure draws (default xy,xz,yz)"});
   return f;
+}
+
+// The planes --planes names (each once, in the order given); without the
+// flag every plane of the task.
+std::vector<std::array<int, 2>> chosen_planes(const Flags& flags, TaskSpace task) {
+  const std::vector<std::array<int, 2>> all = section_planes(task);
+  if (!flags.has("--planes")) return all;
+  const std::string text = flags.value("--planes");
+  std::vector<std::array<int, 2>> out;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = text.find(',', start);
+    const std::string name = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    bool found = false;
+    for (const auto& pl : all) {
+      if (axis_name(task, pl[0]) + axis_name(task, pl[1]) == name) {
+        for (const auto& o : out) {
+          if (o == pl) throw UsageError("--planes: '" + name + "' given twice in '" + text + "'");
+        }
+        out.push_back(pl);
+        found = true;
+      }
+    }
+    if (!found) {
+      std::string names;
+      for (const auto& pl : all) names += (names.empty() ? "" : ", ") + axis_name(task, pl[0]) + axis_name(task, pl[1]);
+      throw UsageError("--planes: '" + name + "' in '" + text + "' is not a plane of this task; expected a comma list of " +
+                       names);
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
 }
 
 std::string usage() {
   return "usage: stiffrt-analyze optimize --config FILE (--q-deg a,b,... | --pose NAME) --direction dx,dy[,dz]\n"
-         "                                [--kc ...] [--resolution pinv|dyn] [--iterations N] [--json] [--svg FILE]\n\n"
+         "                                [--kc ...] [--resolution pinv|dyn] [--iterations N] [--json]\n"
+         "                                [--svg FILE [--planes xy,xz,yz]]\n\n"
          "Climbs V = sigma^2 (eq. 9, sigma of eq. (8) along the direction) on the self-motion manifold\n"
          "of a redundant arm with the dynamically consistent nullspace (eq. 10-11), holding the end\n"
          "effector. Prints the initial and final q, sigma and the SFR extent along the direction\n"
-         "(eq. 3 march with --resolution) before and after, and the end-effector drift.\n\nflags:\n" +
+         "(eq. 3 march with --resolution) before and after, and the end-effector drift. The figure\n"
+         "draws the SFR and SFE (displacements in each plane) before and after; for a spatial task\n"
+         "--planes picks the planes (e.g. --planes xy: the paper's Fig. 9).\n\nflags:\n" +
          flags_usage(optimize_flags());
 }
 
@@ -66,6 +104,8 @@ int run_optimize(const std::vector<std::string>& args) {
     check_iterations(v.size() == 1 ? v[0] : 0.0, "--iterations", flags.value("--iterations"));
     req.max_iterations = static_cast<int>(v[0]);
   }
+  const std::vector<std::array<int, 2>> planes = chosen_planes(flags, model.task);
+  if (flags.has("--planes") && !flags.has("--svg")) throw UsageError("--planes: only with --svg (it picks the figure's planes)");
   const OptimizeReport rep = compute_optimize(model, req);
   const NullspaceOptimizerOptions& opt = rep.options;
   const NullspaceOptimizerResult& res = rep.result;
@@ -75,7 +115,7 @@ int run_optimize(const std::vector<std::string>& args) {
 
   if (flags.has("--svg")) {
     std::vector<PlaneSection> si, sf;
-    for (const auto& pl : section_planes(model.task)) {
+    for (const auto& pl : planes) {
       si.push_back(compute_plane_section(model, res.q_initial, in.Kc, pl[0], pl[1], 360, sopt));
       sf.push_back(compute_plane_section(model, res.q_final, in.Kc, pl[0], pl[1], 360, sopt));
     }

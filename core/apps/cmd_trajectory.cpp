@@ -1,8 +1,13 @@
 // stiffrt-analyze trajectory: the stiffness feasibility polytope along a
 // joint trajectory recorded by `stiffrt --lockstep --trajectory-csv` (the
-// paper's Fig. 11): SFP sections in the xy, xz and yz planes at the first
-// active pose (blue), the last (red) and poses between (grey), with σ
-// (eq. 8) and the SFP extent along the disturbance at both ends.
+// paper's Fig. 11): the SFP projected on the xy, xz and yz planes at the
+// first active pose (blue), the last (red) and poses between (grey), with σ
+// (eq. 8), the extent of the projected SFP along the disturbance (its
+// support: the largest push the linearised model allows with any rotation
+// and other motion free) and the extent along the ray (pure translation
+// along the disturbance) at both ends. The projections are exact: the
+// convex hull of the projected vertices of the m-D SFP.
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -13,6 +18,7 @@
 #include "stiffrt/core/force_polytope.hpp"
 #include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/polytope_projection.hpp"
 #include "stiffrt/core/sfe.hpp"
 #include "stiffrt/core/sfp.hpp"
 #include "stiffrt/core/workspace.hpp"
@@ -30,7 +36,7 @@ std::vector<FlagSpec> trajectory_flags() {
       {"--direction", "dx,dy[,dz]", false, "disturbance direction (any length > 0)"},
       {"--samples", "N", false, "poses drawn, first and last included (default 12, 2..200)"},
       {"--until", "S", false, "ignore rows after t = S seconds (e.g. the --seconds of the run: its stop ramp)"},
-      {"--svg", "FILE", false, "write the figure (SFP sections: xy | xz | yz)"},
+      {"--svg", "FILE", false, "write the figure (SFP projected on xy | xz | yz)"},
       {"--json", "", false, "print one JSON object instead of text"},
   };
   for (FlagSpec& c : chain_flags()) f.push_back(std::move(c));
@@ -42,16 +48,20 @@ std::string usage() {
          "                                  [--samples N] [--until S] [--svg FILE] [--json] [--base LINK --tip LINK]\n\n"
          "Reads the joint trajectory of a lockstep run (stiffrt --trajectory-csv), keeps the rows in\n"
          "mode active (the nullspace trajectory) and evaluates, at N poses spread evenly over them,\n"
-         "the SFP |W J^T Kc dx| <= 1 in the xy, xz and yz planes of the translation, sigma along\n"
-         "the direction (eq. 8) and the SFP extent along it. Text is in metres.\n\nflags:\n" +
+         "the SFP |W J^T Kc dx| <= 1 projected on the xy, xz and yz planes of the translation (exact:\n"
+         "the hull of its projected vertices), sigma along the direction (eq. 8), the extent of the\n"
+         "projected SFP along it (max d.dx over the SFP) and the extent along the ray s*d. Text is in\n"
+         "metres. The figure needs a bounded SFP (at least as many joints as task coordinates, no\n"
+         "singular pose).\n\nflags:\n" +
          flags_usage(trajectory_flags());
 }
 
 struct PoseFeasibility {
   double t_s = 0.0;
   double sigma_m = 0.0;
-  double sfp_extent_m = 0.0;
-  int sfp_joint = -1;  // 0-based
+  double sfp_extent_m = 0.0;            // along the ray s·d (a section of the SFP)
+  int sfp_joint = -1;                   // 0-based, limiting the ray
+  double sfp_projected_extent_m = 0.0;  // max d·δx over the SFP; +inf when it is unbounded
 };
 
 int run_trajectory(const std::vector<std::string>& args) {
@@ -139,23 +149,33 @@ int run_trajectory(const std::vector<std::string>& args) {
     sfe_matrix(ws.J, Kc, w_tau, A);
     sfe_sigma(A, d, f.sigma_m);
     sfp_extent(ws.J, Kc, w_tau, d, f.sfp_extent_m, f.sfp_joint);
+    const HPolytopeVertices P = sfp_vertices(ws.J, Kc, limits);
+    const bool bounded = P.status == HPolytopeStatus::kOk;
+    if (bounded) {
+      f.sfp_projected_extent_m = -std::numeric_limits<double>::infinity();
+      for (const Eigen::VectorXd& v : P.vertices) f.sfp_projected_extent_m = std::max(f.sfp_projected_extent_m, d.dot(v));
+    } else {
+      f.sfp_projected_extent_m = std::numeric_limits<double>::infinity();
+    }
     feas.push_back(f);
     times.push_back(s.t_s);
-    for (auto& p : panels) {
-      const Polytope poly = sfp_polytope(ws.J, Kc, limits, {p.axes[0], p.axes[1]});
-      std::vector<Eigen::Vector2d> v;
-      for (const auto& x : poly.vertices) v.emplace_back(x.x(), x.y());
-      order_convex_polygon(v);
-      p.sfp_m.push_back(std::move(v));
+    if (flags.has("--svg")) {
+      if (!bounded) {
+        std::ostringstream msg;
+        msg << "--svg: the SFP of " << model.name << " at t = " << s.t_s << " s is unbounded (" << model.dof()
+            << " joints for " << m << " task coordinates, or a singular pose): its projections are not polygons";
+        throw UsageError(msg.str());
+      }
+      for (auto& p : panels) p.sfp_m.push_back(project_vertices(P.vertices, p.axes));
     }
   }
   const PoseFeasibility& a = feas.front();
   const PoseFeasibility& b = feas.back();
   if (flags.has("--svg")) {
     std::ostringstream title;
-    title << model.name << ": SFP along the nullspace trajectory, sigma " << std::setprecision(4) << a.sigma_m * 1000
-          << " -> " << b.sigma_m * 1000 << " mm, SFP extent " << a.sfp_extent_m * 1000 << " -> "
-          << b.sfp_extent_m * 1000 << " mm";
+    title << model.name << ": SFP projections along the nullspace trajectory, sigma " << std::setprecision(4)
+          << a.sigma_m * 1000 << " -> " << b.sigma_m * 1000 << " mm, projected SFP extent "
+          << a.sfp_projected_extent_m * 1000 << " -> " << b.sfp_projected_extent_m * 1000 << " mm";
     write_trajectory_svg(flags.value("--svg"), title.str(), panels, d, times);
   }
   if (flags.has("--json")) {
@@ -171,13 +191,17 @@ int run_trajectory(const std::vector<std::string>& args) {
       poses.push_back({{"t_s", f.t_s},
                        {"sigma_m", f.sigma_m},
                        {"sfp_extent_m", f.sfp_extent_m},
-                       {"sfp_limiting_joint", f.sfp_joint + 1}});
+                       {"sfp_limiting_joint", f.sfp_joint + 1},
+                       {"sfp_projected_extent_m", f.sfp_projected_extent_m}});
     }
     out["poses"] = poses;
     out["sigma_initial_m"] = a.sigma_m;
     out["sigma_final_m"] = b.sigma_m;
     out["sfp_extent_initial_m"] = a.sfp_extent_m;
     out["sfp_extent_final_m"] = b.sfp_extent_m;
+    // null when the SFP is unbounded (JSON has no infinity)
+    out["sfp_projected_extent_initial_m"] = a.sfp_projected_extent_m;
+    out["sfp_projected_extent_final_m"] = b.sfp_projected_extent_m;
     std::cout << out.dump(2) << "\n";
     return kExitOk;
   }
@@ -186,11 +210,13 @@ int run_trajectory(const std::vector<std::string>& args) {
   os << "trajectory: " << model.name << ", " << active.size() << " active rows of " << csv << ", " << feas.size()
      << " poses\n";
   for (const auto& f : feas) {
-    os << "  t " << std::setw(8) << f.t_s << " s  sigma " << f.sigma_m << " m  SFP extent " << f.sfp_extent_m
-       << " m (joint " << f.sfp_joint + 1 << ")\n";
+    os << "  t " << std::setw(8) << f.t_s << " s  sigma " << f.sigma_m << " m  projected SFP extent "
+       << f.sfp_projected_extent_m << " m  ray " << f.sfp_extent_m << " m (joint " << f.sfp_joint + 1 << ")\n";
   }
-  os << "  sigma along d        " << a.sigma_m << " -> " << b.sigma_m << " m  (eq. 8)\n";
-  os << "  SFP extent along d   " << a.sfp_extent_m << " -> " << b.sfp_extent_m << " m\n";
+  os << "  sigma along d                  " << a.sigma_m << " -> " << b.sigma_m << " m  (eq. 8)\n";
+  os << "  projected SFP extent along d   " << a.sfp_projected_extent_m << " -> " << b.sfp_projected_extent_m
+     << " m  (max d.dx over the SFP)\n";
+  os << "  SFP extent along d (ray s*d)   " << a.sfp_extent_m << " -> " << b.sfp_extent_m << " m\n";
   std::cout << os.str();
   return kExitOk;
 }

@@ -143,7 +143,9 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
   const bool planar = model.task == TaskSpace::kPlanarXY;
   const int rows = static_cast<int>(initial.size());
   const double pw = 360, ph = 320, mx = 90, my = 60;
-  const double width = 2 * (pw + mx) + 20;
+  // A spatial arm is not drawn: its rows hold the region panel only.
+  const double width = (planar ? 2 : 1) * (pw + mx) + (planar ? 20 : 160);
+  const double region_x = planar ? 2 * mx + pw : mx;
   SvgWriter w(width, rows * (ph + my + 20) + 40);
   title_text(w, width, title);
   const SvgStyle init_s{"#1f4fd1", 1.8, "none", "6,4", 1}, fin_s{"black", 2.2, "none", "", 1},
@@ -168,16 +170,14 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
       p.arrow(w, a.back(), a.back() + L * dir2(direction, si.axes), arrow);
       p.legend(w, {{"initial", init_s}, {"optimised", fin_s}, {"disturbance", arrow}});
       w.close_group();
-    } else {
-      w.text({mx, top + 20}, "(arm not drawn for a spatial robot)", 12);
     }
     const auto ai = scaled(si.sfr_m, kMm), af = scaled(sf.sfr_m, kMm);
     const auto ei = scaled(si.sfe_m, kMm), ef = scaled(sf.sfe_m, kMm);
     Eigen::Vector2d lo, hi;
     bounds_of({ai, af, ei, ef}, 0.08, lo, hi);
-    SvgPanel p({2 * mx + pw, top, pw, ph}, lo, hi, true);
+    SvgPanel p({region_x, top, pw, ph}, lo, hi, true);
     w.open_group("regions-" + plane, "panel");
-    p.axes(w, planar ? "SFR and SFE before / after" : "SFR and SFE, " + plane + " section", "δ" + xa + " [mm]",
+    p.axes(w, planar ? "SFR and SFE before / after" : "SFR and SFE, displacements in " + plane, "δ" + xa + " [mm]",
            "δ" + ya + " [mm]");
     group_curve(w, p, "sfr-initial-" + plane, "sfr-initial", ai, init_s, true);
     group_curve(w, p, "sfr-final-" + plane, "sfr-final", af, fin_s, true);

@@ -40,7 +40,7 @@ void write_trajectory_svg(const std::string& path, const std::string& title, con
     SvgPanel panel({mx + static_cast<double>(k) * (pw + mx), top, pw, ph}, lo, hi, true);
     w.open_group("sfp-" + p.plane, "panel");
     const std::string xa(1, p.plane[0]), ya(1, p.plane[1]);
-    panel.axes(w, "SFP, " + p.plane + " section", "δ" + xa + " [mm]", "δ" + ya + " [mm]");
+    panel.axes(w, "SFP projected on " + p.plane, "δ" + xa + " [mm]", "δ" + ya + " [mm]");
     const std::size_t n = mm.size();
     // Intermediate poses first (underneath), then the first and the last on top.
     for (std::size_t i = 1; i + 1 < n; ++i) {

@@ -1,6 +1,6 @@
 #pragma once
-// The figure of `stiffrt-analyze trajectory` (the paper's Fig. 11): SFP
-// sections in the xy, xz and yz planes at poses along a joint trajectory -
+// The figure of `stiffrt-analyze trajectory` (the paper's Fig. 11): the SFP
+// projected on the xy, xz and yz planes at poses along a joint trajectory -
 // the first pose blue, the last red, the ones between in grey from dark
 // (early) to light (late).
 #include <array>
@@ -16,7 +16,7 @@ namespace stiffrt::core::cli {
 struct TrajectoryPanel {
   std::array<int, 2> axes{0, 1};
   std::string plane;                                  // "xy"
-  std::vector<std::vector<Eigen::Vector2d>> sfp_m;    // one ordered polygon per sampled pose, in time order
+  std::vector<std::vector<Eigen::Vector2d>> sfp_m;    // one convex polygon (counter-clockwise) per sampled pose, in time order
 };
 
 void write_trajectory_svg(const std::string& path, const std::string& title, const std::vector<TrajectoryPanel>& panels,

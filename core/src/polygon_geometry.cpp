@@ -51,6 +51,42 @@ void order_convex_polygon(std::vector<Eigen::Vector2d>& v) {
   });
 }
 
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> pts, double tol) {
+  if (pts.empty()) return pts;
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  double extent = 0.0;
+  for (const auto& q : pts) extent = std::max(extent, (q - pts.front()).cwiseAbs().maxCoeff());
+  const double eps = tol * std::max(extent, 1e-300);
+  std::vector<Eigen::Vector2d> uniq;
+  for (const auto& q : pts) {
+    if (uniq.empty() || (q - uniq.back()).norm() > eps) uniq.push_back(q);
+  }
+  if (uniq.size() < 3) return uniq.size() == 2 && (uniq[1] - uniq[0]).norm() <= eps ? std::vector{uniq[0]} : uniq;
+  // cross > eps·|b − a|: a strict left turn, beyond rounding of the points.
+  const auto left_turn = [eps](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d u = a - o, v = b - o;
+    return u.x() * v.y() - u.y() * v.x() > eps * std::max(u.norm(), v.norm());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * uniq.size());
+  std::size_t h = 0;
+  for (const auto& q : uniq) {  // lower chain
+    while (h >= 2 && !left_turn(hull[h - 2], hull[h - 1], q)) --h;
+    hull[h++] = q;
+  }
+  const std::size_t lower = h + 1;
+  for (std::size_t i = uniq.size() - 1; i-- > 0;) {  // upper chain
+    while (h >= lower && !left_turn(hull[h - 2], hull[h - 1], uniq[i])) --h;
+    hull[h++] = uniq[i];
+  }
+  hull.resize(h - 1);  // the last point is the first
+  if (hull.size() < 3) {  // all collinear: the two extreme points
+    return {uniq.front(), uniq.back()};
+  }
+  return hull;
+}
+
 double star_volume_from_radii(const std::vector<double>& radii) {
   if (radii.empty()) return 0.0;
   double s = 0.0;

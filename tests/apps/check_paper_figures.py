@@ -2,7 +2,7 @@
 """Runs scripts/paper-figures into a scratch directory with the given binaries
 and checks that it exits 0, writes every figure the docs show, that each SVG
 is well-formed XML with an <svg> root, and that numbers.txt has the Fig. 9 and
-Fig. 11 sections.
+Fig. 11 sections (the Fig. 11 run fault-free).
 usage: check_paper_figures.py SOURCE_DIR STIFFRT_ANALYZE STIFFRT OUT_DIR"""
 import os
 import shutil
@@ -32,7 +32,7 @@ for name in expected:
     except ET.ParseError as e:
         bad.append(name + ": not well-formed XML: %s" % e)
 numbers = open(os.path.join(out, "numbers.txt")).read()
-for section in ("## Fig. 9", "## Fig. 11", "SFP extent along d"):
+for section in ("## Fig. 9", "## Fig. 11", "projected SFP extent along d", "run: faults 0, final mode active"):
     if section not in numbers:
         bad.append("numbers.txt: no '%s'" % section)
 if bad:

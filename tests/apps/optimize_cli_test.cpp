@@ -3,6 +3,7 @@
 // reported poses) grows, the end effector stays put (closed-form FK), the
 // SFR along the disturbance grows; SVG structure; bad input is exit 2.
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "cli_test_support.hpp"
 
@@ -66,6 +67,32 @@ TEST(OptimizeCli, SvgIsWellFormedWithBothArmsAndRegions) {
   expect_svg_groups("optimize " + k4Link + " --pose A",
                     {"arm-initial", "arm-final", "sfr-initial-xy", "sfr-final-xy", "sfe-initial-xy", "sfe-final-xy",
                      "legend"});
+}
+
+// Property: --planes xy draws only the xy plane of a spatial task (the
+// paper's Fig. 9: SFR and SFE in xy before and after); without it, all three.
+TEST(OptimizeCli, PlanesPicksTheDrawnPlanes) {
+  const std::string coman = "optimize --config '" + kConfigDir + "paper_coman_like.yaml' --pose A --iterations 2";
+  const std::string svg = temp_path("planes.svg");
+  for (const auto& [planes, present, absent] :
+       {std::tuple{std::string(" --planes xy"), std::vector<std::string>{"regions-xy", "sfr-initial-xy", "sfr-final-xy",
+                                                                        "sfe-initial-xy", "sfe-final-xy"},
+                   std::vector<std::string>{"regions-xz", "regions-yz"}},
+        std::tuple{std::string(" --planes yz,xz"), std::vector<std::string>{"regions-yz", "regions-xz"},
+                   std::vector<std::string>{"regions-xy"}}}) {
+    const RunResult r = run_cli(coman + planes + " --svg '" + svg + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    bool ok = false;
+    const auto ids = svg_group_ids(svg, ok);
+    EXPECT_TRUE(ok);
+    for (const auto& id : present) EXPECT_TRUE(contains(ids, id)) << planes << ": " << id;
+    for (const auto& id : absent) EXPECT_FALSE(contains(ids, id)) << planes << ": " << id;
+  }
+  std::filesystem::remove(svg);
+  expect_bad_input(coman + " --planes xw --svg '" + svg + "'", "'xw' in 'xw' is not a plane of this task; expected a comma list of xy, xz, yz");
+  expect_bad_input(coman + " --planes xy,xy --svg '" + svg + "'", "'xy' given twice");
+  expect_bad_input(coman + " --planes xy", "only with --svg");
+  expect_bad_input("optimize " + k4Link + " --pose A --planes xz --svg '" + svg + "'", "expected a comma list of xy");
 }
 
 TEST(OptimizeCliErrors, NonRedundantArm) {

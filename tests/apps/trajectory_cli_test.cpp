@@ -3,7 +3,10 @@
 // a hand-written CSV are checked against a closed form of the two-joint arm
 // of tests/core/data/frame_links.urdf (J written out here); its SVG is
 // well-formed with the initial/final/intermediate groups of each plane.
+#include <Eigen/LU>
+#include <Eigen/QR>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "cli_test_support.hpp"
 
@@ -71,6 +74,9 @@ TEST(TrajectoryCli, SigmaAndSfpAtBothEndsAreTheClosedForm) {
   EXPECT_NEAR(j["sfp_extent_initial_m"].get<double>(), e0, 1e-12 * e0);
   EXPECT_NEAR(j["sigma_final_m"].get<double>(), s1, 1e-12 * s1);
   EXPECT_NEAR(j["sfp_extent_final_m"].get<double>(), e1, 1e-12 * e1);
+  // Two joints for six task coordinates: the SFP contains lines, its
+  // projected extent is unbounded (null in JSON).
+  EXPECT_TRUE(j["sfp_projected_extent_initial_m"].is_null()) << j.dump();
   // --until 0.04 drops the last active row: the final pose is t = 0.04.
   const RunResult u = run_cli("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --until 0.04 --csv '" + csv + "' --json");
   ASSERT_EQ(u.exit_code, 0) << u.err;
@@ -82,14 +88,82 @@ TEST(TrajectoryCli, SigmaAndSfpAtBothEndsAreTheClosedForm) {
   std::filesystem::remove(csv);
 }
 
+const std::string kLwr = "--config '" STIFFRT_CONFIG_DIR "/robots/kuka_lwr4.yaml'";
+const std::string kLwrKc = "--kc 3000,3000,3000,300,300,300";
+
+// Three active poses of the LWR 4 (7 joints, 6-D task: one degree of redundancy).
+std::string write_lwr_csv() {
+  const std::string path = temp_path("lwr_trajectory.csv");
+  write_file(path,
+             "t_s,mode,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad\n"
+             "0.50,active,-1.0769,-0.2321,0.3927,-0.7487,-1.6284,0.9250,-0.6632\n"
+             "0.60,active,-0.8,-0.2,0.3,-0.75,-1.7,0.95,-0.68\n"
+             "0.70,active,0.05,-0.2,-0.08,-0.75,-2.2,1.16,-0.8\n");
+  return path;
+}
+
+// The SFP's support along y, max δy over {|W Jᵀ Kc δx|∞ ≤ 1}, for a 7 x 6
+// B = W Jᵀ Kc of rank 6 with left kernel w: by LP duality
+// min_μ ‖g − μ w‖₁ with g = B⁺ᵀ e_y, minimised at a breakpoint μ = gᵢ/wᵢ.
+double support_y(const Eigen::MatrixXd& J, const Eigen::VectorXd& kc, const Eigen::VectorXd& limits) {
+  Eigen::MatrixXd B = J.transpose() * kc.asDiagonal();
+  for (int i = 0; i < B.rows(); ++i) B.row(i) /= limits[i];
+  const Eigen::VectorXd g = B.completeOrthogonalDecomposition().pseudoInverse().transpose() * Eigen::VectorXd::Unit(6, 1);
+  const Eigen::VectorXd w = Eigen::FullPivLU<Eigen::MatrixXd>(B.transpose()).kernel().col(0);
+  double best = 1e300;
+  for (int i = 0; i < w.size(); ++i) {
+    if (std::abs(w[i]) > 1e-12) best = std::min(best, (g - (g[i] / w[i]) * w).cwiseAbs().sum());
+  }
+  return best;
+}
+
+// Property: on the LWR 4 the projected SFP extent along y at the first and
+// last pose is the closed-form support above, with J, the torque limits
+// from `stiffrt-analyze model` (whose J is cross-checked against KDL in
+// ctest); it is at least the extent along the ray (the ray lies in the SFP).
+TEST(TrajectoryCli, ProjectedSfpExtentIsTheClosedFormSupport) {
+  const std::string csv = write_lwr_csv();
+  const RunResult r = run_cli("trajectory " + kLwr + " " + kLwrKc + " --direction 0,1,0 --csv '" + csv + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  Eigen::VectorXd kc(6);
+  kc << 3000, 3000, 3000, 300, 300, 300;
+  // The CSV's first and last rows in degrees (12 digits).
+  for (const auto& [q, key, ray] : {std::tuple{"-61.7018249576,-13.298350425,22.5000526148,-42.8973501214,-93.3004473591,52.9985960496,-37.9985609731",
+                                               "sfp_projected_extent_initial_m", "sfp_extent_initial_m"},
+                                    std::tuple{"2.86478897565,-11.4591559026,-4.58366236105,-42.9718346348,-126.050714929,66.4631042352,-45.8366236105",
+                                               "sfp_projected_extent_final_m", "sfp_extent_final_m"}}) {
+    const RunResult m = run_cli("model " + kLwr + " --q-deg " + q + " --json");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    const auto mj = nlohmann::json::parse(m.out);
+    Eigen::MatrixXd J(6, 7);
+    for (int r6 = 0; r6 < 6; ++r6) {
+      for (int c = 0; c < 7; ++c) J(r6, c) = mj["jacobian"][r6][c].get<double>();
+    }
+    Eigen::VectorXd lim(7);
+    for (int i = 0; i < 7; ++i) lim[i] = mj["torque_limits_Nm"][i].get<double>();
+    const double expected = support_y(J, kc, lim);
+    EXPECT_NEAR(j[key].get<double>(), expected, 1e-9 * expected) << key;
+    EXPECT_GE(j[key].get<double>(), j[ray].get<double>() * (1 - 1e-12)) << key;
+  }
+  std::filesystem::remove(csv);
+}
+
 // Property: the figure is well-formed SVG with the first (blue), last (red)
-// and intermediate SFP of each of the xy, xz and yz planes in named groups.
+// and intermediate SFP projections of each of the xy, xz and yz planes in
+// named groups; a model whose SFP is unbounded (two joints, a 6-D task) has
+// no polygon to draw and says so.
 TEST(TrajectoryCli, SvgIsWellFormedWithThreePlanes) {
-  const std::string csv = write_csv();
-  expect_svg_groups("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --csv '" + csv + "'",
+  const std::string csv = write_lwr_csv();
+  expect_svg_groups("trajectory " + kLwr + " " + kLwrKc + " --direction 0,1,0 --csv '" + csv + "'",
                     {"sfp-xy-initial", "sfp-xy-final", "sfp-xy-1", "sfp-xz-initial", "sfp-xz-final", "sfp-yz-initial",
                      "sfp-yz-final", "legend"});
+  const std::string two = write_csv();
+  expect_bad_input("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --csv '" + two + "' --svg '" +
+                       temp_path("unbounded.svg") + "'",
+                   "is unbounded");
   std::filesystem::remove(csv);
+  std::filesystem::remove(two);
 }
 
 TEST(TrajectoryCliErrors, BadCsvNamesFileLineAndValue) {

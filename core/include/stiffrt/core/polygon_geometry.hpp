@@ -22,6 +22,12 @@ double polygon_area(const std::vector<Eigen::Vector2d>& ordered);
 // centroid (in place).
 void order_convex_polygon(std::vector<Eigen::Vector2d>& vertices);
 
+// Convex hull of a point set, counter-clockwise, without repeated or
+// collinear points (Andrew's monotone chain). Points closer than `tol`
+// (relative to the set's extent) count as one. A set whose hull has no area
+// gives its two extreme points (a segment) or one point.
+std::vector<Eigen::Vector2d> convex_hull_2d(std::vector<Eigen::Vector2d> points, double tol = 1e-12);
+
 // Volume of a star-shaped body from its radial function sampled on an even
 // sphere covering (fibonacci_sphere): V = ∫ r³/3 dΩ ≈ (4π/N) Σ rᵢ³/3.
 double star_volume_from_radii(const std::vector<double>& radii);
