@@ -5,11 +5,12 @@
 # direction from x - x0 and the nullspace optimisation (eq. 9-10) turns the
 # redundant joints so that sigma along the push grows.
 #   stiffrt --config config/demo_kuka_iiwa14_sim.yaml --lockstep --seconds 20
-# In lockstep: sigma along the push 56 -> 87 mm over the 20 s, no fault
-# (the trajectory behind docs/figures/fig11_sfp_trajectory.svg). The start pose
-# is that of config/paper_coman_like.yaml, asymmetric on purpose. The
-# rotational stiffness is soft: the simulated arm has no rotor inertia, and
-# with 300 N·m/rad (the paper's) joint 7 overspeeds within 40 ms.
+# In lockstep: sigma along the push 56 -> 87 mm over the 20 s, no fault.
+# The start pose is that of config/paper_coman_like.yaml, asymmetric on
+# purpose. The rotational stiffness is soft: the simulated arm has no rotor
+# inertia (no simulation.actuator.armature_kgm2), and with 300 N·m/rad (the
+# paper's) joint 7 overspeeds within 40 ms. The paper's LWR experiment at
+# 300 N·m/rad is config/paper_lwr4_experiment_sim.yaml.
 robot:
   model: robots/kuka_iiwa14.yaml
 joint_bus_map: sim/kuka_iiwa14_joints.yaml   # its URIs are not opened: the simulation section replaces the buses
