@@ -37,6 +37,7 @@ void write_trajectory_svg(const std::string& path, const std::string& title, con
     }
     Eigen::Vector2d lo, hi;
     bounds_of(mm, 0.08, lo, hi);
+    hi.y() += 0.3 * (hi.y() - lo.y());  // room for the legend above the polygons
     SvgPanel panel({mx + static_cast<double>(k) * (pw + mx), top, pw, ph}, lo, hi, true);
     w.open_group("sfp-" + p.plane, "panel");
     const std::string xa(1, p.plane[0]), ya(1, p.plane[1]);
