@@ -57,7 +57,12 @@ HPolytopeVertices sfp_vertices(const TaskJacobian& J, const TaskMatrix& Kc, cons
     out.status = HPolytopeStatus::kUnbounded;
     return out;
   }
-  return h_polytope_vertices(A, Eigen::VectorXd::Ones(2 * p));
+  HPolytopeVertices out = h_polytope_vertices(A, Eigen::VectorXd::Ones(2 * p));
+  // Active rows as joint codes: 2i for +(Wτ Jᵀ Kc δx)ᵢ = 1, 2i+1 for −.
+  for (auto& act : out.active) {
+    for (int& a : act) a = 2 * rows[static_cast<std::size_t>(a / 2)] + a % 2;
+  }
+  return out;
 }
 
 double max_coordinate(const std::vector<Eigen::VectorXd>& vertices, int axis) {

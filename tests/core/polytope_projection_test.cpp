@@ -264,7 +264,13 @@ TEST(SfpProjection, BruteForceSamplesAndVerticesAgree) {
   ASSERT_EQ(P.status, HPolytopeStatus::kOk);
   Eigen::MatrixXd B = a.J.transpose() * a.Kc;
   for (int i = 0; i < 7; ++i) B.row(i) /= a.limits[i];
-  for (const Eigen::VectorXd& v : P.vertices) EXPECT_NEAR((B * v).cwiseAbs().maxCoeff(), 1.0, 1e-9);
+  for (std::size_t k = 0; k < P.vertices.size(); ++k) {
+    const Eigen::VectorXd& v = P.vertices[k];
+    EXPECT_NEAR((B * v).cwiseAbs().maxCoeff(), 1.0, 1e-9);
+    // Each active code 2i (+) / 2i+1 (−) is a joint at its limit with that sign.
+    EXPECT_GE(P.active[k].size(), 6u);
+    for (int code : P.active[k]) EXPECT_NEAR((B * v)[code / 2], code % 2 ? -1.0 : 1.0, 1e-9);
+  }
   for (const std::array<int, 2> axes : {std::array<int, 2>{0, 1}, {0, 2}, {1, 2}}) {
     const std::vector<Eigen::Vector2d> poly = project_vertices(P.vertices, axes);
     const double size = std::sqrt(std::abs(polygon_area(poly)));
@@ -306,6 +312,27 @@ TEST(SfpProjection, SingularArmIsUnboundedAndBadInputThrows) {
   JointVector zero = b.limits;
   zero[2] = 0.0;
   EXPECT_THROW(sfp_vertices(b.J, b.Kc, zero), std::invalid_argument);
+}
+
+// Property: a joint whose torque no δx changes (a zero column of J) is left
+// out of the enumeration, and the active codes still name the real joints:
+// here joint 1 (0-based 0) is idle, so no code is 0 or 1.
+TEST(SfpProjection, IdleJointKeepsTheJointCodes) {
+  std::mt19937 rng(47);
+  Arm7 a = random_arm(rng);
+  a.J.col(0).setZero();  // rank stays 6 with the other six columns
+  const HPolytopeVertices P = sfp_vertices(a.J, a.Kc, a.limits);
+  ASSERT_EQ(P.status, HPolytopeStatus::kOk);
+  Eigen::MatrixXd B = a.J.transpose() * a.Kc;
+  for (int i = 0; i < 7; ++i) B.row(i) /= a.limits[i];
+  for (std::size_t k = 0; k < P.vertices.size(); ++k) {
+    for (int code : P.active[k]) {
+      EXPECT_GE(code, 2);
+      EXPECT_NEAR((B * P.vertices[k])[code / 2], code % 2 ? -1.0 : 1.0, 1e-9);
+    }
+  }
+  // Six joints for six coordinates: the SFP is the parallelotope B₆⁻¹[−1, 1]⁶, 2⁶ vertices.
+  EXPECT_EQ(P.vertices.size(), 64u);
 }
 
 // The hull helper itself: collinear and repeated points are dropped, order is

@@ -23,7 +23,10 @@ std::vector<Eigen::Vector2d> project_vertices(const std::vector<Eigen::VectorXd>
 // The vertices of the full SFP (all m task coordinates), eq. (7)'s
 // linearisation of the SFR. status kUnbounded at a pose where Jᵀ Kc has a
 // kernel (a singular arm: the SFP contains a line). Throws on sizes, a
-// non-finite input or a torque limit ≤ 0.
+// non-finite input or a torque limit ≤ 0. `active` holds joint codes, as
+// force_polytope.hpp's: 2i for +(Wτ Jᵀ Kc δx)ᵢ = 1 and 2i+1 for −1 (i the
+// 0-based joint). A joint whose torque no δx changes bounds nothing and is
+// left out of the enumeration.
 HPolytopeVertices sfp_vertices(const TaskJacobian& J, const TaskMatrix& Kc, const JointVector& torque_limits_Nm);
 
 // Largest value of coordinate `axis` over the vertices (the support of the
