@@ -114,7 +114,8 @@ void write_region_svg(const std::string& path, const std::string& title, const R
       if (dir2(direction, s.axes).norm() > 1e-9)
         p.arrow(w, {0, 0}, L * dir2(direction, s.axes).normalized(), arrow);
       p.legend(w, {{"SFR (eq. 3 march)", sfr}, {"SFP (linearised)", sfp}, {"SFE (eq. 5)", sfe},
-                   {"disturbance direction", arrow}});
+                   {"disturbance direction", arrow}},
+               {a, b, e, {Eigen::Vector2d::Zero(), L * dir2(direction, s.axes).normalized()}});
       w.close_group();
       ++c;
     }
@@ -130,7 +131,8 @@ void write_region_svg(const std::string& path, const std::string& title, const R
       group_curve(w, p, "sfr-force-" + plane, "sfr-force", a, sfr, true);
       group_curve(w, p, "force-polytope-" + plane, "force-polytope", s.force_polytope_N, sfp, true);
       group_curve(w, p, "force-ellipsoid-" + plane, "force-ellipsoid", s.force_ellipse_N, sfe, true);
-      p.legend(w, {{"Kc·SFR (reachable force)", sfr}, {"force polytope", sfp}, {"force ellipsoid (eq. 4)", sfe}});
+      p.legend(w, {{"Kc·SFR (reachable force)", sfr}, {"force polytope", sfp}, {"force ellipsoid (eq. 4)", sfe}},
+               {a, s.force_polytope_N, s.force_ellipse_N});
       w.close_group();
     }
   }
@@ -186,7 +188,8 @@ void write_optimize_svg(const std::string& path, const std::string& title, const
     const double L = 0.45 * std::min(hi.x() - lo.x(), hi.y() - lo.y());
     if (dir2(direction, si.axes).norm() > 1e-9) p.arrow(w, {0, 0}, L * dir2(direction, si.axes).normalized(), arrow);
     p.legend(w, {{"SFR initial", init_s}, {"SFR optimised", fin_s}, {"SFE initial", init_e},
-                 {"SFE optimised", fin_e}, {"disturbance", arrow}});
+                 {"SFE optimised", fin_e}, {"disturbance", arrow}},
+             {ai, af, ei, ef, {Eigen::Vector2d::Zero(), L * dir2(direction, si.axes).normalized()}});
     w.close_group();
   }
   w.save(path);

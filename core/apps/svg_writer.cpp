@@ -2,6 +2,7 @@
 #include "svg_writer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -189,11 +190,56 @@ void SvgPanel::arrow(SvgWriter& w, Eigen::Vector2d from, Eigen::Vector2d to, con
 void SvgPanel::hline(SvgWriter& w, double y, const SvgStyle& s) const { w.line(px({lo_.x(), y}), px({hi_.x(), y}), s); }
 void SvgPanel::vline(SvgWriter& w, double x, const SvgStyle& s) const { w.line(px({x, lo_.y()}), px({x, hi_.y()}), s); }
 
-void SvgPanel::legend(SvgWriter& w, const std::vector<LegendEntry>& entries) const {
-  w.open_group("legend", "legend");
-  const double x = box_.x + 8, y0 = box_.y + 14;
+namespace {
+// Legend box geometry in pixels: width of the text column and the frame.
+double legend_text_width(const std::vector<SvgPanel::LegendEntry>& entries) {
   double width = 0;
   for (const auto& e : entries) width = std::max(width, 6.5 * static_cast<double>(e.label.size()));
+  return width;
+}
+}  // namespace
+
+void SvgPanel::legend(SvgWriter& w, const std::vector<LegendEntry>& entries) const {
+  legend(w, entries, {});
+}
+
+void SvgPanel::legend(SvgWriter& w, const std::vector<LegendEntry>& entries,
+                      const std::vector<std::vector<Eigen::Vector2d>>& data) const {
+  const double width = legend_text_width(entries);
+  const double frame_w = width + 40, frame_h = 16.0 * static_cast<double>(entries.size()) + 3;
+  // Candidate frames' top-left corners (pixels), 4 px inside the box.
+  const std::array<Eigen::Vector2d, 4> corners{
+      Eigen::Vector2d{box_.x + 4, box_.y + 3}, Eigen::Vector2d{box_.x + box_.w - 4 - frame_w, box_.y + 3},
+      Eigen::Vector2d{box_.x + 4, box_.y + box_.h - 3 - frame_h},
+      Eigen::Vector2d{box_.x + box_.w - 4 - frame_w, box_.y + box_.h - 3 - frame_h}};
+  // Score of a corner: the fraction of each curve the frame would hide,
+  // summed over the curves, so that a short arrow weighs as much as a
+  // 720-point region boundary. Each set is a closed curve, sampled along its
+  // segments so that a long edge crossing the corner counts, not only its ends.
+  std::size_t best = 0;
+  double best_hidden = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < corners.size(); ++c) {
+    double hidden = 0;
+    for (const auto& set : data) {
+      std::size_t inside = 0, samples = 0;
+      for (std::size_t i = 0; i < set.size(); ++i) {
+        const Eigen::Vector2d& a = set[i];
+        const Eigen::Vector2d& b = set[(i + 1) % set.size()];
+        if (!a.allFinite() || !b.allFinite()) continue;
+        for (int k = 0; k < 16; ++k, ++samples) {
+          const Eigen::Vector2d q = px(a + (b - a) * (k / 16.0)) - corners[c];
+          if (q.x() >= 0 && q.x() <= frame_w && q.y() >= 0 && q.y() <= frame_h) ++inside;
+        }
+      }
+      if (samples > 0) hidden += static_cast<double>(inside) / static_cast<double>(samples);
+    }
+    if (hidden < best_hidden) {
+      best_hidden = hidden;
+      best = c;
+    }
+  }
+  w.open_group("legend", "legend");
+  const double x = corners[best].x() + 4, y0 = corners[best].y() + 11;
   w.polyline({{x - 4, y0 - 11}, {x + 36 + width, y0 - 11}, {x + 36 + width, y0 + 16.0 * entries.size() - 8},
               {x - 4, y0 + 16.0 * entries.size() - 8}},
              SvgStyle{"#888", 0.6, "white", "", 0.85}, true);

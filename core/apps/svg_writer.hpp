@@ -59,6 +59,11 @@ class SvgPanel {
     SvgStyle style;
   };
   void legend(SvgWriter& w, const std::vector<LegendEntry>& entries) const;
+  // The same legend in the corner of the box that hides the least of the
+  // closed curves in `data` (a segment is one curve of two points; ties:
+  // top left, top right, bottom left, bottom right).
+  void legend(SvgWriter& w, const std::vector<LegendEntry>& entries,
+              const std::vector<std::vector<Eigen::Vector2d>>& data) const;
 
  private:
   SvgRect box_;
