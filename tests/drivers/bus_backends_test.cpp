@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -534,4 +535,62 @@ TEST(SocketCanLive, InjectedErrorFramesReachTheErrorFilter) {
   EXPECT_EQ(b->stats().frames_in, 0u);
   EXPECT_EQ(b->stats().state, BusState::kPassive);
   EXPECT_TRUE(drain(quiet, 1).empty());  // no CAN_RAW_ERR_FILTER, no error frames
+}
+
+// A TX queue that fills, for real. vcan's own discipline is noqueue (it
+// transmits synchronously), so it never returns ENOBUFS; under a qdisc that
+// holds frames it does: when the qdisc drops on enqueue, af_can's can_send
+// returns net_xmit_errno(NET_XMIT_DROP) = -ENOBUFS. The guest (tests/kernel)
+// makes vcan2 with `tc qdisc replace dev vcan2 root tbf rate 10kbit burst 32
+// limit 64`: a token bucket of two classical frames (16 bytes each in the
+// kernel) and a queue of four, drained at about 78 frames/s. A burst of 40
+// frames written back to back then overflows it. Each failed write is one
+// ENOBUFS, counted in tx_queue_full and retried `tx_retry_budget` times
+// without sleeping; a frame whose every attempt failed is dropped
+// (kQueueFull, tx_dropped). The guest script compares tx_queue_full with the
+// qdisc's own drop count (`tc -s qdisc`).
+TEST(SocketCanLive, FullQdiscGivesEnobufsCountedRetriedThenDropped) {
+  std::string why;
+  if (!open_live("socketcan:vcan0", why)) GTEST_SKIP() << "no live SocketCAN here: " << why;
+  if (if_nametoindex("vcan2") == 0) {
+    GTEST_SKIP() << "no vcan2: make it with a queue that fills: ip link add dev vcan2 type vcan && ip link set vcan2 up "
+                    "&& tc qdisc replace dev vcan2 root tbf rate 10kbit burst 32 limit 64";
+  }
+  SocketCanOptions options;
+  options.tx_retry_budget = 2;
+  SocketCanBus bus("vcan2", options);
+  constexpr int kBurst = 40;
+  int ok = 0;
+  int full = 0;
+  int first_full = -1;
+  CanFrame f;
+  f.id = 0x123;
+  f.len = 8;
+  for (int k = 0; k < kBurst; ++k) {
+    f.data[0] = static_cast<std::uint8_t>(k);
+    const SendStatus s = bus.send(f);
+    ASSERT_TRUE(s == SendStatus::kOk || s == SendStatus::kQueueFull) << "frame " << k << ": " << static_cast<int>(s);
+    if (s == SendStatus::kOk) ++ok;
+    if (s == SendStatus::kQueueFull) {
+      ++full;
+      if (first_full < 0) first_full = k;
+    }
+  }
+  const BusStats& st = bus.stats();
+  std::printf("enobufs: frames_out=%llu tx_queue_full=%llu tx_dropped=%llu first_full=%d\n",
+              static_cast<unsigned long long>(st.frames_out), static_cast<unsigned long long>(st.tx_queue_full),
+              static_cast<unsigned long long>(st.tx_dropped), first_full);
+  // The bucket and the queue hold 2 + 4 frames: at least those go out, and
+  // at 78 frames/s the microseconds of this burst drain at most a few more.
+  EXPECT_GE(ok, 6);
+  EXPECT_LT(ok, kBurst / 2);
+  EXPECT_GE(first_full, 6);
+  EXPECT_EQ(st.frames_out, static_cast<std::uint64_t>(ok));
+  EXPECT_EQ(st.tx_dropped, static_cast<std::uint64_t>(full));
+  EXPECT_EQ(ok + full, kBurst);
+  // Every dropped frame cost 1 + tx_retry_budget ENOBUFS; a frame that went
+  // out after a retry adds fewer. No other error.
+  EXPECT_GE(st.tx_queue_full, st.tx_dropped * 3);
+  EXPECT_LE(st.tx_queue_full, st.tx_dropped * 3 + static_cast<std::uint64_t>(ok) * 2);
+  EXPECT_EQ(st.io_errors, 0u);
 }

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds the initramfs the kernel guest tests boot: busybox, the project's
 # binaries and test binaries with the shared libraries ldd names, can-utils,
-# iproute2, the kernel's CAN modules (can, can-raw, can-gw, can-dev, vcan and
+# iproute2 (ip, tc), the kernel's modules (can, can-raw, can-gw, can-dev, vcan, sch_tbf and
 # whatever modules.dep says they need) and the guest scripts. Binaries, test
 # data and configs keep their absolute host paths, so the paths compiled into
 # the test binaries hold in the guest too.
@@ -49,12 +49,13 @@ for b in "$@"; do
   # STIFFRT_BIN_<name> for the guest scripts (stiffrt-sim -> STIFFRT_BIN_stiffrt_sim).
   echo "export STIFFRT_BIN_$(basename "$b" | tr -c 'A-Za-z0-9\n' _)=$b" >> "$root/etc/stiffrt-env"
 done
-for tool in candump canplayer cansend cangen ip; do
+for tool in candump canplayer cansend cangen ip tc; do
   p=$(command -v "$tool") || skip "$tool is not installed (apt-get install can-utils iproute2)"
   add_binary "$p"
 done
 # busybox sh runs its own applets before PATH: route `ip` to iproute2's.
 echo "ip() { $(command -v ip) \"\$@\"; }" >> "$root/etc/stiffrt-env"
+echo "tc() { $(command -v tc) \"\$@\"; }" >> "$root/etc/stiffrt-env"
 # The loader by its canonical name too (ldd prints /lib64/ld-linux-x86-64.so.2).
 for ld in /lib64/ld-linux-x86-64.so.2; do
   [ -e "$root$ld" ] || { mkdir -p "$root/lib64"; cp -L "$ld" "$root$ld"; }
@@ -69,7 +70,8 @@ want_module() {
   for dep in ${line#*:}; do want_module "$dep"; done
   order+=("$rel")
 }
-for name in can can-raw can-gw can-dev vcan; do
+# sch_tbf: a queue discipline that holds frames, so that a vcan can give ENOBUFS.
+for name in can can-raw can-gw can-dev vcan sch_tbf; do
   rel=$(grep -oE "^[^:]*/${name}\.ko(\.xz|\.zst|\.gz)?:" "$moddir/modules.dep" | head -1 | tr -d :)
   [ -n "$rel" ] || skip "the kernel has no module $name"
   want_module "$rel"
