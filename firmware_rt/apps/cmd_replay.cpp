@@ -134,6 +134,10 @@ int replay(const std::vector<std::string>& args) {
               log_path.c_str(), log.ticks.size(), config.loop.rate_hz, log.frames, run.frames_fed);
   if (run.error_frames_not_fed > 0) std::printf(", %zu error frames not fed", run.error_frames_not_fed);
   std::printf("), %zu on other interfaces\n", log.frames_other_interfaces);
+  std::printf("iterations: %zu with commands, %zu silent (a faulted loop); %llu deadlines slept through by the "
+              "recorded loop, %llu counted missed by the replayed one\n",
+              log.ticks.size() - log.silent_ticks, log.silent_ticks, static_cast<unsigned long long>(log.deadlines_missed),
+              static_cast<unsigned long long>(run.summary.deadline_misses));
   if (run.stop_tick >= 0) {
     std::printf("stop: asked before tick %lld (%s)\n", static_cast<long long>(run.stop_tick),
                 options.stop_tick ? "--stop-tick" : "inferred from the recorded shutdown");
@@ -151,7 +155,8 @@ int replay(const std::vector<std::string>& args) {
     } else {
       const auto& d = *c.first;
       std::printf("compare: first divergence at tick %lld (t = %.6f s), joint %s, %s: recorded %s, produced %s\n",
-                  static_cast<long long>(d.tick), static_cast<double>(d.tick * log.period_ns) * 1e-9,
+                  static_cast<long long>(d.tick),
+                  static_cast<double>(log.ticks.at(static_cast<std::size_t>(d.tick)).start_ns - log.t0_ns) * 1e-9,
                   joint_name(m, d.joint).c_str(), d.field.c_str(), d.recorded.c_str(), d.produced.c_str());
       std::printf("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
       failed = failed || !c.within_tolerance;

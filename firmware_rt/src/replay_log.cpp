@@ -9,6 +9,7 @@
 
 #include "stiffrt/drivers/cia402_codec.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
+#include "safety_stage.hpp"  // kDisableRepeats
 
 namespace stiffrt::firmware_rt {
 
@@ -141,59 +142,111 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   }
   out.t0_ns = first_tx->frame.timestamp_ns;
 
-  // Host→drive frames fix the ticks and their start times. A loop wakes on
-  // time or late, never early: a frame up to 3/4 of a period after t0 + k·P
-  // belongs to tick k. A frame whose (bus, id) the current tick already
-  // carries starts the next tick (a late wake followed by an on-time one),
-  // so every loop iteration keeps its own tick.
-  const auto nominal_tick = [&](std::int64_t t) {
-    return static_cast<std::int64_t>(std::floor(static_cast<double>(t - out.t0_ns) / static_cast<double>(period_ns) + 0.25));
+  // The ticks are the loop's iterations, as the runtime counts them. On an
+  // overrun the runtime does not catch up: PeriodicSchedule serves the
+  // latest deadline that has passed, late, and counts the ones before it as
+  // missed; its tick counter goes up by one per iteration and dt stays one
+  // period, and every timer of the loop (stale feedback, ramps, the fault
+  // action) counts iterations. So the replay runs one tick per iteration the
+  // loop ran, not one per period of wall time.
+  //
+  // An iteration is a burst of host→drive frames: a frame starts a new one
+  // when its (bus, id) is already in the current one (every iteration sends
+  // one frame per joint and bus frame) or when it comes a period or more
+  // after the current one's first frame. The one iteration that sends
+  // nothing is a loop latched in fault after its kDisableRepeats disable
+  // ticks (TickAction::kNone): after such a run of disable-only bursts the
+  // gap to the next burst counts in periods (silent iterations, on time).
+  // Anywhere else a gap of m periods between two bursts means the loop slept
+  // through m − 1 deadlines: the replay tells its clock so
+  // (ReplayTickFrames::skipped_periods), and the replayed loop counts them
+  // as missed deadlines the way the recorded one did.
+  const auto periods_after_t0 = [&](std::int64_t t) {
+    return static_cast<double>(t - out.t0_ns) / static_cast<double>(period_ns);
   };
-  std::vector<std::int64_t> tick_of_frame(frames.size(), -1);
-  std::int64_t current = -1;
+  struct Burst {
+    std::int64_t start_ns;
+    std::int64_t tick;
+    std::uint64_t skipped_periods;
+    std::vector<std::size_t> frames;  // indices into `frames`
+    bool disable_only;
+  };
+  std::vector<Burst> bursts;
   std::vector<std::pair<std::uint8_t, std::uint32_t>> in_current;
   for (std::size_t i = 0; i < frames.size(); ++i) {
     if (frames[i].to_host) continue;
     const CanFrame& f = frames[i].frame;
-    std::int64_t k = std::max<std::int64_t>(nominal_tick(f.timestamp_ns), current);
-    // Ticks are stored densely (and each is run by the replay): cap the
-    // span, so that one line appended a day later is refused with its line
-    // instead of allocating 86 million ticks. A gap as such is legitimate: a
-    // loop latched in fault sends nothing until its stop.
-    if (k > kMaxReplayTicks) {
-      throw ReplayError(at_line(frames[i].line) + ": this frame falls in tick " + std::to_string(k) +
-                        ", beyond the replay's cap of " + std::to_string(kMaxReplayTicks) +
-                        " ticks after the first host frame; expected a shorter recorded run");
+    // The ticks are stored densely: cap the span, so that one line appended
+    // a day later is refused with its line instead of allocating millions of
+    // ticks. A gap as such is legitimate (a loop latched in fault is silent
+    // until its stop).
+    if (periods_after_t0(f.timestamp_ns) > static_cast<double>(kMaxReplayTicks)) {
+      throw ReplayError(at_line(frames[i].line) + ": this frame falls " +
+                        std::to_string(static_cast<long long>(periods_after_t0(f.timestamp_ns))) +
+                        " periods after the first host frame, beyond the replay's cap of " +
+                        std::to_string(kMaxReplayTicks) + " ticks; expected a shorter recorded run");
     }
     const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
-    if (k == current && std::find(in_current.begin(), in_current.end(), key) != in_current.end()) ++k;
-    if (k != current) in_current.clear();
+    const bool repeats = std::find(in_current.begin(), in_current.end(), key) != in_current.end();
+    if (bursts.empty() || repeats || f.timestamp_ns - bursts.back().start_ns >= period_ns) {
+      bursts.push_back({f.timestamp_ns, 0, 0, {}, true});
+      in_current.clear();
+    }
     in_current.push_back(key);
-    current = k;
-    tick_of_frame[i] = k;
+    bursts.back().frames.push_back(i);
+    const HostFrameView v = describe_host_frame(f, map);
+    if (v.kind != "sync") bursts.back().disable_only = bursts.back().disable_only && is_disable_frame(v);
   }
-  // Feedback after the last command would only matter to a tick that never ran.
-  out.ticks.resize(static_cast<std::size_t>(current) + 1);
-  std::vector<std::int64_t> start(out.ticks.size(), std::numeric_limits<std::int64_t>::max());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    if (frames[i].to_host) continue;
-    const auto k = static_cast<std::size_t>(tick_of_frame[i]);
-    out.ticks[k].from_host.push_back(frames[i].frame);
-    start[k] = std::min(start[k], frames[i].frame.timestamp_ns);
+  int disable_run = 0;  // disable-only bursts in a row, up to the previous one
+  for (std::size_t b = 1; b < bursts.size(); ++b) {
+    disable_run = bursts[b - 1].disable_only ? disable_run + 1 : 0;
+    const auto periods = static_cast<std::int64_t>(
+        std::llround(static_cast<double>(bursts[b].start_ns - bursts[b - 1].start_ns) / static_cast<double>(period_ns)));
+    if (disable_run >= kDisableRepeats) {
+      bursts[b].tick = bursts[b - 1].tick + std::max<std::int64_t>(1, periods);
+    } else {
+      bursts[b].tick = bursts[b - 1].tick + 1;
+      bursts[b].skipped_periods = static_cast<std::uint64_t>(std::max<std::int64_t>(0, periods - 1));
+    }
   }
-  for (std::size_t k = 0; k < start.size(); ++k) {
-    if (start[k] == std::numeric_limits<std::int64_t>::max()) start[k] = out.t0_ns + static_cast<std::int64_t>(k) * period_ns;
+  out.ticks.resize(static_cast<std::size_t>(bursts.back().tick) + 1);
+  for (const Burst& b : bursts) {
+    ReplayTickFrames& t = out.ticks[static_cast<std::size_t>(b.tick)];
+    t.start_ns = b.start_ns;
+    t.skipped_periods = b.skipped_periods;
+    out.deadlines_missed += b.skipped_periods;
+    for (const std::size_t i : b.frames) t.from_host.push_back(frames[i].frame);
   }
-  // Starts are non-decreasing for any sane log; make them so, so that the
-  // search below is well defined even for a jittery one.
-  for (std::size_t k = 1; k < start.size(); ++k) start[k] = std::max(start[k], start[k - 1]);
+  // Silent iterations are on time: one period after the one before.
+  for (std::size_t k = 1; k < out.ticks.size(); ++k) {
+    if (out.ticks[k].from_host.empty()) {
+      out.ticks[k].start_ns = out.ticks[k - 1].start_ns + period_ns;
+      ++out.silent_ticks;
+    }
+  }
+  // Feedback: the loop drains its sockets when it wakes, so a drive→host
+  // frame reaches the first iteration that starts at or after it. Starts
+  // are non-decreasing by construction.
+  std::vector<std::int64_t> start(out.ticks.size());
+  for (std::size_t k = 0; k < start.size(); ++k) start[k] = out.ticks[k].start_ns;
   for (const auto& c : frames) {
     if (!c.to_host) continue;
     const auto it = std::lower_bound(start.begin(), start.end(), c.frame.timestamp_ns);
-    if (it == start.end()) continue;
+    if (it == start.end()) continue;  // after the last command: no iteration read it
     out.ticks[static_cast<std::size_t>(it - start.begin())].to_host.push_back(c.frame);
   }
   return out;
+}
+
+bool is_disable_frame(const HostFrameView& v) {
+  if (v.kind == "exit_motor_mode") return true;
+  // CiA 402: a controlword that leaves operation enabled (disable voltage, shutdown, quick stop).
+  if (v.kind == "rpdo1") {
+    for (const auto& f : v.fields) {
+      if (f.name == "controlword") return f.value == 0x0000 || f.value == 0x0006 || f.value == 0x0002;
+    }
+  }
+  return false;
 }
 
 HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
@@ -219,7 +272,7 @@ HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
       as_drive.position_rad = cmd.position_rad;
       as_drive.velocity_rad_s = cmd.velocity_rad_s;
       as_drive.torque_Nm = cmd.torque_Nm;
-      const JointFeedback joint = map.to_joint(*j, as_drive);
+      const drivers::JointFeedback joint = map.to_joint(*j, as_drive);
       const double g2 = jc.gear_ratio * jc.gear_ratio;
       v.kind = "torque";
       v.fields = {{"torque_Nm", joint.torque_Nm},

@@ -29,16 +29,6 @@ std::string read_text(const std::string& path) {
   }
 }
 
-bool is_disable_frame(const HostFrameView& v) {
-  if (v.kind == "exit_motor_mode") return true;
-  // CiA 402: a controlword that leaves operation enabled (disable voltage, shutdown, quick stop).
-  if (v.kind == "rpdo1") {
-    for (const auto& f : v.fields) {
-      if (f.name == "controlword") return f.value == 0x0000 || f.value == 0x0006 || f.value == 0x0002;
-    }
-  }
-  return false;
-}
 
 }  // namespace
 
@@ -125,6 +115,7 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
     return ramps ? k == inferred->ramp_start_tick : k == inferred->disable_tick;
   };
 
+  auto* clock = dynamic_cast<VirtualClock*>(&runtime.clock());  // lockstep: always virtual
   std::array<CanFrame, 256> rx{};
   bool running = true;
   for (std::size_t k = 0; k < log.ticks.size() && running; ++k) {
@@ -136,6 +127,14 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
       CanFrame copy = f;
       far_side.at(f.bus)->send(copy);
       ++run.frames_fed;
+    }
+    // Deadlines the recorded loop slept through before this iteration: the
+    // virtual clock jumps past them, so the replayed schedule counts them as
+    // missed (and its missed-deadline watchdog sees them) as the loop did.
+    // After tick k-1 the clock stands at its deadline D; a jump of (s + 1)
+    // periods makes wait_next serve D + (s + 1)·P with s deadlines skipped.
+    if (log.ticks[k].skipped_periods > 0 && clock != nullptr) {
+      clock->advance_ns(static_cast<std::int64_t>(log.ticks[k].skipped_periods + 1) * log.period_ns);
     }
     if (stop_now(static_cast<std::int64_t>(k))) {
       runtime.request_stop();
@@ -184,7 +183,7 @@ std::vector<drivers::LogRecord> replay_output_records(const TickedLog& log, cons
                                                       const drivers::JointMapConfig& joint_map) {
   std::vector<drivers::LogRecord> out;
   for (std::size_t k = 0; k < log.ticks.size(); ++k) {
-    const std::int64_t t = log.t0_ns + static_cast<std::int64_t>(k) * log.period_ns;
+    const std::int64_t t = log.ticks[k].start_ns;
     const auto add = [&](CanFrame f, drivers::Direction d) {
       f.timestamp_ns = t;
       out.push_back({f, joint_map.buses.at(f.bus).name, d});

@@ -5,14 +5,22 @@
 // line (plain `candump -l`) is drive→host when a protocol of its bus claims
 // it as feedback, else host→drive. Error frames go to the host.
 //
-// Ticks: tick 0 starts at the first host→drive frame (t0); a host→drive
-// frame belongs to tick floor((t − t0) / period + 1/4) (loops wake late, not
-// early), or to the next tick when its (bus, id) is already in that one (a
-// late iteration followed by an on-time one). A tick starts at its
-// earliest host→drive frame (t0 + k·period when it has none); a drive→host
-// frame is delivered at the first tick that starts at or after it — what a
-// loop that drains the bus at the start of each tick saw. For a log written
-// by --record-can every frame carries its tick's time, so this is exact.
+// Ticks: one per iteration the loop ran, as the runtime counts them (it
+// never catches up after an overrun: one tick per iteration, dt one period).
+// Tick 0 starts at the first host→drive frame (t0). An iteration is a burst
+// of host→drive frames; a frame starts the next one when its (bus, id) is
+// already in the current burst or it comes a period or more after the
+// burst's first frame. Between two bursts m periods apart the loop slept
+// through m − 1 deadlines (skipped_periods, replayed as missed deadlines),
+// except after kDisableRepeats disable-only bursts, where a faulted loop is
+// silent (sends nothing) and the gap counts m − 1 silent iterations. A tick
+// starts at its first host→drive frame (a silent one a period after the one
+// before); a drive→host frame is delivered at the first tick that starts at
+// or after it — what a loop that drains the bus when it wakes saw. For a
+// log written by --record-can every frame carries its iteration's wake-up
+// time, so this is exact; for a capture by another process a reply that
+// arrived between the loop's read and its first command is delivered one
+// tick early (docs/replay.md).
 //
 // Interfaces: a line's interface is a bus of the joint map when it equals
 // the bus name or the device of its URI (socketcan:can0 → can0).
@@ -38,6 +46,8 @@ class ReplayError : public Error {
 struct ReplayTickFrames {
   std::vector<drivers::CanFrame> to_host;    // delivered before this tick (frame.bus set)
   std::vector<drivers::CanFrame> from_host;  // what the host sent in this tick
+  std::int64_t start_ns = 0;                 // its first host→drive frame (silent: previous + period)
+  std::uint64_t skipped_periods = 0;         // deadlines the loop slept through before it
 };
 
 struct TickedLog {
@@ -48,9 +58,11 @@ struct TickedLog {
   std::size_t frames = 0;                    // frames on the joint map's buses
   std::size_t frames_other_interfaces = 0;   // on interfaces not in the joint map (ignored)
   std::size_t error_frames = 0;
+  std::uint64_t deadlines_missed = 0;        // sum of skipped_periods
+  std::size_t silent_ticks = 0;              // iterations of a faulted loop that sent nothing
 };
 
-// The longest span a replay accepts, in ticks after the first host→drive
+// The longest span a replay accepts, in periods after the first host→drive
 // frame (2e6: 33 min at 1 kHz, about 110 MB of ticks). The ticks are stored
 // densely, so without it one line appended a day later would allocate 86
 // million ticks.
@@ -82,6 +94,9 @@ struct HostFrameView {
 };
 
 HostFrameView describe_host_frame(const drivers::CanFrame& frame, const drivers::JointBusMap& map);
+
+// An exit-motor-mode frame, or a CiA 402 controlword that leaves operation enabled.
+bool is_disable_frame(const HostFrameView& view);
 
 // True when a drive→host frame is feedback of a joint of the map; sets joint.
 bool feedback_joint(const drivers::CanFrame& frame, const drivers::JointBusMap& map, std::size_t& joint);
