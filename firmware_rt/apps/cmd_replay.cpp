@@ -31,6 +31,9 @@ const std::vector<FlagSpec>& replay_flags() {
       {"--log", "LOG", "candump log (--record-can, or candump -l [-x]); required"},
       {"--compare", "", "compare the produced host→drive frames with the recorded ones"},
       {"--torque-tolerance-Nm", "X", "with --compare: accept torque differences up to X N·m (default 0: bit-exact)"},
+      {"--torque-tolerance-ticks", "N",
+       "with --compare: accept, per joint, N times the largest one-tick change of its recorded torque plus one code "
+       "step (for a capture by another process, whose replies can land a tick off)"},
       {"--out", "NEW", "write the replayed session (fed frames R, produced frames T) as a candump log"},
       {"--stop-tick", "N", "ask the loop to stop before tick N (default: inferred from the recorded shutdown)"},
       {"--no-stop", "", "never ask the loop to stop"},
@@ -40,7 +43,8 @@ const std::vector<FlagSpec>& replay_flags() {
 }
 
 std::string usage() {
-  return "usage: stiffrt replay --config FILE --log LOG [--compare] [--torque-tolerance-Nm X] [--out NEW]\n"
+  return "usage: stiffrt replay --config FILE --log LOG [--compare] [--torque-tolerance-Nm X | --torque-tolerance-ticks N]\n"
+         "                      [--out NEW]\n"
          "                      [--stop-tick N | --no-stop]\n\n"
          "Feeds the drive→host frames of LOG into the loop tick by tick (virtual time, the\n"
          "recorded timing), records what the loop sends, and checks on the recorded and the\n"
@@ -88,6 +92,7 @@ int replay(const std::vector<std::string>& args) {
   Flags flags;
   ReplayOptions options;
   double tolerance = 0.0;
+  std::int64_t tolerance_ticks = 0;
   try {
     flags = parse_flags(args, replay_flags());
     if (flags.has("--help")) {
@@ -99,6 +104,19 @@ int replay(const std::vector<std::string>& args) {
     if (flags.has("--stop-tick") && flags.has("--no-stop")) throw UsageError("--stop-tick and --no-stop exclude each other");
     if (flags.has("--torque-tolerance-Nm") && !flags.has("--compare")) {
       throw UsageError("--torque-tolerance-Nm needs --compare");
+    }
+    if (flags.has("--torque-tolerance-ticks") && !flags.has("--compare")) {
+      throw UsageError("--torque-tolerance-ticks needs --compare");
+    }
+    if (flags.has("--torque-tolerance-ticks") && flags.has("--torque-tolerance-Nm")) {
+      throw UsageError("--torque-tolerance-ticks and --torque-tolerance-Nm exclude each other");
+    }
+    if (flags.has("--torque-tolerance-ticks")) {
+      const std::string t = flags.value("--torque-tolerance-ticks");
+      tolerance_ticks = common::parse_decimal_integer(t).value_or(-1);
+      if (tolerance_ticks < 1 || tolerance_ticks > 1000) {
+        throw UsageError("--torque-tolerance-ticks: '" + t + "' is not a number of ticks (an integer in [1, 1000])");
+      }
     }
     if (flags.has("--stop-tick")) options.stop_tick = parse_tick(flags.value("--stop-tick"));
     options.never_stop = flags.has("--no-stop");
@@ -149,7 +167,28 @@ int replay(const std::vector<std::string>& args) {
 
   bool failed = false;
   if (flags.has("--compare")) {
-    const CompareResult c = compare_host_frames(recorded_host_frames(log), run.produced, *map, tolerance);
+    std::vector<double> per_joint(m.joints.size(), tolerance);
+    if (tolerance_ticks > 0) {
+      // One tick of feedback moves a command by about what one tick moved it
+      // in the recorded session; one code step more for the quantisation.
+      const HostFramesPerTick recorded_frames = recorded_host_frames(log);
+      const std::vector<double> step = largest_torque_step_Nm(recorded_frames, *map);
+      std::vector<double> code_step(m.joints.size(), 0.0);
+      for (const auto& tick : recorded_frames) {
+        for (const auto& f : tick) {
+          const HostFrameView v = describe_host_frame(f, *map);
+          if (v.joint && v.torque_Nm) code_step[*v.joint] = v.torque_resolution_Nm;
+        }
+      }
+      std::printf("compare: tolerance per joint = %lld x its largest one-tick torque change + one code step:",
+                  static_cast<long long>(tolerance_ticks));
+      for (std::size_t j = 0; j < per_joint.size(); ++j) {
+        per_joint[j] = static_cast<double>(tolerance_ticks) * step[j] + code_step[j];
+        std::printf(" %zu: %.6g N·m", j + 1, per_joint[j]);
+      }
+      std::printf("\n");
+    }
+    const CompareResult c = compare_host_frames(recorded_host_frames(log), run.produced, *map, per_joint);
     if (c.bit_exact) {
       std::printf("compare: bit-exact over %zu ticks\n", c.ticks_compared);
     } else {
@@ -158,7 +197,11 @@ int replay(const std::vector<std::string>& args) {
                   static_cast<long long>(d.tick),
                   static_cast<double>(log.ticks.at(static_cast<std::size_t>(d.tick)).start_ns - log.t0_ns) * 1e-9,
                   joint_name(m, d.joint).c_str(), d.field.c_str(), d.recorded.c_str(), d.produced.c_str());
-      std::printf("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
+      if (tolerance_ticks > 0) {
+        std::printf("compare: %s (torque tolerance per joint above)\n", c.within_tolerance ? "within tolerance" : "DIVERGES");
+      } else {
+        std::printf("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
+      }
       failed = failed || !c.within_tolerance;
     }
     std::printf("torque difference per joint (produced - recorded):\n");

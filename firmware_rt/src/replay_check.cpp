@@ -65,10 +65,32 @@ HostFramesPerTick recorded_host_frames(const TickedLog& log) {
   return out;
 }
 
+std::vector<double> largest_torque_step_Nm(const HostFramesPerTick& recorded, const JointBusMap& map) {
+  const std::size_t n = map.joint_count();
+  std::vector<double> step(n, 0.0);
+  std::vector<std::optional<double>> previous(n);
+  for (const auto& tick : recorded) {
+    const auto t = torques_of(tick, map);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (t[j] && previous[j]) step[j] = std::max(step[j], std::abs(*t[j] - *previous[j]));
+      previous[j] = t[j];  // a tick without a torque for j breaks the pair
+    }
+  }
+  return step;
+}
+
 CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostFramesPerTick& produced,
                                   const JointBusMap& map, double tolerance_Nm) {
+  return compare_host_frames(recorded, produced, map, std::vector<double>(map.joint_count(), tolerance_Nm));
+}
+
+CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostFramesPerTick& produced,
+                                  const JointBusMap& map, const std::vector<double>& tolerance_per_joint_Nm) {
   CompareResult r;
   const std::size_t n = map.joint_count();
+  const auto tolerance_of = [&](const std::optional<std::size_t>& j) {
+    return j && *j < tolerance_per_joint_Nm.size() ? tolerance_per_joint_Nm[*j] : 0.0;
+  };
   r.per_joint.resize(n);
   std::vector<double> sum_sq(n, 0.0);
   const std::size_t ticks = std::max(recorded.size(), produced.size());
@@ -112,7 +134,7 @@ CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostF
       for (std::size_t f = 0; f < a.fields.size(); ++f) {
         if (a.fields[f].value == b.fields[f].value) continue;
         const bool tolerated = a.fields[f].name == "torque_Nm" &&
-                               std::abs(a.fields[f].value - b.fields[f].value) <= tolerance_Nm;
+                               std::abs(a.fields[f].value - b.fields[f].value) <= tolerance_of(a.joint);
         note({tick, a.joint, a.fields[f].name, number(a.fields[f].value), number(b.fields[f].value)}, tolerated);
       }
     }

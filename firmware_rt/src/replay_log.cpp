@@ -157,8 +157,8 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   // nothing is a loop latched in fault after its kDisableRepeats disable
   // ticks (TickAction::kNone): after such a run of disable-only bursts the
   // gap to the next burst counts in periods (silent iterations, on time).
-  // Anywhere else a gap of m periods between two bursts means the loop slept
-  // through m − 1 deadlines: the replay tells its clock so
+  // Anywhere else a gap of m deadlines between two bursts means the loop
+  // slept through m − 1 of them: the replay tells its clock so
   // (ReplayTickFrames::skipped_periods), and the replayed loop counts them
   // as missed deadlines the way the recorded one did.
   const auto periods_after_t0 = [&](std::int64_t t) {
@@ -197,16 +197,25 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     const HostFrameView v = describe_host_frame(f, map);
     if (v.kind != "sync") bursts.back().disable_only = bursts.back().disable_only && is_disable_frame(v);
   }
+  // The deadline each iteration served, on the schedule's grid t0 + m·P: a
+  // loop wakes on time or late, never early, so an iteration's first frame
+  // is a little after its deadline (up to 1/4 period later than tick 0's
+  // was), and the next iteration served a later deadline than this one (a
+  // late wake-up followed by an on-time one is m, m + 1, however close).
+  std::vector<std::int64_t> deadline(bursts.size());
+  for (std::size_t b = bursts.size(); b-- > 0;) {
+    const auto nominal = static_cast<std::int64_t>(std::floor(periods_after_t0(bursts[b].start_ns) + 0.25));
+    deadline[b] = b + 1 < bursts.size() ? std::min(nominal, deadline[b + 1] - 1) : nominal;
+  }
   int disable_run = 0;  // disable-only bursts in a row, up to the previous one
   for (std::size_t b = 1; b < bursts.size(); ++b) {
     disable_run = bursts[b - 1].disable_only ? disable_run + 1 : 0;
-    const auto periods = static_cast<std::int64_t>(
-        std::llround(static_cast<double>(bursts[b].start_ns - bursts[b - 1].start_ns) / static_cast<double>(period_ns)));
+    const std::int64_t periods = deadline[b] - deadline[b - 1];
     if (disable_run >= kDisableRepeats) {
-      bursts[b].tick = bursts[b - 1].tick + std::max<std::int64_t>(1, periods);
+      bursts[b].tick = bursts[b - 1].tick + periods;
     } else {
       bursts[b].tick = bursts[b - 1].tick + 1;
-      bursts[b].skipped_periods = static_cast<std::uint64_t>(std::max<std::int64_t>(0, periods - 1));
+      bursts[b].skipped_periods = static_cast<std::uint64_t>(periods - 1);
     }
   }
   out.ticks.resize(static_cast<std::size_t>(bursts.back().tick) + 1);

@@ -15,7 +15,7 @@ set_tests_properties(systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- Needs the runtime (stiffrt) and its library.
 if(TARGET stiffrt)
-  add_executable(test_replay replay_check_test.cpp replay_run_test.cpp)
+  add_executable(test_replay replay_check_test.cpp replay_run_test.cpp replay_ticks_test.cpp)
   target_link_libraries(test_replay PRIVATE stiffrt::firmware_rt_lib GTest::gtest_main)
   add_dependencies(test_replay stiffrt)
   target_compile_definitions(test_replay PRIVATE STIFFRT_SHARED_TEST_DATA="${STIFFRT_SHARED_TEST_DATA}"

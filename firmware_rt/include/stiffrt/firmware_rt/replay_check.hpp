@@ -58,6 +58,15 @@ struct CompareResult {
 
 CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostFramesPerTick& produced,
                                   const drivers::JointBusMap& map, double torque_tolerance_Nm);
+// The same with a tolerance per joint (0-based; a joint beyond the vector: 0).
+CompareResult compare_host_frames(const HostFramesPerTick& recorded, const HostFramesPerTick& produced,
+                                  const drivers::JointBusMap& map, const std::vector<double>& tolerance_per_joint_Nm);
+
+// Per joint, the largest change of the commanded torque between two
+// consecutive ticks of a stream (ticks that both carry a torque for it):
+// what one tick of feedback moved the command by in that session, the
+// basis of `stiffrt replay --torque-tolerance-ticks`.
+std::vector<double> largest_torque_step_Nm(const HostFramesPerTick& stream, const drivers::JointBusMap& map);
 
 struct SafetyLimits {
   std::vector<double> torque_limit_Nm;   // per joint
