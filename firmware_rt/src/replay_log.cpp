@@ -99,19 +99,25 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
       if (seen_interfaces.find(" " + r.interface + " ") == std::string::npos) seen_interfaces += " " + r.interface + " ";
       continue;
     }
-    // One interface's clock never runs backwards; a log in which it does is
-    // not one run, and replaying it would report its jumps as the loop's
-    // faults. Across interfaces a capture by another process (`candump -l
-    // vcan0 vcan1`) may interleave a few microseconds out of order: those
-    // frames are put in time order below.
+    // A log whose clock jumps back is not one run, and replaying it would
+    // report its jumps as the loop's faults. A capture by another process
+    // comes out of order by a little, even on one interface: the kernel
+    // dates a frame when it enters a CPU's backlog and delivers each CPU's
+    // backlog on its own (seen: vcan0 frames 5.8 ms out of order in the
+    // 2-vCPU emulated guest; across interfaces, microseconds on a PC).
+    // Frames up to kMaxLogReorderNs back are put in time order below; more
+    // than that is refused.
     const std::size_t b = *bus;
-    if (last_on_bus[b] && r.frame.timestamp_ns < last_on_bus[b]->first) {
+    if (last_on_bus[b] && r.frame.timestamp_ns < last_on_bus[b]->first - kMaxLogReorderNs) {
       throw ReplayError(at_line(r.line) + ": timestamp " + seconds_text(r.frame.timestamp_ns) + " s on " + r.interface +
                         " goes backwards (line " + std::to_string(last_on_bus[b]->second) + " says " +
                         seconds_text(last_on_bus[b]->first) +
-                        " s); expected a log in time order (one recorded run)");
+                        " s), more than " + std::to_string(kMaxLogReorderNs / 1'000'000) +
+                        " ms back; expected a log in time order (one recorded run)");
     }
-    last_on_bus[b] = std::make_pair(r.frame.timestamp_ns, r.line);
+    if (!last_on_bus[b] || r.frame.timestamp_ns >= last_on_bus[b]->first) {
+      last_on_bus[b] = std::make_pair(r.frame.timestamp_ns, r.line);
+    }
     Classified c{r.frame, false, r.line};
     c.frame.bus = static_cast<std::uint8_t>(*bus);
     if (c.frame.error) {

@@ -305,7 +305,7 @@ std::vector<Row> table() {
       {"ReplayTimestampBackwards",
        [] {
          auto l = lines_of(recorded_log());
-         l[400] = shifted(l[399], -0.05);  // 50 ms before the line above it
+         l[399] = shifted(l[399], 5.0);  // line 401 then goes 5 s back (up to 1 s is still one run)
          return replay_args(write("backwards.log", join_lines(l)));
        },
        2, "goes backwards"},

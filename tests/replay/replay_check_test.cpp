@@ -333,12 +333,27 @@ TEST(ReplayLog, InterfacesInterleavedOutOfOrderAreOrderedInTime) {
   EXPECT_EQ(ticked.t0_ns, kT0);  // the earliest host frame, not the first line
 }
 
-// One interface's clock running backwards is not one recorded run: refused
-// with the line, never replayed.
+// A capture from a multi-CPU kernel can print one interface's frames a few
+// milliseconds out of order (each CPU's backlog is delivered on its own):
+// still one run, put in time order. Here a reply dated 6 ms before the
+// command printed above it (at 1 kHz: six periods).
+TEST(ReplayLog, OneInterfaceAFewMillisecondsOutOfOrderIsOrderedInTime) {
+  const JointBusMap map = two_bus_map();
+  std::vector<LogRecord> log;
+  for (int k = 0; k < 8; ++k) log.push_back(on("vcan0", command(map, 0, 1.0), kT0 + k * kPeriod));
+  log.push_back(on("vcan0", reply(map, 0), kT0 + 1 * kPeriod + 500'000));  // printed last, dated after tick 1
+  const TickedLog t = split_into_ticks(log, map, kPeriod, "capture.log");
+  ASSERT_EQ(t.ticks.size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(t.ticks[k].to_host.size(), k == 2 ? 1u : 0u) << k;
+}
+
+// One interface's clock running back by more than kMaxLogReorderNs (1 s) is
+// not one recorded run: refused with the line, never replayed.
 TEST(ReplayLog, OneInterfaceGoingBackwardsIsRefusedWithItsLine) {
   const JointBusMap map = two_bus_map();
-  std::vector<LogRecord> log = {on("vcan0", command(map, 0, 1.0), kT0 + kPeriod),
-                                on("vcan1", command(map, 1, 1.0), kT0 + kPeriod),
+  constexpr std::int64_t kLater = 2'000'000'000;  // 2 s
+  std::vector<LogRecord> log = {on("vcan0", command(map, 0, 1.0), kT0 + kLater),
+                                on("vcan1", command(map, 1, 1.0), kT0 + kLater),
                                 on("vcan0", command(map, 0, 1.0), kT0)};
   for (std::size_t i = 0; i < log.size(); ++i) log[i].line = i + 1;
   try {

@@ -330,7 +330,14 @@ TEST_F(TwoProcessTest, KilledSimulatorFaultsTheLoopWithinTheStaleTicks) {
       if (b) last_feedback = static_cast<std::int64_t>(k);
     }
   }
-  ASSERT_GE(static_cast<double>(last_feedback), 1.0 * rate_hz_);
+  // The simulator was killed after the loop reported 1 s active: the last
+  // feedback came at least 1 s (less tick 0's period) after the first
+  // command. In time, not in ticks: the replay's ticks are the iterations
+  // the loop ran, fewer than the periods when it missed deadlines (the
+  // emulated guest does), and the fault tick below counts iterations too.
+  ASSERT_GE(last_feedback, 0);
+  EXPECT_GE(static_cast<double>(ses.log.ticks[static_cast<std::size_t>(last_feedback)].start_ns - ses.log.t0_ns) * 1e-9,
+            1.0 - 2.0 / rate_hz_);
   // Feedback stays fresh for the map's stale_after_ticks, then the watchdog
   // allows safety.stale_feedback_ticks more: the configured budget.
   const int stale = static_cast<int>(ses.map->config().stale_after_ticks) + ses.config.safety.stale_feedback_ticks;

@@ -68,9 +68,14 @@ struct TickedLog {
 // million ticks.
 inline constexpr std::int64_t kMaxReplayTicks = 2'000'000;
 
+// How far back in time a frame may be stamped on the same interface and
+// still be one run (put in time order): a kernel delivers frames out of
+// order across CPUs by milliseconds; a second back is another run.
+inline constexpr std::int64_t kMaxLogReorderNs = 1'000'000'000;
+
 // Throws ReplayError naming the log when no frame is on a bus of the map or
 // no host→drive frame gives the ticks; naming LOG:LINE when a timestamp goes
-// backwards or a frame falls beyond kMaxReplayTicks.
+// back by more than kMaxLogReorderNs or a frame falls beyond kMaxReplayTicks.
 TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const drivers::JointBusMap& map,
                            std::int64_t period_ns, const std::string& source);
 

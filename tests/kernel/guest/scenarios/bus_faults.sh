@@ -2,7 +2,10 @@
 # a socketcan: interface that does not exist is refused at start-up (exit 2,
 # naming it); `ip link set vcan0 down` under a running two-process session
 # (ENETDOWN on every write, no more replies): the loop faults with a reason
-# and ends normally, nothing crashes, and the simulator survives too.
+# and ends normally, nothing crashes, and the simulator survives too. Then
+# the reconnect as designed (a latched fault ends in shutdown; restart the
+# process): `ip link set vcan0 up`, and a restarted stiffrt against the
+# simulator that lived through the outage runs fault-free.
 . /etc/stiffrt-env
 src=$STIFFRT_SOURCE_DIR
 rc_all=0
@@ -43,16 +46,35 @@ ip link set vcan0 down
 echo "bus_faults: vcan0 down"
 wait $rt
 rt_rc=$?
-ip link set vcan0 up
-kill $sim 2>/dev/null; wait $sim
-sim_rc=$?
 tail -3 $d/rt.out; tail -5 $d/rt.err
 reason=$(sed -n 's/^ *"reason": *"\([^"]*\)".*/\1/p' $d/summary.json | head -1)
-echo "bus_faults: vcan0 down -> loop exit $rt_rc, first fault: '${reason:-none}'; simulator exit $sim_rc"
+echo "bus_faults: vcan0 down -> loop exit $rt_rc, first fault: '${reason:-none}'"
 # The act stage faults when every frame to a bus failed for 2 ticks, naming it.
 if [ "$rt_rc" -ge 128 ] || [ "$rt_rc" = 124 ] || ! echo "$reason" | grep -q 'bus a (socketcan:vcan0)'; then
   echo "bus_faults: vcan0 down: want the fault naming bus a (socketcan:vcan0) and a normal exit"
   rc_all=1
 fi
+
+# Reconnect: vcan0 up again, the same simulator, a new stiffrt.
+ip link set vcan0 up
+echo "bus_faults: vcan0 up"
+if ! kill -0 $sim 2>/dev/null; then
+  echo "bus_faults: the simulator did not survive the outage"; cat $d/sim.err; rc_all=1
+fi
+timeout 60 "$STIFFRT_BIN_stiffrt" --config $d/runtime.yaml --seconds 3 --summary-json $d/restart.json \
+  > $d/restart.out 2> $d/restart.err
+re_rc=$?
+tail -2 $d/restart.out; tail -3 $d/restart.err
+re_faults=$(grep -c '"tick":' $d/restart.json 2>/dev/null)
+re_mode=$(sed -n 's/^ *"final_mode": *"\([a-z_]*\)".*/\1/p' $d/restart.json)
+re_active=$(sed -n 's/^ *"active_ticks": *\([0-9]*\).*/\1/p' $d/restart.json)
+echo "bus_faults: restart after up -> exit $re_rc, ${re_faults:-?} faults, final mode '${re_mode:-?}', ${re_active:-?} active ticks"
+if [ "$re_rc" != 0 ] || [ "$re_faults" != 0 ] || [ "$re_mode" != active ] || [ "${re_active:-0}" -lt 100 ]; then
+  echo "bus_faults: want the restarted loop to run fault-free to its stop, active for >= 100 ticks"
+  rc_all=1
+fi
+kill $sim 2>/dev/null; wait $sim
+sim_rc=$?
+echo "bus_faults: simulator exit $sim_rc (143: our SIGTERM)"
 [ "$sim_rc" -ge 128 ] && [ "$sim_rc" != 143 ] && { echo "bus_faults: the simulator died ($sim_rc)"; rc_all=1; }
 exit $rc_all

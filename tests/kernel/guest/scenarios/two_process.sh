@@ -2,7 +2,8 @@
 # config/two_process_vcan.yaml at 100 Hz): the UDP two-process tests' checks
 # (no fault, the stiffness holds as springs in series; a killed simulator
 # faults the loop within the stale budget), then a session recorded by the
-# loop and by candump from outside, both replayed with the safety checks.
+# loop and by candump from outside, both replayed with the safety checks and
+# --compare: the own record bit-exact, the capture within one tick's change.
 . /etc/stiffrt-env
 src=$STIFFRT_SOURCE_DIR
 rc_all=0
@@ -29,18 +30,26 @@ kill $dump; wait $dump
 echo "two_process: loop exit $rt; capture $(grep -c '^(' $d/capture.log) frames, own record $(grep -c '^(' $d/own.candump)"
 tail -3 $d/rt.err
 [ "$rt" = 0 ] || rc_all=1
-# The replays: the safety checks must hold on both logs (exit 0 without
-# --compare). --compare is reported, not required: under emulation the loop
-# misses deadlines and sends nothing in some periods, which the replay's
-# one-command-set-per-tick model does not reproduce (docs/kernel-can.md).
+# The replays. Both logs: the safety checks hold and --compare passes. The
+# loop's own record carries every iteration's wake-up time, so its replay
+# must be bit-exact, missed deadlines included (one replayed tick per
+# iteration the loop ran). The candump capture dates replies by the kernel:
+# one that arrived between a wake-up and that tick's first command is fed a
+# tick early, so it is compared within one tick's torque change per joint
+# (--torque-tolerance-ticks 1, docs/replay.md).
 for log in own.candump capture.log; do
-  echo "--- replay of $log: safety checks"
-  "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log
+  tol=""
+  [ "$log" = capture.log ] && tol="--torque-tolerance-ticks 1"
+  echo "--- replay of $log: --compare $tol"
+  "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log --compare $tol > $d/replay.out 2>&1
   r=$?
+  cat $d/replay.out
   echo "two_process: replay of $log exit $r"
   [ "$r" = 0 ] || rc_all=1
-  echo "--- replay of $log: --compare --torque-tolerance-Nm 0.05 (informational)"
-  "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log --compare --torque-tolerance-Nm 0.05 | grep -E '^compare|^result'
+  if [ "$log" = own.candump ] && ! grep -q '^compare: bit-exact' $d/replay.out; then
+    echo "two_process: the loop's own record must replay bit-exact"
+    rc_all=1
+  fi
 done
 misses=$(sed -n 's/.*"deadline_misses": *\([0-9]*\).*/\1/p' $d/summary.json)
 echo "two_process: the recorded session had ${misses:-?} deadline misses"
