@@ -158,8 +158,9 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   //
   // An iteration is a burst of host→drive frames: a frame starts a new one
   // when its (bus, id) is already in the current one (every iteration sends
-  // one frame per joint and bus frame) or when it comes a period or more
-  // after the current one's first frame. The one iteration that sends
+  // one frame per joint and bus frame). Not by time: a loop preempted in the
+  // middle of its sends (seen in the emulated guest) dates the rest of its
+  // burst a period or more after the first frame. The one iteration that sends
   // nothing is a loop latched in fault after its kDisableRepeats disable
   // ticks (TickAction::kNone): after such a run of disable-only bursts the
   // gap to the next burst counts in periods (silent iterations, on time).
@@ -194,7 +195,7 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     }
     const std::pair<std::uint8_t, std::uint32_t> key{f.bus, f.id};
     const bool repeats = std::find(in_current.begin(), in_current.end(), key) != in_current.end();
-    if (bursts.empty() || repeats || f.timestamp_ns - bursts.back().start_ns >= period_ns) {
+    if (bursts.empty() || repeats) {
       bursts.push_back({f.timestamp_ns, 0, 0, {}, true});
       in_current.clear();
     }

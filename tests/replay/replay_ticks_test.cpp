@@ -8,7 +8,7 @@
 //    deadlines as missed, and a slept burst beyond safety.missed_deadline_burst
 //    must fault the replayed loop as it faults the runtime;
 //  - a late iteration followed by an on-time one (less than a period apart)
-//    are two ticks;
+//    are two ticks, and one preempted in the middle of its sends is one;
 //  - a capture by another process (replies dated by the kernel, commands a
 //    compute time after the wake-up) replays bit-exact while every reply
 //    arrived before the wake-up that read it; one reply that arrived between
@@ -134,6 +134,35 @@ TEST(ReplayTicks, LateIterationThenOnTimeOneAreTwoTicks) {
   ASSERT_EQ(log.ticks.size(), split_into_ticks(plain.records, *plain.map, plain.period_ns, "g").ticks.size());
   EXPECT_EQ(log.deadlines_missed, 0u);
   EXPECT_EQ(log.ticks[501].start_ns - log.ticks[500].start_ns, s.period_ns / 10);
+  const ReplayRun r = replay_through_runtime(s.config, log, stop_as_recorded());
+  const CompareResult c = compare_host_frames(recorded_host_frames(log), r.produced, *s.map, 0.0);
+  EXPECT_TRUE(c.bit_exact) << first_divergence(c);
+}
+
+// Iteration 600 was preempted in the middle of its sends: its commands to
+// joints 3 and 4 are dated 1.5 periods after the first ones, and the next
+// iteration, late with it, served deadline 603 (601 and 602 slept through). Still one
+// iteration: the next one starts where a joint's command repeats.
+TEST(ReplayTicks, SendsPreemptedMidBurstStayOneIteration) {
+  Session s = load();
+  for (auto& r : s.records) {
+    const std::int64_t k = iteration_of(s, r);
+    drivers::CanFrame on_bus = r.frame;
+    on_bus.bus = static_cast<std::uint8_t>(*bus_of_interface(s.map->config(), r.interface));
+    const HostFrameView v = describe_host_frame(on_bus, *s.map);
+    if (k == 600 && !to_host(r) && v.joint && *v.joint >= 2) r.frame.timestamp_ns += s.period_ns * 3 / 2;
+    if (k > 600) r.frame.timestamp_ns += 2 * s.period_ns;
+  }
+  std::stable_sort(s.records.begin(), s.records.end(), [](const drivers::LogRecord& a, const drivers::LogRecord& b) {
+    return a.frame.timestamp_ns < b.frame.timestamp_ns;
+  });
+  const TickedLog log = split_into_ticks(s.records, *s.map, s.period_ns, "preempted.log");
+  const Session plain = load();
+  const TickedLog golden = split_into_ticks(plain.records, *plain.map, plain.period_ns, "golden.log");
+  ASSERT_EQ(log.ticks.size(), golden.ticks.size());
+  EXPECT_EQ(log.ticks[600].from_host.size(), golden.ticks[600].from_host.size());
+  EXPECT_EQ(log.ticks[601].skipped_periods, 2u);
+  EXPECT_EQ(log.deadlines_missed, 2u);
   const ReplayRun r = replay_through_runtime(s.config, log, stop_as_recorded());
   const CompareResult c = compare_host_frames(recorded_host_frames(log), r.produced, *s.map, 0.0);
   EXPECT_TRUE(c.bit_exact) << first_divergence(c);

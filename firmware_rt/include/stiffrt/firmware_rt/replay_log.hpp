@@ -9,8 +9,8 @@
 // never catches up after an overrun: one tick per iteration, dt one period).
 // Tick 0 starts at the first host→drive frame (t0). An iteration is a burst
 // of host→drive frames; a frame starts the next one when its (bus, id) is
-// already in the current burst or it comes a period or more after the
-// burst's first frame. Between two bursts m periods apart the loop slept
+// already in the current burst (not by time: a loop preempted mid-send dates
+// the rest of its burst late). Between two bursts m periods apart the loop slept
 // through m − 1 deadlines (skipped_periods, replayed as missed deadlines),
 // except after kDisableRepeats disable-only bursts, where a faulted loop is
 // silent (sends nothing) and the gap counts m − 1 silent iterations. A tick
