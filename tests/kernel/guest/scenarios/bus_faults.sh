@@ -75,6 +75,6 @@ if [ "$re_rc" != 0 ] || [ "$re_faults" != 0 ] || [ "$re_mode" != active ] || [ "
 fi
 kill $sim 2>/dev/null; wait $sim
 sim_rc=$?
-echo "bus_faults: simulator exit $sim_rc (143: our SIGTERM)"
+echo "bus_faults: simulator exit $sim_rc after our SIGTERM (0: it stopped cleanly)"
 [ "$sim_rc" -ge 128 ] && [ "$sim_rc" != 143 ] && { echo "bus_faults: the simulator died ($sim_rc)"; rc_all=1; }
 exit $rc_all

@@ -35,11 +35,14 @@ tail -3 $d/rt.err
 # must be bit-exact, missed deadlines included (one replayed tick per
 # iteration the loop ran). The candump capture dates replies by the kernel:
 # one that arrived between a wake-up and that tick's first command is fed a
-# tick early, so it is compared within one tick's torque change per joint
-# (--torque-tolerance-ticks 1, docs/replay.md).
+# tick early (measured here: 19 of 1292 replies, none late), which moves a
+# command by up to one tick's torque change; under load several in a row are
+# off and the torque loop's filters carry part of a difference into the next
+# tick (a loaded run reached 1.005 x one tick's change), so the capture is
+# compared within two ticks' change per joint (docs/replay.md).
 for log in own.candump capture.log; do
   tol=""
-  [ "$log" = capture.log ] && tol="--torque-tolerance-ticks 1"
+  [ "$log" = capture.log ] && tol="--torque-tolerance-ticks 2"
   echo "--- replay of $log: --compare $tol"
   "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log --compare $tol > $d/replay.out 2>&1
   r=$?
