@@ -176,6 +176,13 @@ TEST(ReplayCli, BadInputExitsTwoNamingTheProblem) {
       {"replay --config " + cfg + " --log " + bad.string() + " --stop-tick -3", "--stop-tick"},
       {"replay --config " + cfg + " --log " + bad.string() + " --torque-tolerance-Nm 1", "needs --compare"},
       {"replay --config " + cfg + " --log " + bad.string() + " --stop-tick 3 --no-stop", "exclude each other"},
+      {"replay --config " + cfg + " --log " + bad.string() + " --torque-tolerance-ticks 1", "needs --compare"},
+      {"replay --config " + cfg + " --log " + bad.string() + " --compare --torque-tolerance-ticks 1 --torque-tolerance-Nm 1",
+       "--torque-tolerance-ticks and --torque-tolerance-Nm exclude each other"},
+      {"replay --config " + cfg + " --log " + bad.string() + " --compare --torque-tolerance-ticks 0",
+       "--torque-tolerance-ticks: '0' is not a number of ticks (an integer in [1, 1000])"},
+      {"replay --config " + cfg + " --log " + bad.string() + " --compare --torque-tolerance-ticks 1.5",
+       "--torque-tolerance-ticks: '1.5' is not a number of ticks"},
   };
   for (const auto& k : cases) {
     const Cmd c = run(k.args);
