@@ -305,7 +305,7 @@ std::vector<Row> table() {
       {"ReplayTimestampBackwards",
        [] {
          auto l = lines_of(recorded_log());
-         l[399] = shifted(l[399], 5.0);  // line 401 then goes 5 s back (up to 1 s is still one run)
+         l[399] = shifted(l[399], 0.5);  // line 401 then goes 0.5 s back (up to 100 ms is still one run)
          return replay_args(write("backwards.log", join_lines(l)));
        },
        2, "goes backwards"},

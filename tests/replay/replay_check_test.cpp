@@ -347,7 +347,7 @@ TEST(ReplayLog, OneInterfaceAFewMillisecondsOutOfOrderIsOrderedInTime) {
   for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(t.ticks[k].to_host.size(), k == 2 ? 1u : 0u) << k;
 }
 
-// One interface's clock running back by more than kMaxLogReorderNs (1 s) is
+// One interface's clock running back by more than kMaxLogReorderNs (100 ms) is
 // not one recorded run: refused with the line, never replayed.
 TEST(ReplayLog, OneInterfaceGoingBackwardsIsRefusedWithItsLine) {
   const JointBusMap map = two_bus_map();

@@ -70,8 +70,9 @@ inline constexpr std::int64_t kMaxReplayTicks = 2'000'000;
 
 // How far back in time a frame may be stamped on the same interface and
 // still be one run (put in time order): a kernel delivers frames out of
-// order across CPUs by milliseconds; a second back is another run.
-inline constexpr std::int64_t kMaxLogReorderNs = 1'000'000'000;
+// order across CPUs by milliseconds (5.8 ms seen in an emulated 2-vCPU
+// guest); 100 ms gives 17 times that, and more back is another run.
+inline constexpr std::int64_t kMaxLogReorderNs = 100'000'000;
 
 // Throws ReplayError naming the log when no frame is on a bus of the map or
 // no host→drive frame gives the ticks; naming LOG:LINE when a timestamp goes
