@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -30,8 +31,9 @@ std::string slurp(const std::string& path) {
 }
 
 Result run(const std::string& args, const std::string& tag) {
-  const std::string out = ::testing::TempDir() + "stiffrt_" + tag + ".out";
-  const std::string err = ::testing::TempDir() + "stiffrt_" + tag + ".err";
+  // pid in the name: another suite running at once must not share the files
+  const std::string out = ::testing::TempDir() + "stiffrt_" + tag + "." + std::to_string(::getpid()) + ".out";
+  const std::string err = ::testing::TempDir() + "stiffrt_" + tag + "." + std::to_string(::getpid()) + ".err";
   const int status = std::system((kTool + " " + args + " >" + out + " 2>" + err).c_str());
   Result r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -34,8 +34,9 @@ struct Spawned {
 
 Spawned spawn(const std::vector<std::string>& args, const std::string& tag) {
   Spawned s;
-  s.out_path = ::testing::TempDir() + "stiffrt_sim_" + tag + ".out";
-  s.err_path = ::testing::TempDir() + "stiffrt_sim_" + tag + ".err";
+  // pid in the name: another suite running at once must not share the files
+  s.out_path = ::testing::TempDir() + "stiffrt_sim_" + tag + "." + std::to_string(::getpid()) + ".out";
+  s.err_path = ::testing::TempDir() + "stiffrt_sim_" + tag + "." + std::to_string(::getpid()) + ".err";
   s.pid = fork();
   if (s.pid == 0) {
     const int out = open(s.out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -8,14 +8,18 @@
 
 #include <cerrno>
 #include <fstream>
+#include <string>
 #include <sstream>
 
 namespace stiffrt::test {
 
 Child spawn(const std::vector<std::string>& argv, const std::string& tag) {
   Child c;
-  c.out_path = ::testing::TempDir() + tag + ".out";
-  c.err_path = ::testing::TempDir() + tag + ".err";
+  // The test's pid in the name: two suites run at once (two build trees, or
+  // ctest -j with a tag shared by two binaries) must not share these files.
+  const std::string base = ::testing::TempDir() + tag + "." + std::to_string(::getpid());
+  c.out_path = base + ".out";
+  c.err_path = base + ".err";
   // Build argv before fork: the child may only call async-signal-safe functions.
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
