@@ -1,9 +1,12 @@
 #include "stiffrt/common/strict_yaml.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
+
 #include <charconv>
 #include <map>
+#include <sstream>
 #include <string_view>
-#include <vector>
 
 #include "stiffrt/common/strict_number.hpp"
 
@@ -57,6 +60,117 @@ void check_flow_depth(const std::string& text, const std::string& source) {
   }
 }
 
+// "FILE: line N, column C" for a yaml-cpp mark.
+std::string at_mark(const std::string& source, const YAML::Mark& mark) {
+  std::string out = at(source, mark.line >= 0 ? mark.line + 1 : 0);
+  if (mark.line >= 0 && mark.column >= 0) out += ", column " + std::to_string(mark.column + 1);
+  return out;
+}
+
+// The event stream of the text, checked before any node tree is built.
+//
+// yaml-cpp 0.7's document loop does not always consume input: a token that
+// cannot start a node in block context (a ',' at the top level, after a
+// block list item, after a tag or an anchor) yields a null document and is
+// left in the queue, so the next document starts at the same token again.
+// YAML::LoadAll then appends null documents for ever (about 200 MB/s; the
+// fuzzer's "memory growth inside LoadAll" was this, not alias expansion).
+// Here every document must start beyond the previous one's start; one that
+// does not is the stuck token, reported with its line and column.
+//
+// Also refused on the events, so that no tree is ever built for them:
+// anchors and aliases (a config has no use for them, and an alias tree
+// walked or emitted as text grows exponentially with its nesting), nesting
+// deeper than kMaxYamlDepth of any kind (yaml-cpp recurses per level, and
+// "- - - - ..." nests block lists two characters per level), and more than
+// kMaxYamlNodes nodes.
+class StructureScan : public YAML::EventHandler {
+ public:
+  explicit StructureScan(const std::string& source) : source_(source) {}
+
+  // Throws StrictYamlError on any of the above or on a second document.
+  void scan(const std::string& text) {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    int documents = 0;
+    long previous_start = -1;
+    // Three documents at most: the third can only tell a stuck second one
+    // (reported as the stuck token) from a real one (a second document).
+    while (documents < 3) {
+      bool more = false;
+      try {
+        more = parser.HandleNextDocument(*this);
+      } catch (const YAML::Exception& e) {
+        throw StrictYamlError(at_mark(source_, e.mark) + ": not valid YAML: " + e.msg + "; expected a YAML mapping");
+      }
+      if (!more) break;
+      if (document_start_.pos <= previous_start) {
+        throw StrictYamlError(at_mark(source_, document_start_) +
+                              ": not valid YAML: a token that cannot start a value here (a ',' outside a flow "
+                              "[list] or {map}?); expected key: value");
+      }
+      previous_start = document_start_.pos;
+      if (++documents == 2) second_start_ = document_start_;
+    }
+    if (documents > 1) {
+      throw StrictYamlError(at(source_, second_start_.line + 1) + ": a second YAML document (after `---`); " +
+                            "expected one document per file");
+    }
+  }
+
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    document_start_ = mark;
+    depth_ = 0;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { node(mark, anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw StrictYamlError(at_mark(source_, mark) +
+                          ": a YAML alias (*name); expected plain values (stiffrt configs take no anchors or "
+                          "aliases: write the value out)");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    node(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    open(mark, anchor);
+  }
+  void OnMapEnd() override { --depth_; }
+  void OnAnchor(const YAML::Mark& mark, const std::string& name) override { anchor_error(mark, name); }
+
+ private:
+  void node(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (anchor != YAML::NullAnchor) anchor_error(mark, "");
+    if (++nodes_ > kMaxYamlNodes) {
+      throw StrictYamlError(at_mark(source_, mark) + ": more than " + std::to_string(kMaxYamlNodes) +
+                            " nodes; expected a config-sized document");
+    }
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    node(mark, anchor);
+    if (++depth_ > kMaxYamlDepth) {
+      throw StrictYamlError(at_mark(source_, mark) + ": nesting deeper than " + std::to_string(kMaxYamlDepth) +
+                            " levels; expected a config-sized document");
+    }
+  }
+  [[noreturn]] void anchor_error(const YAML::Mark& mark, const std::string& name) {
+    throw StrictYamlError(at_mark(source_, mark) + ": a YAML anchor" + (name.empty() ? "" : " (&" + name + ")") +
+                          "; expected plain values (stiffrt configs take no anchors or aliases)");
+  }
+
+  const std::string& source_;
+  YAML::Mark document_start_ = YAML::Mark::null_mark();
+  YAML::Mark second_start_ = YAML::Mark::null_mark();
+  int depth_ = 0;
+  std::size_t nodes_ = 0;
+};
+
 class Walker {
  public:
   explicit Walker(const std::string& source) : source_(source) {}
@@ -64,7 +178,7 @@ class Walker {
   void walk(const YAML::Node& node, int depth) {
     if (++nodes_ > kMaxYamlNodes) {
       throw StrictYamlError(at(source_, yaml_line(node)) + ": more than " + std::to_string(kMaxYamlNodes) +
-                            " nodes (aliases expanding?); expected a config-sized document");
+                            " nodes; expected a config-sized document");
     }
     if (depth > kMaxYamlDepth) {
       throw StrictYamlError(at(source_, yaml_line(node)) + ": nesting deeper than " +
@@ -154,21 +268,16 @@ int yaml_line(const YAML::Node& node) {
 
 YAML::Node load_strict_yaml(const std::string& text, const std::string& source) {
   check_flow_depth(text, source);
-  std::vector<YAML::Node> docs;
+  StructureScan(source).scan(text);  // one document, syntax, no anchors, bounded: before any tree
+  YAML::Node doc;
   try {
-    docs = YAML::LoadAll(text);
+    doc = YAML::Load(text);  // the first (and, checked above, only) document; never LoadAll
   } catch (const YAML::Exception& e) {
-    std::string where = at(source, e.mark.line >= 0 ? e.mark.line + 1 : 0);
-    if (e.mark.line >= 0) where += ", column " + std::to_string(e.mark.column + 1);
-    throw StrictYamlError(where + ": not valid YAML: " + e.msg + "; expected a YAML mapping");
+    throw StrictYamlError(at_mark(source, e.mark) + ": not valid YAML: " + e.msg + "; expected a YAML mapping");
   }
-  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-  if (docs.size() > 1) {
-    throw StrictYamlError(at(source, yaml_line(docs[1])) + ": a second YAML document (after `---`); expected " +
-                          "one document per file");
-  }
-  Walker(source).walk(docs[0], 0);
-  return docs[0];
+  if (!doc.IsDefined()) return YAML::Node(YAML::NodeType::Null);
+  Walker(source).walk(doc, 0);
+  return doc;
 }
 
 bool is_quoted(const YAML::Node& node) { return node.IsDefined() && node.IsScalar() && node.Tag() == "!"; }

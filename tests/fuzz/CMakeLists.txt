@@ -62,7 +62,6 @@ foreach(name config command)
   if(libfuzzer)
     add_executable(${target} ${target}.cpp)
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_compile_definitions(${target} PRIVATE STIFFRT_LIBFUZZER=1)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
     set(test_name ${target}_libfuzzer)
     set(work ${CMAKE_CURRENT_BINARY_DIR}/work_${name})
@@ -75,10 +74,4 @@ foreach(name config command)
   endif()
   target_link_libraries(${target} PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_bus)
   set_tests_properties(${test_name} PROPERTIES TIMEOUT 120 LABELS fuzz)
-  # Known open problem: fuzz_config's smoke inputs grow the process by about
-  # 200 MB/s inside yaml-cpp (LoadAll building nodes) until it is killed; until
-  # that is found, its smoke run is not part of the suite (scripts/fuzz runs it).
-  if(name STREQUAL "config")
-    set_tests_properties(${test_name} PROPERTIES DISABLED TRUE)
-  endif()
 endforeach()

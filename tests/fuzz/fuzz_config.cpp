@@ -14,14 +14,6 @@
 #include "stiffrt/sim_bus/sim_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  // The smoke driver (replay_main) feeds 25 000 inputs; the config readers
-  // are slower than the codecs, so outside libFuzzer every 8th input after
-  // the first 500 (seeds and early mutations) is read, to stay within the
-  // ctest budget.
-#ifndef STIFFRT_LIBFUZZER
-  static unsigned long calls = 0;
-  if (++calls > 500 && calls % 8 != 0) return 0;
-#endif
   const std::string text(reinterpret_cast<const char*>(data), size);
   // One reader per input, chosen by the length (mutations change it, so
   // every reader sees every seed's variants): four per input made the smoke

@@ -62,6 +62,45 @@ TEST(StrictYaml, RefusesSecondDocumentsNullValuesAndDeepNesting) {
   EXPECT_EQ(error_of("a: '[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[['\n"), "");  // quoted
 }
 
+// yaml-cpp 0.7's LoadAll loops for ever on a token that cannot start a
+// node in block context (it yields a null document without consuming it):
+// a lone ',' grew the fuzzer by about 200 MB/s. Each of these must come back
+// as one error with its line and column, in bounded time and memory (ctest's
+// timeout is the bound; before the fix each ran until the allocator failed).
+TEST(StrictYaml, StuckTokensAreErrorsNotEndlessDocuments) {
+  for (const char* bad : {",", ",a", "- a\n,", "!x ,", "---\n,", "a: 1\n---\nb: 2\n,"}) {
+    const std::string e = error_of(bad);
+    EXPECT_NE(e.find("t.yaml: line"), std::string::npos) << "'" << bad << "': " << e;
+    EXPECT_NE(e.find("column"), std::string::npos) << "'" << bad << "': " << e;
+  }
+  EXPECT_NE(error_of(",").find("line 1, column 1: not valid YAML"), std::string::npos) << error_of(",");
+  EXPECT_NE(error_of("a:\n  - 1\n,\n").find("line 3, column 1"), std::string::npos) << error_of("a:\n  - 1\n,\n");
+}
+
+// Anchors and aliases are refused on the event stream, before any tree is
+// built: a nine-level alias tree expands to 10^9 nodes when walked or handed
+// on as text (the `simulation` section is), and no config needs them.
+TEST(StrictYaml, RefusesAnchorsAndAliasesWithLineAndColumn) {
+  EXPECT_NE(error_of("a: &x 1\nb: 2\n").find("line 1, column 4: a YAML anchor"), std::string::npos)
+      << error_of("a: &x 1\nb: 2\n");
+  EXPECT_NE(error_of("a: 1\nb: *x\n").find("line 2"), std::string::npos);
+  std::string bomb = "l0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 10; ++i) {
+    const std::string n = std::to_string(i);
+    bomb.append("l").append(n).append(": &a").append(n).append(" [");
+    for (int k = 0; k < 10; ++k) bomb.append(k == 0 ? "*a" : ", *a").append(std::to_string(i - 1));
+    bomb.append("]\n");
+  }
+  EXPECT_NE(error_of(bomb).find("line 1, column 5: a YAML anchor (&a0)"), std::string::npos) << error_of(bomb);
+  // Block nesting is bounded like flow nesting: "- - - ..." nests two
+  // characters per level, and yaml-cpp recurses once per level.
+  std::string dashes;
+  for (int i = 0; i < 100000; ++i) dashes += "- ";
+  EXPECT_NE(error_of(dashes + "x\n").find("nesting deeper than 64"), std::string::npos);
+  EXPECT_NE(error_of("a: 1\n---\nb: 2\n").find("line 2: a second YAML document"), std::string::npos)
+      << error_of("a: 1\n---\nb: 2\n");
+}
+
 TEST(StrictYaml, QuotedScalarsAreNotNumbers) {
   const YAML::Node n = load_strict_yaml("a: \"1000\"\nb: '5'\nc: 1000\nd: 0x7FF\ne: .inf\n", "t.yaml");
   EXPECT_TRUE(is_quoted(n["a"]));

@@ -13,8 +13,11 @@
 //   - a key with no value (`torque_rate_Nm_s:` or `~`/null), which readers
 //     would otherwise take for "absent" and fill with the default: leave the
 //     key out to take the default;
-//   - a key that is not a scalar, flow nesting deeper than kMaxYamlDepth and
-//     more than kMaxYamlNodes nodes (alias bombs).
+//   - a key that is not a scalar, nesting deeper than kMaxYamlDepth and
+//     more than kMaxYamlNodes nodes;
+//   - anchors and aliases, and a token yaml-cpp cannot start a node with
+//     (which made its LoadAll loop for ever): both found on the event stream,
+//     before any node tree is built.
 // Errors are StrictYamlError "<source>: line <n>: <problem>; expected <what>".
 #include <yaml-cpp/yaml.h>
 
