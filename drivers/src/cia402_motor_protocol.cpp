@@ -97,4 +97,8 @@ double Cia402MotorProtocol::max_abs_torque_Nm() const noexcept {
   return params_.rated_torque_Nm * params_.max_torque_permille / 1000.0;
 }
 
+FeedbackResolution Cia402MotorProtocol::feedback_resolution() const noexcept {
+  return {1.0 / params_.counts_per_rad, 0.0};
+}
+
 }  // namespace stiffrt::drivers

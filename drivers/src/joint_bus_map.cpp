@@ -121,8 +121,10 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
       ++joint.counters.wrong_length;
       return;
     }
+    const JointFeedback next = to_joint(j, drive);
+    check_plausibility(j, next, tick);
     joint.drive = drive;
-    joint.feedback = to_joint(j, drive);
+    joint.feedback = next;
     joint.feedback.received = true;
     joint.feedback.rx_tick = tick;
     joint.feedback.timestamp_ns = frame.timestamp_ns;
@@ -175,7 +177,40 @@ bool JointBusMap::all_fresh(std::uint64_t tick) const noexcept {
 void JointBusMap::update_freshness(std::uint64_t tick) noexcept {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     if (!fresh(j, tick)) ++joints_[j].counters.stale_ticks;
+    // One reply per tick, and one more kept from a tick that had none: a
+    // reply drained a tick late is then not an excess one, a second reply
+    // to every command is.
+    int& credit = joints_[j].plausibility.reply_credit;
+    credit = credit < 2 ? credit + 1 : 2;
   }
+}
+
+void JointBusMap::check_plausibility(std::size_t j, const JointFeedback& next, std::uint64_t tick) noexcept {
+  Joint& joint = joints_[j];
+  bool flagged = false;
+  if (joint.plausibility.reply_credit > 0) {
+    --joint.plausibility.reply_credit;
+  } else {
+    ++joint.counters.excess_replies;
+    flagged = true;
+  }
+  const JointFeedback& last = joint.feedback;
+  if (last.received && last.has_velocity && next.has_velocity && tick >= last.rx_tick) {
+    const JointConfig& c = config_.joints[j];
+    const FeedbackResolution res = joint.protocol->feedback_resolution();
+    const double gear = std::abs(c.gear_ratio);
+    const double dt_s = static_cast<double>(tick - last.rx_tick + 1) / config_.tick_rate_hz;
+    const double allowed = std::max(std::abs(last.velocity_rad_s), std::abs(next.velocity_rad_s)) * dt_s +
+                           (2.0 * res.position_rad + res.velocity_rad_s * dt_s) / gear +
+                           position_jump_tolerance_rad_;
+    // Written so that a NaN position (never from a decoder, but cheap to
+    // rule out) counts as a jump.
+    if (!(std::abs(next.position_rad - last.position_rad) <= allowed)) {
+      ++joint.counters.position_jumps;
+      flagged = true;
+    }
+  }
+  if (flagged) joint.plausibility.flagged_tick = tick;
 }
 
 std::size_t JointBusMap::enable_frames(std::span<CanFrame> out, std::uint64_t tick) const noexcept {

@@ -116,4 +116,11 @@ double MitMotorProtocol::max_abs_torque_Nm() const noexcept {
   return std::max(std::abs(ranges_.torque_min_Nm), std::abs(ranges_.torque_max_Nm));
 }
 
+FeedbackResolution MitMotorProtocol::feedback_resolution() const noexcept {
+  // The reply packs position in 16 bits and velocity in 12 bits, each
+  // linearly over its range (mit_protocol.hpp).
+  return {(ranges_.position_max_rad - ranges_.position_min_rad) / 65535.0,
+          (ranges_.velocity_max_rad_s - ranges_.velocity_min_rad_s) / 4095.0};
+}
+
 }  // namespace stiffrt::drivers

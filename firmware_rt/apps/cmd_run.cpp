@@ -238,16 +238,6 @@ int run(const std::vector<std::string>& args) {
       summary.can_frames_dropped = recorder->dropped();
       summary.can_record_write_errors = recorder->write_errors();
     }
-    // The loop has stopped: its buses and map may be read from this thread.
-    for (std::size_t b = 0; b < runtime->link().buses().size(); ++b) {
-      const drivers::BusStats& st = runtime->link().buses().bus(b).stats();
-      summary.bus_rx_foreign += st.rx_foreign;
-      summary.bus_rx_malformed += st.rx_malformed;
-    }
-    for (std::size_t j = 0; j < runtime->joint_map().joint_count(); ++j) {
-      summary.drive_error_replies += runtime->joint_map().counters(j).drive_faults;
-      summary.drive_over_temperature_replies += runtime->joint_map().counters(j).over_temperature;
-    }
     std::cout << format_summary_text(summary);
     if (flags.has("--summary-json")) write_summary_json(summary, flags.value("--summary-json"));
     if (trajectory) {

@@ -3,6 +3,8 @@
 #include "observe_stage.hpp"
 
 #include <algorithm>
+
+#include "stiffrt/firmware_rt/feedback_integrity.hpp"
 #include <cmath>
 
 namespace stiffrt::firmware_rt {
@@ -14,7 +16,8 @@ double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
 ObserveStage::ObserveStage(const LcmConfig& lcm, std::int64_t period_ns, std::int64_t status_every_ticks,
                            Clock& loop_clock, TelemetryRings& rings, StatusRing& status,
-                           const core::Controller& controller, int n, int m)
+                           const core::Controller& controller, const drivers::JointBusMap& map,
+                           RobotLink& link, int n, int m)
     : joint_state_decimation_(lcm.joint_state_decimation),
       cartesian_state_decimation_(lcm.cartesian_state_decimation),
       timing_period_ticks_(lcm.timing_period_ticks),
@@ -25,6 +28,8 @@ ObserveStage::ObserveStage(const LcmConfig& lcm, std::int64_t period_ns, std::in
       producer_(rings),
       status_(status),
       controller_(controller),
+      map_(map),
+      link_(link),
       statistics_(n),
       n_(n),
       m_(m) {}
@@ -66,6 +71,7 @@ void ObserveStage::publish(const TickRecord& r) noexcept {
     s.timing.compute_p99_us = compute_us_.percentile(99.0);
     s.timing.compute_max_us = compute_us_.max_us();
     s.reanchors = statistics_.reanchors();
+    s.integrity = feedback_integrity(map_, link_.buses());
     producer_.push(s);
   }
   if (ticks % status_every_ticks_ == 0) {

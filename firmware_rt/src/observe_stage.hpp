@@ -8,6 +8,8 @@
 #include <cstdint>
 
 #include "stiffrt/core/controller.hpp"
+#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/robot_link.hpp"
 #include "stiffrt/firmware_rt/clock.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
 #include "stiffrt/firmware_rt/status_snapshot.hpp"
@@ -22,7 +24,8 @@ namespace stiffrt::firmware_rt {
 class ObserveStage {
  public:
   ObserveStage(const LcmConfig& lcm, std::int64_t period_ns, std::int64_t status_every_ticks, Clock& loop_clock,
-               TelemetryRings& rings, StatusRing& status, const core::Controller& controller, int n, int m);
+               TelemetryRings& rings, StatusRing& status, const core::Controller& controller,
+               const drivers::JointBusMap& map, RobotLink& link, int n, int m);
 
   void run(TickRecord& r) noexcept;
 
@@ -45,6 +48,8 @@ class ObserveStage {
   TelemetryProducer producer_;
   StatusRing& status_;
   const core::Controller& controller_;
+  const drivers::JointBusMap& map_;  // its counters and the buses' go into every timing sample
+  RobotLink& link_;
   RunStatistics statistics_;
   int n_;
   int m_;

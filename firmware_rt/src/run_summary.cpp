@@ -25,6 +25,18 @@ std::string mm(double m) {
   return os.str();
 }
 
+std::uint64_t total(const std::vector<std::uint64_t>& v) {
+  std::uint64_t t = 0;
+  for (const std::uint64_t x : v) t += x;
+  return t;
+}
+
+std::string per_joint(const std::vector<std::uint64_t>& v) {
+  std::ostringstream os;
+  for (std::size_t j = 0; j < v.size(); ++j) os << (j ? ", " : "") << v[j];
+  return os.str();
+}
+
 }  // namespace
 
 std::string summary_json(const RunSummary& s) {
@@ -81,7 +93,11 @@ std::string summary_json(const RunSummary& s) {
         {"bus_rx_foreign", s.bus_rx_foreign},
         {"bus_rx_malformed", s.bus_rx_malformed},
         {"drive_error_replies", s.drive_error_replies},
-        {"drive_over_temperature_replies", s.drive_over_temperature_replies}}},
+        {"drive_over_temperature_replies", s.drive_over_temperature_replies},
+        {"feedback_position_jumps", total(s.feedback_position_jumps)},
+        {"feedback_excess_replies", total(s.feedback_excess_replies)},
+        {"feedback_position_jumps_per_joint", s.feedback_position_jumps},
+        {"feedback_excess_replies_per_joint", s.feedback_excess_replies}}},
   };
   return out.dump(2) + "\n";
 }
@@ -129,6 +145,11 @@ std::string format_summary_text(const RunSummary& s) {
   if (s.drive_error_replies > 0 || s.drive_over_temperature_replies > 0) {
     os << "drives: " << s.drive_error_replies << " replies with an error code, " << s.drive_over_temperature_replies
        << " above max_temperature_C\n";
+  }
+  if (total(s.feedback_position_jumps) > 0 || total(s.feedback_excess_replies) > 0) {
+    os << "feedback: " << total(s.feedback_position_jumps) << " position jumps beyond the reported velocity (per joint "
+       << per_joint(s.feedback_position_jumps) << "), " << total(s.feedback_excess_replies)
+       << " excess replies (per joint " << per_joint(s.feedback_excess_replies) << ")\n";
   }
   for (const auto& j : s.saturations) {
     if (j.ticks == 0) continue;

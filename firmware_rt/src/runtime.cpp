@@ -6,6 +6,7 @@
 
 #include "runtime_pipeline.hpp"
 #include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/feedback_integrity.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -71,6 +72,17 @@ RunSummary Runtime::summary() const {
   r.telemetry_dropped = p.rings->dropped();
   p.observe.statistics().fill(r);
   r.reanchor_bound_Nm = p.controller.config().reanchor_bound_Nm;
+  // The buses' and the joint map's input-integrity counters (the loop has
+  // stopped, or the caller ticks it: read from the loop's thread).
+  const FeedbackIntegrity integrity = feedback_integrity(p.map, p.link->buses());
+  r.bus_rx_foreign = integrity.bus_rx_foreign;
+  r.bus_rx_malformed = integrity.bus_rx_malformed;
+  r.drive_error_replies = integrity.drive_error_replies;
+  r.drive_over_temperature_replies = integrity.drive_over_temperature_replies;
+  for (std::size_t j = 0; j < p.map.joint_count(); ++j) {
+    r.feedback_position_jumps.push_back(p.map.counters(j).position_jumps);
+    r.feedback_excess_replies.push_back(p.map.counters(j).excess_replies);
+  }
   const auto& out = p.controller.output();
   if (out.has_disturbance_direction) {
     for (int i = 0; i < out.disturbance_direction.size(); ++i) r.disturbance_direction.push_back(out.disturbance_direction[i]);

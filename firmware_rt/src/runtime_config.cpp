@@ -155,7 +155,8 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   r.require_map(node, p);
   r.only_keys(node, p, {"stale_feedback_ticks", "missed_deadline_burst", "fault_action", "fault_damping_Nms_rad",
                         "fault_torque_fraction", "fault_action_s", "connect_timeout_s", "hold_damping_per_s",
-                        "shutdown_ramp_s"});
+                        "shutdown_ramp_s", "plausibility_window_ticks", "plausibility_fault_ticks",
+                        "position_jump_tolerance_rad"});
   c.safety.stale_feedback_ticks = static_cast<int>(r.integer(node, p, "stale_feedback_ticks", 5, 1, 1000));
   c.safety.missed_deadline_burst = static_cast<int>(r.integer(node, p, "missed_deadline_burst", 10, 1, 100000));
   c.safety.fault.action = r.choice(node, p, "fault_action", "damping_only", {"damping_only", "zero_torque"}) ==
@@ -168,6 +169,10 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   c.safety.connect_timeout_s = r.number(node, p, "connect_timeout_s", 2.0, {0.0, 600.0, false, true});
   c.safety.hold_damping_per_s = r.number(node, p, "hold_damping_per_s", 20.0, {0.0, 200.0});
   c.safety.shutdown_ramp_s = r.number(node, p, "shutdown_ramp_s", 0.2, {0.0, 10.0});
+  c.safety.plausibility_window_ticks = static_cast<int>(r.integer(node, p, "plausibility_window_ticks", 20, 1, 64));
+  c.safety.plausibility_fault_ticks = static_cast<int>(
+      r.integer(node, p, "plausibility_fault_ticks", 5, 0, c.safety.plausibility_window_ticks));
+  c.safety.position_jump_tolerance_rad = r.number(node, p, "position_jump_tolerance_rad", 0.005, {0.0, 1.0});
 }
 
 void read_rt(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

@@ -30,6 +30,7 @@ core::RobotModel load_model(const RuntimeConfig& c) {
 
 drivers::JointBusMap make_map(const RuntimeConfig& c, const core::RobotModel& model) {
   drivers::JointBusMap map(load_joint_map_config(c));
+  map.set_position_jump_tolerance(c.safety.position_jump_tolerance_rad);
   if (static_cast<int>(map.joint_count()) != model.dof()) {
     throw ConfigError(c.source_file + ": joint_bus_map: " + std::to_string(map.joint_count()) +
                       " joints; expected one per joint of robot.model (" + std::to_string(model.dof()) + ")");
@@ -129,8 +130,8 @@ Runtime::Pipeline::Pipeline(const RuntimeConfig& cfg, const RuntimeOptions& opt)
       period_ns(cfg.loop.period_ns()),
       clock(opt.lockstep ? static_cast<Clock*>(&virtual_clock) : static_cast<Clock*>(&real_clock)),
       record(sized_record(model)),
-      observe(cfg.lcm, period_ns, status_every_ticks(cfg, opt), *clock, *rings, *status, controller, model.dof(),
-              model.task_dim()),
+      observe(cfg.lcm, period_ns, status_every_ticks(cfg, opt), *clock, *rings, *status, controller, map, *link,
+              model.dof(), model.task_dim()),
       safety(cfg, safety_ticks(cfg, opt), watchdog_limits(cfg, model), rings->events, *commands, map,
              observe.timing(), controller, model.task_dim()),
       act(*link, map, opt.recorder, make_limiter(cfg, model), safety, observe.statistics(), rings->events,

@@ -26,13 +26,15 @@ SafetyStage::SafetyStage(const RuntimeConfig& config, const SafetyTicks& ticks, 
       commands_(commands),
       map_(map),
       timing_(timing),
-      controller_(controller) {}
+      controller_(controller),
+      plausibility_(config.safety.plausibility_window_ticks, config.safety.plausibility_fault_ticks) {}
 
 void SafetyStage::start(TickRecord& r) noexcept {
   transition(r, Trigger::kStart, "drives enabled: sending enable frames, waiting for fresh feedback");
 }
 
 void SafetyStage::run(TickRecord& r) noexcept {
+  plausibility_.update(map_, r.tick, controller_.dof());
   take_commands(r);
   if (ticks_.max_ticks > 0 && r.tick >= ticks_.max_ticks) request_stop();
   if (stop_phase_ == StopPhase::kNone && stop_requested()) begin_stop(r);
@@ -171,6 +173,27 @@ void SafetyStage::plan_control(TickRecord& r) noexcept {
     reason.append(" at ");
     reason.append_number(f.temperature_C);
     reason.append(" C (joint map fault_on_drive_error / max_temperature_C)");
+    raise_fault(r, reason.view());
+    r.action = fault_action(r);
+    return;
+  }
+  // Feedback that contradicts itself (positions the reported velocity does
+  // not allow, more replies than the drive sends) in too many recent ticks.
+  if (const int j = plausibility_.persistent_joint(static_cast<int>(n)); j >= 0) {
+    const auto k = static_cast<std::size_t>(j);
+    const drivers::JointCounters& c = map_.counters(k);
+    ReasonText reason;
+    reason.assign("joint ");
+    reason.append_int(j + 1);
+    reason.append(" feedback implausible in ");
+    reason.append_int(plausibility_.flagged(j));
+    reason.append(" of the last ");
+    reason.append_int(plausibility_.window());
+    reason.append(" ticks: ");
+    reason.append_int(static_cast<long long>(c.position_jumps));
+    reason.append(" position jumps beyond the reported velocity, ");
+    reason.append_int(static_cast<long long>(c.excess_replies));
+    reason.append(" excess replies (safety.plausibility_fault_ticks)");
     raise_fault(r, reason.view());
     r.action = fault_action(r);
     return;

@@ -24,6 +24,7 @@
 #include "stiffrt/firmware_rt/safety_state_machine.hpp"
 #include "stiffrt/firmware_rt/tick_timing.hpp"
 #include "stiffrt/firmware_rt/watchdog.hpp"
+#include "plausibility_window.hpp"
 #include "tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -79,6 +80,7 @@ class SafetyStage {
   std::optional<Mode> mode_at_stop() const noexcept { return mode_at_stop_; }
   std::string_view last_reason() const noexcept { return last_reason_.view(); }
   const FaultLog& faults() const noexcept { return faults_; }
+  const PlausibilityWindow& plausibility() const noexcept { return plausibility_; }
 
  private:
   enum class StopPhase : std::uint8_t { kNone, kRamp, kDisable, kDone };
@@ -114,6 +116,7 @@ class SafetyStage {
   bool finished_ = false;
   ReasonText last_reason_;
   FaultLog faults_;
+  PlausibilityWindow plausibility_;
 };
 
 }  // namespace stiffrt::firmware_rt

@@ -4,6 +4,7 @@
 
 #include "lcm_conversions.hpp"
 #include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/command_receiver.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -51,6 +52,10 @@ std::size_t TelemetryPublisher::drain_once() {
       m.can_record_written = static_cast<std::int64_t>(r->written());
       m.can_record_dropped = static_cast<std::int64_t>(r->dropped());
       m.can_record_write_errors = static_cast<std::int64_t>(r->write_errors());
+    }
+    if (const CommandReceiver* c = receiver_.load(std::memory_order_acquire)) {
+      m.commands_accepted = static_cast<std::int64_t>(c->accepted_count());
+      m.commands_rejected = static_cast<std::int64_t>(c->rejected_count());
     }
     send(channels_.timing, m);
     ++count;

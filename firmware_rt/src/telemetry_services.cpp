@@ -13,6 +13,7 @@ TelemetryServices::TelemetryServices(LcmConfig config, const std::string& url_ov
   publisher_ = std::make_unique<TelemetryPublisher>(start_.lcm.get(), rings, channels);
   if (config_.command_channel_enabled && start_.lcm) {
     receiver_ = std::make_unique<CommandReceiver>(*start_.lcm, channels.command, limits, commands, rings.command_events);
+    publisher_->watch_commands(receiver_.get());  // stopped before the receiver goes (stop())
   }
 }
 

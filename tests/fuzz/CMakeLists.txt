@@ -27,7 +27,7 @@ if(libfuzzer)
   file(GLOB fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
   add_library(stiffrt_drivers_fuzz STATIC ${fuzz_driver_sources})
   target_include_directories(stiffrt_drivers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/drivers/include)
-  target_link_libraries(stiffrt_drivers_fuzz PUBLIC yaml-cpp)
+  target_link_libraries(stiffrt_drivers_fuzz PUBLIC stiffrt::error stiffrt::common yaml-cpp)
   target_compile_options(stiffrt_drivers_fuzz PRIVATE -fsanitize=fuzzer-no-link,address,undefined)
 endif()
 

@@ -33,6 +33,8 @@ class Cia402MotorProtocol final : public MotorProtocol {
   std::size_t bus_frames_per_tick(std::span<WireFrame> out) const noexcept override;
   std::uint8_t drive_id() const noexcept override { return node_id_; }
   double max_abs_torque_Nm() const noexcept override;
+  // One encoder count; TPDO1 carries no velocity.
+  FeedbackResolution feedback_resolution() const noexcept override;
 
  private:
   std::uint8_t node_id_;

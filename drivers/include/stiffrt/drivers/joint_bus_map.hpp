@@ -7,6 +7,19 @@
 // naming a drive that is not on that bus, a wrong length, a drive fault code
 // and every tick a joint's feedback is stale are counted; feedback is fresh
 // only when it was received within stale_after_ticks ticks.
+//
+// Feedback plausibility (counted per joint; the loop faults when it
+// persists, safety_stage.cpp):
+//  - a position change between two consecutive replies that the reported
+//    velocities do not allow: |q1 - q0| > max(|v0|, |v1|)·Δt + 2·Δq_res +
+//    Δv_res·Δt + position_jump_tolerance, with Δt the ticks between the two
+//    replies plus one (a reply may be drained a tick late or early) and
+//    Δq_res, Δv_res the protocol's quantisation on the joint side. Not
+//    checked for protocols without velocity (CiA 402 TPDO1);
+//  - more replies than the drive sends: a drive answers once per tick's
+//    command, so each tick allows one reply plus one carried over from a
+//    tick that had none (delivery jitter); every reply beyond is an excess
+//    reply (a forged or duplicated frame with the right id).
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -47,6 +60,8 @@ struct JointCounters {
   std::uint64_t stale_ticks = 0;      // update_freshness() calls that found it stale
   std::uint64_t drive_faults = 0;     // replies with a non-zero error code
   std::uint64_t over_temperature = 0;  // replies above JointConfig::max_temperature_C
+  std::uint64_t excess_replies = 0;    // replies beyond one per tick (plus one carried over)
+  std::uint64_t position_jumps = 0;    // position changes the reported velocity does not allow
   std::uint64_t commands = 0;         // torque commands encoded
   std::uint64_t commands_clamped = 0;   // outside the motor torque range
   std::uint64_t commands_nonfinite = 0;  // NaN/inf torque: limp command sent
@@ -83,8 +98,17 @@ class JointBusMap {
   // per joint, else 0.
   std::size_t encode_torques(std::span<const double> joint_torque_Nm, std::span<CanFrame> out) noexcept;
   std::size_t frames_per_tick() const noexcept { return frames_per_tick_; }
-  // Counts stale joints; call once per tick after decoding.
+  // Counts stale joints and grants each joint its one reply for the next
+  // tick; call once per tick after decoding.
   void update_freshness(std::uint64_t tick) noexcept;
+  // The extra position change (rad, joint side) a reply may show beyond what
+  // the velocities and the quantisation allow (start-up; default 0.005 rad).
+  void set_position_jump_tolerance(double rad) noexcept { position_jump_tolerance_rad_ = rad; }
+  double position_jump_tolerance() const noexcept { return position_jump_tolerance_rad_; }
+  // A reply decoded at `tick` was an excess reply or a position jump.
+  bool implausible_at(std::size_t joint, std::uint64_t tick) const noexcept {
+    return joints_[joint].plausibility.flagged_tick == tick;
+  }
 
   const JointFeedback& feedback(std::size_t joint) const noexcept { return joints_[joint].feedback; }
   std::uint64_t age_ticks(std::size_t joint, std::uint64_t tick) const noexcept;  // kNeverReceived if never
@@ -117,7 +141,12 @@ class JointBusMap {
     DriveFeedback drive;                // latest drive-side feedback
     JointFeedback feedback;
     JointCounters counters;
+    struct Plausibility {
+      int reply_credit = 1;            // replies this tick may still bring
+      std::uint64_t flagged_tick = kNeverReceived;  // last tick with an implausible reply
+    } plausibility;
   };
+  void check_plausibility(std::size_t j, const JointFeedback& next, std::uint64_t tick) noexcept;
   // Joint index by (bus, drive id): fixed table built at start-up.
   static constexpr std::uint16_t kNoJoint = 0xFFFF;
   std::uint16_t lookup(std::size_t bus, std::uint8_t drive_id) const noexcept {
@@ -132,6 +161,7 @@ class JointBusMap {
   std::vector<MapBusCounters> bus_counters_;
   std::vector<std::size_t> bus_frame_owners_;  // first joint of each protocol on each bus
   std::size_t frames_per_tick_ = 0;
+  double position_jump_tolerance_rad_ = 0.005;
 };
 
 }  // namespace stiffrt::drivers

@@ -29,6 +29,8 @@ class MitMotorProtocol final : public MotorProtocol {
   std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept override;
   std::uint8_t drive_id() const noexcept override { return drive_id_; }
   double max_abs_torque_Nm() const noexcept override;
+  // 16-bit position and 12-bit velocity over the configured ranges.
+  FeedbackResolution feedback_resolution() const noexcept override;
   const MitRanges& ranges() const noexcept { return ranges_; }
 
  private:

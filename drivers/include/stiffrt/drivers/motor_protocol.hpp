@@ -36,6 +36,13 @@ struct DriveFeedback {
   bool operational = true;      // the drive says it applies torque commands (MIT: assumed)
 };
 
+// The smallest step of a reply's position and velocity (drive side): the
+// quantisation of the wire format, for the feedback plausibility check.
+struct FeedbackResolution {
+  double position_rad = 0.0;
+  double velocity_rad_s = 0.0;  // 0 when the protocol reports no velocity
+};
+
 // What a protocol makes of a received frame.
 struct FeedbackClaim {
   bool is_feedback = false;        // the frame is this protocol's feedback kind
@@ -73,6 +80,7 @@ class MotorProtocol {
   // Which drive this instance talks to, and the largest torque it can command.
   virtual std::uint8_t drive_id() const noexcept = 0;
   virtual double max_abs_torque_Nm() const noexcept = 0;
+  virtual FeedbackResolution feedback_resolution() const noexcept = 0;
 };
 
 }  // namespace stiffrt::drivers

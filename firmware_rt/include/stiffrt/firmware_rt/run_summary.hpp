@@ -85,6 +85,9 @@ struct RunSummary {
   std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
   std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code
   std::uint64_t drive_over_temperature_replies = 0;  // feedback above a joint's max_temperature_C
+  // Feedback plausibility (JointBusMap), per joint (index = joint - 1) and in total.
+  std::vector<std::uint64_t> feedback_position_jumps;  // position changes the reported velocity does not allow
+  std::vector<std::uint64_t> feedback_excess_replies;  // replies beyond one per tick (forged or duplicated)
   // The record lacks frames (write errors or ring drops): the run went on,
   // but its log is incomplete (exit code kExitRecordIncomplete).
   bool can_record_incomplete() const noexcept {

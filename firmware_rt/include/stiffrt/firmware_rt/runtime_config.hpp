@@ -69,6 +69,13 @@ struct SafetyConfig {
   // (rate * period << 1) on light wrist joints and still firm on heavy ones.
   double hold_damping_per_s = 20.0;
   double shutdown_ramp_s = 0.2;       // stop: torque ramps to zero over this, then drives disabled
+  // Feedback plausibility (JointBusMap, plausibility_window.hpp): a joint
+  // faults when plausibility_fault_ticks of its last plausibility_window_ticks
+  // ticks had a position jump the reported velocity does not allow or an
+  // excess reply; 0 counts without faulting.
+  int plausibility_window_ticks = 20;
+  int plausibility_fault_ticks = 5;
+  double position_jump_tolerance_rad = 0.005;  // beyond velocity × time and the quantisation
 };
 
 struct LoopConfig {

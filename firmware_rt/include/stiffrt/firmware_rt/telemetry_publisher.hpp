@@ -19,6 +19,7 @@
 namespace stiffrt::firmware_rt {
 
 class CanRecorder;
+class CommandReceiver;
 
 class TelemetryPublisher {
  public:
@@ -42,6 +43,10 @@ class TelemetryPublisher {
   // Its counters go into every timing_stats message; set before start(),
   // the recorder outliving stop().
   void watch_recorder(const CanRecorder* recorder) noexcept { recorder_.store(recorder, std::memory_order_release); }
+  // Its accepted/rejected counts, the same way (set before start()).
+  void watch_commands(const CommandReceiver* receiver) noexcept {
+    receiver_.store(receiver, std::memory_order_release);
+  }
   std::uint64_t dropped() const noexcept { return rings_.dropped(); }
 
  private:
@@ -54,6 +59,7 @@ class TelemetryPublisher {
   std::int64_t event_seq_ = 0;
   std::atomic<std::uint64_t> published_{0}, failures_{0}, unpublished_{0};
   std::atomic<const CanRecorder*> recorder_{nullptr};
+  std::atomic<const CommandReceiver*> receiver_{nullptr};
   Mode loop_mode_ = Mode::kBoot;  // the loop's mode as its last event or joint state said
   std::atomic<bool> running_{false};
   std::thread thread_;

@@ -38,6 +38,18 @@ struct CartesianStateSample {
   std::int32_t saturating_joint = 0;  // 1-based; 0 = none
 };
 
+// The input-integrity counters of the buses and the joint map, summed over
+// buses and joints (feedback_integrity.hpp): in every timing_stats message and
+// in the summary.
+struct FeedbackIntegrity {
+  std::uint64_t bus_rx_foreign = 0;        // datagrams from a sender other than the configured peer (dropped)
+  std::uint64_t bus_rx_malformed = 0;      // undecodable datagrams/frames
+  std::uint64_t drive_error_replies = 0;   // replies with a non-zero drive error code
+  std::uint64_t drive_over_temperature_replies = 0;
+  std::uint64_t feedback_position_jumps = 0;  // position changes the reported velocity does not allow
+  std::uint64_t feedback_excess_replies = 0;  // replies beyond one per tick (forged or duplicated)
+};
+
 struct TimingSample {
   std::int64_t seq = 0;
   std::int64_t tick = 0;
@@ -45,6 +57,7 @@ struct TimingSample {
   TimingSummary timing{};
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t reanchors = 0;  // eq. (3) re-anchored to the direct law since start (RunSummary::reanchors)
+  FeedbackIntegrity integrity{};
 };
 
 // The rings between the RT loop (producer of the first four), the command

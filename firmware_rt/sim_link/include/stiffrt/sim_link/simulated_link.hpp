@@ -37,6 +37,9 @@ class SimulatedLink final : public firmware_rt::RobotLink {
   // Tests read its ground truth and change its environment and faults between ticks.
   sim_bus::Simulator& simulator() noexcept { return *sim_; }
   const sim_bus::Simulator& simulator() const noexcept { return *sim_; }
+  // The in-process bus behind joint-map bus `index`: tests set its faults
+  // (duplicated frames) or attach a third node (forged replies).
+  drivers::LoopbackNetwork& network(std::size_t index) noexcept { return *networks_[index]; }
 
  private:
   std::vector<std::shared_ptr<drivers::LoopbackNetwork>> networks_;
