@@ -3,8 +3,9 @@
 # exit code, error text, event or counter it must produce. Process cases run
 # the real executables under `timeout`, so a hang is a failure, never a wait.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(test_hostile hostile_process_test.cpp hostile_inprocess_test.cpp common_mechanisms_test.cpp)
-target_link_libraries(test_hostile PRIVATE stiffrt::firmware_rt_lib stiffrt_test_support GTest::gtest_main
+add_executable(test_hostile hostile_process_test.cpp hostile_inprocess_test.cpp hostile_feedback_test.cpp
+               common_mechanisms_test.cpp)
+target_link_libraries(test_hostile PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link stiffrt_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 add_dependencies(test_hostile stiffrt stiffrt-can stiffrt-sim)
 target_compile_definitions(test_hostile PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"

@@ -194,6 +194,34 @@ std::vector<Row> table() {
       {"DeepFlowNesting",
        [] { return run_args(write("deep.yaml", demo_text() + "x: " + std::string(200, '[') + std::string(200, ']') + "\n")); },
        2, "nesting deeper than 64"},
+      {"DeepBlockNesting",
+       [] {
+         std::string dashes;
+         for (int i = 0; i < 5000; ++i) dashes += "- ";
+         return run_args(write("deep_block.yaml", demo_text() + "x:\n  " + dashes + "1\n"));
+       },
+       2, "nesting deeper than 64"},
+      {"YamlAnchorAndAlias",
+       [] { return run_args(write("alias.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: &r 200\n  other: *r"))); },
+       2, "a YAML anchor (&r)"},
+      // yaml-cpp 0.7's LoadAll looped for ever (about 200 MB/s) on a token that
+      // cannot start a node in block context; now one error with its place.
+      {"LoneCommaAtTopLevel", [] { return run_args(write("comma.yaml", ",\n")); }, 2, "line 1, column 1: not valid YAML"},
+      {"CommaAfterTheLastSection",
+       [] { return run_args(write("comma_end.yaml", demo_text() + "- x\n,\n")); }, 2, "not valid YAML"},
+      // ---- feedback plausibility keys
+      {"PlausibilityWindowAbove64",
+       [] { return run_args(write("pl_window.yaml", replace(demo_text(), "safety:\n", "safety:\n  plausibility_window_ticks: 65\n"))); },
+       2, "plausibility_window_ticks"},
+      {"PlausibilityFaultTicksAboveTheWindow",
+       [] {
+         return run_args(write("pl_fault.yaml", replace(demo_text(), "safety:\n",
+                                                        "safety:\n  plausibility_window_ticks: 10\n  plausibility_fault_ticks: 11\n")));
+       },
+       2, "plausibility_fault_ticks"},
+      {"PositionJumpToleranceNegative",
+       [] { return run_args(write("pl_tol.yaml", replace(demo_text(), "safety:\n", "safety:\n  position_jump_tolerance_rad: -0.1\n"))); },
+       2, "position_jump_tolerance_rad"},
       // ---- strict numbers
       {"QuotedNumberInLimits",
        [] { return run_args(write("quoted.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: \"200\""))); },
