@@ -216,7 +216,8 @@ void read_environment(const Reader& r, const YAML::Node& env, EnvironmentConfig&
 }
 
 void read_faults(const Reader& r, const YAML::Node& n, FaultConfig& f) {
-  r.check_map(n, "faults", {"drop", "late", "corrupt", "silent", "stuck", "encoder_jump", "torque_spike", "bus_down"});
+  r.check_map(n, "faults",
+              {"drop", "late", "corrupt", "duplicate", "silent", "stuck", "encoder_jump", "torque_spike", "bus_down"});
   if (const YAML::Node d = n["drop"]; d.IsDefined()) {
     r.check_map(d, "faults.drop", {"rate", "burst"});
     f.drop_rate = r.number(d, "faults.drop", "rate", 0.0, 0.0, 1.0);
@@ -230,6 +231,10 @@ void read_faults(const Reader& r, const YAML::Node& n, FaultConfig& f) {
   if (const YAML::Node d = n["corrupt"]; d.IsDefined()) {
     r.check_map(d, "faults.corrupt", {"rate"});
     f.corrupt_rate = r.number(d, "faults.corrupt", "rate", 0.0, 0.0, 1.0);
+  }
+  if (const YAML::Node d = n["duplicate"]; d.IsDefined()) {
+    r.check_map(d, "faults.duplicate", {"rate"});
+    f.duplicate_rate = r.number(d, "faults.duplicate", "rate", 0.0, 0.0, 1.0);
   }
   read_joint_fault(r, n, "silent", false, "", f.silent);
   read_joint_fault(r, n, "stuck", false, "", f.stuck);

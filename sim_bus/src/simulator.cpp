@@ -184,6 +184,9 @@ void Simulator::send_reply(std::size_t bus, CanFrame& reply) noexcept {
   const bool corrupt = fault_rng_.uniform() < f.corrupt_rate;
   const double where = fault_rng_.uniform();
   const double what = fault_rng_.uniform();
+  // Drawn only when configured, so that the other faults' sequences (and the
+  // runs recorded with them) stay as they were.
+  const bool duplicate = f.duplicate_rate > 0.0 && fault_rng_.uniform() < f.duplicate_rate;
   if (drop) {
     ++counters_.dropped_out;
     return;
@@ -203,11 +206,14 @@ void Simulator::send_reply(std::size_t bus, CanFrame& reply) noexcept {
     }
     return;
   }
-  if (buses_[bus]->send(reply) == drivers::SendStatus::kOk) {
-    ++counters_.frames_out;
-  } else {
-    ++counters_.send_failures;
+  for (int copy = 0; copy < (duplicate ? 2 : 1); ++copy) {
+    if (buses_[bus]->send(reply) == drivers::SendStatus::kOk) {
+      ++counters_.frames_out;
+    } else {
+      ++counters_.send_failures;
+    }
   }
+  if (duplicate) ++counters_.duplicated;
 }
 
 void Simulator::send_due_late() noexcept {

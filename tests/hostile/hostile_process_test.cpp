@@ -361,6 +361,15 @@ std::vector<Row> table() {
                                          "{torque_spike: {joint: 3, start_tick: 1500, duration_ticks: 5, spike_Nm: 2.0}}", "5");
        },
        0, ""},
+      {"FaultDuplicatePassesReplay",
+       [] { return record_fault_then_replay("f_dup", "{duplicate: {rate: 1.0}}", "5"); }, 0, ""},
+      {"FaultDuplicateRecordSaysWhy",
+       [] {
+         (void)record_fault_then_replay("f_dup2", "{duplicate: {rate: 1.0}}", "3");
+         return std::vector<std::string>{"/usr/bin/timeout", "60", STIFFRT_BIN, "--config", dir() + "/f_dup2.yaml",
+                                         "--lockstep", "--seconds", "3"};
+       },
+       0, "feedback implausible in "},
       {"FaultBusDownPassesReplay",
        [] { return record_fault_then_replay("f_bus", "{bus_down: {start_tick: 1500, duration_ticks: 50}}", "5"); }, 0, ""},
       // ---- integrity counters

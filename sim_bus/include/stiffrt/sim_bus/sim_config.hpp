@@ -87,6 +87,7 @@ struct FaultConfig {
   double late_rate = 0.0;        // per reply
   std::uint32_t late_ticks = 1;  // how many ticks a late reply is held back
   double corrupt_rate = 0.0;     // per reply: one payload byte XOR-ed
+  double duplicate_rate = 0.0;   // per reply: sent twice (a second answer to one command)
   JointFault silent;             // the joint neither hears nor answers
   JointFault stuck;              // reported position/velocity/torque frozen
   JointFault encoder_jump;       // reported position offset by value (rad)

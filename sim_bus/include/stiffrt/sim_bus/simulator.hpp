@@ -63,6 +63,7 @@ struct SimCounters {
   std::uint64_t late = 0;             // replies held back
   std::uint64_t late_queue_full = 0;  // late replies lost: queue full
   std::uint64_t corrupted = 0;        // replies with a corrupted byte
+  std::uint64_t duplicated = 0;       // replies sent twice (faults.duplicate)
   std::uint64_t silenced = 0;         // frames the silent joint did not hear
   std::uint64_t bus_down_lost = 0;    // frames lost while the bus was away
   std::uint64_t send_failures = 0;    // CanBus::send did not return kOk
