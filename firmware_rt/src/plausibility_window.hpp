@@ -17,11 +17,12 @@ namespace stiffrt::firmware_rt {
 
 class PlausibilityWindow {
  public:
-  // window in [1, 64] ticks; fault_ticks 0 = count only, never fault.
+  // window in [1, 64] ticks (the config reader checks it; a value from code
+  // is clamped); fault_ticks 0 = count only, never fault.
   PlausibilityWindow(int window_ticks, int fault_ticks) noexcept
-      : mask_(window_ticks >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << window_ticks) - 1),
-        window_(window_ticks),
-        fault_ticks_(fault_ticks) {}
+      : window_(window_ticks < 1 ? 1 : (window_ticks > 64 ? 64 : window_ticks)), fault_ticks_(fault_ticks) {
+    mask_ = window_ == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << window_) - 1;
+  }
 
   // After the read stage: shift in this tick's verdict of each joint.
   void update(const drivers::JointBusMap& map, std::uint64_t tick, int n) noexcept {
@@ -44,9 +45,9 @@ class PlausibilityWindow {
 
  private:
   std::array<std::uint64_t, kMaxJoints> history_{};
-  std::uint64_t mask_;
   int window_;
   int fault_ticks_;
+  std::uint64_t mask_ = 0;
 };
 
 }  // namespace stiffrt::firmware_rt
