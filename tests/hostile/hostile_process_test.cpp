@@ -194,6 +194,34 @@ std::vector<Row> table() {
       {"DeepFlowNesting",
        [] { return run_args(write("deep.yaml", demo_text() + "x: " + std::string(200, '[') + std::string(200, ']') + "\n")); },
        2, "nesting deeper than 64"},
+      {"DeepBlockNesting",
+       [] {
+         std::string dashes;
+         for (int i = 0; i < 5000; ++i) dashes += "- ";
+         return run_args(write("deep_block.yaml", demo_text() + "x:\n  " + dashes + "1\n"));
+       },
+       2, "nesting deeper than 64"},
+      {"YamlAnchorAndAlias",
+       [] { return run_args(write("alias.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: &r 200\n  other: *r"))); },
+       2, "a YAML anchor (&r)"},
+      // yaml-cpp 0.7's LoadAll looped for ever (about 200 MB/s) on a token that
+      // cannot start a node in block context; now one error with its place.
+      {"LoneCommaAtTopLevel", [] { return run_args(write("comma.yaml", ",\n")); }, 2, "line 1, column 1: not valid YAML"},
+      {"CommaAfterTheLastSection",
+       [] { return run_args(write("comma_end.yaml", demo_text() + "- x\n,\n")); }, 2, "not valid YAML"},
+      // ---- feedback plausibility keys
+      {"PlausibilityWindowAbove64",
+       [] { return run_args(write("pl_window.yaml", replace(demo_text(), "safety:\n", "safety:\n  plausibility_window_ticks: 65\n"))); },
+       2, "plausibility_window_ticks"},
+      {"PlausibilityFaultTicksAboveTheWindow",
+       [] {
+         return run_args(write("pl_fault.yaml", replace(demo_text(), "safety:\n",
+                                                        "safety:\n  plausibility_window_ticks: 10\n  plausibility_fault_ticks: 11\n")));
+       },
+       2, "plausibility_fault_ticks"},
+      {"PositionJumpToleranceNegative",
+       [] { return run_args(write("pl_tol.yaml", replace(demo_text(), "safety:\n", "safety:\n  position_jump_tolerance_rad: -0.1\n"))); },
+       2, "position_jump_tolerance_rad"},
       // ---- strict numbers
       {"QuotedNumberInLimits",
        [] { return run_args(write("quoted.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: \"200\""))); },
@@ -333,6 +361,15 @@ std::vector<Row> table() {
                                          "{torque_spike: {joint: 3, start_tick: 1500, duration_ticks: 5, spike_Nm: 2.0}}", "5");
        },
        0, ""},
+      {"FaultDuplicatePassesReplay",
+       [] { return record_fault_then_replay("f_dup", "{duplicate: {rate: 1.0}}", "5"); }, 0, ""},
+      {"FaultDuplicateRecordSaysWhy",
+       [] {
+         (void)record_fault_then_replay("f_dup2", "{duplicate: {rate: 1.0}}", "3");
+         return std::vector<std::string>{"/usr/bin/timeout", "60", STIFFRT_BIN, "--config", dir() + "/f_dup2.yaml",
+                                         "--lockstep", "--seconds", "3"};
+       },
+       0, "feedback implausible in "},
       {"FaultBusDownPassesReplay",
        [] { return record_fault_then_replay("f_bus", "{bus_down: {start_tick: 1500, duration_ticks: 50}}", "5"); }, 0, ""},
       // ---- integrity counters
