@@ -12,3 +12,15 @@ target_compile_definitions(test_firmware_rt PRIVATE STIFFRT_TEST_DATA_DIR="${CMA
                            STIFFRT_BIN="$<TARGET_FILE:stiffrt>"
                            STIFFRT_NETNS_RUN="${PROJECT_SOURCE_DIR}/scripts/netns-run")
 gtest_discover_tests(test_firmware_rt DISCOVERY_TIMEOUT 60)
+
+# lcm-spy in a real X window (Xvfb) while the runtime publishes, inside a
+# private network namespace. Skips (77) without Xvfb/xwininfo/java or netns.
+if(TARGET stiffrt_lcm_jar)
+  file(GLOB _lcm_types ${PROJECT_SOURCE_DIR}/firmware_rt/lcmtypes/*.lcm)
+  list(LENGTH _lcm_types _lcm_type_count)
+  add_test(NAME LcmSpy.WindowDecodesARunningLoop
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/lcm_spy_window.sh
+            ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stiffrt> ${CMAKE_BINARY_DIR}/stiffrt_lcm.jar ${_lcm_type_count}
+            ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy_window)
+  set_tests_properties(LcmSpy.WindowDecodesARunningLoop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS lcm)
+endif()
