@@ -18,9 +18,18 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 if(STIFFRT_WERROR)
   add_compile_options(-Werror)
 endif()
+# Checks to leave out of STIFFRT_SANITIZE (after it on the command line, so
+# that they stay out), e.g. "alignment,vptr": the dev preset drops those two
+# UBSan checks, which nearly double its compile time on Eigen code (x86-64
+# tolerates misaligned scalars, Eigen checks its own vector alignment).
+set(STIFFRT_NO_SANITIZE "" CACHE STRING "Sanitizer checks to leave out, e.g. alignment,vptr")
 if(STIFFRT_SANITIZE)
   add_compile_options(-fsanitize=${STIFFRT_SANITIZE} -fno-omit-frame-pointer)
   add_link_options(-fsanitize=${STIFFRT_SANITIZE})
+  if(STIFFRT_NO_SANITIZE)
+    add_compile_options(-fno-sanitize=${STIFFRT_NO_SANITIZE})
+    add_link_options(-fno-sanitize=${STIFFRT_NO_SANITIZE})
+  endif()
 endif()
 
 # Python bindings (python/): on by default when pybind11 (Debian pybind11-dev)

@@ -235,10 +235,12 @@ TEST(FaultReaction, EncoderJumpPastThePositionLimitFaultsAtOnce) {
     sim.set_faults(f);
   });
   ASSERT_GE(r.fault_tick, 0);
-  const auto& joint_model = LockstepRun(r.config).runtime().model().joints[joint];
+  // A copy: the run that owns the model is a temporary (ASan caught a
+  // reference to it used after the run was destroyed).
+  const auto limits = LockstepRun(r.config).runtime().model().joints[joint].limits;
   std::int64_t first_out = -1;
   for (const auto& rep : r.log.joints[joint].replies) {
-    if (rep.position_rad > joint_model.limits.position_max || rep.position_rad < joint_model.limits.position_min) {
+    if (rep.position_rad > limits.position_max || rep.position_rad < limits.position_min) {
       first_out = rep.tick;
       break;
     }
