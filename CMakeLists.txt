@@ -51,7 +51,7 @@ find_package(Threads REQUIRED)
 
 # One target per folder. A folder joins the build once it has a CMakeLists.txt,
 # so areas can land one at a time.
-foreach(area common core drivers sim_bus firmware_rt)
+foreach(area common core drivers sim_bus firmware_rt replay)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

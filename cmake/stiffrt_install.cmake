@@ -71,14 +71,15 @@ endfunction()
 # source folder : library target : exported name (stiffrt::<name>). The public
 # headers of a folder F are F/include/stiffrt/<last part of F>/.
 set(_stiffrt_export_libs
-  "core/error:stiffrt_error:error"
+  "common/error:stiffrt_error:error"
   "common:stiffrt_common:common"
   "core:stiffrt_core:core"
   "drivers:stiffrt_drivers:drivers"
   "sim_bus:stiffrt_sim_bus:sim_bus"
   "-:stiffrt_lcm_types:lcm_types"
   "firmware_rt:stiffrt_firmware_rt_lib:firmware_rt"
-  "firmware_rt/sim_link:stiffrt_sim_link:sim_link")
+  "firmware_rt/sim_link:stiffrt_sim_link:sim_link"
+  "replay:stiffrt_replay:replay")
 set(STIFFRT_EXPORTED_TARGETS "")
 foreach(entry IN LISTS _stiffrt_export_libs)
   string(REPLACE ":" ";" parts "${entry}")
@@ -97,14 +98,38 @@ foreach(entry IN LISTS _stiffrt_export_libs)
   get_filename_component(leaf ${folder} NAME)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf})
     install(DIRECTORY ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf}
-            DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stiffrt COMPONENT stiffrt)
+            DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stiffrt COMPONENT stiffrt
+            FILES_MATCHING PATTERN "*.hpp")
   elseif(EXISTS ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf}.hpp)
-    # A header-only target of one file (core/error: stiffrt/error.hpp).
+    # A header-only target of one file (common/error: stiffrt/error.hpp).
     install(FILES ${PROJECT_SOURCE_DIR}/${folder}/include/stiffrt/${leaf}.hpp
             DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stiffrt COMPONENT stiffrt)
   endif()
   list(APPEND STIFFRT_EXPORTED_TARGETS ${name})
 endforeach()
+
+# Forwarding headers at the include paths of before the layout by concern
+# (packaging/deprecated_headers.txt): generated into the build tree, installed
+# beside the real ones, never on the build tree's own include path.
+set(_stiffrt_compat_dir ${CMAKE_CURRENT_BINARY_DIR}/compat_include)
+file(STRINGS ${STIFFRT_PACKAGING_DIR}/deprecated_headers.txt _stiffrt_moved REGEX "^stiffrt/")
+foreach(pair IN LISTS _stiffrt_moved)
+  string(REPLACE " " ";" pair "${pair}")
+  list(GET pair 0 old_path)
+  list(GET pair 1 new_path)
+  file(CONFIGURE OUTPUT ${_stiffrt_compat_dir}/${old_path} CONTENT
+"// Deprecated forwarding header: <${old_path}> moved to
+// <${new_path}> when the areas were laid out by concern (stiffrt 0.2).
+// It keeps old includes working for one release. Define
+// STIFFRT_NO_DEPRECATED_HEADER_NOTES to silence the note.
+#pragma once
+#ifndef STIFFRT_NO_DEPRECATED_HEADER_NOTES
+#pragma message(\"<${old_path}> is deprecated: include <${new_path}>\")
+#endif
+#include \"${new_path}\"
+" @ONLY)
+endforeach()
+install(DIRECTORY ${_stiffrt_compat_dir}/stiffrt DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT stiffrt)
 
 # The LCM types: C++ headers generated into the build tree, the definitions,
 # and the Java jar (when the build made one).

@@ -4,6 +4,12 @@
 # and strict decimal number parsing for command-line flags.
 find_package(yaml-cpp REQUIRED)
 
+# The start-up error base, header-only, shared by every area (error/): at the
+# bottom of the layering, so that core, drivers and common itself include down.
+add_library(stiffrt_error INTERFACE)
+add_library(stiffrt::error ALIAS stiffrt_error)
+target_include_directories(stiffrt_error INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/error/include)
+
 file(GLOB STIFFRT_COMMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(stiffrt_common ${STIFFRT_COMMON_SOURCES})
 add_library(stiffrt::common ALIAS stiffrt_common)

@@ -57,7 +57,9 @@ else()
 endif()
 
 # --- The library.
-file(GLOB FIRMWARE_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/ by concern: tick/ (the pipeline and its stages), safety/, telemetry/,
+# configuration/, platform/, reporting/ (each folder's README says what it owns).
+file(GLOB_RECURSE FIRMWARE_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(stiffrt_firmware_rt_lib ${FIRMWARE_RT_SOURCES})
 add_library(stiffrt::firmware_rt_lib ALIAS stiffrt_firmware_rt_lib)
 add_dependencies(stiffrt_firmware_rt_lib stiffrt_lcm_cpp)  # generated headers before any source
@@ -86,4 +88,4 @@ target_link_libraries(stiffrt_sim_link PUBLIC stiffrt::firmware_rt_lib stiffrt::
 # (apps/cmd_<name>.cpp) registers itself just by existing.
 file(GLOB STIFFRT_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(stiffrt ${STIFFRT_APP_SOURCES})
-target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link)
+target_link_libraries(stiffrt PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link stiffrt::replay)

@@ -13,13 +13,13 @@ target_include_directories(stiffrt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stiffrt_cli PUBLIC stiffrt::common stiffrt::core nlohmann_json::nlohmann_json)
 set_target_properties(stiffrt_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(stiffrt_analysis STATIC analysis_report.cpp analysis_setup.cpp)
+add_library(stiffrt_analysis STATIC analysis/analysis_report.cpp analysis/analysis_setup.cpp)
 target_link_libraries(stiffrt_analysis PUBLIC stiffrt_cli PRIVATE stiffrt::common yaml-cpp)
 set_target_properties(stiffrt_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
 # Helpers of the figures: plane sections of the regions, SVG output.
-file(GLOB STIFFRT_ANALYZE_HELPERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/svg_*.cpp)
+file(GLOB STIFFRT_ANALYZE_HELPERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
 add_executable(stiffrt-analyze analyze_main.cpp ${STIFFRT_ANALYZE_COMMANDS} ${STIFFRT_ANALYZE_HELPERS}
-               region_section.cpp trajectory_csv_reader.cpp)
+               analysis/trajectory_csv_reader.cpp)
 target_link_libraries(stiffrt-analyze PRIVATE stiffrt_analysis)

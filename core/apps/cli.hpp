@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/robot_model.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
 
 namespace stiffrt::core::cli {
 

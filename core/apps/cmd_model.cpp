@@ -5,10 +5,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis_report.hpp"
-#include "analysis_setup.hpp"
+#include "analysis/analysis_report.hpp"
+#include "analysis/analysis_setup.hpp"
 #include "cli.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

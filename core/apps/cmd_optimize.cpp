@@ -8,14 +8,14 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis_report.hpp"
-#include "analysis_setup.hpp"
-#include "region_section.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/nullspace_optimizer.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/workspace.hpp"
-#include "svg_plots.hpp"
+#include "analysis/analysis_report.hpp"
+#include "analysis/analysis_setup.hpp"
+#include "figures/region_section.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/control/nullspace_optimizer.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/workspace.hpp"
+#include "figures/svg_plots.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

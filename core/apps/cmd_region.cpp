@@ -7,15 +7,15 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis_report.hpp"
-#include "analysis_setup.hpp"
-#include "region_section.hpp"
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/workspace.hpp"
-#include "svg_plots.hpp"
+#include "analysis/analysis_report.hpp"
+#include "analysis/analysis_setup.hpp"
+#include "figures/region_section.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/model/workspace.hpp"
+#include "figures/svg_plots.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

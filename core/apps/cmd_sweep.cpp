@@ -5,9 +5,9 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis_setup.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "svg_plots.hpp"
+#include "analysis/analysis_setup.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "figures/svg_plots.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

@@ -14,16 +14,16 @@
 #include <limits>
 #include <sstream>
 
-#include "analysis_setup.hpp"
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/polygon_geometry.hpp"
-#include "stiffrt/core/polytope_projection.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/workspace.hpp"
-#include "svg_trajectory.hpp"
-#include "trajectory_csv_reader.hpp"
+#include "analysis/analysis_setup.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/polytope_projection.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/model/workspace.hpp"
+#include "figures/svg_trajectory.hpp"
+#include "analysis/trajectory_csv_reader.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

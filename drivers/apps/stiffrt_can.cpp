@@ -8,10 +8,10 @@
 #include <optional>
 #include <string>
 
-#include "stiffrt/drivers/bus_budget.hpp"
-#include "stiffrt/drivers/bus_uri.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 
 using namespace stiffrt::drivers;
 

@@ -17,10 +17,10 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace {
 

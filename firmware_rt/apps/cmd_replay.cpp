@@ -15,9 +15,9 @@
 
 #include "flags.hpp"
 #include "stiffrt/common/strict_number.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/firmware_rt/replay.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/replay/replay.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
 #include "subcommands.hpp"
 
 namespace stiffrt::firmware_rt::app {

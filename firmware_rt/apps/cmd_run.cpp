@@ -15,12 +15,12 @@
 #include <thread>
 
 #include "flags.hpp"
-#include "stiffrt/firmware_rt/can_recorder.hpp"
-#include "stiffrt/firmware_rt/kernel_check.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/rt_setup.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "stiffrt/firmware_rt/telemetry_services.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
+#include "stiffrt/firmware_rt/platform/kernel_check.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/platform/rt_setup.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_services.hpp"
 #include "stiffrt/sim_link/simulated_link.hpp"
 #include "subcommands.hpp"
 #include "trajectory_csv.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/firmware_rt/events.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
 
 namespace stiffrt::firmware_rt::app {
 

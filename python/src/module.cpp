@@ -20,11 +20,11 @@
 
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/error.hpp"
-#include "analysis_report.hpp"
-#include "analysis_setup.hpp"
+#include "analysis/analysis_report.hpp"
+#include "analysis/analysis_setup.hpp"
 #include "capacity.hpp"
 #include "cli.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace py = pybind11;
 using namespace pybind11::literals;

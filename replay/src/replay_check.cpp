@@ -1,11 +1,11 @@
-#include "stiffrt/firmware_rt/replay_check.hpp"
+#include "stiffrt/replay/replay_check.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
 
-#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
 
 namespace stiffrt::firmware_rt {
 

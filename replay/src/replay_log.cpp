@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/replay_log.hpp"
+#include "stiffrt/replay/replay_log.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,9 @@
 #include <optional>
 #include <utility>
 
-#include "stiffrt/drivers/cia402_codec.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "safety_stage.hpp"  // kDisableRepeats
+#include "stiffrt/drivers/protocols/cia402/cia402_codec.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/firmware_rt/safety/stop_sequence.hpp"  // kDisableRepeats
 
 namespace stiffrt::firmware_rt {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/replay.hpp"
+#include "stiffrt/replay/replay.hpp"
 
 #include <unistd.h>
 
@@ -11,9 +11,9 @@
 
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
-#include "stiffrt/drivers/bus_uri.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/robot_model.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
 
 namespace stiffrt::sim_bus {
 namespace {

@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 
 namespace stiffrt::sim_bus {
 

@@ -7,7 +7,7 @@
 
 #include <random>
 
-#include "stiffrt/core/controller.hpp"
+#include "stiffrt/core/control/controller.hpp"
 
 namespace {
 

@@ -5,10 +5,10 @@
 
 #include <array>
 
-#include "stiffrt/drivers/cannelloni.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/cannelloni.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 using namespace stiffrt::drivers;
 

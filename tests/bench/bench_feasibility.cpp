@@ -4,14 +4,14 @@
 // force polytope (≤ 50 µs), and the other per-tick pieces.
 #include <benchmark/benchmark.h>
 
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/nullspace.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 // The in-code test models (paper arms, LWR-like arm) are compiled in here so
 // the benchmarks use exactly the arms the tests use.
 #include "../core/test_models.cpp"  // NOLINT(bugprone-suspicious-include)

@@ -9,12 +9,12 @@
 #include <stiffrt_lcm/command.hpp>
 #include <thread>
 
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/safety_state_machine.hpp"
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
-#include "stiffrt/firmware_rt/tick_timing.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/safety/safety_state_machine.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
 
 namespace fw = stiffrt::firmware_rt;
 

@@ -15,9 +15,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace {
 

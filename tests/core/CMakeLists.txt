@@ -3,7 +3,7 @@
 # for kinematics and dynamics; it is never linked into stiffrt::core.
 find_package(KDLReference REQUIRED)
 
-file(GLOB CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+file(GLOB_RECURSE CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_core ${CORE_TEST_SOURCES})
 target_link_libraries(test_core PRIVATE stiffrt::core stiffrt::kdl_reference stiffrt_test_support GTest::gtest_main)
 target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::test {
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "stiffrt/core/robot_model.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
 
 namespace stiffrt::test {
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 namespace stiffrt::firmware_rt::test {
 

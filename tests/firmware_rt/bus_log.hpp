@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 
 namespace stiffrt::firmware_rt::test {
 

@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/firmware_rt/can_recorder.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 #include "stiffrt/sim_link/simulated_link.hpp"
 

@@ -24,7 +24,7 @@ endif()
 if(libfuzzer)
   # The driver sources built once more with coverage instrumentation, which
   # libFuzzer needs to steer; sanitizers catch what a plain crash would not.
-  file(GLOB fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
+  file(GLOB_RECURSE fuzz_driver_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/drivers/src/*.cpp)
   add_library(stiffrt_drivers_fuzz STATIC ${fuzz_driver_sources})
   target_include_directories(stiffrt_drivers_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/drivers/include)
   target_link_libraries(stiffrt_drivers_fuzz PUBLIC stiffrt::error stiffrt::common yaml-cpp)

@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
 
 using namespace stiffrt::drivers;
 

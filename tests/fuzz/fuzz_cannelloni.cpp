@@ -6,7 +6,7 @@
 #include <cstring>
 #include <span>
 
-#include "stiffrt/drivers/cannelloni.hpp"
+#include "stiffrt/drivers/buses/cannelloni.hpp"
 
 using namespace stiffrt::drivers;
 

@@ -10,7 +10,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 
-#include "stiffrt/firmware_rt/command_receiver.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_receiver.hpp"
 
 using namespace stiffrt::firmware_rt;
 

@@ -8,9 +8,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

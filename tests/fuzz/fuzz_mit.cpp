@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 using namespace stiffrt::drivers;
 

@@ -20,14 +20,14 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/udp_bus.hpp"
-#include "stiffrt/firmware_rt/feedback_integrity.hpp"
-#include "stiffrt/firmware_rt/run_summary.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
+#include "stiffrt/firmware_rt/safety/feedback_integrity.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
 #include "stiffrt/sim_link/simulated_link.hpp"
 
 namespace stiffrt::firmware_rt {

@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/cannelloni.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/udp_bus.hpp"
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
+#include "stiffrt/drivers/buses/cannelloni.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
 
 namespace stiffrt::firmware_rt {
 namespace {

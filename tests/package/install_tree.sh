@@ -7,14 +7,27 @@ rm -rf "$prefix"
 cmake --install "$build" --prefix "$prefix" > "$prefix.log" 2>&1 || { cat "$prefix.log"; exit 1; }
 fail=0
 for f in bin/stiffrt bin/stiffrt-sim bin/stiffrt-can bin/stiffrt-analyze bin/stiffrt-lcm-spy \
-         include/stiffrt/core/sfe.hpp include/stiffrt/drivers/can_bus.hpp \
-         include/stiffrt/sim_bus/simulator.hpp include/stiffrt/firmware_rt/runtime.hpp \
-         include/stiffrt/sim_link/simulated_link.hpp \
+         include/stiffrt/core/feasibility/sfe.hpp include/stiffrt/drivers/buses/can_bus.hpp \
+         include/stiffrt/sim_bus/simulator.hpp include/stiffrt/firmware_rt/tick/runtime.hpp \
+         include/stiffrt/sim_link/simulated_link.hpp include/stiffrt/replay/replay.hpp include/stiffrt/error.hpp \
          include/stiffrt_lcm/joint_state.hpp share/stiffrt/lcmtypes/joint_state.lcm \
          share/java/stiffrt-lcm.jar share/stiffrt/config/demo_4link_sim.yaml \
          share/stiffrt/config/robots/kuka_lwr4.urdf; do
   [ -e "$prefix/$f" ] || { echo "missing in the install tree: $f"; fail=1; }
 done
+# The include paths of before the layout by concern: every one still there,
+# as a forwarding header that compiles and says where the header went.
+moved=$(dirname "$0")/../../cmake/packaging/deprecated_headers.txt
+grep '^stiffrt/' "$moved" | while read -r old new; do
+  [ -f "$prefix/include/$old" ] || { echo "missing forwarding header: include/$old"; echo x >> "$prefix.fail"; }
+done
+[ ! -f "$prefix.fail" ] || { rm -f "$prefix.fail"; fail=1; }
+printf '#include <stiffrt/core/sfe.hpp>\n#include <stiffrt/firmware_rt/watchdog.hpp>\nint main() { return 0; }\n' > "$prefix.old_include.cpp"
+if ! c++ -std=c++20 -fsyntax-only -I"$prefix/include" $(pkg-config --cflags eigen3) "$prefix.old_include.cpp" 2> "$prefix.old_include.err"; then
+  echo "an old include path does not compile:"; cat "$prefix.old_include.err"; fail=1
+elif ! grep -q "stiffrt/core/sfe.hpp> is deprecated: include <stiffrt/core/feasibility/sfe.hpp>" "$prefix.old_include.err"; then
+  echo "no deprecation note for an old include path:"; cat "$prefix.old_include.err"; fail=1
+fi
 # The library directory: lib/ or Debian's lib/<multiarch>/.
 libdir=$(dirname "$(ls "$prefix"/lib/libstiffrt_core.* "$prefix"/lib/*/libstiffrt_core.* 2>/dev/null | head -n1)")
 for f in cmake/stiffrt/stiffrtConfig.cmake cmake/stiffrt/stiffrtConfigVersion.cmake cmake/stiffrt/stiffrtTargets.cmake; do

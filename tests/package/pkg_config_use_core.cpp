@@ -1,5 +1,5 @@
 // Links stiffrt-core through pkg-config: Wτ of eq. (4) is 1/τlim per joint.
-#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
 
 int main() {
   stiffrt::core::JointVector limits(2);

@@ -1,6 +1,6 @@
 // Links stiffrt-drivers through pkg-config: the all-zero MIT command with the
 // Mini Cheetah ranges is 7F FF 7F F0 00 00 07 FF (docs/can-and-drivers.md).
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 int main() {
   using namespace stiffrt::drivers;

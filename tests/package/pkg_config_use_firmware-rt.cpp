@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "stiffrt/firmware_rt/stiffness_check.hpp"
+#include "stiffrt/firmware_rt/safety/stiffness_check.hpp"
 #include "stiffrt_lcm/timing_stats.hpp"
 
 int main() {

@@ -3,8 +3,8 @@
 // simulator by one tick.
 #include <string>
 
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/sim_link/simulated_link.hpp"
 
 int main(int argc, char** argv) {

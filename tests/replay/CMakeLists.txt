@@ -16,7 +16,7 @@ set_tests_properties(systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77)
 # --- Needs the runtime (stiffrt) and its library.
 if(TARGET stiffrt)
   add_executable(test_replay replay_check_test.cpp replay_run_test.cpp replay_ticks_test.cpp)
-  target_link_libraries(test_replay PRIVATE stiffrt::firmware_rt_lib GTest::gtest_main)
+  target_link_libraries(test_replay PRIVATE stiffrt::replay GTest::gtest_main)
   add_dependencies(test_replay stiffrt)
   target_compile_definitions(test_replay PRIVATE STIFFRT_SHARED_TEST_DATA="${STIFFRT_SHARED_TEST_DATA}"
                              STIFFRT_TOOL="$<TARGET_FILE:stiffrt>")
@@ -24,7 +24,7 @@ if(TARGET stiffrt)
 
   find_package(nlohmann_json 3 REQUIRED)
   add_executable(test_two_process two_process_test.cpp)
-  target_link_libraries(test_two_process PRIVATE stiffrt::firmware_rt_lib stiffrt_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
+  target_link_libraries(test_two_process PRIVATE stiffrt::replay stiffrt_test_support nlohmann_json::nlohmann_json GTest::gtest_main)
   add_dependencies(test_two_process stiffrt stiffrt-sim)
   target_compile_definitions(test_two_process PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config"
                              STIFFRT_TOOL="$<TARGET_FILE:stiffrt>" STIFFRT_SIM_TOOL="$<TARGET_FILE:stiffrt-sim>")

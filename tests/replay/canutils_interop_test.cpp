@@ -20,7 +20,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
 
 using namespace stiffrt::drivers;
 namespace fs = std::filesystem;

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/firmware_rt/replay_check.hpp"
-#include "stiffrt/firmware_rt/replay_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/replay/replay_check.hpp"
+#include "stiffrt/replay/replay_log.hpp"
 
 using namespace stiffrt::firmware_rt;
 using namespace stiffrt::drivers;

@@ -11,9 +11,9 @@
 #include <sstream>
 #include <string>
 
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/firmware_rt/replay.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/replay/replay.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
 
 using namespace stiffrt;
 using namespace stiffrt::firmware_rt;

@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/firmware_rt/replay.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/replay/replay.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
 
 using namespace stiffrt;
 using namespace stiffrt::firmware_rt;

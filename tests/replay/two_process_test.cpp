@@ -38,16 +38,16 @@
 #include <vector>
 
 #include "free_udp_port.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/workspace.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/replay.hpp"
-#include "stiffrt/firmware_rt/replay_check.hpp"
-#include "stiffrt/firmware_rt/replay_log.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/model/workspace.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/replay/replay.hpp"
+#include "stiffrt/replay/replay_check.hpp"
+#include "stiffrt/replay/replay_log.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 using namespace stiffrt;
 namespace fs = std::filesystem;

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 #include "stiffrt/sim_bus/mit_drive.hpp"
 
 namespace stiffrt::sim_bus {

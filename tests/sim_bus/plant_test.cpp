@@ -8,8 +8,8 @@
 #include <Eigen/LU>
 
 #include "sim_test_util.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 #include "stiffrt/sim_bus/plant.hpp"
 #include "test_models.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 

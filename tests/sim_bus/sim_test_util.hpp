@@ -3,7 +3,7 @@
 #include <cstdint>
 #include <string>
 
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 #include "stiffrt/sim_bus/plant.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 

@@ -10,9 +10,9 @@
 
 #include "alloc_counter.hpp"
 #include "sim_test_util.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 #include "test_models.hpp"
 

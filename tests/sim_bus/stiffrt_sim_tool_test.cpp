@@ -19,8 +19,8 @@
 #include <vector>
 
 #include "free_udp_port.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/udp_bus.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
 
 namespace {
 

@@ -1,16 +1,16 @@
 // The analysis of model/region/optimize and its JSON form, shared by the CLI
 // and the Python module.
-#include "analysis_report.hpp"
+#include "analysis/analysis_report.hpp"
 
 #include <cmath>
 #include <sstream>
 
-#include "analysis_setup.hpp"
+#include "analysis/analysis_setup.hpp"
 #include "cli.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core::cli {
 

@@ -9,12 +9,12 @@
 
 #include <nlohmann/json.hpp>
 
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/nullspace_optimizer.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/control/nullspace_optimizer.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core::cli {
 

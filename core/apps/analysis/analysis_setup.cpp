@@ -1,5 +1,5 @@
 // Analysis config loading and the shared input checks of region/optimize/sweep.
-#include "analysis_setup.hpp"
+#include "analysis/analysis_setup.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -10,13 +10,13 @@
 #include <Eigen/SVD>
 #include <yaml-cpp/yaml.h>
 
-#include "analysis_report.hpp"
+#include "analysis/analysis_report.hpp"
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

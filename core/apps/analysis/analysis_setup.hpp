@@ -22,10 +22,10 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core::cli {
 

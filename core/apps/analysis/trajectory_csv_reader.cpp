@@ -1,4 +1,4 @@
-#include "trajectory_csv_reader.hpp"
+#include "analysis/trajectory_csv_reader.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,15 +1,15 @@
 // Plane sections of the feasibility regions for the figures.
-#include "region_section.hpp"
+#include "figures/region_section.hpp"
 
 #include <cmath>
 
 #include <Eigen/Eigenvalues>
 
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/polygon_geometry.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

@@ -10,9 +10,9 @@
 
 #include <Eigen/Core>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core::cli {
 

@@ -1,13 +1,13 @@
 // Figures of the analysis subcommands.
-#include "svg_plots.hpp"
+#include "figures/svg_plots.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/workspace.hpp"
-#include "svg_writer.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/workspace.hpp"
+#include "figures/svg_writer.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "region_section.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
+#include "figures/region_section.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
 
 namespace stiffrt::core::cli {
 

@@ -1,10 +1,10 @@
-#include "svg_trajectory.hpp"
+#include "figures/svg_trajectory.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "svg_writer.hpp"
+#include "figures/svg_writer.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

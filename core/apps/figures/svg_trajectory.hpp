@@ -9,7 +9,7 @@
 
 #include <Eigen/Core>
 
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core::cli {
 

@@ -1,5 +1,5 @@
 // SVG output for the analysis figures.
-#include "svg_writer.hpp"
+#include "figures/svg_writer.hpp"
 
 #include <algorithm>
 #include <array>

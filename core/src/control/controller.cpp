@@ -1,12 +1,12 @@
-#include "stiffrt/core/controller.hpp"
+#include "stiffrt/core/control/controller.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <limits>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/orientation_error.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/control/orientation_error.hpp"
 
 namespace stiffrt::core {
 namespace {

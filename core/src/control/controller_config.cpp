@@ -1,11 +1,11 @@
-#include "stiffrt/core/controller_config.hpp"
+#include "stiffrt/core/control/controller_config.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <sstream>
 
-#include "stiffrt/core/nullspace.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
 
 namespace stiffrt::core {
 namespace {

@@ -1,4 +1,4 @@
-#include "stiffrt/core/disturbance_estimator.hpp"
+#include "stiffrt/core/control/disturbance_estimator.hpp"
 
 namespace stiffrt::core {
 

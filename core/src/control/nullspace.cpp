@@ -1,10 +1,10 @@
-#include "stiffrt/core/nullspace.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
 
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include "all_finite.hpp"
+#include "model/all_finite.hpp"
 
 namespace stiffrt::core {
 

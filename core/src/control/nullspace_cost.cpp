@@ -1,7 +1,7 @@
 // The model-level cost of eq. (9); split from nullspace.cpp so that the
 // matrix-level functions do not pull in the kinematics.
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/nullspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
 
 namespace stiffrt::core {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/nullspace_optimizer.hpp"
+#include "stiffrt/core/control/nullspace_optimizer.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,10 +7,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/orientation_error.hpp"
+#include "stiffrt/core/control/orientation_error.hpp"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/torque_loop.hpp"
+#include "stiffrt/core/control/torque_loop.hpp"
 
 #include <numbers>
 

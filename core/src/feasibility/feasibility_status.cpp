@@ -1,4 +1,4 @@
-#include "stiffrt/core/feasibility_status.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
 
 namespace stiffrt::core {
 

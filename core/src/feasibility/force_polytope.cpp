@@ -1,4 +1,4 @@
-#include "stiffrt/core/force_polytope.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 
-#include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
 
 namespace stiffrt::core {
 

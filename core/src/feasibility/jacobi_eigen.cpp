@@ -1,4 +1,4 @@
-#include "jacobi_eigen.hpp"
+#include "feasibility/jacobi_eigen.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,7 +8,7 @@
 // that would remove it turns the axes by less than 1e-9 rad (see
 // jacobi_eigen.cpp): eigenvalues to rounding, axes within 1e-9 sqrt(m − 1)
 // rad. No allocation.
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core::detail {
 

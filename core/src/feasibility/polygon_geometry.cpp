@@ -1,4 +1,4 @@
-#include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include "stiffrt/core/polytope_projection.hpp"
+#include "stiffrt/core/feasibility/polytope_projection.hpp"
 
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "stiffrt/core/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
 
 namespace stiffrt::core {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/polytope_vertices.hpp"
+#include "stiffrt/core/feasibility/polytope_vertices.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,12 +1,12 @@
-#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <Eigen/Cholesky>
 
-#include "all_finite.hpp"
-#include "jacobi_eigen.hpp"
+#include "model/all_finite.hpp"
+#include "feasibility/jacobi_eigen.hpp"
 
 namespace stiffrt::core {
 

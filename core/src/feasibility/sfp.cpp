@@ -1,11 +1,11 @@
-#include "stiffrt/core/sfp.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 
-#include "all_finite.hpp"
+#include "model/all_finite.hpp"
 
 namespace stiffrt::core {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/sfr.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,12 +9,12 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/polygon_geometry.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

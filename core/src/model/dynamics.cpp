@@ -2,7 +2,7 @@
 // for M, the composite-COM form of the potential-energy gradient for g, and
 // the recursive Newton–Euler algorithm for C q̇ and τ. Everything reuses the
 // link poses and axes of forward_kinematics.
-#include "stiffrt/core/dynamics.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
 
 namespace stiffrt::core {
 

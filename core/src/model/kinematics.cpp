@@ -1,7 +1,7 @@
 // Forward kinematics and Jacobians of a serial chain, all in the world frame.
 // One pass computes link poses, joint axes and the 6-D Jacobian columns of the
 // tool point; the task Jacobian and ∂(Jᵀf)/∂q are read off those columns.
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 
 #include <cmath>
 

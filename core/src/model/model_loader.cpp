@@ -1,9 +1,9 @@
 // load_robot_model: picks the format of a model file by name and content.
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 #include <filesystem>
 
-#include "model_loader_detail.hpp"
+#include "model/model_loader_detail.hpp"
 
 namespace stiffrt::core {
 

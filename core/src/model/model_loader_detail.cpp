@@ -1,4 +1,4 @@
-#include "model_loader_detail.hpp"
+#include "model/model_loader_detail.hpp"
 
 #include "stiffrt/common/bounded_file.hpp"
 

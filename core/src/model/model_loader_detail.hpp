@@ -3,7 +3,7 @@
 #include <sstream>
 #include <string>
 
-#include "stiffrt/core/robot_model.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
 
 namespace stiffrt::core::detail {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/robot_model.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
 
 #include <cmath>
 #include <sstream>

@@ -12,8 +12,8 @@
 #include <map>
 #include <set>
 
-#include "model_loader_detail.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "model/model_loader_detail.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace stiffrt::core {
 

@@ -1,4 +1,4 @@
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 #include <string>
 

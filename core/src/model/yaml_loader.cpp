@@ -7,10 +7,10 @@
 #include <filesystem>
 #include <set>
 
-#include "model_loader_detail.hpp"
+#include "model/model_loader_detail.hpp"
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace stiffrt::core {
 

@@ -1,7 +1,7 @@
-#include "stiffrt/drivers/bus_set.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
 
-#include "stiffrt/drivers/bus_error.hpp"
-#include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/drivers/buses/bus_error.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
 
 namespace stiffrt::drivers {
 

@@ -1,10 +1,10 @@
-#include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
 
 #include <charconv>
 
-#include "stiffrt/drivers/loopback_bus.hpp"
-#include "stiffrt/drivers/socketcan_bus.hpp"
-#include "stiffrt/drivers/udp_bus.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
+#include "stiffrt/drivers/buses/socketcan_bus.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
 
 namespace stiffrt::drivers {
 namespace {

@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/can_bus.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
 
 #include <algorithm>
 

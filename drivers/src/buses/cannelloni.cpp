@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/cannelloni.hpp"
+#include "stiffrt/drivers/buses/cannelloni.hpp"
 
 namespace stiffrt::drivers {
 namespace {

@@ -1,5 +1,5 @@
 #include "stiffrt/error.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
 
 #include <algorithm>
 #include <map>

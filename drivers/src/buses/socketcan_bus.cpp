@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/socketcan_bus.hpp"
+#include "stiffrt/drivers/buses/socketcan_bus.hpp"
 
 #include <linux/can.h>
 #include <linux/can/error.h>

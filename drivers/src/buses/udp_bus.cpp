@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/udp_bus.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
 
 #include <arpa/inet.h>
 #include <sys/socket.h>
@@ -8,7 +8,7 @@
 #include <cstring>
 #include <ctime>
 
-#include "stiffrt/drivers/cannelloni.hpp"
+#include "stiffrt/drivers/buses/cannelloni.hpp"
 
 namespace stiffrt::drivers {
 namespace {

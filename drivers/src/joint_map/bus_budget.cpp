@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/bus_budget.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
 
 #include <algorithm>
 #include <array>

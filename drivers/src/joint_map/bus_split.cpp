@@ -1,11 +1,11 @@
-#include "stiffrt/drivers/bus_split.hpp"
+#include "stiffrt/drivers/joint_map/bus_split.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "stiffrt/drivers/bus_budget.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
 
 namespace stiffrt::drivers {
 

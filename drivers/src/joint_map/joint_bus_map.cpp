@@ -1,5 +1,5 @@
 #include "stiffrt/error.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 
 #include <algorithm>
 #include <array>
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "stiffrt/drivers/bus_split.hpp"
+#include "stiffrt/drivers/joint_map/bus_split.hpp"
 
 namespace stiffrt::drivers {
 

@@ -1,5 +1,5 @@
 #include "stiffrt/error.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 
 #include <yaml-cpp/yaml.h>
 

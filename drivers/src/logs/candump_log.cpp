@@ -1,5 +1,5 @@
 #include "stiffrt/error.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
 
 #include <fstream>
 #include <istream>

@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/protocol_status.hpp"
+#include "stiffrt/drivers/protocols/protocol_status.hpp"
 
 namespace stiffrt::drivers {
 

@@ -1,4 +1,4 @@
-#include "config_reader.hpp"
+#include "configuration/config_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "stiffrt/common/strict_yaml.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt::detail {
 

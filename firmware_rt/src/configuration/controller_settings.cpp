@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/controller_settings.hpp"
+#include "stiffrt/firmware_rt/configuration/controller_settings.hpp"
 
 #include <string>
 

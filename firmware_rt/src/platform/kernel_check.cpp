@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/kernel_check.hpp"
+#include "stiffrt/firmware_rt/platform/kernel_check.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/rt_setup.hpp"
+#include "stiffrt/firmware_rt/platform/rt_setup.hpp"
 
 #include <alloca.h>
 #include <pthread.h>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
 
 #include <array>
 #include <cerrno>

@@ -1,4 +1,4 @@
-#include "run_statistics.hpp"
+#include "reporting/run_statistics.hpp"
 
 #include <algorithm>
 

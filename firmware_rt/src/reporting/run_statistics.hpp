@@ -6,8 +6,8 @@
 #include <array>
 #include <cstdint>
 
-#include "stiffrt/firmware_rt/run_summary.hpp"
-#include "tick_record.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,5 +1,5 @@
 #include "stiffrt/error.hpp"
-#include "stiffrt/firmware_rt/run_summary.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/timing_histogram.hpp"
+#include "stiffrt/firmware_rt/reporting/timing_histogram.hpp"
 
 #include <algorithm>
 #include <cmath>

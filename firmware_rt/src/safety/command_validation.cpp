@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/command_validation.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
 
 #include <algorithm>
 #include <cmath>

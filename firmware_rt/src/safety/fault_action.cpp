@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/fault_action.hpp"
+#include "stiffrt/firmware_rt/safety/fault_action.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/feedback_integrity.hpp"
+#include "stiffrt/firmware_rt/safety/feedback_integrity.hpp"
 
 namespace stiffrt::firmware_rt {
 

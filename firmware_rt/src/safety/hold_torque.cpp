@@ -1,7 +1,7 @@
-#include "stiffrt/firmware_rt/hold_torque.hpp"
+#include "stiffrt/firmware_rt/safety/hold_torque.hpp"
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 
 namespace stiffrt::firmware_rt {
 

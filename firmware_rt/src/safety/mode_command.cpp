@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/mode_command.hpp"
+#include "stiffrt/firmware_rt/safety/mode_command.hpp"
 
 namespace stiffrt::firmware_rt {
 

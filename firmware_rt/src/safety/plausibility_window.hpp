@@ -10,8 +10,8 @@
 #include <bit>
 #include <cstdint>
 
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

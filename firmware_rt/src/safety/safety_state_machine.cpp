@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/safety_state_machine.hpp"
+#include "stiffrt/firmware_rt/safety/safety_state_machine.hpp"
 
 #include <algorithm>
 #include <array>

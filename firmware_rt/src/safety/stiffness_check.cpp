@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/stiffness_check.hpp"
+#include "stiffrt/firmware_rt/safety/stiffness_check.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>

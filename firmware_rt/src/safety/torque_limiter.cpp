@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/torque_limiter.hpp"
+#include "stiffrt/firmware_rt/safety/torque_limiter.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/watchdog.hpp"
+#include "stiffrt/firmware_rt/safety/watchdog.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/command_receiver.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_receiver.hpp"
 
 #include <cstdint>
 #include <optional>

@@ -1,4 +1,4 @@
-#include "lcm_conversions.hpp"
+#include "telemetry/lcm_conversions.hpp"
 
 #include <algorithm>
 

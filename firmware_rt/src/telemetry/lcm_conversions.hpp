@@ -6,7 +6,7 @@
 #include <stiffrt_lcm/joint_state.hpp>
 #include <stiffrt_lcm/timing_stats.hpp>
 
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt::detail {
 

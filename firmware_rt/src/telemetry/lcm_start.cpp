@@ -1,9 +1,9 @@
-#include "stiffrt/firmware_rt/lcm_start.hpp"
+#include "stiffrt/firmware_rt/telemetry/lcm_start.hpp"
 
 #include <fstream>
 #include <sstream>
 
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,7 +1,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "stiffrt/firmware_rt/status_snapshot.hpp"
+#include "stiffrt/firmware_rt/telemetry/status_snapshot.hpp"
 
 namespace stiffrt::firmware_rt {
 

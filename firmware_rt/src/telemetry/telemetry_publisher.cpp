@@ -1,10 +1,10 @@
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
 
 #include <chrono>
 
-#include "lcm_conversions.hpp"
-#include "stiffrt/firmware_rt/can_recorder.hpp"
-#include "stiffrt/firmware_rt/command_receiver.hpp"
+#include "telemetry/lcm_conversions.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_receiver.hpp"
 
 namespace stiffrt::firmware_rt {
 

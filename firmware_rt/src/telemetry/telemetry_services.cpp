@@ -1,6 +1,6 @@
-#include "stiffrt/firmware_rt/telemetry_services.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_services.hpp"
 
-#include "stiffrt/firmware_rt/channels.hpp"
+#include "stiffrt/firmware_rt/telemetry/channels.hpp"
 
 namespace stiffrt::firmware_rt {
 

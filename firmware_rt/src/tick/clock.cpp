@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/clock.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
 
 #include <cerrno>
 #include <ctime>

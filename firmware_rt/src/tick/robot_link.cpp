@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/robot_link.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
 
 namespace stiffrt::firmware_rt {
 

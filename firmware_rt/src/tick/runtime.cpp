@@ -1,12 +1,12 @@
 // Runtime: the public face of the pipeline (runtime_pipeline.hpp) —
 // start-up, accessors and the summary.
-#include "stiffrt/firmware_rt/runtime.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
 
 #include <string>
 
-#include "runtime_pipeline.hpp"
-#include "stiffrt/firmware_rt/can_recorder.hpp"
-#include "stiffrt/firmware_rt/feedback_integrity.hpp"
+#include "tick/runtime_pipeline.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
+#include "stiffrt/firmware_rt/safety/feedback_integrity.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,15 +1,15 @@
 // Start-up of the pipeline and the tick. Nothing in tick_once (and the
 // stages it calls) allocates, locks, throws or prints
 // (tests/firmware_rt/runtime_loop_test.cpp counts the heap).
-#include "runtime_pipeline.hpp"
+#include "tick/runtime_pipeline.hpp"
 
 #include <sstream>
 
 #include <cmath>
 #include <string>
 
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/firmware_rt/controller_settings.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/firmware_rt/configuration/controller_settings.hpp"
 
 namespace stiffrt::firmware_rt {
 namespace {

@@ -11,17 +11,17 @@
 #include <memory>
 #include <optional>
 
-#include "act_stage.hpp"
-#include "control_stage.hpp"
-#include "observe_stage.hpp"
-#include "read_stage.hpp"
-#include "safety_stage.hpp"
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "tick_record.hpp"
+#include "tick/stages/act_stage.hpp"
+#include "tick/stages/control_stage.hpp"
+#include "tick/stages/observe_stage.hpp"
+#include "tick/stages/read_stage.hpp"
+#include "tick/stages/safety_stage.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 

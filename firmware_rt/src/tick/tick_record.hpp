@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <span>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

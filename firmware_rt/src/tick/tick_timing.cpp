@@ -1,4 +1,4 @@
-#include "stiffrt/firmware_rt/tick_timing.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/cia402_codec.hpp"
+#include "stiffrt/drivers/protocols/cia402/cia402_codec.hpp"
 
 #include <algorithm>
 #include <cmath>

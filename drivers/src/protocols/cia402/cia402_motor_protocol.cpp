@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/cia402_motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/cia402/cia402_motor_protocol.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "stiffrt/drivers/mit_motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 

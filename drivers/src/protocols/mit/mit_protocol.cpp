@@ -1,4 +1,4 @@
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,10 +1,10 @@
 // The per-tick path of the act stage: no heap, no locks, no exceptions.
-#include "act_stage.hpp"
+#include "tick/stages/act_stage.hpp"
 
 #include <algorithm>
 #include <utility>
 
-#include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
 
 namespace stiffrt::firmware_rt {
 

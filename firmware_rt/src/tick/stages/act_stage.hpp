@@ -12,12 +12,12 @@
 #include <array>
 #include <span>
 
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/torque_limiter.hpp"
-#include "run_statistics.hpp"
-#include "safety_stage.hpp"
-#include "tick_record.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/safety/torque_limiter.hpp"
+#include "reporting/run_statistics.hpp"
+#include "tick/stages/safety_stage.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,9 +1,9 @@
 // The per-tick path of the control stage: no heap, no locks, no exceptions.
-#include "control_stage.hpp"
+#include "tick/stages/control_stage.hpp"
 
 #include <string>
 
-#include "stiffrt/firmware_rt/controller_settings.hpp"
+#include "stiffrt/firmware_rt/configuration/controller_settings.hpp"
 
 namespace stiffrt::firmware_rt {
 

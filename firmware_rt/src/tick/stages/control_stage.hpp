@@ -11,11 +11,11 @@
 #include <array>
 #include <span>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/firmware_rt/fault_action.hpp"
-#include "stiffrt/firmware_rt/hold_torque.hpp"
-#include "safety_stage.hpp"
-#include "tick_record.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/firmware_rt/safety/fault_action.hpp"
+#include "stiffrt/firmware_rt/safety/hold_torque.hpp"
+#include "tick/stages/safety_stage.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,10 +1,10 @@
 // The per-tick path of the observe stage: no heap, no locks, no exceptions;
 // the rings drop (and count) when full.
-#include "observe_stage.hpp"
+#include "tick/stages/observe_stage.hpp"
 
 #include <algorithm>
 
-#include "stiffrt/firmware_rt/feedback_integrity.hpp"
+#include "stiffrt/firmware_rt/safety/feedback_integrity.hpp"
 #include <cmath>
 
 namespace stiffrt::firmware_rt {

@@ -7,17 +7,17 @@
 // the loop commands.
 #include <cstdint>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
-#include "stiffrt/firmware_rt/status_snapshot.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
-#include "stiffrt/firmware_rt/tick_timing.hpp"
-#include "stiffrt/firmware_rt/timing_histogram.hpp"
-#include "run_statistics.hpp"
-#include "tick_record.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
+#include "stiffrt/firmware_rt/telemetry/status_snapshot.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
+#include "stiffrt/firmware_rt/reporting/timing_histogram.hpp"
+#include "reporting/run_statistics.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -1,6 +1,6 @@
-#include "read_stage.hpp"
+#include "tick/stages/read_stage.hpp"
 
-#include "stiffrt/firmware_rt/can_recorder.hpp"
+#include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
 
 namespace stiffrt::firmware_rt {
 

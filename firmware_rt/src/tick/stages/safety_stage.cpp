@@ -1,7 +1,7 @@
 // The per-tick path of the safety stage: no heap, no locks, no exceptions.
-#include "safety_stage.hpp"
+#include "tick/stages/safety_stage.hpp"
 
-#include "stiffrt/firmware_rt/mode_command.hpp"
+#include "stiffrt/firmware_rt/safety/mode_command.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -17,19 +17,19 @@
 #include <optional>
 #include <string_view>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
-#include "stiffrt/firmware_rt/safety_state_machine.hpp"
-#include "stiffrt/firmware_rt/tick_timing.hpp"
-#include "stiffrt/firmware_rt/watchdog.hpp"
-#include "plausibility_window.hpp"
-#include "tick_record.hpp"
+#include "stiffrt/firmware_rt/safety/stop_sequence.hpp"  // kDisableRepeats
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
+#include "stiffrt/firmware_rt/safety/safety_state_machine.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
+#include "stiffrt/firmware_rt/safety/watchdog.hpp"
+#include "safety/plausibility_window.hpp"
+#include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
 
-inline constexpr int kDisableRepeats = 3;  // exit-motor-mode frames are sent this many ticks
 inline constexpr std::size_t kFaultListCapacity = 64;
 
 // Every transition into fault, for the summary (fixed capacity, no heap).

@@ -22,11 +22,11 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/replay_check.hpp"
-#include "stiffrt/firmware_rt/replay_log.hpp"
-#include "stiffrt/firmware_rt/run_summary.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/replay/replay_check.hpp"
+#include "stiffrt/replay/replay_log.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt {
 

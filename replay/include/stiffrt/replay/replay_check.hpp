@@ -25,8 +25,8 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/replay_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/replay/replay_log.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -32,8 +32,8 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -13,9 +13,9 @@
 // offset: p_motor = direction·gear·q + zero_offset, τ_joint = direction·gear·τ_m.
 #include <cstdint>
 
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 namespace stiffrt::sim_bus {
 

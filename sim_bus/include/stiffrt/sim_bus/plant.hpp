@@ -11,9 +11,9 @@
 // first-order lag.
 #include <Eigen/Cholesky>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 
 namespace stiffrt::sim_bus {

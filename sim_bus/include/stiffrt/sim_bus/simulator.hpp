@@ -31,9 +31,9 @@
 #include <span>
 #include <vector>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 #include "stiffrt/sim_bus/mit_drive.hpp"
 #include "stiffrt/sim_bus/plant.hpp"
 #include "stiffrt/sim_bus/rng.hpp"

@@ -29,16 +29,16 @@
 #include <cstdint>
 #include <optional>
 
-#include "stiffrt/core/controller_config.hpp"
-#include "stiffrt/core/disturbance_estimator.hpp"
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/nullspace.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/sfp.hpp"
-#include "stiffrt/core/torque_loop.hpp"
-#include "stiffrt/core/types.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/control/controller_config.hpp"
+#include "stiffrt/core/control/disturbance_estimator.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/feasibility/sfp.hpp"
+#include "stiffrt/core/control/torque_loop.hpp"
+#include "stiffrt/core/model/types.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

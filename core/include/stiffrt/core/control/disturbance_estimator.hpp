@@ -11,7 +11,7 @@
 // The controller feeds it the translational part of the deviation for 6-D
 // tasks (a push is a force at the tool point); the filter itself takes any
 // task vector. Pure, allocation-free after construction.
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

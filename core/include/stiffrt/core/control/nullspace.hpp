@@ -16,10 +16,10 @@
 
 #include <Eigen/Cholesky>
 
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

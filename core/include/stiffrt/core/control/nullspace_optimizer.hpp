@@ -7,10 +7,10 @@
 // then corrects the task error with Newton steps on FK (δq = J⁺ e). A step
 // that does not raise V is halved (backtracking).
 // Analysis only: allocates; throws std::invalid_argument on bad input.
-#include "stiffrt/core/nullspace.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

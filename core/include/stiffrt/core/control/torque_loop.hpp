@@ -8,7 +8,7 @@
 // difference passed through a first-order low-pass filter (the raw difference
 // of a sensed torque at 1 kHz is mostly noise). Pure, allocation-free after
 // construction, never throws on the per-tick path.
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -11,8 +11,8 @@
 
 #include <Eigen/Core>
 
-#include "stiffrt/core/polytope_vertices.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/feasibility/polytope_vertices.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -7,8 +7,8 @@
 // throws, locks or prints once the SfeWorkspace is built.
 #include <Eigen/Eigenvalues>
 
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -3,8 +3,8 @@
 //   {δx : |Wτ Jᵀ(q0) Kc δx|∞ ≤ 1},
 // and a fast predicted SFR margin for the controller. The functions in this
 // header are per-tick capable (no allocation, throw, lock or print).
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -15,9 +15,9 @@
 
 #include <Eigen/Core>
 
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -2,9 +2,9 @@
 // Rigid-body dynamics of the serial chain: M(q) q̈ + C(q, q̇) q̇ + g(q) = τ.
 // None of these allocate or throw; sizes must match the model the workspace
 // was made for.
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

@@ -2,8 +2,8 @@
 // Forward kinematics and Jacobians, written into a Workspace. None of these
 // allocate or throw; sizes must match the model the workspace was made for
 // (q.size() == model.dof(), f.size() == model.task_dim()).
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

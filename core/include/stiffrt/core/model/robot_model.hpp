@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -6,8 +6,8 @@
 // the world frame W unless the name says otherwise.
 #include <array>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

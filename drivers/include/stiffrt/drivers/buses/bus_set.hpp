@@ -8,9 +8,9 @@
 #include <span>
 #include <vector>
 
-#include "stiffrt/drivers/bus_error.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/buses/bus_error.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 
 namespace stiffrt::drivers {
 

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "stiffrt/drivers/bus_error.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
+#include "stiffrt/drivers/buses/bus_error.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
 
 namespace stiffrt::drivers {
 

@@ -8,7 +8,7 @@
 #include <span>
 #include <string_view>
 
-#include "stiffrt/drivers/can_frame.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
 
 namespace stiffrt::drivers {
 

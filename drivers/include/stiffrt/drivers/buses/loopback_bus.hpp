@@ -14,7 +14,7 @@
 #include <string_view>
 #include <vector>
 
-#include "stiffrt/drivers/can_bus.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
 
 namespace stiffrt::drivers {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/bus_error.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
+#include "stiffrt/drivers/buses/bus_error.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
 
 namespace stiffrt::drivers {
 

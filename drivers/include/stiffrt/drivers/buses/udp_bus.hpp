@@ -13,8 +13,8 @@
 
 #include <netinet/in.h>
 
-#include "stiffrt/drivers/bus_error.hpp"
-#include "stiffrt/drivers/can_bus.hpp"
+#include "stiffrt/drivers/buses/bus_error.hpp"
+#include "stiffrt/drivers/buses/can_bus.hpp"
 
 namespace stiffrt::drivers {
 

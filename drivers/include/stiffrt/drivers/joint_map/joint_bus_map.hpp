@@ -27,10 +27,10 @@
 #include <span>
 #include <vector>
 
-#include "stiffrt/drivers/bus_budget.hpp"
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/drivers/protocols/motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 

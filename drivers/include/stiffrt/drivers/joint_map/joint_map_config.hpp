@@ -8,11 +8,11 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/cia402_motor_protocol.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/mit_motor_protocol.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/cia402/cia402_motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 

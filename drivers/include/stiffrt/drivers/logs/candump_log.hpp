@@ -21,7 +21,7 @@
 #include <string_view>
 #include <vector>
 
-#include "stiffrt/drivers/can_frame.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
 
 namespace stiffrt::drivers {
 

@@ -2,9 +2,9 @@
 // The runtime config's `controller` section as core's ControllerConfig: the
 // one place where the YAML keys (docs/configuration.md) meet the control law
 // (core/include/stiffrt/core/controller_config.hpp). Start-up only.
-#include "stiffrt/core/controller_config.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/core/control/controller_config.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/firmware_rt/fault_action.hpp"
-#include "stiffrt/firmware_rt/rt_setup.hpp"
-#include "stiffrt/firmware_rt/stiffness_check.hpp"
+#include "stiffrt/firmware_rt/safety/fault_action.hpp"
+#include "stiffrt/firmware_rt/platform/rt_setup.hpp"
+#include "stiffrt/firmware_rt/safety/stiffness_check.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/firmware_rt/rt_setup.hpp"
+#include "stiffrt/firmware_rt/platform/rt_setup.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -18,9 +18,9 @@
 #include <thread>
 #include <vector>
 
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
 
 namespace stiffrt::firmware_rt {
 

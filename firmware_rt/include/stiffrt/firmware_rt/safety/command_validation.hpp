@@ -9,9 +9,9 @@
 #include <cstdint>
 #include <string>
 
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
-#include "stiffrt/firmware_rt/stiffness_check.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
+#include "stiffrt/firmware_rt/safety/stiffness_check.hpp"
 
 namespace stiffrt_lcm {
 class command;

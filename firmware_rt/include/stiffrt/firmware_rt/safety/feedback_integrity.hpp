@@ -3,9 +3,9 @@
 // buses and joints, for the timing_stats messages (RT thread, every
 // lcm.timing_period_ticks) and the summary (after the loop). noexcept, no
 // heap: a few additions per bus and joint.
-#include "stiffrt/drivers/bus_set.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

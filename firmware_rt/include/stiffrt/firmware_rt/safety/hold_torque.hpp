@@ -12,9 +12,9 @@
 #include <Eigen/Cholesky>
 #include <span>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::firmware_rt {
 

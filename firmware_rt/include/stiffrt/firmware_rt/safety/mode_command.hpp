@@ -6,8 +6,8 @@
 // naming the command's sequence number. RT-safe.
 #include <cstdint>
 
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/safety_state_machine.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/safety/safety_state_machine.hpp"
 
 namespace stiffrt::firmware_rt {
 

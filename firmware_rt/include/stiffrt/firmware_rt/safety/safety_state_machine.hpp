@@ -26,7 +26,7 @@
 #include <optional>
 #include <string_view>
 
-#include "stiffrt/firmware_rt/events.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <span>
 
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

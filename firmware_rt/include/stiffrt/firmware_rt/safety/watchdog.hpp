@@ -12,8 +12,8 @@
 #include <cstdint>
 #include <span>
 
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

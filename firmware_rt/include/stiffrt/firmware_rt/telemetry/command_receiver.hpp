@@ -11,8 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/events.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
 
 namespace stiffrt::firmware_rt {
 

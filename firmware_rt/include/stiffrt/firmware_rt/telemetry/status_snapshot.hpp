@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string>
 
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <thread>
 
-#include "stiffrt/firmware_rt/channels.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/telemetry/channels.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -6,10 +6,10 @@
 #include <array>
 #include <cstdint>
 
-#include "stiffrt/firmware_rt/events.hpp"
-#include "stiffrt/firmware_rt/spsc_ring.hpp"
-#include "stiffrt/firmware_rt/stiffness_check.hpp"
-#include "stiffrt/firmware_rt/tick_timing.hpp"
+#include "stiffrt/firmware_rt/telemetry/events.hpp"
+#include "stiffrt/firmware_rt/tick/spsc_ring.hpp"
+#include "stiffrt/firmware_rt/safety/stiffness_check.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
 
 namespace stiffrt::firmware_rt {
 

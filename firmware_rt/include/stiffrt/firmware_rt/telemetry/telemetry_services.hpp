@@ -8,10 +8,10 @@
 #include <optional>
 #include <string>
 
-#include "stiffrt/firmware_rt/command_receiver.hpp"
-#include "stiffrt/firmware_rt/lcm_start.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_receiver.hpp"
+#include "stiffrt/firmware_rt/telemetry/lcm_start.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
 
 namespace stiffrt::firmware_rt {
 

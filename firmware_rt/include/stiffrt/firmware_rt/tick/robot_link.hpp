@@ -8,9 +8,9 @@
 #include <functional>
 #include <memory>
 
-#include "stiffrt/drivers/bus_set.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt {
 

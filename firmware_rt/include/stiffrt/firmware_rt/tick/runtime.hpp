@@ -41,17 +41,17 @@
 #include <memory>
 #include <span>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
-#include "stiffrt/firmware_rt/run_summary.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
-#include "stiffrt/firmware_rt/status_snapshot.hpp"
-#include "stiffrt/firmware_rt/telemetry_samples.hpp"
-#include "stiffrt/firmware_rt/tick_timing.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
+#include "stiffrt/firmware_rt/telemetry/status_snapshot.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_samples.hpp"
+#include "stiffrt/firmware_rt/tick/tick_timing.hpp"
 
 namespace stiffrt::firmware_rt {
 

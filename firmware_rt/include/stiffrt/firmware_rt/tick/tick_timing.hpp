@@ -8,8 +8,8 @@
 // the safety watchdog compares against safety.missed_deadline_burst.
 #include <cstdint>
 
-#include "stiffrt/firmware_rt/clock.hpp"
-#include "stiffrt/firmware_rt/timing_histogram.hpp"
+#include "stiffrt/firmware_rt/tick/clock.hpp"
+#include "stiffrt/firmware_rt/reporting/timing_histogram.hpp"
 
 namespace stiffrt::firmware_rt {
 

@@ -12,8 +12,8 @@
 #include <memory>
 #include <vector>
 
-#include "stiffrt/drivers/loopback_bus.hpp"
-#include "stiffrt/firmware_rt/robot_link.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
+#include "stiffrt/firmware_rt/tick/robot_link.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 
 namespace stiffrt::sim_link {

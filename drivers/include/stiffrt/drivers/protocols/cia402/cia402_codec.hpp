@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/protocol_status.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/drivers/protocols/protocol_status.hpp"
 
 namespace stiffrt::drivers {
 

@@ -3,8 +3,8 @@
 // with the PDO mapping of docs/can-and-drivers.md: RPDO1 = controlword + target torque,
 // TPDO1 = statusword + position actual + torque actual, both synchronous; one
 // SYNC per bus per tick. TPDO1 carries no velocity (has_velocity = false).
-#include "stiffrt/drivers/cia402_codec.hpp"
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/cia402/cia402_codec.hpp"
+#include "stiffrt/drivers/protocols/motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 

@@ -5,8 +5,8 @@
 // kSpecial) is mit_protocol.hpp.
 #include <cstdint>
 
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/protocols/motor_protocol.hpp"
 
 namespace stiffrt::drivers {
 
