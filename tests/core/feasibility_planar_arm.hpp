@@ -68,6 +68,13 @@ struct PlanarArm {
 
 inline double deg(double d) { return d * M_PI / 180.0; }
 
+// A two-link configuration given in degrees.
+inline core::JointVector q2(double a_deg, double b_deg) {
+  core::JointVector q(2);
+  q << deg(a_deg), deg(b_deg);
+  return q;
+}
+
 // The paper's Fig. 1 example: L = 0.14, 0.12 m, |τ1| ≤ 3, |τ2| ≤ 2 N·m,
 // Kc = [[1, 0.2], [0.2, 2]] kN/m.
 inline core::TaskMatrix paper_kc() {

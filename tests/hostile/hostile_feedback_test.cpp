@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "one_joint_map.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/drivers/buses/loopback_bus.hpp"
 #include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
@@ -41,15 +42,7 @@ constexpr double kVelocityStep_rad_s = 130.0 / 4095.0;
 constexpr double kTolerance_rad = 0.005;
 
 drivers::JointBusMap one_joint_map() {
-  drivers::JointMapConfig c;
-  c.buses.push_back({"a", "loopback:hostile_feedback", 1'000'000, 0});
-  drivers::JointConfig j;
-  j.name = "j1";
-  j.bus = "a";
-  j.drive_id = 1;
-  c.joints.push_back(j);
-  drivers::validate(c);
-  return drivers::JointBusMap(c);
+  return drivers::JointBusMap(test_support::one_joint_map_config("hostile_feedback"));
 }
 
 drivers::CanFrame reply(double q_rad, double v_rad_s) {

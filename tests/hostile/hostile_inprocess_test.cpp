@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "one_joint_map.hpp"
 #include "stiffrt/drivers/buses/cannelloni.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
@@ -253,18 +254,11 @@ class HostileReply : public ::testing::TestWithParam<ReplyRow> {};
 
 TEST_P(HostileReply, IsDecodedCountedAndFaultsWhenConfigured) {
   const ReplyRow& row = GetParam();
-  drivers::JointMapConfig c;
-  c.buses.push_back({"a", "loopback:hostile_reply", 1'000'000, 0});
-  drivers::JointConfig j;
-  j.name = "j1";
-  j.bus = "a";
-  j.drive_id = 1;
+  drivers::JointConfig j = test_support::one_mit_joint();
   j.reply_len = 8;
   j.max_temperature_C = 90.0;
   j.fault_on_drive_error = row.fault_on_drive_error;
-  c.joints.push_back(j);
-  drivers::validate(c);
-  drivers::JointBusMap map(c);
+  drivers::JointBusMap map(test_support::one_joint_map_config("hostile_reply", j));
   drivers::MitReply r;
   r.drive_id = 1;
   r.has_status = true;

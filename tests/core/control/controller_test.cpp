@@ -1,5 +1,6 @@
 // core::Controller: the composed law, checked against closed forms built from
 // the model functions (kinematics/dynamics) and the paper's equations.
+#include "resting_inputs.hpp"
 #include "stiffrt/core/control/controller.hpp"
 
 #include <gtest/gtest.h>
@@ -35,14 +36,7 @@ ControllerConfig stiffness_only(const RobotModel& model) {
   return c;
 }
 
-ControllerInputs inputs_at(const JointVector& q) {
-  ControllerInputs in;
-  in.q_rad = q;
-  in.qd_rad_s = JointVector::Zero(q.size());
-  in.tau_measured_Nm = JointVector::Zero(q.size());
-  in.dt_s = 1e-3;
-  return in;
-}
+ControllerInputs inputs_at(const JointVector& q) { return stiffrt::test_support::resting_inputs(q); }
 
 // Jᵀ(q) Kc (x0 − x(q)) + g(q) from the model functions, with the orientation
 // error from Eigen's angle-axis (independent of orientation_error()).

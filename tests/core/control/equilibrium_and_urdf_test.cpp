@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "resting_inputs.hpp"
 #include "stiffrt/core/control/controller.hpp"
 #include "stiffrt/core/model/kinematics.hpp"
 #include "stiffrt/core/model/model_loader.hpp"
@@ -29,14 +30,7 @@ ControllerConfig stiffness_only(const RobotModel& model) {
   return c;
 }
 
-ControllerInputs at(const JointVector& q) {
-  ControllerInputs in;
-  in.q_rad = q;
-  in.qd_rad_s = JointVector::Zero(q.size());
-  in.tau_measured_Nm = JointVector::Zero(q.size());
-  in.dt_s = 1e-3;
-  return in;
-}
+ControllerInputs at(const JointVector& q) { return stiffrt::test_support::resting_inputs(q); }
 
 // After set_equilibrium(x0 + Δ) at an unchanged pose, eq. (3)'s increment is
 // J_prevᵀ (f_k − f_k−1) = Jᵀ Kc Δ (the J̇ term vanishes with q fixed): the

@@ -13,14 +13,9 @@
 using namespace stiffrt::core;
 using stiffrt::test::deg;
 using stiffrt::test::PlanarArm;
+using stiffrt::test::q2;
 
 namespace {
-
-JointVector q2(double a, double b) {
-  JointVector q(2);
-  q << deg(a), deg(b);
-  return q;
-}
 
 // Radius of {y : |B y|∞ ≤ 1} along unit u: 1 / max |B u|.
 double radial(const Eigen::MatrixXd& B, const Eigen::VectorXd& u) { return 1.0 / (B * u).cwiseAbs().maxCoeff(); }

@@ -11,14 +11,9 @@
 using namespace stiffrt::core;
 using stiffrt::test::deg;
 using stiffrt::test::PlanarArm;
+using stiffrt::test::q2;
 
 namespace {
-
-JointVector q2(double a, double b) {
-  JointVector q(2);
-  q << deg(a), deg(b);
-  return q;
-}
 
 TaskJacobian random_jacobian(int m, int n, unsigned seed) {
   std::srand(seed);

@@ -20,14 +20,9 @@
 using namespace stiffrt::core;
 using stiffrt::test::deg;
 using stiffrt::test::PlanarArm;
+using stiffrt::test::q2;
 
 namespace {
-
-JointVector q2(double a, double b) {
-  JointVector q(2);
-  q << deg(a), deg(b);
-  return q;
-}
 
 struct ClosedForm {
   double extent = 0.0;
