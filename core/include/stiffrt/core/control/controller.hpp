@@ -169,7 +169,16 @@ class Controller {
   void compute_nullspace(const TaskMatrix& Kc, const JointVector& q, const JointVector& qd);
   const TaskMatrix& ramp_stiffness(const TaskMatrix& requested, double dt_s);
   void add_joint_limit_avoidance(const JointVector& q, const JointVector& qd);
+  // eq. (3) and the direct law beside it (controller.cpp).
+  void stiffness_torque(const JointVector& q, const EquilibriumPose& x0, const TaskMatrix& Kc);
+  // The per-tick feasibility view (controller_monitoring.cpp): the disturbance
+  // direction, SFE and σ (eq. 4-5, 7-8), the predicted SFR margin.
+  void update_disturbance_direction(const ControllerInputs& in);
   void compute_feasibility(const TaskMatrix& Kc);
+  void compute_sfr_margin(const TaskMatrix& Kc, bool projector_ok);
+
+  // Below this a displacement or direction has no usable direction (m / rad).
+  static constexpr double kMinDirectionNorm = 1e-9;
 
   RobotModel model_;
   ControllerConfig config_;
