@@ -132,11 +132,10 @@ Runtime::Pipeline::Pipeline(const RuntimeConfig& cfg, const RuntimeOptions& opt)
       record(sized_record(model)),
       observe(cfg.lcm, period_ns, status_every_ticks(cfg, opt), *clock, *rings, *status, controller, map, *link,
               model.dof(), model.task_dim()),
-      safety(cfg, safety_ticks(cfg, opt), watchdog_limits(cfg, model), rings->events, *commands, map,
-             observe.timing(), controller, model.task_dim()),
-      act(*link, map, opt.recorder, make_limiter(cfg, model), safety, observe.statistics(), rings->events,
-          model.dof()),
-      control(cfg, model, controller, safety, act.last_sent_Nm()),
+      act(*link, map, opt.recorder, make_limiter(cfg, model), observe.statistics(), rings->events, model.dof()),
+      safety(cfg, model, safety_ticks(cfg, opt), watchdog_limits(cfg, model), rings->events, *commands, map,
+             observe.timing(), controller, act.last_sent_Nm()),
+      control(cfg, model, controller, act.last_sent_Nm()),
       read(*link, map, opt.recorder, model.dof()) {
   record.inputs.dt_s = static_cast<double>(period_ns) * 1e-9;
   start_ns = clock->now_ns();
@@ -158,11 +157,14 @@ bool Runtime::Pipeline::tick_once() noexcept {
   r.cpu_start_ns = real_clock.now_ns();
   r.t_s = static_cast<double>(r.wake.woke_ns - start_ns) * 1e-9;
 
-  read.run(r);     // drain the buses, decode, freshness
-  safety.run(r);   // commands, the stop, the watchdogs → the tick's action
-  control.run(r);  // the action's torque (hold, active, fault)
-  act.run(r);      // limit, encode, send
-  observe.run(r);  // timing, telemetry, run statistics
+  // One way down the record: each stage reads what the ones above it wrote.
+  read.run(r);        // drain the buses, decode, freshness
+  safety.run(r);      // commands, the stop, the watchdogs → the tick's action (and the fault torque)
+  control.run(r);     // the action's torque (hold, active); a controller fault → r.control_findings
+  safety.review(r);   // control's findings → fault now, the fault action and torque instead
+  act.run(r);         // limit, encode, send; a non-finite torque or a bus down → r.act_findings
+  safety.close(r);    // act's findings → fault; hold → active once the hold torque went out
+  observe.run(r);     // timing, telemetry, run statistics
 
   // The simulated robot (if any) answers this tick's frames; its replies are read next tick.
   link->on_tick();

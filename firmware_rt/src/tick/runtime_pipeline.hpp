@@ -4,7 +4,11 @@
 // serve (shared resources, constant in size after start-up), and the five
 // stages of a tick, each owning its state (see tick_once):
 //
-//   read → safety → control → act → observe
+//   read → safety → control → (safety review) → act → (safety close) → observe
+//
+// The safety stage runs three times a tick, each time on what the stage
+// above it wrote: it is the only stage that changes the mode, and no stage
+// calls another (docs/architecture.md, "One tick, top to bottom").
 //
 // fed by one TickRecord. Every member is sized in the constructor; nothing
 // grows afterwards.
@@ -54,8 +58,8 @@ struct Runtime::Pipeline {
   // --- the tick (stages in construction order; tick_once runs them in pipeline order)
   TickRecord record;
   ObserveStage observe;
+  ActStage act;  // before safety: the safety stage reads the torque last sent (fault torque)
   SafetyStage safety;
-  ActStage act;
   ControlStage control;
   ReadStage read;
 };

@@ -1,11 +1,15 @@
 #pragma once
-// The one record a tick fills as it goes down the pipeline (pipeline.hpp):
-// read → safety → control → act → observe. Each field names the stage that
-// writes it; a stage only reads what the stages before it wrote. The record
-// is sized once at start-up and refilled every tick (no heap).
+// The one record a tick fills as it goes down the pipeline (runtime_pipeline.cpp):
+// read → safety → control → safety review → act → safety close → observe.
+// Each field names the stage that writes it; a stage only reads what the
+// stages before it wrote, and no stage calls another: a fault that control or
+// act finds is written here (findings) and the safety stage decides on it
+// further down the same tick. The record is sized once at start-up and
+// refilled every tick (no heap).
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string_view>
 
 #include "stiffrt/core/control/controller.hpp"
 #include "stiffrt/drivers/buses/can_frame.hpp"
@@ -27,6 +31,21 @@ enum class TickAction : std::uint8_t {
 };
 
 inline bool is_control_torque(TickAction a) noexcept { return a == TickAction::kHoldTorque || a == TickAction::kActiveTorque; }
+
+// Faults a stage found this tick, in the order it found them. Only the safety
+// stage turns them into transitions (SafetyStage::review after control,
+// SafetyStage::close after act), so a fault found mid-tick still takes effect
+// in the same tick.
+struct TickFindings {
+  // act: a non-finite torque plus one bus down per tracked bus (act_stage.hpp checks it)
+  static constexpr std::size_t kCapacity = 17;
+  std::array<ReasonText, kCapacity> reasons{};
+  std::size_t count = 0;
+
+  void add(std::string_view reason) noexcept {
+    if (count < kCapacity) reasons[count++].assign(reason);
+  }
+};
 
 struct TickRecord {
   // --- the loop (Pipeline::tick_once)
@@ -55,9 +74,11 @@ struct TickRecord {
   bool new_direction = false;       // operator disturbance direction this tick
   core::TaskVector direction;
 
-  // --- control: the torque of the action, before limits (N·m, n entries)
+  // --- control: the torque of the action, before limits (N·m, n entries);
+  // safety writes it instead for the fault torque (its own safe action)
   std::array<double, kMaxJoints> tau_Nm{};
   const core::ControllerOutput* active = nullptr;  // this tick's controller output (active torque only)
+  TickFindings control_findings;    // the controller's fault, for SafetyStage::review
 
   // --- act: what was limited and sent
   bool limited = false;             // the limiter's report below is this tick's
@@ -65,6 +86,7 @@ struct TickRecord {
   std::uint32_t saturation_onset_mask = 0;  // ... that were not clamped before this tick
   std::span<const double> tau_sent_Nm;  // the torque in effect on the drives after this tick
   std::span<const drivers::CanFrame> tx;  // the frames sent
+  TickFindings act_findings;        // a non-finite torque, a bus down: for SafetyStage::close
 
   // Start of a tick: everything a stage decides is cleared; the sizes stay.
   void begin(std::uint64_t tick_number) noexcept {
@@ -80,9 +102,11 @@ struct TickRecord {
     new_stiffness = false;
     new_direction = false;
     active = nullptr;
+    control_findings.count = 0;
     limited = false;
     saturation_onset_mask = 0;
     tx = {};
+    act_findings.count = 0;
   }
 };
 

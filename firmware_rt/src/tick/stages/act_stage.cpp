@@ -9,12 +9,11 @@
 namespace stiffrt::firmware_rt {
 
 ActStage::ActStage(RobotLink& link, drivers::JointBusMap& map, CanRecorder* recorder, TorqueLimiter limiter,
-                   SafetyStage& safety, const RunStatistics& statistics, EventRing& events, int n) noexcept
+                   const RunStatistics& statistics, EventRing& events, int n) noexcept
     : link_(link),
       map_(map),
       recorder_(recorder),
       limiter_(std::move(limiter)),
-      safety_(safety),
       statistics_(statistics),
       events_(events),
       n_(n) {}
@@ -57,7 +56,6 @@ void ActStage::run(TickRecord& r) noexcept {
     if (recorder_ != nullptr) recorder_->record(r.tx, drivers::Direction::kTx, r.wake.woke_ns);
     check_bus_failures(r);
   }
-  if (is_control_torque(r.action)) safety_.after_torque(r);
 }
 
 void ActStage::check_bus_failures(TickRecord& r) noexcept {
@@ -81,7 +79,7 @@ void ActStage::check_bus_failures(TickRecord& r) noexcept {
     reason.append("): every frame failed with an I/O error for ");
     reason.append_int(kBusDownTicks);
     reason.append(" ticks (interface down?)");
-    safety_.raise_fault(r, reason.view());
+    r.act_findings.add(reason.view());
   }
 }
 
@@ -101,7 +99,7 @@ std::size_t ActStage::limit_and_encode(TickRecord& r) noexcept {
     while (!(report.non_finite_mask & (std::uint32_t{1} << j))) ++j;
     reason.append_int(j + 1);
     reason.append(" commanded torque is not finite (previous torque repeated)");
-    safety_.raise_fault(r, reason.view());
+    r.act_findings.add(reason.view());
   }
   return map_.encode_torques(std::span<const double>(tau.data(), n), tx_);
 }

@@ -4,7 +4,9 @@
 // margin the last active tick predicted, not a fault) and rate limited; a
 // non-finite command repeats the previous torque and faults. The fault
 // torque bypasses the limiter (it is bounded by its own rule) and becomes
-// the limiter's previous output. Sent frames go to the CAN record. A bus
+// the limiter's previous output. Sent frames go to the CAN record. What act
+// finds (a non-finite command, a bus down) goes to r.act_findings for the
+// safety stage's close; act never calls another stage. A bus
 // on which every frame failed with an I/O error (ENETDOWN: `ip link set can0
 // down`, the adapter unplugged) for kBusDownTicks ticks in a row faults,
 // naming the bus, instead of leaving it to the stale-feedback watchdog while
@@ -16,7 +18,6 @@
 #include "stiffrt/firmware_rt/tick/robot_link.hpp"
 #include "stiffrt/firmware_rt/safety/torque_limiter.hpp"
 #include "reporting/run_statistics.hpp"
-#include "tick/stages/safety_stage.hpp"
 #include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -26,11 +27,12 @@ class CanRecorder;
 inline constexpr std::size_t kTxFramesMax = 64;
 inline constexpr std::size_t kBusesTracked = 16;
 inline constexpr std::uint32_t kBusDownTicks = 2;
+static_assert(TickFindings::kCapacity >= 1 + kBusesTracked, "act reports a non-finite torque and every bus down");
 
 class ActStage {
  public:
   ActStage(RobotLink& link, drivers::JointBusMap& map, CanRecorder* recorder, TorqueLimiter limiter,
-           SafetyStage& safety, const RunStatistics& statistics, EventRing& events, int n) noexcept;
+           const RunStatistics& statistics, EventRing& events, int n) noexcept;
 
   void run(TickRecord& r) noexcept;
 
@@ -48,7 +50,6 @@ class ActStage {
   drivers::JointBusMap& map_;
   CanRecorder* recorder_;  // optional, not owned
   TorqueLimiter limiter_;
-  SafetyStage& safety_;
   const RunStatistics& statistics_;  // the predicted margin a saturation is reported with
   EventRing& events_;
   std::array<double, kMaxJoints> tau_sent_Nm_{};

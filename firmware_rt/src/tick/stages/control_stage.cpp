@@ -8,11 +8,9 @@
 namespace stiffrt::firmware_rt {
 
 ControlStage::ControlStage(const RuntimeConfig& config, const core::RobotModel& model, core::Controller& controller,
-                           SafetyStage& safety, std::span<const double> last_sent_Nm)
+                           std::span<const double> last_sent_Nm)
     : controller_(controller),
-      safety_(safety),
       hold_(model, config.safety.hold_damping_per_s, config.controller.gravity_compensation),
-      fault_(config.safety.fault),
       last_sent_Nm_(last_sent_Nm),
       configured_direction_(configured_disturbance_direction(config)),
       stiffness_override_(core::TaskMatrix::Zero(model.task_dim(), model.task_dim())),
@@ -23,10 +21,6 @@ ControlStage::ControlStage(const RuntimeConfig& config, const core::RobotModel& 
     throw ConfigError(config.source_file + ": controller.disturbance_direction: " +
                       std::to_string(configured_direction_.size()) + " entries; expected " + std::to_string(m_));
   }
-  for (int i = 0; i < n_; ++i) {
-    tau_limit_Nm_[static_cast<std::size_t>(i)] = model.joints[static_cast<std::size_t>(i)].limits.torque_max_Nm;
-  }
-  fault_.max_step_Nm = config.limits.torque_rate_Nm_s * static_cast<double>(config.loop.period_ns()) * 1e-9;
 }
 
 void ControlStage::run(TickRecord& r) noexcept {
@@ -43,7 +37,7 @@ void ControlStage::run(TickRecord& r) noexcept {
   if (r.action == TickAction::kHoldTorque) {
     hold_.compute(r.inputs.q_rad, r.inputs.qd_rad_s, tau);
   } else if (r.action == TickAction::kActiveTorque && !active_torque(r)) {
-    r.action = safety_.fault_action(r);
+    return;  // r.control_findings says why; the safety stage's review sends the fault action
   }
   if (is_control_torque(r.action)) {
     // A joint without fresh feedback keeps its last torque (the watchdog
@@ -53,13 +47,6 @@ void ControlStage::run(TickRecord& r) noexcept {
     }
     // (In hold, the torque already is the hold torque.)
     if (r.ramping && r.action == TickAction::kActiveTorque) blend_into_hold(r);
-  }
-  if (r.action == TickAction::kFaultTorque) {
-    fault_torque(fault_, std::span<const double>(r.inputs.qd_rad_s.data(), n),
-                 std::span<const double>(tau_limit_Nm_.data(), n), tau);
-    // From the torque last sent, at the rate the replay checks: the safety
-    // action must never itself break a safety rule.
-    limit_fault_step(fault_, last_sent_Nm_.first(n), tau);
   }
 }
 
@@ -81,7 +68,7 @@ bool ControlStage::active_torque(TickRecord& r) noexcept {
     ReasonText reason;
     reason.assign("controller: ");
     reason.append(core::to_string(out.status));
-    safety_.raise_fault(r, reason.view());
+    r.control_findings.add(reason.view());
     return false;
   }
   for (int i = 0; i < n_; ++i) r.tau_Nm[static_cast<std::size_t>(i)] = out.tau_command_Nm[i];

@@ -3,18 +3,18 @@
 //   hold:   HoldTorque, g(q) − rate · q̇ / (M⁻¹)_ii
 //   active: core::Controller::step, eq. (3)–(12), with the operator's Kc and
 //           disturbance direction when given
-//   fault:  the configured safe action (fault_action.hpp)
 // A joint without fresh feedback keeps the torque last sent to it; during
-// the stop ramp the active torque blends into the hold torque. A controller
-// fault is reported to the safety stage and the tick sends the fault action
-// instead. No statistics here: the observe stage reads the output.
+// the stop ramp the active torque blends into the hold torque. The fault
+// torque is the safety stage's (it writes it itself). A controller fault is
+// written to r.control_findings, and the safety stage's review makes the tick
+// send the fault action instead; control never calls another stage. No
+// statistics here: the observe stage reads the output.
 #include <array>
 #include <span>
 
 #include "stiffrt/core/control/controller.hpp"
-#include "stiffrt/firmware_rt/safety/fault_action.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/firmware_rt/safety/hold_torque.hpp"
-#include "tick/stages/safety_stage.hpp"
 #include "tick/tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -23,7 +23,7 @@ class ControlStage {
  public:
   // last_sent_Nm: the act stage's torque in effect on the drives (n entries).
   ControlStage(const RuntimeConfig& config, const core::RobotModel& model, core::Controller& controller,
-               SafetyStage& safety, std::span<const double> last_sent_Nm);
+               std::span<const double> last_sent_Nm);
 
   void run(TickRecord& r) noexcept;
 
@@ -32,10 +32,7 @@ class ControlStage {
   void blend_into_hold(TickRecord& r) noexcept;
 
   core::Controller& controller_;
-  SafetyStage& safety_;
   HoldTorque hold_;
-  FaultActionConfig fault_;
-  std::array<double, kMaxJoints> tau_limit_Nm_{};  // for the fault action's bound
   std::array<double, kMaxJoints> tau_hold_Nm_{};   // the ramp's target
   std::span<const double> last_sent_Nm_;
   core::TaskVector configured_direction_;  // controller.disturbance_direction (empty: estimate)

@@ -15,19 +15,27 @@ void FaultLog::add(std::int64_t tick, std::string_view reason) noexcept {
   }
 }
 
-SafetyStage::SafetyStage(const RuntimeConfig& config, const SafetyTicks& ticks, const WatchdogLimits& watchdog,
-                         EventRing& events, CommandRing& commands, const drivers::JointBusMap& map,
-                         const TickTiming& timing, core::Controller& controller, int m)
+SafetyStage::SafetyStage(const RuntimeConfig& config, const core::RobotModel& model, const SafetyTicks& ticks,
+                         const WatchdogLimits& watchdog, EventRing& events, CommandRing& commands,
+                         const drivers::JointBusMap& map, const TickTiming& timing, core::Controller& controller,
+                         std::span<const double> last_sent_Nm)
     : ticks_(ticks),
       connect_timeout_s_(config.safety.connect_timeout_s),
-      m_(m),
+      m_(model.task_dim()),
       machine_(&events),
       watchdog_(watchdog),
       commands_(commands),
       map_(map),
       timing_(timing),
       controller_(controller),
-      plausibility_(config.safety.plausibility_window_ticks, config.safety.plausibility_fault_ticks) {}
+      fault_(config.safety.fault),
+      last_sent_Nm_(last_sent_Nm),
+      plausibility_(config.safety.plausibility_window_ticks, config.safety.plausibility_fault_ticks) {
+  for (int i = 0; i < model.dof(); ++i) {
+    tau_limit_Nm_[static_cast<std::size_t>(i)] = model.joints[static_cast<std::size_t>(i)].limits.torque_max_Nm;
+  }
+  fault_.max_step_Nm = config.limits.torque_rate_Nm_s * static_cast<double>(config.loop.period_ns()) * 1e-9;
+}
 
 void SafetyStage::start(TickRecord& r) noexcept {
   transition(r, Trigger::kStart, "drives enabled: sending enable frames, waiting for fresh feedback");
@@ -62,6 +70,30 @@ void SafetyStage::run(TickRecord& r) noexcept {
   } else if (mode == Mode::kFault) {
     r.action = fault_action(r);
   }
+  if (r.action == TickAction::kFaultTorque) write_fault_torque(r);
+}
+
+void SafetyStage::review(TickRecord& r) noexcept {
+  if (r.control_findings.count == 0) return;
+  for (std::size_t i = 0; i < r.control_findings.count; ++i) raise_fault(r, r.control_findings.reasons[i].view());
+  r.action = fault_action(r);
+  if (r.action == TickAction::kFaultTorque) write_fault_torque(r);
+}
+
+void SafetyStage::close(TickRecord& r) noexcept {
+  // The frames are out: a fault act found takes effect from the next tick's action.
+  for (std::size_t i = 0; i < r.act_findings.count; ++i) raise_fault(r, r.act_findings.reasons[i].view());
+  if (is_control_torque(r.action)) after_torque(r);
+}
+
+void SafetyStage::write_fault_torque(TickRecord& r) noexcept {
+  const auto n = static_cast<std::size_t>(controller_.dof());
+  const std::span<double> tau(r.tau_Nm.data(), n);
+  fault_torque(fault_, std::span<const double>(r.inputs.qd_rad_s.data(), n),
+               std::span<const double>(tau_limit_Nm_.data(), n), tau);
+  // From the torque last sent, at the rate the replay checks: the safety
+  // action must never itself break a safety rule.
+  limit_fault_step(fault_, last_sent_Nm_.first(n), tau);
 }
 
 void SafetyStage::take_commands(TickRecord& r) noexcept {

@@ -1,11 +1,13 @@
 #pragma once
 // Stage 2, safety: the state machine of docs/architecture.md with the stop folded in,
-// the watchdogs, and the operator's mode commands. Its run() decides the
-// tick's action (TickRecord::action); mode entries do their entry work here
-// (x0 captured on hold and active, watchdog and previous torque reset on
-// connect, the fault listed). Control and act report the faults they find
-// (raise_fault) and act reports a finished hold torque (after_torque), so a
-// fault found mid-tick takes effect in the same tick.
+// the watchdogs, and the operator's mode commands. It is the only stage that
+// changes the mode. run() decides the tick's action (TickRecord::action) and,
+// in fault, writes the configured safe torque; mode entries do their entry
+// work here (x0 captured on hold and active, watchdog and previous torque
+// reset on connect, the fault listed). Control and act never call it: they
+// write what they found into the record (control_findings, act_findings),
+// and the pipeline runs review() after control and close() after act, so a
+// fault found mid-tick still takes effect in the same tick.
 //
 // The stop (SIGTERM, --seconds, an operator shutdown) is a phase of this
 // stage: from hold or active the torque ramps into the hold torque over
@@ -15,12 +17,14 @@
 #include <atomic>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 
 #include "stiffrt/firmware_rt/safety/stop_sequence.hpp"  // kDisableRepeats
 #include "stiffrt/core/control/controller.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/safety/fault_action.hpp"
 #include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/firmware_rt/safety/safety_state_machine.hpp"
 #include "stiffrt/firmware_rt/tick/tick_timing.hpp"
@@ -56,21 +60,24 @@ struct SafetyTicks {
 
 class SafetyStage {
  public:
-  SafetyStage(const RuntimeConfig& config, const SafetyTicks& ticks, const WatchdogLimits& watchdog,
-              EventRing& events, CommandRing& commands, const drivers::JointBusMap& map,
-              const TickTiming& timing, core::Controller& controller, int m);
+  // last_sent_Nm: the act stage's torque in effect on the drives (n entries),
+  // from which the fault torque steps at the allowed rate.
+  SafetyStage(const RuntimeConfig& config, const core::RobotModel& model, const SafetyTicks& ticks,
+              const WatchdogLimits& watchdog, EventRing& events, CommandRing& commands,
+              const drivers::JointBusMap& map, const TickTiming& timing, core::Controller& controller,
+              std::span<const double> last_sent_Nm);
 
   // boot → connect ("drives enabled"), at start-up.
   void start(TickRecord& r) noexcept;
-  // Commands, the stop, the watchdogs → r.action.
+  // Commands, the stop, the watchdogs → r.action (and the fault torque in fault).
   void run(TickRecord& r) noexcept;
-  // A fault found by control or act (the state machine latches it).
-  void raise_fault(TickRecord& r, std::string_view reason) noexcept;
-  // What the tick sends once in fault: the safe torque for
-  // safety.fault_action_s, then the drives' exit frames.
-  TickAction fault_action(TickRecord& r) noexcept;
-  // The hold torque went out: loop.activate_after_s may now move hold → active.
-  void after_torque(TickRecord& r) noexcept;
+  // After control: a controller fault it found (r.control_findings) latches
+  // the fault now, and the tick sends the fault action instead.
+  void review(TickRecord& r) noexcept;
+  // After act: a non-finite torque or a bus down it found (r.act_findings)
+  // latches the fault; a hold torque that went out may move hold → active
+  // (loop.activate_after_s).
+  void close(TickRecord& r) noexcept;
 
   void request_stop() noexcept { stop_requested_.store(true, std::memory_order_relaxed); }
   bool stop_requested() const noexcept { return stop_requested_.load(std::memory_order_relaxed); }
@@ -90,6 +97,15 @@ class SafetyStage {
   void plan_connect(TickRecord& r) noexcept;
   void plan_control(TickRecord& r) noexcept;
   void plan_ramp(TickRecord& r) noexcept;
+  // A fault found by this stage or reported in the record (the state machine latches it).
+  void raise_fault(TickRecord& r, std::string_view reason) noexcept;
+  // What the tick sends once in fault: the safe torque for
+  // safety.fault_action_s, then the drives' exit frames.
+  TickAction fault_action(TickRecord& r) noexcept;
+  // The safe torque of the fault action into r.tau_Nm (fault_action.hpp).
+  void write_fault_torque(TickRecord& r) noexcept;
+  // The hold torque went out: loop.activate_after_s may now move hold → active.
+  void after_torque(TickRecord& r) noexcept;
   void transition(TickRecord& r, Trigger trigger, std::string_view reason) noexcept;
   void on_enter(TickRecord& r, Mode from, Mode to, std::string_view reason) noexcept;
   std::int64_t ticks_in_mode(const TickRecord& r) const noexcept {
@@ -105,6 +121,9 @@ class SafetyStage {
   const drivers::JointBusMap& map_;
   const TickTiming& timing_;
   core::Controller& controller_;  // x0 captured on entering hold and active
+  FaultActionConfig fault_;
+  std::array<double, kMaxJoints> tau_limit_Nm_{};  // for the fault action's bound
+  std::span<const double> last_sent_Nm_;
 
   std::atomic<bool> stop_requested_{false};
   StopPhase stop_phase_ = StopPhase::kNone;
