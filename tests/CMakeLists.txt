@@ -24,3 +24,10 @@ endforeach()
 if(STIFFRT_BUILD_BENCHMARKS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+
+# The layout rules of docs/architecture.md on the source tree: includes point
+# down the layering, no stage includes another, every folder has its owner
+# README and at most 12 sources.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Layout.IncludesPointDownAndFoldersHaveOwners
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layout/check_layout.py ${PROJECT_SOURCE_DIR})
