@@ -6,7 +6,7 @@ if(NOT TARGET stiffrt_analysis)
   return()
 endif()
 
-pybind11_add_module(stiffrt_python MODULE src/module.cpp src/capacity.cpp)
+pybind11_add_module(stiffrt_python MODULE src/module.cpp src/capacity.cpp src/capacity_detail.cpp src/force_capacity.cpp)
 set_target_properties(stiffrt_python PROPERTIES OUTPUT_NAME stiffrt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(stiffrt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis stiffrt::common)
@@ -16,7 +16,11 @@ target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis stiffrt::common)
 set(STIFFRT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING "Where `make install` puts the stiffrt module")
 install(TARGETS stiffrt_python LIBRARY DESTINATION ${STIFFRT_PYTHON_INSTALL_DIR})
 
-# pytest suites, one ctest entry a file.
+# pytest suites, one ctest entry a file. STIFFRT_PYCAPACITY_SRC: a copy of
+# pycapacity's source (a directory holding the `pycapacity` package, or a git
+# directory of github.com/auctus-team/pycapacity) for the tests that compare
+# with it; they skip, saying so, without it (pycapacity is not in Debian).
+set(STIFFRT_PYCAPACITY_SRC "$ENV{PYCAPACITY_SRC}" CACHE PATH "pycapacity source for the comparison tests (optional)")
 if(STIFFRT_BUILD_TESTS AND TARGET stiffrt-analyze)
   execute_process(COMMAND ${PYTHON_EXECUTABLE} -c "import pytest, numpy, yaml" RESULT_VARIABLE STIFFRT_PYTEST_MISSING
                   OUTPUT_QUIET ERROR_QUIET)
@@ -29,7 +33,7 @@ if(STIFFRT_BUILD_TESTS AND TARGET stiffrt-analyze)
       add_test(NAME python_${test_name}
                COMMAND ${PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file})
       set_tests_properties(python_${test_name} PROPERTIES ENVIRONMENT
-        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};STIFFRT_ANALYZE=$<TARGET_FILE:stiffrt-analyze>;STIFFRT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};STIFFRT_ANALYZE=$<TARGET_FILE:stiffrt-analyze>;STIFFRT_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYCAPACITY_SRC=${STIFFRT_PYCAPACITY_SRC}"
         TIMEOUT 300)
     endforeach()
   endif()

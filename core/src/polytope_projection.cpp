@@ -40,29 +40,66 @@ HPolytopeVertices sfp_vertices(const TaskJacobian& J, const TaskMatrix& Kc, cons
     }
     B.row(i) /= torque_limits_Nm[i];  // Wτ
   }
-  // A joint whose torque no δx changes bounds nothing: leave its rows out.
+  // A joint whose torque no δx changes (or only at rounding level: a wrist
+  // axis through the tool point) is set aside, and its limit checked at the
+  // vertices afterwards: P is the hull of its vertices and a torque is linear
+  // in δx, so a limit no vertex breaks is redundant; one that is broken (P
+  // reaches 1e12 times farther than the joint's scale: nearly unbounded)
+  // joins the enumeration.
   const double scale = B.cwiseAbs().maxCoeff();
-  std::vector<int> rows;
+  std::vector<int> rows, set_aside;
   for (int i = 0; i < n; ++i) {
-    if (B.row(i).norm() > 1e-12 * scale) rows.push_back(i);
+    const double norm = B.row(i).norm();
+    if (norm > 1e-12 * scale) {
+      rows.push_back(i);
+    } else if (norm > 0.0) {
+      set_aside.push_back(i);
+    }
   }
-  const int p = static_cast<int>(rows.size());
-  Eigen::MatrixXd A(2 * p, m);
-  for (int r = 0; r < p; ++r) {
-    A.row(2 * r) = B.row(rows[static_cast<std::size_t>(r)]);
-    A.row(2 * r + 1) = -B.row(rows[static_cast<std::size_t>(r)]);
-  }
-  if (p == 0) {
-    HPolytopeVertices out;
-    out.status = HPolytopeStatus::kUnbounded;
+  const auto broken = [&](const std::vector<int>& joints, const HPolytopeVertices& h, double slack) {
+    std::vector<int> out;
+    for (int i : joints) {
+      for (const Eigen::VectorXd& v : h.vertices) {
+        if (std::abs(B.row(i).dot(v)) > 1.0 + slack * 1e-9 * std::max(1.0, B.row(i).norm() * v.norm())) {
+          out.push_back(i);
+          break;
+        }
+      }
+    }
+    return out;
+  };
+  while (true) {
+    const int p = static_cast<int>(rows.size());
+    if (p == 0) {
+      HPolytopeVertices out;
+      out.status = HPolytopeStatus::kUnbounded;
+      return out;
+    }
+    Eigen::MatrixXd A(2 * p, m);
+    for (int r = 0; r < p; ++r) {
+      A.row(2 * r) = B.row(rows[static_cast<std::size_t>(r)]);
+      A.row(2 * r + 1) = -B.row(rows[static_cast<std::size_t>(r)]);
+    }
+    HPolytopeVertices out = h_polytope_vertices(A, Eigen::VectorXd::Ones(2 * p));
+    const std::vector<int> join = out.status == HPolytopeStatus::kOk ? broken(set_aside, out, 1.0) : set_aside;
+    if (!join.empty()) {
+      rows.insert(rows.end(), join.begin(), join.end());
+      for (int i : join) set_aside.erase(std::find(set_aside.begin(), set_aside.end(), i));
+      std::sort(rows.begin(), rows.end());
+      continue;
+    }
+    // Every joint's limit at every vertex: a vertex that breaks one is a bug, never a result.
+    std::vector<int> all(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) all[static_cast<std::size_t>(i)] = i;
+    if (!broken(all, out, 10.0).empty()) {
+      throw std::logic_error("sfp_vertices: internal error: a vertex breaks a torque limit; please report this pose");
+    }
+    // Active rows as joint codes: 2i for +(Wτ Jᵀ Kc δx)ᵢ = 1, 2i+1 for −.
+    for (auto& act : out.active) {
+      for (int& a : act) a = 2 * rows[static_cast<std::size_t>(a / 2)] + a % 2;
+    }
     return out;
   }
-  HPolytopeVertices out = h_polytope_vertices(A, Eigen::VectorXd::Ones(2 * p));
-  // Active rows as joint codes: 2i for +(Wτ Jᵀ Kc δx)ᵢ = 1, 2i+1 for −.
-  for (auto& act : out.active) {
-    for (int& a : act) a = 2 * rows[static_cast<std::size_t>(a / 2)] + a % 2;
-  }
-  return out;
 }
 
 double max_coordinate(const std::vector<Eigen::VectorXd>& vertices, int axis) {

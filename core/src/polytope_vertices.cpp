@@ -1,6 +1,7 @@
 #include "stiffrt/core/polytope_vertices.hpp"
 
 #include <algorithm>
+#include <initializer_list>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -59,10 +60,27 @@ HPolytopeVertices h_polytope_vertices(const Eigen::MatrixXd& A_in, const Eigen::
     A.row(i) /= nrm;
     b[i] /= nrm;
   }
-  const double eps = tol * (1.0 + (p > 0 ? b.cwiseAbs().maxCoeff() : 0.0));
+  // Row i is tested at tol · max(|b_i|, ‖y‖∞, L): relative to its own offset
+  // and to the rounding of a_i·y, never to the farthest row's offset (one far
+  // facet - a joint whose column is nearly zero - would otherwise widen every
+  // test until points outside P pass). L, the nearest facet's distance, keeps
+  // a vertex at the origin from a zero tolerance.
+  double floor_dist = 0.0;
+  for (int i = 0; i < p; ++i) {
+    const double d = std::abs(b[i]);
+    if (d > 0.0 && (floor_dist == 0.0 || d < floor_dist)) floor_dist = d;
+  }
+  const auto row_tol = [&](int i, double y_size) { return tol * std::max({std::abs(b[i]), y_size, floor_dist}); };
 
   HPolytopeVertices out;
-  const auto feasible = [&](const Eigen::VectorXd& y) { return ((A * y - b).array() <= eps).all(); };
+  const auto feasible = [&](const Eigen::VectorXd& y) {
+    const double y_size = y.cwiseAbs().maxCoeff();
+    const Eigen::VectorXd slack = A * y - b;
+    for (int i = 0; i < p; ++i) {
+      if (slack[i] > row_tol(i, y_size)) return false;
+    }
+    return true;
+  };
 
   // P = (P ∩ L⊥) + L with L = ker A, the lines P contains. With rank A < k,
   // P has no vertex and is unbounded unless empty, which the pointed part
@@ -71,7 +89,8 @@ HPolytopeVertices h_polytope_vertices(const Eigen::MatrixXd& A_in, const Eigen::
   if (lu_all.rank() < k) {
     const int r = static_cast<int>(lu_all.rank());
     if (r == 0) {
-      out.status = (b.array() >= -eps).all() ? HPolytopeStatus::kUnbounded : HPolytopeStatus::kEmpty;
+      const bool origin_ok = (b.array() >= -tol * std::max(floor_dist, 1e-300)).all();
+      out.status = origin_ok ? HPolytopeStatus::kUnbounded : HPolytopeStatus::kEmpty;
       return out;
     }
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
@@ -94,13 +113,15 @@ HPolytopeVertices h_polytope_vertices(const Eigen::MatrixXd& A_in, const Eigen::
     if (lu.rank() < k) return;
     const Eigen::VectorXd y = lu.solve(s);
     if (!y.allFinite() || !feasible(y)) return;
+    const double y_size = y.cwiseAbs().maxCoeff();
     for (const Eigen::VectorXd& v : out.vertices) {
-      if ((v - y).norm() <= 10.0 * eps) return;  // a degenerate vertex met again
+      // a degenerate vertex met again
+      if ((v - y).norm() <= 10.0 * tol * std::max({v.cwiseAbs().maxCoeff(), y_size, floor_dist})) return;
     }
     std::vector<int> act;
     const Eigen::VectorXd slack = A * y - b;
     for (int i = 0; i < p; ++i) {
-      if (std::abs(slack[i]) <= 10.0 * eps) act.push_back(i);
+      if (std::abs(slack[i]) <= 10.0 * row_tol(i, y_size)) act.push_back(i);
     }
     out.vertices.push_back(y);
     out.active.push_back(std::move(act));

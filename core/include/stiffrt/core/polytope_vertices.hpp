@@ -27,8 +27,10 @@ struct HPolytopeVertices {
   std::vector<std::vector<int>> active;    // per vertex, the 0-based rows with a_i·v = b_i (≥ k of them)
 };
 
-// tol: relative feasibility tolerance; a row counts as satisfied when
-// a_i·y − b_i ≤ tol · ‖a_i‖ · (1 + max_j |b_j| / ‖a_j‖). Throws if A or b is
+// tol: relative feasibility tolerance; with unit rows (a_i/‖a_i‖, b_i/‖a_i‖),
+// a row counts as satisfied when a_i·y − b_i ≤ tol · max(|b_i|, ‖y‖∞, L),
+// L the smallest positive |b_j|: each row relative to its own offset, so a
+// far row (a nearly-zero a_i) loosens no other. Throws if A or b is
 // not finite, sizes disagree, k is not in 1..8, a row of A is zero, or the
 // enumeration would exceed 10⁶ subsets.
 HPolytopeVertices h_polytope_vertices(const Eigen::MatrixXd& A, const Eigen::VectorXd& b, double tol = 1e-9);
