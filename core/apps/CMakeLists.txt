@@ -13,7 +13,8 @@ target_include_directories(stiffrt_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(stiffrt_cli PUBLIC stiffrt::common stiffrt::core nlohmann_json::nlohmann_json)
 set_target_properties(stiffrt_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(stiffrt_analysis STATIC analysis/analysis_report.cpp analysis/analysis_setup.cpp)
+add_library(stiffrt_analysis STATIC analysis/analysis_report.cpp analysis/analysis_setup.cpp
+            analysis/runtime_config_inputs.cpp)
 target_link_libraries(stiffrt_analysis PUBLIC stiffrt_cli PRIVATE stiffrt::common yaml-cpp)
 set_target_properties(stiffrt_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

@@ -123,7 +123,10 @@ int run_region(const std::vector<std::string>& args) {
      << (ray.status != FeasibilityStatus::kOk ? std::string(" (") + to_string(ray.status) + ")" : "") << "\n";
   os << "  SFP (linearised)    " << sfp_ext << "   limiting joint " << sfp_joint + 1 << "\n";
   os << "  SFE (eq. 8, sigma)  " << sigma << "\n";
-  os << "SFE semi-axes [m] and axes (columns, major first):\n  " << fmt_vec(axes.semi_axes_m) << "\n";
+  // A 6-D task's axes mix translation (m) and rotation (rad): rows x y z, rx ry rz.
+  os << (m == 6 ? "SFE semi-axes [m along x y z, rad along rx ry rz] and axes (columns, major first):\n  "
+                : "SFE semi-axes [m] and axes (columns, major first):\n  ")
+     << fmt_vec(axes.semi_axes_m) << "\n";
   for (int r = 0; r < m; ++r) {
     os << "   ";
     for (int c = 0; c < m; ++c) os << std::fixed << std::setprecision(6) << std::setw(11) << axes.axes(r, c) << " ";

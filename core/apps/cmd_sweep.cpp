@@ -22,7 +22,8 @@ std::vector<FlagSpec> sweep_flags() {
 
 std::string usage() {
   return "usage: stiffrt-analyze sweep --config FILE (--poses A,B,... | --pose NAME | --q-deg a,b,...)\n"
-         "                             --direction dx,dy[,dz] [--kc ...] [--step M] [--json] [--svg FILE]\n\n"
+         "                             --direction dx,dy[,dz] [--kc ...] [--resolution pinv|dyn] [--step M]\n"
+         "                             [--json] [--svg FILE]\n\n"
          "For each pose, displaces the end effector along the direction with the stiffness law\n"
          "f = Kc dx, follows the joint torques by eq. (3) and reports where the first joint\n"
          "saturates (the paper's Fig. 2: y_A and y_B).\n\nflags:\n" +

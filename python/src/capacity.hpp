@@ -45,3 +45,26 @@ CapacityEllipsoid force_ellipsoid(const Eigen::MatrixXd& J, const Eigen::VectorX
 CapacityEllipsoid velocity_ellipsoid(const Eigen::MatrixXd& J, const Eigen::VectorXd& dq_max);
 
 }  // namespace stiffrt::python
+
+namespace stiffrt::python {
+
+// The convex hull of the columns of `points` (m x k, full-dimensional in R^m,
+// 1 <= m <= 6): its facets (unit rows), vertices and faces, by brute force
+// over the m-subsets of the points (a facet's plane has every point on one
+// side). For pycapacity's find_halfplanes, find_from_point_cloud and +.
+CapacityPolytope polytope_from_points(const Eigen::MatrixXd& points);
+
+// {x : H x <= d} (rows of any length > 0): vertices, irredundant facets and
+// faces. For pycapacity's find_vertices and &.
+CapacityPolytope polytope_from_halfspaces(const Eigen::MatrixXd& H, const Eigen::VectorXd& d);
+
+// The largest ball inside {x : H x <= d}: centre and radius, the linear
+// programme max r s.t. h_i·x + ‖h_i‖ r <= d_i solved exactly at a vertex of
+// its feasible set (the (m+1)-subsets of constraints). pycapacity's chebyshev_ball.
+struct ChebyshevBall {
+  Eigen::VectorXd center;
+  double radius = 0.0;
+};
+ChebyshevBall chebyshev_ball(const Eigen::MatrixXd& H, const Eigen::VectorXd& d);
+
+}  // namespace stiffrt::python

@@ -44,6 +44,9 @@ struct Model {
   core::RobotModel robot;
   std::string source;  // the path given to load_model
   py::object analysis = py::none();  // the analysis config's extras (dict) or None
+  // What the CLI's --config reads from the same file (Kc, direction,
+  // resolution: defaults of region/optimize through the same functions).
+  cli::AnalysisConfig config;
 };
 
 // ---- numpy in -------------------------------------------------------------
@@ -140,11 +143,25 @@ core::TaskMatrix stiffness(const Model& model, const py::handle& obj) {
   return Kc;
 }
 
-core::RedundancyResolution resolution_arg(const std::string& text) {
-  if (text == "pinv") return core::RedundancyResolution::kMoorePenrose;
-  if (text == "dyn") return core::RedundancyResolution::kDynamicallyConsistent;
-  throw cli::UsageError("resolution: expected 'pinv' (Moore-Penrose) or 'dyn' (dynamically consistent), got '" +
-                        text + "'");
+// None: the analysis config's resolution, else Moore-Penrose (as the CLI).
+core::RedundancyResolution resolution_arg(const Model& model, const std::optional<std::string>& text) {
+  return cli::resolution_or_config(text, model.config, "resolution");
+}
+
+// None: the analysis config's stiffness_N_per_m, else an error (as --kc).
+core::TaskMatrix stiffness_or_config(const Model& model, const py::handle& Kc_obj) {
+  if (Kc_obj.is_none()) return cli::stiffness_or_config(std::nullopt, model.config, "Kc");
+  return stiffness(model, Kc_obj);
+}
+
+// None: the analysis config's direction (or nullopt).
+std::optional<core::TaskVector> direction_or_config(const Model& model, const py::handle& dir_obj) {
+  std::optional<std::vector<double>> given;
+  if (!dir_obj.is_none()) {
+    const Eigen::VectorXd d = to_vector(dir_obj, "direction");
+    given = std::vector<double>(d.data(), d.data() + d.size());
+  }
+  return cli::direction_or_config(given, model.config, "direction");
 }
 
 double number_arg(const py::handle& obj, const std::string& name) {
@@ -250,7 +267,8 @@ std::shared_ptr<Model> load_model(const std::string& path, const std::optional<s
   choice.base_origin = "base";
   choice.tip_origin = "tip";
   cli::AnalysisConfig cfg = cli::load_analysis_config(path, choice);
-  model->robot = std::move(cfg.model);
+  model->robot = cfg.model;
+  model->config = cfg;
   if (cfg.robot_path != path) {  // an analysis config: keep what it chose
     py::dict extra;
     extra["robot"] = cfg.robot_path;
@@ -289,18 +307,14 @@ core::TaskVector weakest_direction(const Model& model, const core::JointVector& 
 }
 
 py::dict region(const Model& model, const py::handle& q_obj, const py::handle& Kc_obj, const py::handle& dir_obj,
-                const py::handle& directions_obj, const py::handle& step_obj, const std::string& resolution) {
+                const py::handle& directions_obj, const py::handle& step_obj,
+                const std::optional<std::string>& resolution) {
   cli::RegionRequest req;
   req.q0 = joint_vector(model, q_obj, "q");
-  req.Kc = stiffness(model, Kc_obj);
-  if (dir_obj.is_none()) {
-    req.direction = weakest_direction(model, req.q0, req.Kc);
-  } else {
-    const Eigen::VectorXd d = to_vector(dir_obj, "direction");
-    req.direction = cli::checked_direction(std::vector<double>(d.data(), d.data() + d.size()), model.robot,
-                                           "direction");
-  }
-  req.resolution = resolution_arg(resolution);
+  req.Kc = stiffness_or_config(model, Kc_obj);
+  const std::optional<core::TaskVector> dir = direction_or_config(model, dir_obj);
+  req.direction = dir ? *dir : weakest_direction(model, req.q0, req.Kc);
+  req.resolution = resolution_arg(model, resolution);
   const double directions = number_arg(directions_obj, "directions");
   cli::check_direction_count(directions, "directions", number_text(directions));
   req.directions = static_cast<int>(directions);
@@ -337,15 +351,15 @@ py::dict region(const Model& model, const py::handle& q_obj, const py::handle& K
 }
 
 py::dict optimize(const Model& model, const py::handle& q_obj, const py::handle& Kc_obj, const py::handle& dir_obj,
-                  const py::handle& iterations_obj, const std::string& resolution) {
+                  const py::handle& iterations_obj, const std::optional<std::string>& resolution) {
   cli::check_redundant(model.robot);
   cli::OptimizeRequest req;
   req.q0 = joint_vector(model, q_obj, "q0");
-  req.Kc = stiffness(model, Kc_obj);
-  const Eigen::VectorXd d = to_vector(dir_obj, "direction");
-  req.direction = cli::checked_direction(std::vector<double>(d.data(), d.data() + d.size()), model.robot,
-                                         "direction");
-  req.resolution = resolution_arg(resolution);
+  req.Kc = stiffness_or_config(model, Kc_obj);
+  const std::optional<core::TaskVector> dir = direction_or_config(model, dir_obj);
+  if (!dir) throw cli::UsageError("direction: required (the config " + model.config.source + " gives no default direction)");
+  req.direction = *dir;
+  req.resolution = resolution_arg(model, resolution);
   const double iterations = number_arg(iterations_obj, "iterations");
   cli::check_iterations(iterations, "iterations", number_text(iterations));
   req.max_iterations = static_cast<int>(iterations);
@@ -408,6 +422,80 @@ Ellipsoid wrap(const CapacityEllipsoid& e) {
   return out;
 }
 
+// ---- pycapacity's Polytope methods and operators ---------------------------------
+
+// Copies the representations of a computed polytope into p (keeps what it had
+// that the computation does not give, as pycapacity does).
+void take(Polytope& p, const Polytope& q, bool vertices, bool halfplanes, bool faces) {
+  if (vertices) p.vertices = q.vertices;
+  if (halfplanes) {
+    p.H = q.H;
+    p.d = q.d;
+  }
+  if (faces) {
+    p.face_indices = q.face_indices;
+    p.faces = q.faces;
+  }
+}
+
+void find_vertices(Polytope& p) {
+  if (p.H.is_none() || p.d.is_none()) throw std::invalid_argument("find_vertices: the polytope has no H and d");
+  const Eigen::MatrixXd d = to_matrix(p.d, "d");
+  take(p, wrap(polytope_from_halfspaces(to_matrix(p.H, "H"), Eigen::Map<const Eigen::VectorXd>(d.data(), d.size()))),
+       true, false, true);
+}
+
+void find_halfplanes(Polytope& p) {
+  if (p.vertices.is_none()) throw std::invalid_argument("find_halfplanes: the polytope has no vertices");
+  take(p, wrap(polytope_from_points(to_matrix(p.vertices, "vertices"))), false, true, false);
+}
+
+void find_faces(Polytope& p) {
+  if (p.vertices.is_none()) find_vertices(p);
+  const Polytope q = wrap(polytope_from_points(to_matrix(p.vertices, "vertices")));
+  // Faces index the polytope's own vertex columns: keep the hull's vertices
+  // (the same set, perhaps in another order, without interior points).
+  take(p, q, true, false, true);
+}
+
+Polytope minkowski_sum(Polytope& a, Polytope& b) {
+  if (a.vertices.is_none()) find_vertices(a);
+  if (b.vertices.is_none()) find_vertices(b);
+  const Eigen::MatrixXd va = to_matrix(a.vertices, "vertices"), vb = to_matrix(b.vertices, "vertices");
+  if (va.rows() != vb.rows()) throw std::invalid_argument("+: polytopes of dimensions " + std::to_string(va.rows()) + " and " + std::to_string(vb.rows()));
+  Eigen::MatrixXd sums(va.rows(), va.cols() * vb.cols());
+  for (Eigen::Index i = 0; i < va.cols(); ++i)
+    for (Eigen::Index j = 0; j < vb.cols(); ++j) sums.col(i * vb.cols() + j) = va.col(i) + vb.col(j);
+  return wrap(polytope_from_points(sums));
+}
+
+Polytope intersection(Polytope& a, Polytope& b) {
+  if (a.H.is_none() || a.d.is_none()) find_halfplanes(a);
+  if (b.H.is_none() || b.d.is_none()) find_halfplanes(b);
+  const Eigen::MatrixXd Ha = to_matrix(a.H, "H"), Hb = to_matrix(b.H, "H");
+  const Eigen::MatrixXd da = to_matrix(a.d, "d"), db = to_matrix(b.d, "d");
+  if (Ha.cols() != Hb.cols()) throw std::invalid_argument("&: polytopes of dimensions " + std::to_string(Ha.cols()) + " and " + std::to_string(Hb.cols()));
+  Eigen::MatrixXd H(Ha.rows() + Hb.rows(), Ha.cols());
+  H << Ha, Hb;
+  Eigen::MatrixXd d(da.size() + db.size(), 1);
+  d << Eigen::Map<const Eigen::VectorXd>(da.data(), da.size()), Eigen::Map<const Eigen::VectorXd>(db.data(), db.size());
+  Polytope out;  // as pycapacity: H and d only (find_vertices gives the rest)
+  out.H = to_numpy(H);
+  out.d = to_numpy(d);
+  return out;
+}
+
+Ellipsoid chebyshev_ball_of(Polytope& p) {
+  if (p.H.is_none() || p.d.is_none()) find_halfplanes(p);
+  const Eigen::MatrixXd H = to_matrix(p.H, "H"), d = to_matrix(p.d, "d");
+  const ChebyshevBall ball = chebyshev_ball(H, Eigen::Map<const Eigen::VectorXd>(d.data(), d.size()));
+  Ellipsoid e;
+  e.radii = to_numpy(Eigen::VectorXd(Eigen::VectorXd::Constant(H.cols(), ball.radius)), true);
+  e.rotation = to_numpy(Eigen::MatrixXd(Eigen::MatrixXd::Identity(H.cols(), H.cols())));
+  e.center = to_numpy(ball.center, true);
+  return e;
+}
+
 }  // namespace
 }  // namespace stiffrt::python
 
@@ -460,14 +548,50 @@ PYBIND11_MODULE(stiffrt, m) {
         "Load a URDF, a model YAML or an analysis config (robot: ...). base/tip choose the chain of a URDF.");
   m.def("model_terms", &model_terms, "model"_a, "q"_a,
         "The model at q (rad): the keys and values of `stiffrt-analyze model --json`.");
-  m.def("region", &region, "model"_a, "q"_a, "Kc"_a, "direction"_a = py::none(), "directions"_a = 720,
-        "step_m"_a = 1e-4, "resolution"_a = "pinv",
-        "SFR, SFP and SFE at q: the keys and values of `stiffrt-analyze region --json`, plus 'boundary'.");
-  m.def("optimize", &optimize, "model"_a, "q0"_a, "Kc"_a, "direction"_a, "iterations"_a = 200,
-        "resolution"_a = "pinv",
+  m.def("region", &region, "model"_a, "q"_a, "Kc"_a = py::none(), "direction"_a = py::none(), "directions"_a = 720,
+        "step_m"_a = 1e-4, "resolution"_a = py::none(),
+        "SFR, SFP and SFE at q: the keys and values of `stiffrt-analyze region --json`, plus 'boundary'. "
+        "Kc, direction, resolution None: the analysis config's, as the CLI's --config.");
+  m.def("optimize", &optimize, "model"_a, "q0"_a, "Kc"_a = py::none(), "direction"_a = py::none(),
+        "iterations"_a = 200, "resolution"_a = py::none(),
         "Nullspace climb of sigma (eq. 9-11): the keys and values of `stiffrt-analyze optimize --json`.");
 
   py::class_<Polytope>(m, "Polytope", py::dynamic_attr(), "pycapacity-style polytope")
+      .def(py::init([](py::object vertices, py::object faces, py::object face_indices, py::object H, py::object d) {
+             Polytope p;
+             p.vertices = vertices;
+             p.faces = faces;
+             p.face_indices = face_indices;
+             if (!H.is_none() && !d.is_none()) {
+               p.H = H;
+               p.d = py::module_::import("numpy").attr("asarray")(d).attr("reshape")(-1, 1);
+             }
+             return p;
+           }),
+           "vertices"_a = py::none(), "faces"_a = py::none(), "face_indices"_a = py::none(), "H"_a = py::none(),
+           "d"_a = py::none())
+      .def("find_vertices", &find_vertices, "vertices (and faces) from H x <= d")
+      .def("find_halfplanes", &find_halfplanes, "H, d from the vertices (their convex hull)")
+      .def("find_faces", &find_faces, "triangulated faces (3-D) / ordered polygon (2-D) from the vertices")
+      .def("find_from_point_cloud",
+           [](Polytope& p, const py::handle& points) {
+             take(p, wrap(polytope_from_points(to_matrix(points, "points"))), true, true, true);
+           },
+           "points"_a, "the convex hull of the points (columns): vertices, H, d, faces")
+      .def("chebyshev_ball", &chebyshev_ball_of, "the largest inscribed ball, as an Ellipsoid with its center")
+      .def("__add__", &minkowski_sum, "Minkowski sum")
+      .def("__and__", &intersection, "intersection (H and d stacked)")
+      .def(
+          "to_pycapacity",
+          [](const Polytope& p) {
+            // pycapacity.visual.plot_polytope draws only its own class.
+            py::object cls = py::module_::import("pycapacity.objects").attr("Polytope");
+            py::object q = cls("vertices"_a = p.vertices, "faces"_a = p.faces, "face_indices"_a = p.face_indices,
+                               "H"_a = p.H, "d"_a = p.d);
+            if (!p.torque_vertices.is_none()) q.attr("torque_vertices") = p.torque_vertices;
+            return q;
+          },
+          "the same polytope as a pycapacity.objects.Polytope (for pycapacity.visual.plot_polytope)")
       .def_readwrite("vertices", &Polytope::vertices)
       .def_readwrite("H", &Polytope::H)
       .def_readwrite("d", &Polytope::d)
@@ -492,6 +616,46 @@ PYBIND11_MODULE(stiffrt, m) {
       },
       "Jacobian"_a, "t_max"_a, "t_min"_a, "t_bias"_a = py::none(), "options"_a = py::none(),
       "{f : t_min <= J^T f + t_bias <= t_max}, as pycapacity.robot.force_polytope (faces always computed)");
+  const auto stacked = [](const py::handle& a, const py::handle& b, const std::string& name) {
+    const Eigen::VectorXd x = to_vector(a, name + "1"), y = to_vector(b, name + "2");
+    Eigen::VectorXd z(x.size() + y.size());
+    z << x, y;
+    return z;
+  };
+  m.def(
+      "force_polytope_intersection",
+      [stacked](const py::handle& J1, const py::handle& J2, const py::handle& t1_max, const py::handle& t1_min,
+                const py::handle& t2_max, const py::handle& t2_min, const py::handle& t1_bias,
+                const py::handle& t2_bias, const py::handle& /*options*/) {
+        const Eigen::MatrixXd A = to_matrix(J1, "Jacobian1"), B = to_matrix(J2, "Jacobian2");
+        if (A.rows() != B.rows()) throw std::invalid_argument("Jacobian1, Jacobian2: task dimensions differ");
+        Eigen::MatrixXd J(A.rows(), A.cols() + B.cols());
+        J << A, B;
+        Eigen::VectorXd bias;
+        if (!t1_bias.is_none()) bias = stacked(t1_bias, t2_bias, "t_bias");
+        const CapacityPolytope cp = stiffrt::python::force_polytope(J, stacked(t1_max, t2_max, "t_max"),
+                                                                    stacked(t1_min, t2_min, "t_min"), bias);
+        Polytope p = wrap(cp);
+        p.torque_vertices = to_numpy(Eigen::MatrixXd(J.transpose() * cp.vertices));
+        return p;
+      },
+      "Jacobian1"_a, "Jacobian2"_a, "t1_max"_a, "t1_min"_a, "t2_max"_a, "t2_min"_a, "t1_bias"_a = py::none(),
+      "t2_bias"_a = py::none(), "options"_a = py::none(),
+      "forces both arms can apply together (one f through both), as pycapacity.robot.force_polytope_intersection");
+  m.def(
+      "force_polytope_sum",
+      [](const py::handle& J1, const py::handle& J2, const py::handle& t1_max, const py::handle& t1_min,
+         const py::handle& t2_max, const py::handle& t2_min, const py::handle& t1_bias, const py::handle& t2_bias,
+         const py::handle& /*options*/) {
+        Polytope a = wrap(stiffrt::python::force_polytope(to_matrix(J1, "Jacobian1"), to_vector(t1_max, "t1_max"),
+                                                          to_vector(t1_min, "t1_min"), optional_vector(t1_bias, "t1_bias")));
+        Polytope b = wrap(stiffrt::python::force_polytope(to_matrix(J2, "Jacobian2"), to_vector(t2_max, "t2_max"),
+                                                          to_vector(t2_min, "t2_min"), optional_vector(t2_bias, "t2_bias")));
+        return minkowski_sum(a, b);
+      },
+      "Jacobian1"_a, "Jacobian2"_a, "t1_max"_a, "t1_min"_a, "t2_max"_a, "t2_min"_a, "t1_bias"_a = py::none(),
+      "t2_bias"_a = py::none(), "options"_a = py::none(),
+      "Minkowski sum of the two arms' force polytopes, as pycapacity.robot.force_polytope_sum");
   m.def(
       "velocity_polytope",
       [](const py::handle& J, const py::handle& dq_max, const py::handle& dq_min, const py::handle& /*options*/) {

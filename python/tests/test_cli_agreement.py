@@ -117,3 +117,95 @@ def test_model_terms(analyze_json, model_file, deg):
     assert set(mod) == set(cli)
     assert model.dof == cli["dof"] and model.task == cli["task"] and model.name == cli["model"]
     np.testing.assert_array_equal(model.torque_limits_Nm, np.array(cli["torque_limits_Nm"]))
+
+
+# Every shipped analysis config (a YAML whose keys are those of an analysis
+# config), every named configuration: the Python function given only the
+# model and the pose, and its CLI twin given only --config and --pose, agree
+# on every output. Kc, direction and resolution come from the config on both
+# sides, through the one path of analysis_setup (stiffness_or_config,
+# direction_or_config, resolution_or_config). --directions is not a config
+# setting; both get the same count.
+ANALYSIS_KEYS = {"robot", "stiffness_N_per_m", "direction", "resolution", "configurations"}
+
+
+def shipped_analysis_configs():
+    out = []
+    for path in sorted(CONFIG_DIR.glob("*.yaml")):
+        with open(path) as f:
+            cfg = yaml.safe_load(f)
+        if isinstance(cfg, dict) and set(cfg) <= ANALYSIS_KEYS and "robot" in cfg:
+            for pose in (cfg.get("configurations") or {}):
+                out.append((path.name, pose))
+    return out
+
+
+SHIPPED = shipped_analysis_configs()
+
+
+def test_every_shipped_analysis_config_is_covered():
+    names = {name for name, _ in SHIPPED}
+    assert {"paper_2link.yaml", "paper_4link.yaml", "paper_coman_like.yaml"} <= names
+
+
+@pytest.mark.parametrize("name,pose", SHIPPED)
+def test_region_defaults_follow_the_config(analyze_json, name, pose):
+    path = str(CONFIG_DIR / name)
+    cli = analyze_json("region", "--config", path, "--pose", pose, "--directions", "48")
+    model = stiffrt.load_model(path)
+    q = q_rad(model.analysis["configurations_deg"][pose])
+    mod = stiffrt.region(model, q, directions=48)
+    assert_same(cli, mod, skip=("pose",))
+    # The resolution the model reports is accepted back, with the same result.
+    again = stiffrt.region(model, q, directions=48, resolution=model.analysis["resolution"] or "pinv")
+    assert_same(cli, again, skip=("pose",))
+
+
+@pytest.mark.parametrize("name,pose", SHIPPED)
+def test_optimize_defaults_follow_the_config(analyze_json, name, pose):
+    path = str(CONFIG_DIR / name)
+    model = stiffrt.load_model(path)
+    if model.dof <= model.task_dim:
+        pytest.skip(f"{name}: not redundant, optimize refuses it")
+    cli = analyze_json("optimize", "--config", path, "--pose", pose, "--iterations", "20")
+    mod = stiffrt.optimize(model, q_rad(model.analysis["configurations_deg"][pose]), iterations=20)
+    assert_same(cli, mod, skip=("pose",))
+
+
+@pytest.mark.parametrize("text", ["pinv", "moore-penrose", "dyn", "dynamically-consistent"])
+def test_every_reported_resolution_name_is_accepted(analyze_json, text):
+    path, cfg = analysis_config("paper_4link.yaml")
+    deg = cfg["configurations"]["A"]
+    cli = analyze_json("region", "--config", path, "--q-deg", deg_text(deg), "--directions", "24",
+                       "--resolution", text)
+    mod = stiffrt.region(stiffrt.load_model(path), q_rad(deg), directions=24, resolution=text)
+    assert_same(cli, mod)
+    assert cli["resolution"] == ("moore-penrose" if text in ("pinv", "moore-penrose") else "dynamically-consistent")
+
+
+# Runtime configs (config/demo_*.yaml, what `stiffrt --config` runs): the CLI
+# and the module read their model, controller.stiffness, push direction and
+# simulation.initial_q (the pose "initial"), checked here against PyYAML's
+# reading of the same file; the two entry points agree on every output.
+DEMOS = sorted(p.name for p in CONFIG_DIR.glob("demo_*.yaml"))
+
+
+@pytest.mark.parametrize("name", DEMOS)
+def test_runtime_config_gives_the_analysis_inputs(analyze_json, name):
+    path = str(CONFIG_DIR / name)
+    with open(path) as f:
+        cfg = yaml.safe_load(f)
+    model = stiffrt.load_model(path)
+    m = model.task_dim
+    k = np.array(cfg["controller"]["stiffness"], dtype=float)
+    expected_kc = np.diag(k) if k.ndim == 1 else k
+    push = cfg["controller"].get("disturbance_direction") or cfg["simulation"]["environment"]["direction"]
+    push = np.array(push[:2] if m == 2 else push[:3], dtype=float)
+    cli = analyze_json("region", "--config", path, "--pose", "initial", "--directions", "24")
+    np.testing.assert_array_equal(np.array(cli["Kc_N_per_m"]), expected_kc)
+    np.testing.assert_allclose(np.array(cli["direction"])[:len(push)], push / np.linalg.norm(push), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(cli["q_rad"], cfg["simulation"]["initial_q"], rtol=0, atol=1e-12)
+    # The pose as the CLI took it (degrees and back: equal to the last bits or
+    # so; the SFE's axes of a near-double eigenvalue turn with such bits).
+    mod = stiffrt.region(model, np.array(cli["q_rad"]), directions=24)
+    assert_same(cli, mod, skip=("pose",))

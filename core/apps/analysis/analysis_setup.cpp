@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <iomanip>
 #include <sstream>
 
 #include <Eigen/SVD>
 #include <yaml-cpp/yaml.h>
 
 #include "analysis/analysis_report.hpp"
+#include "analysis/runtime_config_inputs.hpp"
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/model/kinematics.hpp"
@@ -43,11 +45,45 @@ std::vector<double> yaml_number_list(const std::string& file, const YAML::Node& 
   return out;
 }
 
+}  // namespace
+
+// The short names of the flag and the config, and the names every report
+// prints (to_string: "moore-penrose", "dynamically-consistent"), so that a
+// value read back from a report is accepted again.
 RedundancyResolution parse_resolution(const std::string& text, const std::string& what) {
-  if (text == "pinv") return RedundancyResolution::kMoorePenrose;
-  if (text == "dyn") return RedundancyResolution::kDynamicallyConsistent;
-  throw UsageError(what + ": expected 'pinv' (Moore-Penrose) or 'dyn' (dynamically consistent), got '" + text + "'");
+  if (text == "pinv" || text == to_string(RedundancyResolution::kMoorePenrose)) return RedundancyResolution::kMoorePenrose;
+  if (text == "dyn" || text == to_string(RedundancyResolution::kDynamicallyConsistent)) {
+    return RedundancyResolution::kDynamicallyConsistent;
+  }
+  throw UsageError(what + ": expected 'pinv' or 'moore-penrose' (Moore-Penrose), 'dyn' or 'dynamically-consistent' "
+                   "(dynamically consistent), got '" + text + "'");
 }
+
+TaskMatrix stiffness_or_config(const std::optional<TaskMatrix>& given, const AnalysisConfig& cfg,
+                               const std::string& what) {
+  const int m = cfg.model.task_dim();
+  if (given) {
+    check_stiffness_input(*given, m, what);
+    return *given;
+  }
+  if (cfg.Kc) return *cfg.Kc;
+  throw UsageError(what + ": required (the config " + cfg.source + " gives no stiffness_N_per_m)");
+}
+
+std::optional<TaskVector> direction_or_config(const std::optional<std::vector<double>>& given,
+                                              const AnalysisConfig& cfg, const std::string& what) {
+  if (given) return checked_direction(*given, cfg.model, what);
+  if (cfg.direction) return checked_direction(*cfg.direction, cfg.model, cfg.source + ": direction");
+  return std::nullopt;
+}
+
+RedundancyResolution resolution_or_config(const std::optional<std::string>& given, const AnalysisConfig& cfg,
+                                          const std::string& what) {
+  if (given) return parse_resolution(*given, what);
+  return cfg.resolution.value_or(RedundancyResolution::kMoorePenrose);
+}
+
+namespace {
 
 bool looks_like_analysis_config(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -112,6 +148,7 @@ AnalysisConfig load_analysis_config(const std::string& path, const ChainChoice& 
   } catch (const std::exception& e) {
     throw UsageError(e.what());
   }
+  if (is_runtime_config(root)) return analysis_from_runtime_config(path, root, choice);
   static const std::set<std::string> kKeys = {"robot", "stiffness_N_per_m", "direction", "resolution",
                                               "configurations"};
   for (const auto& kv : root) {
@@ -158,12 +195,12 @@ AnalysisConfig load_analysis_config(const std::string& path, const ChainChoice& 
 
 std::vector<FlagSpec> analysis_flags() {
   std::vector<FlagSpec> f = {
-      {"--config", "FILE", true, "analysis config (robot + Kc + poses) or a bare robot model (then --kc)"},
+      {"--config", "FILE", true, "analysis config (robot + Kc + poses), runtime config, or a bare robot model (then --kc)"},
       {"--q-deg", "a,b,...", false, "pose: joint angles in degrees (metres for prismatic), one per joint"},
       {"--pose", "NAME", false, "pose: a named configuration of the analysis config (e.g. A)"},
       {"--kc", "k11,k12,...", false, "Cartesian stiffness in N/m: m*m values row-major, or m values (diagonal)"},
       {"--direction", "dx,dy[,dz]", false, "disturbance direction (any length > 0)"},
-      {"--resolution", "pinv|dyn", false, "redundancy resolution of the SFR march (default pinv)"},
+      {"--resolution", "pinv|dyn", false, "redundancy resolution of the SFR march (default: the config's, else pinv)"},
       {"--json", "", false, "print one JSON object instead of text"},
   };
   for (FlagSpec& c : chain_flags()) f.push_back(std::move(c));
@@ -202,14 +239,9 @@ AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) 
   const RobotModel& model = in.config.model;
   const int m = model.task_dim();
 
-  if (flags.has("--kc")) {
-    in.Kc = parse_stiffness(flags.value("--kc"), m, "--kc");
-    check_stiffness_input(in.Kc, m, "--kc");
-  } else if (in.config.Kc) {
-    in.Kc = *in.config.Kc;
-  } else {
-    throw UsageError("--kc: required (the config " + in.config.source + " gives no stiffness_N_per_m)");
-  }
+  in.Kc = stiffness_or_config(
+      flags.has("--kc") ? std::optional<TaskMatrix>(parse_stiffness(flags.value("--kc"), m, "--kc")) : std::nullopt,
+      in.config, "--kc");
 
   if (flags.has("--q-deg") == flags.has("--pose")) {
     throw UsageError("give the pose with exactly one of --q-deg a,b,... or --pose NAME");
@@ -228,33 +260,27 @@ AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction) 
       throw UsageError("--pose: no configuration '" + in.pose_name + "' in " + in.config.source +
                        " (known: " + (known.empty() ? "none" : known) + ")");
     }
-    std::string text;
-    for (double v : it->second) {
-      if (!text.empty()) text += ',';
-      text += std::to_string(v);
-    }
+    // Every digit of the config's value (std::to_string kept 6 decimals, so a
+    // pose like 37.1234567 differed from what the Python module reads).
+    std::ostringstream text_os;
+    text_os << std::setprecision(17);
+    for (std::size_t k = 0; k < it->second.size(); ++k) text_os << (k ? "," : "") << it->second[k];
+    const std::string text = text_os.str();
     in.q0 = parse_q_deg(text, model, "--pose " + in.pose_name);
   }
 
-  std::optional<std::vector<double>> dir;
-  std::string dir_what = "--direction";
-  if (flags.has("--direction")) {
-    dir = parse_number_list(flags.value("--direction"), "--direction");
-  } else if (in.config.direction) {
-    dir = in.config.direction;
-    dir_what = in.config.source + ": direction";
-  }
+  const std::optional<TaskVector> dir = direction_or_config(
+      flags.has("--direction") ? std::optional(parse_number_list(flags.value("--direction"), "--direction"))
+                               : std::nullopt,
+      in.config, "--direction");
   if (dir) {
-    in.direction = checked_direction(*dir, model, dir_what);
+    in.direction = *dir;
   } else if (need_direction) {
     throw UsageError("--direction: required (the config " + in.config.source + " gives no default direction)");
   }
 
-  if (flags.has("--resolution")) {
-    in.resolution = parse_resolution(flags.value("--resolution"), "--resolution");
-  } else if (in.config.resolution) {
-    in.resolution = *in.config.resolution;
-  }
+  in.resolution = resolution_or_config(
+      flags.has("--resolution") ? std::optional(flags.value("--resolution")) : std::nullopt, in.config, "--resolution");
 
   check_not_singular(model, in.q0);
   return in;

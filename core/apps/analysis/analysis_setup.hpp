@@ -12,6 +12,9 @@
 //      resolution: pinv | dyn               # default redundancy resolution (optional)
 //      configurations:                      # named poses in degrees (optional)
 //        A: [10, 110]
+//  - a runtime config (`robot:` a map, as `stiffrt --config` takes): its
+//    model, controller.stiffness, push direction and simulation.initial_q
+//    (runtime_config_inputs.hpp);
 //  - or a bare robot model (URDF or model YAML, see docs/configuration.md);
 //    then --kc is required.
 // Command-line flags override the config (--kc, --direction, --resolution);
@@ -68,6 +71,19 @@ struct AnalysisInputs {
 // direction of zero length or the wrong dimension, a wrong joint count, an
 // unknown pose name, and a singular pose (J loses rank at q0).
 AnalysisInputs resolve_analysis_inputs(const Flags& flags, bool need_direction = true);
+
+// One path from an analysis config to the inputs, for the CLI and the Python
+// module alike: a value given (flag or argument, named `what` in errors)
+// overrides the config's; without either, Kc is an error, the direction
+// absent (the caller decides) and the resolution Moore-Penrose.
+TaskMatrix stiffness_or_config(const std::optional<TaskMatrix>& given, const AnalysisConfig& cfg,
+                               const std::string& what);
+std::optional<TaskVector> direction_or_config(const std::optional<std::vector<double>>& given,
+                                              const AnalysisConfig& cfg, const std::string& what);
+RedundancyResolution resolution_or_config(const std::optional<std::string>& given, const AnalysisConfig& cfg,
+                                          const std::string& what);
+// "pinv" / "moore-penrose", "dyn" / "dynamically-consistent" (what reports print).
+RedundancyResolution parse_resolution(const std::string& text, const std::string& what);
 
 // "1000,200,200,2000" (m² values, row-major) or "1000,2000" (m values: diagonal).
 TaskMatrix parse_stiffness(const std::string& text, int m, const std::string& what);

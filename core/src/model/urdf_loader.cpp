@@ -260,8 +260,8 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
     if (leaves.size() != 1) {
       model_fail(source, link_name(base),
                  "the tree branches below it into leaves " + join(leaves) +
-                     "; choose the tip link: --tip LINK (stiffrt-analyze), robot.tip_link (runtime config) "
-                     "or tip_link: (a model YAML that names this URDF)");
+                     "; choose the tip link: --tip LINK (stiffrt-analyze), load_model(path, tip=LINK) (Python), "
+                     "robot.tip_link (runtime config) or tip_link: (a model YAML that names this URDF)");
     }
     tip = leaves.front();
   } else if (!urdf.getLink(tip)) {

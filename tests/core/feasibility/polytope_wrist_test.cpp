@@ -17,11 +17,11 @@
 
 #include <Eigen/LU>
 
-#include "stiffrt/core/force_polytope.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/polytope_projection.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/feasibility/force_polytope.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/feasibility/polytope_projection.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 namespace {
