@@ -184,7 +184,12 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR
 # prefix P (a test's temporary tree, /opt/stiffrt) to P/lib/systemd/... and
 # P/etc/stiffrt, so that an install never writes outside its prefix. Decided
 # at install time, because cpack and `cmake --install --prefix` change the prefix then.
+# What they name follows the prefix too: the unit runs <prefix>/bin/stiffrt on
+# <root>/etc/stiffrt/robot.yaml, and the site config's model path is relative
+# from <root>/etc/stiffrt to <prefix>/share/stiffrt (the sources hold the
+# /usr values; tests/package/install_tree.sh starts the installed ones).
 set(_stiffrt_systemd_src ${PROJECT_SOURCE_DIR}/scripts/systemd)
+set(_stiffrt_generated ${CMAKE_CURRENT_BINARY_DIR}/install-generated)
 install(CODE "
   if(CMAKE_INSTALL_PREFIX MATCHES \"/usr/?$\")
     get_filename_component(_stiffrt_root \"\${CMAKE_INSTALL_PREFIX}/..\" ABSOLUTE)
@@ -192,12 +197,22 @@ install(CODE "
   else()
     set(_stiffrt_root \"\${CMAKE_INSTALL_PREFIX}\")
   endif()
+  string(REGEX REPLACE \"/$\" \"\" _stiffrt_prefix \"\${CMAKE_INSTALL_PREFIX}\")
+  file(RELATIVE_PATH _stiffrt_share \"\${_stiffrt_root}/etc/stiffrt\" \"\${_stiffrt_prefix}/${CMAKE_INSTALL_DATADIR}/stiffrt\")
+  file(READ \"${STIFFRT_PACKAGING_DIR}/robot.yaml\" _stiffrt_text)
+  string(REPLACE \"../../usr/share/stiffrt/\" \"\${_stiffrt_share}/\" _stiffrt_text \"\${_stiffrt_text}\")
+  file(WRITE \"${_stiffrt_generated}/robot.yaml\" \"\${_stiffrt_text}\")
+  file(READ \"${_stiffrt_systemd_src}/stiffrt.service\" _stiffrt_text)
+  string(REPLACE \"ExecStart=/usr/bin/stiffrt --config /etc/stiffrt/robot.yaml\"
+         \"ExecStart=\${_stiffrt_prefix}/${CMAKE_INSTALL_BINDIR}/stiffrt --config \${_stiffrt_root}/etc/stiffrt/robot.yaml\"
+         _stiffrt_text \"\${_stiffrt_text}\")
+  file(WRITE \"${_stiffrt_generated}/stiffrt.service\" \"\${_stiffrt_text}\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/system\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
-       FILES \"${_stiffrt_systemd_src}/stiffrt.service\")
+       FILES \"${_stiffrt_generated}/stiffrt.service\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/network\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
        FILES \"${_stiffrt_systemd_src}/80-can0.network\" \"${_stiffrt_systemd_src}/80-can0.link\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/etc/stiffrt\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
-       FILES \"${STIFFRT_PACKAGING_DIR}/robot.yaml\")
+       FILES \"${_stiffrt_generated}/robot.yaml\")
 " COMPONENT stiffrt)
 
 # Man pages, one per executable (section 1), compressed as Debian wants them.
@@ -251,13 +266,19 @@ function(stiffrt_pkg_config name description lib requires requires_private libs_
     set(PC_LIBS "-L\${libdir} ${lib} ${libs_private}")
     set(PC_LIBS_PRIVATE "")
   endif()
-  file(RELATIVE_PATH PC_RELATIVE_PREFIX /prefix/${CMAKE_INSTALL_LIBDIR}/pkgconfig /prefix)
-  string(REGEX REPLACE "/$" "" PC_RELATIVE_PREFIX "${PC_RELATIVE_PREFIX}")
+  set(STIFFRT_PC_PREFIX "@STIFFRT_PC_PREFIX@")  # kept for install time
   set(PC_NAME ${name})
   set(PC_DESCRIPTION "${description}")
-  configure_file(${STIFFRT_PACKAGING_DIR}/stiffrt.pc.in ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/${name}.pc @ONLY)
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/${name}.pc
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT stiffrt)
+  set(template ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/${name}.pc.in)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/pkgconfig/install/${name}.pc)
+  configure_file(${STIFFRT_PACKAGING_DIR}/stiffrt.pc.in ${template} @ONLY)
+  # The prefix is known only at install time (cpack, `cmake --install --prefix`).
+  install(CODE "
+    set(STIFFRT_PC_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+    configure_file(\"${template}\" \"${out}\" @ONLY)
+    file(INSTALL DESTINATION \"\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/pkgconfig\" TYPE FILE
+         PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ FILES \"${out}\")
+  " COMPONENT stiffrt)
 endfunction()
 
 if(TARGET stiffrt_core)

@@ -40,7 +40,13 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)            # stiffrt_<version>-<revision
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+# DEBIAN/shlibs lists the public shared libraries, only built with
+# BUILD_SHARED_LIBS. The Python extension module is not one (no soname, as
+# every CPython extension): Debian's dh_makeshlibs leaves dist-packages out,
+# and without shared libraries there is nothing to list, nor a warning.
+if(BUILD_SHARED_LIBS)
+  set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+endif()
 # Beyond the shared libraries: adduser for the postinst, Python for the module. Recommended: the
 # Java side of stiffrt-lcm-spy (with jchart2d for its plots), and the -dev
 # packages that find_package(stiffrt) and the pkg-config files name. They

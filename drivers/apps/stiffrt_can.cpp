@@ -1,13 +1,22 @@
 // stiffrt-can: look at CAN traffic as joint values.
 //   stiffrt-can decode LOG --config FILE    candump log -> CSV of joint values over time
 //   stiffrt-can budget --config FILE        bus load per bus at the configured tick rate
+// FILE is a joint map, or a runtime config (a `robot:` key) whose joint map
+// is inline or referenced; a runtime config's map is checked at its loop rate.
 #include <cstdio>
+#include <cmath>
 #include <cstring>
 #include <exception>
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include <filesystem>
+
+#include <yaml-cpp/yaml.h>
+
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/drivers/joint_map/bus_budget.hpp"
 #include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/drivers/logs/candump_log.hpp"
@@ -17,14 +26,53 @@ using namespace stiffrt::drivers;
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage:\n"
+    "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
+    "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
+    "  stiffrt-can --help                     this text\n"
+    "FILE: a joint map, or a runtime config (with a robot: key) whose joint_bus_map\n"
+    "is inline or a path; a runtime config's map is checked at its loop.rate_hz.\n"
+    "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n";
+
+// A usage error: the reason and the usage on stderr, exit 2.
 int usage(const char* why) {
-  if (why) std::fprintf(stderr, "stiffrt-can: %s\n", why);
-  std::fprintf(stderr,
-               "usage:\n"
-               "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
-               "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
-               "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n");
+  std::fprintf(stderr, "stiffrt-can: %s\n%s", why, kUsage);
   return 2;
+}
+
+// --help: the usage on stdout, exit 0.
+int help() {
+  std::fputs(kUsage, stdout);
+  return 0;
+}
+
+// The joint map of FILE: FILE itself, or the joint_bus_map of a runtime
+// config (inline, or a path relative to the config), which must run at the
+// config's loop rate (the runtime refuses any other, see runtime_config).
+JointMapConfig joint_map_of(const std::string& path) {
+  const std::string text = stiffrt::common::read_bounded_file(path, stiffrt::common::kMaxConfigBytes, "config file");
+  const YAML::Node root = stiffrt::common::load_strict_yaml(text, path);
+  if (!root.IsMap() || !root["robot"].IsDefined()) return parse_joint_map(text, path);
+  const YAML::Node map = root["joint_bus_map"];
+  JointMapConfig m;
+  if (map.IsScalar()) {
+    m = load_joint_map((std::filesystem::path(path).parent_path() / map.Scalar()).string());
+  } else if (map.IsMap()) {
+    m = parse_joint_map(stiffrt::common::emit_yaml(map), path + " (joint_bus_map)");
+  } else {
+    throw std::runtime_error(path + ": joint_bus_map: expected a path to a joint map or an inline mapping");
+  }
+  double rate_hz = 1000.0;  // the runtime's default loop.rate_hz
+  if (const YAML::Node loop = root["loop"]; loop.IsMap() && loop["rate_hz"].IsDefined()) {
+    rate_hz = loop["rate_hz"].as<double>();
+  }
+  if (std::abs(m.tick_rate_hz - rate_hz) > 1e-9 * rate_hz) {
+    throw std::runtime_error(m.source + ": tick_rate_hz: " + std::to_string(m.tick_rate_hz) +
+                             " Hz differs from loop.rate_hz " + std::to_string(rate_hz) + " Hz in " + path +
+                             "; expected the loop's rate (the runtime refuses this config)");
+  }
+  return m;
 }
 
 // The bus a log line belongs to: the bus named like the interface, or the bus
@@ -51,7 +99,7 @@ std::optional<std::size_t> joint_of(const JointMapConfig& c, std::size_t bus, st
 }
 
 int decode(const std::string& log_path, const std::string& config_path) {
-  const JointBusMap map(load_joint_map(config_path), BudgetPolicy::kWarnOnly);
+  const JointBusMap map(joint_map_of(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
   const auto records = read_candump_file(log_path);
   // An empty, binary or all-comment file holds no frame: that is bad input,
@@ -144,7 +192,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
 }
 
 int budget(const std::string& config_path) {
-  const BudgetReport r = check_bus_budget(load_joint_map(config_path));
+  const BudgetReport r = check_bus_budget(joint_map_of(config_path));
   std::fputs(r.summary().c_str(), stdout);
   return r.refused() ? 1 : 0;
 }
@@ -154,6 +202,7 @@ int budget(const std::string& config_path) {
 int main(int argc, char** argv) {
   if (argc < 2) return usage("missing command");
   const std::string cmd = argv[1];
+  if (cmd == "--help" || cmd == "-h") return help();
   std::string config, log;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
@@ -162,7 +211,7 @@ int main(int argc, char** argv) {
       if (!config.empty()) return usage("--config given twice");
       config = argv[++i];
     } else if (a == "--help" || a == "-h") {
-      return usage(nullptr);
+      return help();
     } else if (a.starts_with("--")) {
       return usage(("unknown option " + a).c_str());
     } else if (log.empty()) {

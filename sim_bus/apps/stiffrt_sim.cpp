@@ -30,6 +30,16 @@ void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
     "usage: stiffrt-sim --config FILE --bus URI [--bus URI ...] [--seconds S] [--rate-hz R]";
+// --help: the usage, every option and the exit codes (as stiffrt-sim(1) says them).
+constexpr const char* kHelp =
+    "A simulated robot arm that answers on CAN buses like real drives.\n"
+    "  --config FILE   simulator config (YAML; paths relative to the file)\n"
+    "  --bus URI       one per bus of the joint map, in its order:\n"
+    "                  udp://LOCAL?remote=PEER (cannelloni over UDP) or socketcan:IFNAME\n"
+    "  --seconds S     stop after S seconds (default: until SIGINT or SIGTERM)\n"
+    "  --rate-hz R     tick rate (default: the config's rate_hz)\n"
+    "  --help, -h      this text\n"
+    "exit codes: 0 stopped normally, 2 bad flag, config or bus\n";
 
 int bad(const std::string& what) {
   std::fprintf(stderr, "stiffrt-sim: error: %s (%s)\n", what.c_str(), kUsage);
@@ -94,7 +104,7 @@ int main(int argc, char** argv) {
     };
     std::string v;
     if (a == "--help" || a == "-h") {
-      std::printf("%s\n", kUsage);
+      std::printf("%s\n%s", kUsage, kHelp);
       return 0;
     } else if (a == "--config") {
       if (!value(config_path)) return bad("--config needs a FILE");

@@ -23,3 +23,13 @@ if(TARGET stiffrt)
                    $<TARGET_FILE:stiffrt-analyze> $<TARGET_FILE:stiffrt> ${CMAKE_CURRENT_BINARY_DIR}/paper_figures)
   set_tests_properties(PaperFiguresScript.WritesWellFormedSvg PROPERTIES TIMEOUT 900)
 endif()
+
+# Every executable and subcommand answers --help with exit 0; its help and
+# its man page name every flag and exit code of its code.
+if(TARGET stiffrt AND TARGET stiffrt-can AND TARGET stiffrt-sim)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME HelpAndMan.EveryFlagAndExitCodeInBoth
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_help_and_man.py ${PROJECT_SOURCE_DIR}
+                   stiffrt=$<TARGET_FILE:stiffrt> stiffrt-analyze=$<TARGET_FILE:stiffrt-analyze>
+                   stiffrt-can=$<TARGET_FILE:stiffrt-can> stiffrt-sim=$<TARGET_FILE:stiffrt-sim>)
+endif()

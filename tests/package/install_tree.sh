@@ -42,5 +42,26 @@ if grep -v "^-- Up-to-date: $prefix\|^-- Installing: $prefix\|^-- Install config
   echo "install wrote outside $prefix:"; grep -v "$prefix" "$prefix.log"; fail=1
 fi
 [ -f "$prefix/lib/systemd/system/stiffrt.service" ] || { echo "unit not under the prefix"; fail=1; }
+# The installed unit and site config follow the prefix: the unit runs this
+# prefix's program on this prefix's config, and the config's model resolves
+# (the runtime gets past the config to the bus this machine lacks: exit 2
+# naming can0, not the model).
+unit=$prefix/lib/systemd/system/stiffrt.service
+grep -q "^ExecStart=$prefix/bin/stiffrt --config $prefix/etc/stiffrt/robot.yaml " "$unit" ||
+  { echo "the installed unit does not run $prefix/bin/stiffrt on $prefix/etc/stiffrt/robot.yaml:"; grep ExecStart "$unit"; fail=1; }
+set +e
+"$prefix/bin/stiffrt" --config "$prefix/etc/stiffrt/robot.yaml" --seconds 0.01 > "$prefix.site.txt" 2>&1
+rc=$?
+set -e
+if [ $rc -ne 2 ] || ! grep -q "can0" "$prefix.site.txt" || grep -q "robot.model" "$prefix.site.txt"; then
+  echo "installed site config: rc=$rc, expected 2 with a can0 error:"; cat "$prefix.site.txt"; fail=1
+fi
+# pkg-config files: a clean prefix (no pkgconfig/../../..), each one named in docs/deployment.md.
+docs=$(dirname "$0")/../../docs/deployment.md
+for pc in $(ls "$prefix"/lib*/pkgconfig/*.pc "$prefix"/lib/*/pkgconfig/*.pc 2>/dev/null); do
+  grep -qx "prefix=$prefix" "$pc" || { echo "$pc: prefix is not $prefix:"; grep '^prefix=' "$pc"; fail=1; }
+  name=$(basename "$pc" .pc)
+  grep -q "\`$name\`" "$docs" || { echo "docs/deployment.md does not name the installed $name.pc"; fail=1; }
+done
 [ $fail -eq 0 ] && echo "ok: install tree $prefix"
 exit $fail

@@ -168,7 +168,7 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   c.safety.fault_action_s = r.number(node, p, "fault_action_s", 0.5, {0.0, 60.0});
   c.safety.connect_timeout_s = r.number(node, p, "connect_timeout_s", 2.0, {0.0, 600.0, false, true});
   c.safety.hold_damping_per_s = r.number(node, p, "hold_damping_per_s", 20.0, {0.0, 200.0});
-  c.safety.shutdown_ramp_s = r.number(node, p, "shutdown_ramp_s", 0.2, {0.0, 10.0});
+  c.safety.shutdown_ramp_s = r.number(node, p, "shutdown_ramp_s", 0.2, {0.0, kMaxShutdownRampS});
   c.safety.plausibility_window_ticks = static_cast<int>(r.integer(node, p, "plausibility_window_ticks", 20, 1, 64));
   c.safety.plausibility_fault_ticks = static_cast<int>(
       r.integer(node, p, "plausibility_fault_ticks", 5, 0, c.safety.plausibility_window_ticks));

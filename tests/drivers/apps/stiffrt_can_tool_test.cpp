@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -163,5 +164,48 @@ TEST(StiffrtCanTool, BudgetPrintsEveryBus) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("bus a: 3 joints need 750 of 1000 bit-times"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("bus c:"), std::string::npos) << r.out;
+}
+
+// The runtime configs of the package and of the demos: budget takes their
+// joint map (referenced or inline) and gives what the map file alone gives.
+const std::string kConfigDir = STIFFRT_TEST_DATA_DIR "/../../../config";
+const std::string kSiteConfig = STIFFRT_TEST_DATA_DIR "/../../../cmake/packaging/robot.yaml";
+
+TEST(StiffrtCanTool, BudgetTakesARuntimeConfigWithAReferencedMap) {
+  const ToolRun from_config = run("budget --config " + kConfigDir + "/demo_lwr4_sim.yaml");
+  const ToolRun from_map = run("budget --config " + kConfigDir + "/sim/kuka_lwr4_joints.yaml");
+  EXPECT_EQ(from_config.status, 0) << from_config.out;
+  EXPECT_EQ(from_config.status, from_map.status);
+  EXPECT_EQ(from_config.out, from_map.out);
+}
+
+TEST(StiffrtCanTool, BudgetTakesTheSiteConfigWithItsInlineMap) {
+  const ToolRun r = run("budget --config " + kSiteConfig);
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("bus a:"), std::string::npos) << r.out;
+  // The inline map at the config's 1000 Hz: two MIT joints on one 1 Mbit/s bus.
+  EXPECT_NE(r.out.find("1000 Hz"), std::string::npos) << r.out;
+}
+
+TEST(StiffrtCanTool, BudgetRefusesAMapAtAnotherRateThanTheLoop) {
+  const std::string path = temp_file("rate.yaml");
+  {
+    std::ofstream out(path);
+    out << "robot:\n  model: robots/paper_2link.yaml\nloop:\n  rate_hz: 500\njoint_bus_map:\n"
+           "  tick_rate_hz: 1000\n  buses:\n    - {name: a, uri: \"socketcan:can0\", bitrate_bps: 1000000}\n"
+           "  joints:\n    - {name: j1, bus: a, drive_id: 1, protocol: mit}\n";
+  }
+  const ToolRun r = run("budget --config " + path);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("differs from loop.rate_hz"), std::string::npos) << r.out;
+  std::filesystem::remove(path);
+}
+
+TEST(StiffrtCanTool, HelpExitsZeroForTheToolAndEachCommand) {
+  for (const char* args : {"--help", "-h", "decode --help", "budget --help"}) {
+    const ToolRun r = run(args);
+    EXPECT_EQ(r.status, 0) << args << ": " << r.out;
+    EXPECT_NE(r.out.find("usage:"), std::string::npos) << args;
+  }
 }
 #endif

@@ -58,6 +58,12 @@ struct LimitsConfig {
   StiffnessBounds stiffness;  // bounds on Kc from config and from commands
 };
 
+// The longest safety.shutdown_ramp_s a config may ask for. The systemd unit's
+// TimeoutStopSec must cover it plus writing the summary (a shorter timeout
+// SIGKILLs a long ramp half way, with no summary); stop_timeout_test.cpp
+// checks the pair.
+inline constexpr double kMaxShutdownRampS = 10.0;
+
 struct SafetyConfig {
   int stale_feedback_ticks = 5;     // a joint may miss this many ticks of feedback, then fault
   int missed_deadline_burst = 10;   // this many consecutive missed deadlines fault
