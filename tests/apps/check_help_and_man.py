@@ -36,7 +36,9 @@ def code_facts(root, globs, exit_files):
     flags, codes = set(), set()
     for g in globs:
         for f in sorted(root.glob(g)):
-            flags |= set(FLAG.findall(f.read_text()))
+            # Code, not comments (a comment may show a placeholder like "--name value").
+            text = "\n".join(line.split("//", 1)[0] for line in f.read_text().splitlines())
+            flags |= set(FLAG.findall(text))
     for name in exit_files:
         text = (root / name).read_text()
         codes |= {int(c) for c in EXIT_CONST.findall(text)}
