@@ -58,6 +58,10 @@ endif()
 
 # --- The library.
 file(GLOB FIRMWARE_RT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The command path's own pieces, already in their issue-20 room (src/telemetry/).
+list(APPEND FIRMWARE_RT_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/telemetry/hmac_sha256.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/telemetry/lcm_datagram.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/telemetry/command_auth.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/telemetry/command_socket.cpp)
 add_library(stiffrt_firmware_rt_lib ${FIRMWARE_RT_SOURCES})
 add_library(stiffrt::firmware_rt_lib ALIAS stiffrt_firmware_rt_lib)
 add_dependencies(stiffrt_firmware_rt_lib stiffrt_lcm_cpp)  # generated headers before any source

@@ -232,6 +232,8 @@ int run(const std::vector<std::string>& args) {
     summary.telemetry_unpublished = telemetry.unpublished();
     summary.commands_accepted = telemetry.commands_accepted();
     summary.commands_rejected = telemetry.commands_rejected();
+    summary.commands_refused = telemetry.commands_refused();
+    summary.command_datagrams_malformed = telemetry.command_datagrams_malformed();
     if (recorder) {
       summary.can_recording = true;
       summary.can_frames_recorded = recorder->written();

@@ -68,8 +68,10 @@ stiffrt_lcm::timing_stats to_lcm(const TimingSample& s) {
   m.can_record_written = 0;
   m.can_record_dropped = 0;
   m.can_record_write_errors = 0;
-  m.commands_accepted = 0;  // ... and these two (the command receiver's)
+  m.commands_accepted = 0;  // ... and these four (the command receiver's)
   m.commands_rejected = 0;
+  m.commands_refused = 0;
+  m.command_datagrams_malformed = 0;
   m.bus_rx_foreign = static_cast<std::int64_t>(s.integrity.bus_rx_foreign);
   m.bus_rx_malformed = static_cast<std::int64_t>(s.integrity.bus_rx_malformed);
   m.drive_error_replies = static_cast<std::int64_t>(s.integrity.drive_error_replies);

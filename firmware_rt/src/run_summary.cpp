@@ -90,6 +90,8 @@ std::string summary_json(const RunSummary& s) {
         {"telemetry_unpublished", s.telemetry_unpublished},
         {"commands_accepted", s.commands_accepted},
         {"commands_rejected", s.commands_rejected},
+        {"commands_refused", s.commands_refused},
+        {"command_datagrams_malformed", s.command_datagrams_malformed},
         {"bus_rx_foreign", s.bus_rx_foreign},
         {"bus_rx_malformed", s.bus_rx_malformed},
         {"drive_error_replies", s.drive_error_replies},
@@ -135,8 +137,10 @@ std::string format_summary_text(const RunSummary& s) {
        << (s.can_record_incomplete() ? " - RECORD INCOMPLETE (frames missing from the file)" : "") << "\n";
   }
   if (s.telemetry_publish_failures > 0) os << "telemetry: " << s.telemetry_publish_failures << " publish failures\n";
-  if (s.commands_accepted > 0 || s.commands_rejected > 0) {
-    os << "commands: " << s.commands_accepted << " accepted, " << s.commands_rejected << " rejected\n";
+  if (s.commands_accepted > 0 || s.commands_rejected > 0 || s.commands_refused > 0 || s.command_datagrams_malformed > 0) {
+    os << "commands: " << s.commands_accepted << " accepted, " << s.commands_rejected << " rejected, "
+       << s.commands_refused << " refused (sender not allowed), " << s.command_datagrams_malformed
+       << " malformed datagrams\n";
   }
   if (s.bus_rx_foreign > 0 || s.bus_rx_malformed > 0) {
     os << "buses: " << s.bus_rx_foreign << " datagrams from senders other than the configured peer (dropped), "

@@ -201,13 +201,14 @@ void read_loop(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) 
   c.loop.activate_after_s = r.number(node, p, "activate_after_s", 0.5, {-1.0, 3600.0});
 }
 
-void read_lcm(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
+void read_lcm(const ConfigReader& r, const YAML::Node& root, const std::string& base_dir, RuntimeConfig& c) {
   const std::string p = "lcm";
   const YAML::Node node = root[p];
   if (!node.IsDefined()) return;
   r.require_map(node, p);
   r.only_keys(node, p, {"url", "channel_prefix", "joint_state_decimation", "cartesian_state_decimation",
-                        "timing_period_ticks", "command_channel_enabled", "allow_without_telemetry"});
+                        "timing_period_ticks", "command_channel_enabled", "command_key_file",
+                        "command_unsigned_from_loopback", "command_max_clock_ahead_s", "allow_without_telemetry"});
   auto& l = c.lcm;
   l.url = r.string(node, p, "url", l.url);
   static const std::regex kUrl(R"(^(udpm|memq|file|tcpq|mpudpm)://.*$)");
@@ -225,6 +226,12 @@ void read_lcm(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {
   l.cartesian_state_decimation = static_cast<int>(r.integer(node, p, "cartesian_state_decimation", 1, 1, 10000));
   l.timing_period_ticks = static_cast<int>(r.integer(node, p, "timing_period_ticks", 500, 1, 1000000));
   l.command_channel_enabled = r.boolean(node, p, "command_channel_enabled", false);
+  if (node["command_key_file"].IsDefined()) {
+    l.command_key_file = existing_file(r, base_dir, "lcm.command_key_file",
+                                       r.string(node, p, "command_key_file", std::nullopt));
+  }
+  l.command_unsigned_from_loopback = r.boolean(node, p, "command_unsigned_from_loopback", true);
+  l.command_max_clock_ahead_s = r.number(node, p, "command_max_clock_ahead_s", 10.0, {0.0, 3600.0});
   l.allow_without_telemetry = r.boolean(node, p, "allow_without_telemetry", false);
 }
 
@@ -271,7 +278,7 @@ RuntimeConfig parse_runtime_config(const std::string& yaml_text, const std::stri
   read_controller(r, root, c);
   read_safety(r, root, c);
   read_rt(r, root, c);
-  read_lcm(r, root, c);
+  read_lcm(r, root, base_dir, c);
 
   if (const YAML::Node sim = root["simulation"]; sim.IsDefined() && !sim.IsNull()) {
     r.require_map(sim, "simulation");

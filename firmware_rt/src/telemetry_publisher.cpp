@@ -56,6 +56,8 @@ std::size_t TelemetryPublisher::drain_once() {
     if (const CommandReceiver* c = receiver_.load(std::memory_order_acquire)) {
       m.commands_accepted = static_cast<std::int64_t>(c->accepted_count());
       m.commands_rejected = static_cast<std::int64_t>(c->rejected_count());
+      m.commands_refused = static_cast<std::int64_t>(c->refused_count());
+      m.command_datagrams_malformed = static_cast<std::int64_t>(c->malformed_datagram_count());
     }
     send(channels_.timing, m);
     ++count;

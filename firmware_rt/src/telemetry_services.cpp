@@ -1,8 +1,47 @@
 #include "stiffrt/firmware_rt/telemetry_services.hpp"
 
 #include "stiffrt/firmware_rt/channels.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_auth.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_socket.hpp"
 
 namespace stiffrt::firmware_rt {
+
+namespace {
+
+CommandPolicy command_policy(const LcmConfig& config) {
+  CommandPolicy policy;
+  policy.unsigned_from_loopback = config.command_unsigned_from_loopback;
+  policy.max_clock_ahead_s = config.command_max_clock_ahead_s;
+  if (!config.command_key_file.empty()) {
+    try {
+      policy.keys = load_command_keys(config.command_key_file);
+    } catch (const CommandKeyError& e) {
+      throw TelemetryStartError(std::string("lcm.command_key_file: ") + e.what());
+    }
+  }
+  return policy;
+}
+
+// udpm: the receiver's own socket on the group (liblcm never receives);
+// memq: liblcm in-process. Other providers would hand network bytes to
+// liblcm, so the command channel refuses them.
+std::unique_ptr<CommandReceiver> make_receiver(const LcmConfig& config, lcm::LCM& lcm, const std::string& channel,
+                                               const CommandLimits& limits, CommandRing& commands, EventRing& events) {
+  CommandPolicy policy = command_policy(config);
+  if (config.url.rfind("memq://", 0) == 0) {
+    return std::make_unique<CommandReceiver>(lcm, channel, limits, commands, events, std::move(policy));
+  }
+  std::string why;
+  const auto address = parse_udpm_url(config.url, why);
+  if (!address) {
+    throw TelemetryStartError("lcm.command_channel_enabled: commands are received only on a udpm:// or memq:// URL; " +
+                              why);
+  }
+  return std::make_unique<CommandReceiver>(std::make_unique<CommandSocket>(*address), channel, limits, commands, events,
+                                           std::move(policy));
+}
+
+}  // namespace
 
 TelemetryServices::TelemetryServices(LcmConfig config, const std::string& url_override, TelemetryRings& rings,
                                      CommandRing& commands, const CommandLimits& limits)
@@ -12,7 +51,7 @@ TelemetryServices::TelemetryServices(LcmConfig config, const std::string& url_ov
   const ChannelNames channels = ChannelNames::with_prefix(config_.channel_prefix);
   publisher_ = std::make_unique<TelemetryPublisher>(start_.lcm.get(), rings, channels);
   if (config_.command_channel_enabled && start_.lcm) {
-    receiver_ = std::make_unique<CommandReceiver>(*start_.lcm, channels.command, limits, commands, rings.command_events);
+    receiver_ = make_receiver(config_, *start_.lcm, channels.command, limits, commands, rings.command_events);
     publisher_->watch_commands(receiver_.get());  // stopped before the receiver goes (stop())
   }
 }

@@ -81,6 +81,8 @@ struct RunSummary {
   std::uint64_t telemetry_unpublished = 0;       // samples with LCM off
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;
+  std::uint64_t commands_refused = 0;             // sender not allowed (unsigned from the network, forged, replayed)
+  std::uint64_t command_datagrams_malformed = 0;  // no complete LCM small message on the command group
   std::uint64_t bus_rx_foreign = 0;          // datagrams from a sender other than the configured peer (udp)
   std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
   std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code

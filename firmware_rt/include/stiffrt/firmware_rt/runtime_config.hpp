@@ -93,6 +93,13 @@ struct LcmConfig {
   int cartesian_state_decimation = 1;
   int timing_period_ticks = 500;       // one timing_stats message per this many ticks
   bool command_channel_enabled = false;
+  // Who may command (docs/deployment.md, "Who may command the robot"):
+  // signed commands with a key of this file (resolved path; empty: none),
+  std::string command_key_file;
+  // unsigned ones only from this host, if at all,
+  bool command_unsigned_from_loopback = true;
+  // and how far a signed command's counter (sender clock) may lead ours.
+  double command_max_clock_ahead_s = 10.0;
   bool allow_without_telemetry = false;
 };
 

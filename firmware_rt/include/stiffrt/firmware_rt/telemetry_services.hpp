@@ -36,6 +36,10 @@ class TelemetryServices {
   std::uint64_t unpublished() const noexcept { return publisher_->unpublished(); }
   std::uint64_t commands_accepted() const noexcept { return receiver_ ? receiver_->accepted_count() : 0; }
   std::uint64_t commands_rejected() const noexcept { return receiver_ ? receiver_->rejected_count() : 0; }
+  std::uint64_t commands_refused() const noexcept { return receiver_ ? receiver_->refused_count() : 0; }
+  std::uint64_t command_datagrams_malformed() const noexcept {
+    return receiver_ ? receiver_->malformed_datagram_count() : 0;
+  }
   // Counters the publisher adds to every timing_stats message (the CAN
   // recorder's); the watched object must outlive the services' threads.
   void watch_recorder(const CanRecorder* recorder) noexcept { publisher_->watch_recorder(recorder); }
