@@ -22,23 +22,29 @@ CommandPolicy command_policy(const LcmConfig& config) {
   return policy;
 }
 
+bool is_memq(const std::string& url) { return url.rfind("memq://", 0) == 0; }
+
+UdpmAddress command_address(const std::string& url) {
+  std::string why;
+  const auto address = parse_udpm_url(url, why);
+  if (!address) {
+    throw TelemetryStartError("lcm.command_channel_enabled: commands are received only on a udpm:// or memq:// URL; " +
+                              why);
+  }
+  return *address;
+}
+
 // udpm: the receiver's own socket on the group (liblcm never receives);
 // memq: liblcm in-process. Other providers would hand network bytes to
 // liblcm, so the command channel refuses them.
 std::unique_ptr<CommandReceiver> make_receiver(const LcmConfig& config, lcm::LCM& lcm, const std::string& channel,
                                                const CommandLimits& limits, CommandRing& commands, EventRing& events) {
   CommandPolicy policy = command_policy(config);
-  if (config.url.rfind("memq://", 0) == 0) {
+  if (is_memq(config.url)) {
     return std::make_unique<CommandReceiver>(lcm, channel, limits, commands, events, std::move(policy));
   }
-  std::string why;
-  const auto address = parse_udpm_url(config.url, why);
-  if (!address) {
-    throw TelemetryStartError("lcm.command_channel_enabled: commands are received only on a udpm:// or memq:// URL; " +
-                              why);
-  }
-  return std::make_unique<CommandReceiver>(std::make_unique<CommandSocket>(*address), channel, limits, commands, events,
-                                           std::move(policy));
+  return std::make_unique<CommandReceiver>(std::make_unique<CommandSocket>(command_address(config.url)), channel, limits,
+                                           commands, events, std::move(policy));
 }
 
 }  // namespace
@@ -47,6 +53,9 @@ TelemetryServices::TelemetryServices(LcmConfig config, const std::string& url_ov
                                      CommandRing& commands, const CommandLimits& limits)
     : config_(std::move(config)) {
   if (!url_override.empty()) config_.url = url_override;
+  // Before LCM starts: its failure on another provider must not hide why
+  // commands cannot be read there.
+  if (config_.command_channel_enabled && !is_memq(config_.url)) command_address(config_.url);
   start_ = start_lcm(config_);
   const ChannelNames channels = ChannelNames::with_prefix(config_.channel_prefix);
   publisher_ = std::make_unique<TelemetryPublisher>(start_.lcm.get(), rings, channels);

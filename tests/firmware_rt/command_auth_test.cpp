@@ -103,7 +103,8 @@ TEST(SignedCommand, OurEncodingIsTheLcmTypeAndParsesBack) {
   ASSERT_TRUE(e) << why;
   EXPECT_EQ(e->key_id, "ops");
   EXPECT_EQ(e->counter, 42);
-  EXPECT_TRUE(std::equal(e->command.begin(), e->command.end(), command_bytes().begin(), command_bytes().end()));
+  const auto expected = command_bytes();
+  EXPECT_TRUE(std::equal(e->command.begin(), e->command.end(), expected.begin(), expected.end()));
 }
 
 // Every cut of a valid envelope, and hostile sizes, parse to a reason.
@@ -138,7 +139,8 @@ struct Authenticator : ::testing::Test {
 TEST_F(Authenticator, AcceptsASignedCommandAndHandsOutItsBytes) {
   const auto v = auth.check(signed_at(kStart + 1), "X_COMMAND", kStart + 1000);
   ASSERT_TRUE(v.accepted) << v.refusal;
-  EXPECT_TRUE(std::equal(v.command.begin(), v.command.end(), command_bytes().begin(), command_bytes().end()));
+  const auto expected = command_bytes();
+  EXPECT_TRUE(std::equal(v.command.begin(), v.command.end(), expected.begin(), expected.end()));
 }
 
 TEST_F(Authenticator, RefusesAReplayAndAReordering) {

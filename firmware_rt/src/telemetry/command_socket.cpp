@@ -149,34 +149,48 @@ bool CommandSocket::receive(int timeout_ms, CommandDatagram& out) {
   return true;
 }
 
-std::string send_to_group(const UdpmAddress& address, std::span<const std::uint8_t> datagram, bool via_loopback) {
-  const int fd = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return std::string("socket: ") + std::strerror(errno);
-  std::string error;
-  const unsigned char ttl = static_cast<unsigned char>(address.ttl);
-  if (setsockopt(fd, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) != 0) error = "IP_MULTICAST_TTL";
-  if (error.empty() && via_loopback) {
-    const auto loopbacks = loopback_interface_indexes();
-    ip_mreqn via{};
-    via.imr_ifindex = loopbacks.empty() ? 0 : loopbacks.front();
-    if (loopbacks.empty()) {
-      errno = ENODEV;
-      error = "no loopback interface";
-    } else if (setsockopt(fd, IPPROTO_IP, IP_MULTICAST_IF, &via, sizeof via) != 0) {
-      error = "IP_MULTICAST_IF loopback";
-    }
+GroupSender::GroupSender(const UdpmAddress& address, bool via_loopback) : address_(address) {
+  fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd_ < 0) {
+    setup_error_ = std::string("socket: ") + std::strerror(errno);
+    return;
   }
+  const auto ttl = static_cast<unsigned char>(address.ttl);
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl) != 0) {
+    setup_error_ = std::string("IP_MULTICAST_TTL: ") + std::strerror(errno);
+    return;
+  }
+  if (!via_loopback) return;
+  const auto loopbacks = loopback_interface_indexes();
+  if (loopbacks.empty()) {
+    setup_error_ = "no loopback interface";
+    return;
+  }
+  ip_mreqn via{};
+  via.imr_ifindex = loopbacks.front();
+  if (setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_IF, &via, sizeof via) != 0) {
+    setup_error_ = std::string("IP_MULTICAST_IF loopback: ") + std::strerror(errno);
+  }
+}
+
+GroupSender::~GroupSender() {
+  if (fd_ >= 0) close(fd_);
+}
+
+std::string GroupSender::send(std::span<const std::uint8_t> datagram) {
+  if (!setup_error_.empty()) return setup_error_;
   sockaddr_in to{};
   to.sin_family = AF_INET;
-  to.sin_addr = address.group;
-  to.sin_port = htons(address.port);
-  if (error.empty() && sendto(fd, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) !=
-                           static_cast<ssize_t>(datagram.size())) {
-    error = "sendto";
-  }
-  if (!error.empty()) error += std::string(": ") + std::strerror(errno);
-  close(fd);
-  return error;
+  to.sin_addr = address_.group;
+  to.sin_port = htons(address_.port);
+  const ssize_t sent = sendto(fd_, datagram.data(), datagram.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+  if (sent != static_cast<ssize_t>(datagram.size())) return std::string("sendto: ") + std::strerror(errno);
+  return "";
+}
+
+std::string send_to_group(const UdpmAddress& address, std::span<const std::uint8_t> datagram, bool via_loopback) {
+  GroupSender sender(address, via_loopback);
+  return sender.send(datagram);
 }
 
 }  // namespace stiffrt::firmware_rt

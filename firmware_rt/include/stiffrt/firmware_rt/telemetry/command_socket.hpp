@@ -58,9 +58,25 @@ class CommandSocket {
   std::vector<int> loopback_indexes_;
 };
 
-// Sends one datagram to the group (the operator's tool): via loopback when
-// via_loopback (the only way an unsigned command is accepted), else the
-// multicast route. Returns "" or why it failed.
+// Sends datagrams to the group from one socket (one source port, as an LCM
+// publisher does): via loopback when via_loopback (the only way an unsigned
+// command is accepted), else the multicast route.
+class GroupSender {
+ public:
+  GroupSender(const UdpmAddress& address, bool via_loopback);
+  ~GroupSender();
+  GroupSender(const GroupSender&) = delete;
+  GroupSender& operator=(const GroupSender&) = delete;
+  // "" or why it failed.
+  std::string send(std::span<const std::uint8_t> datagram);
+
+ private:
+  UdpmAddress address_;
+  int fd_ = -1;
+  std::string setup_error_;
+};
+
+// One datagram from a socket of its own (the operator's tool).
 std::string send_to_group(const UdpmAddress& address, std::span<const std::uint8_t> datagram, bool via_loopback);
 
 }  // namespace stiffrt::firmware_rt
