@@ -20,8 +20,8 @@
 
 #include "flags.hpp"
 #include "stiffrt/common/strict_number.hpp"
-#include "stiffrt/firmware_rt/channels.hpp"
-#include "stiffrt/firmware_rt/runtime_config.hpp"
+#include "stiffrt/firmware_rt/telemetry/channels.hpp"
+#include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 #include "stiffrt/firmware_rt/telemetry/command_auth.hpp"
 #include "stiffrt/firmware_rt/telemetry/command_socket.hpp"
 #include "stiffrt/firmware_rt/telemetry/lcm_datagram.hpp"

@@ -19,7 +19,7 @@
 
 #include "command_channel_support.hpp"
 #include "private_netns.hpp"
-#include "stiffrt/firmware_rt/command_receiver.hpp"
+#include "stiffrt/firmware_rt/telemetry/command_receiver.hpp"
 #include "stiffrt/firmware_rt/telemetry/lcm_datagram.hpp"
 #include "subprocess.hpp"
 

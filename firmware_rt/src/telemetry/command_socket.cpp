@@ -11,7 +11,7 @@
 #include <cstring>
 #include <regex>
 
-#include "stiffrt/firmware_rt/lcm_start.hpp"
+#include "stiffrt/firmware_rt/telemetry/lcm_start.hpp"
 
 namespace stiffrt::firmware_rt {
 
