@@ -56,7 +56,7 @@ endforeach()
 # strict YAML loader) and the LCM command decoder. They link the whole
 # runtime library; under libFuzzer only the target file is instrumented for
 # coverage (the libraries still run under ASan/UBSan through the target).
-foreach(name config command)
+foreach(name config command command_datagram)
   set(target fuzz_${name})
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   if(libfuzzer)

@@ -83,7 +83,7 @@ void CommandReceiver::refuse(const std::string& text) {
   emit(EventKind::kRejectedCommand, text);
 }
 
-void CommandReceiver::on_datagram(const CommandDatagram& datagram) {
+void CommandReceiver::handle_datagram(const CommandDatagram& datagram) {
   const LcmDatagram d = parse_lcm_datagram(datagram.bytes);
   if (datagram.truncated || d.verdict != DatagramVerdict::kMessage) {
     // Counted, not reported one by one: a flood must not flood the events.
@@ -169,7 +169,7 @@ int CommandReceiver::poll(int timeout_ms) {
   if (socket_) {
     CommandDatagram datagram;
     while (handled < kDatagramsPerPoll && socket_->receive(handled == 0 ? timeout_ms : 0, datagram)) {
-      on_datagram(datagram);
+      handle_datagram(datagram);
       ++handled;
     }
     return handled;

@@ -66,6 +66,9 @@ class CommandReceiver {
   void start();  // thread: poll(20 ms) until stop()
   void stop();
 
+  // One datagram as the socket received it (poll() calls this; the fuzz
+  // target too, where it cannot open a network namespace).
+  void handle_datagram(const CommandDatagram& datagram);
   // One command message as it arrived (the transports call this; tests too).
   void on_message(std::span<const std::uint8_t> bytes, const char* channel, const CommandOrigin& origin);
 
@@ -83,7 +86,6 @@ class CommandReceiver {
 
  private:
   static void on_raw(const lcm_recv_buf_t* buffer, const char* channel, void* self);
-  void on_datagram(const CommandDatagram& datagram);
   void decode_and_queue(std::span<const std::uint8_t> bytes, const char* channel);
   void emit(EventKind kind, const std::string& text);
   void refuse(const std::string& text);
