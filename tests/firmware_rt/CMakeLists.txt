@@ -15,6 +15,23 @@ target_compile_definitions(test_firmware_rt PRIVATE STIFFRT_TEST_DATA_DIR="${CMA
                            STIFFRT_NETNS_RUN="${PROJECT_SOURCE_DIR}/scripts/netns-run")
 gtest_discover_tests(test_firmware_rt DISCOVERY_TIMEOUT 60)
 
+# ThreadSanitizer (scripts/test-tsan, the `tsan` preset): the suites that
+# start threads, in a binary of their own, so that the TSan build compiles
+# no other test. The Release and ASan builds run the same files inside
+# test_firmware_rt.
+if(STIFFRT_SANITIZE MATCHES "thread")
+  add_executable(test_firmware_rt_threads tick/spsc_ring_test.cpp telemetry/telemetry_test.cpp
+                 telemetry/command_receiver_test.cpp telemetry/command_wire_test.cpp
+                 reporting/can_recorder_threads_test.cpp)
+  target_include_directories(test_firmware_rt_threads PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(test_firmware_rt_threads PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link stiffrt_test_support
+                        GTest::gtest_main nlohmann_json::nlohmann_json)
+  add_dependencies(test_firmware_rt_threads stiffrt)
+  target_compile_definitions(test_firmware_rt_threads PRIVATE STIFFRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                             STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" STIFFRT_BIN="$<TARGET_FILE:stiffrt>")
+  gtest_discover_tests(test_firmware_rt_threads DISCOVERY_TIMEOUT 120 PROPERTIES LABELS threads)
+endif()
+
 # lcm-spy in a real X window (Xvfb) while the runtime publishes, inside a
 # private network namespace. Skips (77) without Xvfb/xwininfo/java or netns.
 if(TARGET stiffrt_lcm_jar)

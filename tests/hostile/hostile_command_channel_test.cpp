@@ -199,5 +199,31 @@ TEST(CommandKeyFile, CommandsOverAnotherLcmProviderAreRefusedAtStart) {
   EXPECT_NE(r.err.find("commands are received only on a udpm:// or memq:// URL"), std::string::npos) << r.err;
 }
 
+// A key file that is not there, and the operator's tool given no command or
+// a malformed one: one line each, exit 2.
+TEST(CommandKeyFile, AMissingKeyFileAndBadToolInputAreNamed) {
+  const std::string dir = temp_dir("missing_key");
+  const std::string config = command_channel_config(dir + "/runtime.yaml", "  command_key_file: " + dir + "/none.keys\n");
+  const auto r = stiffrt::test::run({"/usr/bin/timeout", "20", STIFFRT_BIN, "--config", config, "--lockstep", "--seconds",
+                                     "0.01"},
+                                    "missing_key");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("lcm.command_key_file"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("none.keys"), std::string::npos) << r.err;
+  const auto none = stiffrt::test::run({STIFFRT_BIN, "command", "--lcm-url", kGroupUrl}, "tool_no_command");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("give exactly one of --set-stiffness, --set-direction, --request-mode, --reset"),
+            std::string::npos)
+      << none.err;
+  const auto bad = stiffrt::test::run({STIFFRT_BIN, "command", "--lcm-url", kGroupUrl, "--set-stiffness", "1,2,3"},
+                                      "tool_bad_stiffness");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("--set-stiffness: 3 numbers; expected m*m for m in 1..6"), std::string::npos) << bad.err;
+  const auto url = stiffrt::test::run({STIFFRT_BIN, "command", "--lcm-url", "udpm://10.0.0.1:7667", "--reset"},
+                                      "tool_bad_url");
+  EXPECT_EQ(url.exit_code, 2);
+  EXPECT_NE(url.err.find("is not an IPv4 multicast group"), std::string::npos) << url.err;
+}
+
 }  // namespace
 }  // namespace stiffrt::hostile

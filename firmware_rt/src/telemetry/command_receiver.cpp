@@ -41,6 +41,8 @@ std::optional<std::int32_t> task_dim_in_bytes(std::span<const std::uint8_t> byte
 // answered within one batch even under a flood.
 constexpr int kDatagramsPerPoll = 256;
 
+constexpr int kRefusalEventsPerSecond = 10;
+
 }  // namespace
 
 CommandReceiver::CommandReceiver(lcm::LCM& lcm, const std::string& channel, CommandLimits limits,
@@ -78,8 +80,19 @@ void CommandReceiver::emit(EventKind kind, const std::string& text) {
   events_.try_push(event);
 }
 
+// Every refusal is counted; at most kRefusalEventsPerSecond of them become
+// events, so that a flood from the network is not amplified onto the
+// event channel (the counter on timing_stats still shows all of them).
 void CommandReceiver::refuse(const std::string& text) {
   refused_count_.fetch_add(1, std::memory_order_relaxed);
+  timespec now{};
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  if (now.tv_sec != refusal_second_) {
+    refusal_second_ = now.tv_sec;
+    refusal_events_this_second_ = 0;
+  }
+  if (refusal_events_this_second_ >= kRefusalEventsPerSecond) return;
+  ++refusal_events_this_second_;
   emit(EventKind::kRejectedCommand, text);
 }
 

@@ -100,6 +100,8 @@ class CommandReceiver {
   CommandPolicy policy_;
   std::optional<CommandAuthenticator> authenticator_;
   std::atomic<std::uint64_t> accepted_count_{0}, rejected_count_{0}, refused_count_{0}, malformed_datagrams_{0};
+  std::int64_t refusal_second_ = -1;  // CLOCK_MONOTONIC second of the last refusal event
+  int refusal_events_this_second_ = 0;
   std::atomic<bool> running_{false};
   std::thread thread_;
 };
