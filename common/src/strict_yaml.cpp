@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_number.hpp"
 
 namespace stiffrt::common {
@@ -60,6 +61,27 @@ void check_flow_depth(const std::string& text, const std::string& source) {
   }
 }
 
+// A carriage return that no line feed follows. yaml-cpp reads CRLF but not a
+// lone CR as a line break: a file saved with CR-only (classic Mac OS) line
+// endings is then one line, and when it starts with a comment the whole file
+// is that comment - it was reported as "file is empty". A lone CR elsewhere
+// ("200\r\r\n") ends up inside a value, where no message shows it.
+void check_line_endings(const std::string& text, const std::string& source) {
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    } else if (text[i] == '\r' && (i + 1 == text.size() || text[i + 1] != '\n')) {
+      throw StrictYamlError(at(source, line) + ", column " + std::to_string(i - line_start + 1) +
+                            ": a carriage return (\\r) not followed by a line feed; expected LF or CRLF line "
+                            "endings (a file saved with CR-only line endings reads as one line: convert it, "
+                            "e.g. tr '\\r' '\\n')");
+    }
+  }
+}
+
 // "FILE: line N, column C" for a yaml-cpp mark.
 std::string at_mark(const std::string& source, const YAML::Mark& mark) {
   std::string out = at(source, mark.line >= 0 ? mark.line + 1 : 0);
@@ -79,6 +101,9 @@ std::string at_mark(const std::string& source, const YAML::Mark& mark) {
 // does not is the stuck token, reported with its line and column.
 //
 // Also refused on the events, so that no tree is ever built for them:
+// tags (`!!str 200`, `!foo`, `!!python/object:...`: yaml-cpp keeps the tag
+// and hands on the text, so `!!str 200` was read as the number 200 and any
+// other tag was ignored without a word; a config means plain values),
 // anchors and aliases (a config has no use for them, and an alias tree
 // walked or emitted as text grows exponentially with its nesting), nesting
 // deeper than kMaxYamlDepth of any kind (yaml-cpp recurses per level, and
@@ -90,6 +115,7 @@ class StructureScan : public YAML::EventHandler {
 
   // Throws StrictYamlError on any of the above or on a second document.
   void scan(const std::string& text) {
+    text_ = &text;
     std::istringstream in(text);
     YAML::Parser parser(in);
     int documents = 0;
@@ -129,16 +155,21 @@ class StructureScan : public YAML::EventHandler {
                           ": a YAML alias (*name); expected plain values (stiffrt configs take no anchors or "
                           "aliases: write the value out)");
   }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, const std::string&) override {
+    // yaml-cpp gives a plain scalar the tag "?" and a quoted or block one
+    // "!", and also an explicit `! 200` "!": only the text tells them apart.
+    if (tag != "?" && !(tag == "!" && starts_quoted_or_block(mark))) tag_error(mark, tag);
     node(mark, anchor);
   }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+  void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value) override {
+    if (tag != "?") tag_error(mark, tag);
     open(mark, anchor);
   }
   void OnSequenceEnd() override { --depth_; }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+  void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value) override {
+    if (tag != "?") tag_error(mark, tag);
     open(mark, anchor);
   }
   void OnMapEnd() override { --depth_; }
@@ -159,12 +190,26 @@ class StructureScan : public YAML::EventHandler {
                             " levels; expected a config-sized document");
     }
   }
+  bool starts_quoted_or_block(const YAML::Mark& mark) const {
+    if (text_ == nullptr || mark.pos < 0 || static_cast<std::size_t>(mark.pos) >= text_->size()) return false;
+    const char c = (*text_)[static_cast<std::size_t>(mark.pos)];
+    return c == '"' || c == '\'' || c == '|' || c == '>';
+  }
+  [[noreturn]] void tag_error(const YAML::Mark& mark, const std::string& tag) {
+    // Shown as written: yaml-cpp expands the `!!` shorthand to its URI.
+    static const std::string kCore = "tag:yaml.org,2002:";
+    const std::string written = tag.rfind(kCore, 0) == 0 ? "!!" + tag.substr(kCore.size()) : tag;
+    throw StrictYamlError(at_mark(source_, mark) + ": a YAML tag (" + printable(written, 60) +
+                          "); expected a plain value (stiffrt configs take no tags: write 200 for a number, "
+                          "\"200\" for a string)");
+  }
   [[noreturn]] void anchor_error(const YAML::Mark& mark, const std::string& name) {
     throw StrictYamlError(at_mark(source_, mark) + ": a YAML anchor" + (name.empty() ? "" : " (&" + name + ")") +
                           "; expected plain values (stiffrt configs take no anchors or aliases)");
   }
 
   const std::string& source_;
+  const std::string* text_ = nullptr;
   YAML::Mark document_start_ = YAML::Mark::null_mark();
   YAML::Mark second_start_ = YAML::Mark::null_mark();
   int depth_ = 0;
@@ -267,6 +312,7 @@ int yaml_line(const YAML::Node& node) {
 }
 
 YAML::Node load_strict_yaml(const std::string& text, const std::string& source) {
+  check_line_endings(text, source);
   check_flow_depth(text, source);
   StructureScan(source).scan(text);  // one document, syntax, no anchors, bounded: before any tree
   YAML::Node doc;

@@ -2,7 +2,9 @@
 // and the Python module.
 #include "analysis_report.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "analysis_setup.hpp"
@@ -188,6 +190,17 @@ void check_stiffness_input(const TaskMatrix& K, int m, const std::string& what) 
     os << "] N/m";
     throw UsageError(os.str());
   }
+  // SPD is not enough: σ ∝ Kc^-1/2 and the nullspace cost ∝ Kc^-2 overflow to
+  // inf for a Kc of 1e-300, and 1e300 overflows Kc δx. No stiffness a robot
+  // realises lies outside these bounds (steel contact is about 1e8 N/m).
+  const Eigen::SelfAdjointEigenSolver<TaskMatrix> eig(K, Eigen::EigenvaluesOnly);
+  const double lo = eig.eigenvalues().minCoeff(), hi = eig.eigenvalues().maxCoeff();
+  if (!(lo >= kMinAnalysisStiffness) || !(hi <= kMaxAnalysisStiffness)) {
+    std::ostringstream os;
+    os << what << ": Kc has eigenvalues from " << lo << " to " << hi << " (N/m, N·m/rad); expected every eigenvalue in ["
+       << kMinAnalysisStiffness << ", " << kMaxAnalysisStiffness << "]";
+    throw UsageError(os.str());
+  }
 }
 
 TaskVector checked_direction(const std::vector<double>& dir, const RobotModel& model, const std::string& what) {
@@ -200,11 +213,14 @@ TaskVector checked_direction(const std::vector<double>& dir, const RobotModel& m
   }
   TaskVector d = TaskVector::Zero(m);
   for (int i = 0; i < k; ++i) d[i] = dir[i];
-  const double norm = d.norm();
-  if (!(norm > 1e-12) || !std::isfinite(norm)) {
+  if (!d.allFinite()) throw UsageError(what + ": the direction has a NaN or infinite component (expected finite numbers)");
+  // A direction has no length: normalised on the scaled vector d / max|dᵢ|
+  // (stableNormalized), so [1e308, 1e308] is not "zero length" (its norm
+  // overflows to inf and d / inf is 0) and [1e-200, 0] does not underflow.
+  if (!(d.cwiseAbs().maxCoeff() >= std::numeric_limits<double>::min())) {
     throw UsageError(what + ": the direction has zero length (expected a non-zero vector)");
   }
-  return d / norm;
+  return d.stableNormalized();
 }
 
 void check_not_singular(const RobotModel& model, const JointVector& q) {

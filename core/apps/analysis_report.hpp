@@ -91,7 +91,12 @@ nlohmann::json optimize_json(const RobotModel& model, const OptimizeRequest& req
 // ---- input checks shared by the CLI flags and the Python arguments ------
 // `what` names the input in the message ("--kc", "Kc", ...).
 
-// Throws UsageError unless K is m x m, finite, symmetric and positive definite.
+// The stiffness an analysis accepts, per eigenvalue of Kc (N/m, N·m/rad).
+inline constexpr double kMinAnalysisStiffness = 1e-3;
+inline constexpr double kMaxAnalysisStiffness = 1e9;
+
+// Throws UsageError unless K is m x m, finite, symmetric and positive
+// definite, with eigenvalues in [kMinAnalysisStiffness, kMaxAnalysisStiffness].
 void check_stiffness_input(const TaskMatrix& K, int m, const std::string& what);
 
 // m components (or 3 for a 6-D task: translation, zero rotation), non-zero

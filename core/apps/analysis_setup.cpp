@@ -12,6 +12,7 @@
 
 #include "analysis_report.hpp"
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/kinematics.hpp"
 #include "stiffrt/core/model_loader.hpp"
@@ -28,9 +29,9 @@ namespace {
 
 double yaml_number(const std::string& file, const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) config_error(file, node, key + ": expected a number");
-  if (common::is_quoted(node)) config_error(file, node, key + ": expected a number, got the quoted string \"" + node.Scalar() + "\"");
+  if (common::is_quoted(node)) config_error(file, node, key + ": expected a number, got the quoted string \"" + common::printable(node.Scalar(), 80) + "\"");
   const std::optional<double> v = common::yaml_number(node);
-  if (!v) config_error(file, node, key + ": expected a finite decimal number, got '" + node.Scalar() + "'");
+  if (!v) config_error(file, node, key + ": expected a finite decimal number, got '" + common::printable(node.Scalar(), 80) + "'");
   return *v;
 }
 

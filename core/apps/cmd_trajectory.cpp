@@ -98,8 +98,10 @@ int run_trajectory(const std::vector<std::string>& args) {
   }
   TaskVector d = TaskVector::Zero(m);
   for (std::size_t i = 0; i < dir.size(); ++i) d[static_cast<int>(i)] = dir[i];
-  if (!(d.norm() > 0.0)) throw UsageError("--direction: zero length");
-  d.normalize();
+  if (!d.allFinite() || !(d.cwiseAbs().maxCoeff() >= std::numeric_limits<double>::min())) {
+    throw UsageError("--direction: zero length or not finite");
+  }
+  d = d.stableNormalized();  // [1e308, 1e308] is a direction too (its norm overflows)
   int samples = 12;
   if (flags.has("--samples")) {
     const std::vector<double> v = parse_number_list(flags.value("--samples"), "--samples");

@@ -60,6 +60,10 @@ std::string str(const Eigen::Matrix3d& M) {
 // A rigid transform: finite, with an orthonormal right-handed rotation.
 void check_frame(const RobotModel& m, const std::string& element, const Eigen::Isometry3d& X) {
   if (!X.matrix().allFinite()) fail(m, element, "is not finite");
+  if (X.translation().cwiseAbs().maxCoeff() > kMaxOffset_m) {
+    fail(m, element, "offset " + str(Eigen::Vector3d(X.translation())) + " m is implausible; expected each coordinate within " +
+                         num_text(kMaxOffset_m) + " m");
+  }
   const Eigen::Matrix3d R = X.linear();
   if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 || R.determinant() < 0.0) {
     fail(m, element, "rotation " + str(R) + " is not a proper rotation matrix");
@@ -133,6 +137,14 @@ void RobotModel::validate() const {
                              num_text(kMaxLinkMass_kg) + " kg");
     }
     if (!l.com_m.allFinite()) fail(*this, label, "centre of mass " + str(l.com_m) + " is not finite");
+    if (l.com_m.cwiseAbs().maxCoeff() > kMaxOffset_m) {
+      fail(*this, label, "centre of mass " + str(l.com_m) + " m is implausible; expected each coordinate within " +
+                             num_text(kMaxOffset_m) + " m");
+    }
+    if (l.inertia_com_kgm2.cwiseAbs().maxCoeff() > kMaxLinkMass_kg * kMaxOffset_m * kMaxOffset_m) {
+      fail(*this, label, "inertia tensor " + str(l.inertia_com_kgm2) + " kg·m² is implausible; expected entries <= " +
+                             num_text(kMaxLinkMass_kg * kMaxOffset_m * kMaxOffset_m) + " kg·m²");
+    }
     const Eigen::Matrix3d& I = l.inertia_com_kgm2;
     if (!I.allFinite() || (I - I.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + I.cwiseAbs().maxCoeff())) {
       fail(*this, label, "inertia tensor " + str(I) + " is not finite and symmetric");

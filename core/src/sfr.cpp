@@ -258,11 +258,12 @@ SfrRay march(MarchContext& c, const TaskVector& direction) {
   const int n = c.model.dof();
   if (direction.size() != m) bad("direction has " + std::to_string(direction.size()) + " entries; expected " + std::to_string(m));
   if (!direction.allFinite()) bad("direction has NaN or inf entries");
-  const double dn = direction.norm();
+  // Scaled (stable) norm: [1e308, 1e308] overflows norm() to inf.
+  const double dn = direction.stableNorm();
   if (!(dn > 1e-12)) bad("direction has zero length");
   const SfrOptions& o = c.options;
   SfrRay ray;
-  ray.direction = direction / dn;
+  ray.direction = direction.stableNormalized();
   const TaskVector& d = ray.direction;
   const TaskVector Kd = c.Kc * d;
 

@@ -3,16 +3,17 @@
 // frame, their links' inertias into the moving parent link); revolute,
 // continuous and prismatic joints become model joints.
 #include <console_bridge/console.h>
-#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
 #include "model_loader_detail.hpp"
+#include "urdf_prepass.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
 namespace stiffrt::core {
@@ -54,6 +55,22 @@ std::string inertia_text(const urdf::Inertial& in) {
          num(in.iyy) + "\" iyz=\"" + num(in.iyz) + "\" izz=\"" + num(in.izz) + "\"/>";
 }
 
+// An origin within kMaxOffset_m (robot_model.hpp), checked where the URDF
+// names it: after fixed joints are folded, model.validate() could only name
+// the next moving joint.
+void check_origin(const std::string& source, const std::string& element, const urdf::Pose& p) {
+  const Eigen::Vector3d xyz(p.position.x, p.position.y, p.position.z);
+  if (!xyz.allFinite() || xyz.cwiseAbs().maxCoeff() > kMaxOffset_m) {
+    model_fail(source, element, "<origin xyz=\"" + num(xyz.x()) + " " + num(xyz.y()) + " " + num(xyz.z()) +
+                                    "\">: implausible offset; expected each coordinate within " +
+                                    num(kMaxOffset_m) + " m");
+  }
+  const Eigen::Vector4d quat(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w);
+  if (!quat.allFinite() || !(quat.norm() > 0.5)) {
+    model_fail(source, element, "<origin rpy=...>: not a finite rotation; expected roll, pitch and yaw in radians");
+  }
+}
+
 // The inertia of one URDF link in its own frame. Every link is checked, also
 // those that are only lumped. A link with zero mass and zero inertia is a
 // frame (a flange, a TCP, an end_effector_link): it adds nothing.
@@ -63,6 +80,7 @@ LinkInertia link_inertia(const std::string& source, const urdf::Link& link) {
   if (!link.inertial) return out;
   const urdf::Inertial& in = *link.inertial;
   const std::string el = link_name(link.name);
+  check_origin(source, el + " <inertial>", in.origin);
   if (!(in.mass >= 0.0) || !std::isfinite(in.mass)) {
     model_fail(source, el, "<inertial><mass value=\"" + num(in.mass) + "\"/>: mass must be >= 0 kg (0 for a frame link)");
   }
@@ -95,7 +113,10 @@ LinkInertia link_inertia(const std::string& source, const urdf::Link& link) {
 }
 
 // A link that is the child of two joints makes the "tree" a graph with a
-// loop; urdfdom silently keeps only the last parent, so check it here.
+// loop; urdfdom silently keeps only the last parent, so check it here. A
+// loop that no link enters twice (a link made its own parent, or a ring of
+// links hanging off nothing) passes urdfdom too: its links are not below the
+// root. Both are refused; the walks are loops, not recursion.
 void reject_loops(const std::string& source, const urdf::ModelInterface& urdf) {
   std::map<std::string, std::string> parent_joint_of;
   for (const auto& [name, joint] : urdf.joints_) {
@@ -106,7 +127,41 @@ void reject_loops(const std::string& source, const urdf::ModelInterface& urdf) {
                      ": the joints form a loop; expected a tree (each link has at most one parent joint)");
     }
   }
+  std::set<std::string> below_root;
+  std::vector<const urdf::Link*> stack{urdf.getRoot().get()};
+  while (!stack.empty()) {
+    const urdf::Link* l = stack.back();
+    stack.pop_back();
+    if (!below_root.insert(l->name).second) continue;
+    for (const auto& c : l->child_links) stack.push_back(c.get());
+  }
+  for (const auto& [name, link] : urdf.links_) {
+    if (below_root.count(name)) continue;
+    // Up the parent joints from here until a link comes round again: the loop.
+    std::vector<std::string> path{name};
+    std::set<std::string> seen{name};
+    std::string at = name;
+    for (;;) {
+      const auto pj = parent_joint_of.find(at);
+      if (pj == parent_joint_of.end()) break;  // cannot happen: only the root has no parent
+      at = urdf.joints_.at(pj->second)->parent_link_name;
+      if (!seen.insert(at).second) break;
+      path.push_back(at);
+    }
+    const auto first = std::find(path.begin(), path.end(), at);
+    if (first == path.end() || path.end() - first == 1) {
+      model_fail(source, link_name(at), "is its own parent (" + joint_name(parent_joint_of.at(at)) +
+                                            "): the joints form a loop; expected a tree below the root link '" +
+                                            urdf.getRoot()->name + "'");
+    }
+    std::string ring;
+    for (auto it = first; it != path.end(); ++it) ring += (ring.empty() ? "'" : "' -> '") + *it;
+    model_fail(source, link_name(at), "is on a loop of joints (links " + ring + "' -> '" + at +
+                                          "'), not below the root link '" + urdf.getRoot()->name +
+                                          "'; expected a tree");
+  }
 }
+
 
 std::vector<std::string> leaves_below(const urdf::Link& base) {
   std::vector<std::string> leaves;
@@ -178,15 +233,27 @@ JointLimits joint_limits(const std::string& source, const urdf::Joint& j, bool t
 // Links hung off the chain by fixed joints only (a camera, a sensor plate)
 // ride on the chain link they hang from: lump them into its moving link.
 // Subtrees behind an off-chain moving joint are not part of this chain.
+// An explicit stack, not recursion: the depth of a fixed subtree is the
+// file's (20 000 fixed links in a row overflowed the stack).
 void lump_fixed_subtree(const std::string& source, const urdf::ModelInterface& urdf, const urdf::Link& link,
                         const Eigen::Isometry3d& X_owner_link, const std::set<std::string>& chain_links,
                         LinkInertia& owner) {
-  for (const urdf::JointSharedPtr& cj : link.child_joints) {
-    if (chain_links.count(cj->child_link_name) || cj->type != urdf::Joint::FIXED) continue;
-    const urdf::Link& child = *urdf.getLink(cj->child_link_name);
-    const Eigen::Isometry3d X_owner_child = X_owner_link * to_isometry(cj->parent_to_joint_origin_transform);
-    detail::lump_inertia(owner, link_inertia(source, child), X_owner_child);
-    lump_fixed_subtree(source, urdf, child, X_owner_child, chain_links, owner);
+  struct Pending {
+    const urdf::Link* link;
+    Eigen::Isometry3d X_owner_link;
+  };
+  std::vector<Pending> stack{{&link, X_owner_link}};
+  while (!stack.empty()) {
+    const Pending p = stack.back();
+    stack.pop_back();
+    for (const urdf::JointSharedPtr& cj : p.link->child_joints) {
+      if (chain_links.count(cj->child_link_name) || cj->type != urdf::Joint::FIXED) continue;
+      check_origin(source, joint_name(cj->name), cj->parent_to_joint_origin_transform);
+      const urdf::Link& child = *urdf.getLink(cj->child_link_name);
+      const Eigen::Isometry3d X_owner_child = p.X_owner_link * to_isometry(cj->parent_to_joint_origin_transform);
+      detail::lump_inertia(owner, link_inertia(source, child), X_owner_child);
+      stack.push_back({&child, X_owner_child});
+    }
   }
 }
 
@@ -204,46 +271,6 @@ void apply_override(const std::string& source, const char* key, const std::optio
     }
     model.joints[i].limits.*field = v;
   }
-}
-
-// urdfdom refuses a <limit> without effort outright, so a YAML override could
-// never stand in for it. Before urdfdom sees the text, give every such limit
-// effort="0" and remember the joint: build_chain then either takes the
-// override or names the joint and the key. A revolute or prismatic joint with
-// no <limit> at all is refused here with the same advice. Returns the text
-// unchanged when nothing needs patching (or when tinyxml2 cannot parse it:
-// urdfdom then reports why).
-std::string mark_missing_efforts(const std::string& xml, const std::string& source, std::set<std::string>& no_effort) {
-  tinyxml2::XMLDocument doc;
-  if (doc.Parse(xml.c_str(), xml.size()) != tinyxml2::XML_SUCCESS) return xml;
-  tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (!robot) return xml;
-  bool patched = false;
-  for (tinyxml2::XMLElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const char* name = j->Attribute("name");
-    const char* type = j->Attribute("type");
-    if (!name || !type) continue;  // urdfdom reports it
-    tinyxml2::XMLElement* limit = j->FirstChildElement("limit");
-    const std::string t = type;
-    if (!limit) {
-      if (t == "revolute" || t == "prismatic") {
-        model_fail(source, joint_name(name), "is " + t + " but has no <limit lower=\"...\" upper=\"...\" "
-                                              "effort=\"...\" velocity=\"...\"/>; a URDF " + t +
-                                              " joint needs one (the torque limit may instead come from a model "
-                                              "YAML: overrides: {torque_limits_Nm: [...]}, with lower/upper/velocity in the URDF)");
-      }
-      continue;
-    }
-    if (!limit->Attribute("effort")) {
-      limit->SetAttribute("effort", "0");
-      no_effort.insert(name);
-      patched = true;
-    }
-  }
-  if (!patched) return xml;
-  tinyxml2::XMLPrinter out;
-  doc.Print(&out);
-  return out.CStr();
 }
 
 RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt,
@@ -292,6 +319,7 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
   for (const urdf::JointConstSharedPtr& uj : chain) {
     const urdf::Link& child = *urdf.getLink(uj->child_link_name);
     const LinkInertia child_inertia = link_inertia(source, child);
+    check_origin(source, joint_name(uj->name), uj->parent_to_joint_origin_transform);
     X_acc = X_acc * to_isometry(uj->parent_to_joint_origin_transform);
     switch (uj->type) {
       case urdf::Joint::FIXED:
@@ -315,9 +343,17 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
     j.name = uj->name;
     j.type = uj->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
     j.X_parent_joint = X_acc;
+    // A direction: normalised on the scaled vector (stableNormalized), so
+    // that "0 1e300 0" is the y axis, not 1e300 / inf = 0. urdfdom may have
+    // normalised already; a zero, subnormal or non-finite axis is refused
+    // with what it read.
     const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-    if (!(axis.norm() > 1e-12)) model_fail(source, joint_name(uj->name), "<axis xyz=\"0 0 0\">: axis must be non-zero");
-    j.axis = axis.normalized();
+    const double largest = axis.cwiseAbs().maxCoeff();
+    if (!axis.allFinite() || !(largest >= std::numeric_limits<double>::min())) {
+      model_fail(source, joint_name(uj->name), "<axis xyz=\"" + num(axis.x()) + " " + num(axis.y()) + " " +
+                                                   num(axis.z()) + "\">: expected a finite non-zero direction");
+    }
+    j.axis = axis.stableNormalized();
     if (uj->mimic) {
       model_fail(source, joint_name(uj->name), "is a <mimic> joint (it follows joint '" + uj->mimic->joint_name +
                                                    "'); a controlled chain cannot pass through it: choose a tip "
@@ -360,12 +396,28 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
   return model;
 }
 
+// Owns urdfdom's tree and takes it apart link by link. A link holds its
+// children by shared_ptr, and each link is also in the model's map; when the
+// map lets go of a chain of links in the wrong order, the last owner of the
+// top link destroys the whole chain in one recursive descent (20 000 fixed
+// links in a row: a stack overflow, also in the Python module). Emptying
+// every child list first leaves each link to the map alone; it also frees
+// a link made its own parent (a cycle of shared_ptrs).
+struct UrdfTree {
+  urdf::ModelInterfaceSharedPtr model;
+  ~UrdfTree() {
+    if (!model) return;
+    for (auto& entry : model->links_) entry.second->child_links.clear();
+  }
+};
+
 }  // namespace
 
 RobotModel parse_urdf_model(const std::string& xml, const std::string& source, const UrdfChainOptions& options) {
-  urdf::ModelInterfaceSharedPtr urdf;
+  UrdfTree tree;
+  urdf::ModelInterfaceSharedPtr& urdf = tree.model;
   std::set<std::string> no_effort;
-  const std::string patched = mark_missing_efforts(xml, source, no_effort);
+  const std::string patched = detail::prepare_urdf_text(xml, source, no_effort);
   {
     CapturedConsole console;
     urdf = urdf::parseURDF(patched);

@@ -9,6 +9,7 @@
 
 #include "model_loader_detail.hpp"
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/core/model_loader.hpp"
 
@@ -57,9 +58,9 @@ struct Node {
   }
   double number() const {
     if (!node.IsScalar()) fail("expected a number");
-    if (common::is_quoted(node)) fail("value \"" + node.Scalar() + "\" is quoted (a string); expected a number");
+    if (common::is_quoted(node)) fail("value \"" + common::printable(node.Scalar(), 80) + "\" is quoted (a string); expected a number");
     const std::optional<double> v = common::yaml_number(node);
-    if (!v) fail("value '" + node.Scalar() + "' is not a finite number");
+    if (!v) fail("value '" + common::printable(node.Scalar(), 80) + "' is not a finite number");
     return *v;
   }
   double positive() const {
@@ -85,6 +86,23 @@ struct Node {
     const std::vector<double> v = numbers(3);
     return {v[0], v[1], v[2]};
   }
+  // A length or an offset in metres (link length, DH a/d, origin, centre of
+  // mass): within kMaxOffset_m, since 1e300 m overflows every norm downstream.
+  double length() const {
+    const double v = number();
+    if (std::abs(v) > kMaxOffset_m) {
+      fail("value " + num(v) + " m is implausible; expected a length within " + num(kMaxOffset_m) + " m");
+    }
+    return v;
+  }
+  Eigen::Vector3d offset3() const {
+    const Eigen::Vector3d v = vec3();
+    if (v.cwiseAbs().maxCoeff() > kMaxOffset_m) {
+      fail("[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "] m is implausible; expected each coordinate "
+           "within " + num(kMaxOffset_m) + " m");
+    }
+    return v;
+  }
 };
 
 TaskSpace parse_task(const Node& n) {
@@ -99,7 +117,7 @@ TaskSpace parse_task(const Node& n) {
 Eigen::Isometry3d parse_frame(const Node& n) {
   n.expect_map({"xyz_m", "rpy_rad"});
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  if (n.has("xyz_m")) X.translation() = n.child("xyz_m").vec3();
+  if (n.has("xyz_m")) X.translation() = n.child("xyz_m").offset3();
   if (n.has("rpy_rad")) {
     const Eigen::Vector3d rpy = n.child("rpy_rad").vec3();
     X.linear() = detail::rotation_from_rpy(rpy[0], rpy[1], rpy[2]);
@@ -113,7 +131,7 @@ LinkInertia parse_link(const Node& n, const std::string& name) {
   LinkInertia l;
   l.name = name;
   l.mass_kg = n.child("mass_kg").positive();
-  l.com_m = n.child("com_m").vec3();
+  l.com_m = n.child("com_m").offset3();
   const std::vector<double> i = n.child("inertia_kgm2").numbers(6);
   l.inertia_com_kgm2 << i[0], i[3], i[4], i[3], i[1], i[5], i[4], i[5], i[2];
   return l;
@@ -181,9 +199,9 @@ ChainJoint parse_chain_joint(const Node& n, bool dh) {
     // q added to θ (revolute) or d (prismatic). The joint's moving frame is
     // frame i-1 turned/moved by the joint; the link inertia is given in
     // frame i, so it is carried back through `after`.
-    const double a = n.has("a_m") ? n.child("a_m").number() : 0.0;
+    const double a = n.has("a_m") ? n.child("a_m").length() : 0.0;
     const double alpha = n.has("alpha_rad") ? n.child("alpha_rad").number() : 0.0;
-    const double d = n.has("d_m") ? n.child("d_m").number() : 0.0;
+    const double d = n.has("d_m") ? n.child("d_m").length() : 0.0;
     const double theta = n.has("theta_rad") ? n.child("theta_rad").number() : 0.0;
     if (prismatic) {
       cj.before = rot_z(theta) * trans(0, 0, d);
@@ -200,7 +218,9 @@ ChainJoint parse_chain_joint(const Node& n, bool dh) {
   } else {
     // Planar: every joint turns about z; the link runs length_m along its x
     // axis to the next joint (or the tool point); inertia in that link frame.
-    cj.after = trans(n.child("length_m").positive(), 0, 0);
+    const Node length = n.child("length_m");
+    cj.after = trans(length.length(), 0, 0);
+    if (!(cj.after.translation().x() > 0.0)) length.fail("value must be > 0");
     cj.link = parse_link(n.child("link"), j.name);
   }
   return cj;

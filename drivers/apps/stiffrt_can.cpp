@@ -12,6 +12,7 @@
 #include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/logs/command_senders.hpp"
 
 using namespace stiffrt::drivers;
 
@@ -63,6 +64,13 @@ int decode(const std::string& log_path, const std::string& config_path) {
   std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
               "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
+  // Commands marked R among commands marked T: a second sender on the
+  // drives' ids (command_senders.hpp). They are decoded like the others and
+  // reported below.
+  std::vector<std::optional<std::size_t>> record_bus;
+  record_bus.reserve(records.size());
+  for (const LogRecord& r : records) record_bus.push_back(bus_of(c, r.interface));
+  const auto second = second_sender_commands(records, record_bus, map, CommandIds(map));
   for (const LogRecord& r : records) {
     const CanFrame& f = r.frame;
     const double t = static_cast<double>(f.timestamp_ns) * 1e-9;
@@ -140,6 +148,13 @@ int decode(const std::string& log_path, const std::string& config_path) {
   }
   std::fprintf(stderr, "stiffrt-can: %zu frames; %zu on interfaces not in %s, %zu not for any joint, %zu malformed, %zu error frames\n",
                records.size(), unmapped_interface, config_path.c_str(), unknown, malformed, error_frames);
+  if (!second.empty()) {
+    const LogRecord& first = records[second.front().record];
+    std::fprintf(stderr,
+                 "stiffrt-can: warning: second sender: %zu command frames on the drives' command ids are marked R "
+                 "(received from another node; this log marks its own commands T), first at %s:%zu (joint %zu)\n",
+                 second.size(), log_path.c_str(), first.line, second.front().joint + 1);
+  }
   return 0;
 }
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
 
 namespace stiffrt::drivers {
 namespace {
@@ -256,9 +257,14 @@ std::vector<LogRecord> read_candump(std::istream& in, const std::string& source)
     const ParsedLine p = parse_candump_line(line);
     if (p.kind == LineKind::kComment) continue;
     if (p.kind == LineKind::kError) {
-      std::string shown = line.size() > 80 ? line.substr(0, 80) + "..." : line;
-      throw Error(ErrorKind::kLog, source + ":" + std::to_string(line_no) + ": " + std::string(p.error) + ": '" +
-                               shown + "'");
+      // A CR before the end: CR-only line endings made the file one line.
+      const auto cr = line.find('\r');
+      const bool cr_only = cr != std::string::npos && cr + 1 < line.size();
+      throw Error(ErrorKind::kLog, source + ":" + std::to_string(line_no) + ": " +
+                                       (cr_only ? std::string("a carriage return (\\r) inside the line: CR-only line "
+                                                              "endings? expected LF or CRLF")
+                                                : std::string(p.error)) +
+                                       ": '" + common::printable(line, 80) + "'");
     }
     records.push_back({p.frame, std::string(p.interface), p.direction, line_no});
   }

@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::drivers {
@@ -30,7 +31,7 @@ std::string with_joint_number(const std::string& key) {
 
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& value,
                        const std::string& expected) {
-  throw Error(ErrorKind::kConfig, source + ": " + with_joint_number(key) + ": value '" + value + "': expected " + expected,
+  throw Error(ErrorKind::kConfig, source + ": " + with_joint_number(key) + ": value '" + common::printable(value, 80) + "': expected " + expected,
               ErrorContext{source, with_joint_number(key), {}});
 }
 

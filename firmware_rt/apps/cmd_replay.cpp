@@ -215,7 +215,14 @@ int replay(const std::vector<std::string>& args) {
 
   const SafetyLimits lim = safety_limits_of(config, m, run.torque_limits_Nm);
   const auto feedback = feedback_per_tick(log, *map);
-  const SafetyResult recorded = check_safety(recorded_host_frames(log), feedback, *map, lim);
+  SafetyResult recorded = check_safety(recorded_host_frames(log), feedback, *map, lim);
+  if (!log.second_sender.empty()) {
+    const auto& first = log.second_sender.front();
+    std::printf("second sender: %zu command frames on the drives' command ids marked R (received from another node, "
+                "the log's own commands are marked T), first at %s:%zu; checked as commands\n",
+                log.second_sender.size(), log_path.c_str(), first.line);
+    for (auto& v : check_second_sender(log, *map, lim)) recorded.violations.push_back(std::move(v));
+  }
   SafetyResult replayed = check_safety(run.produced, feedback, *map, lim);
   for (auto& v : check_fault_reaction(replayed.gaps, run.mode_after_tick)) replayed.violations.push_back(std::move(v));
   failed = print_safety("recorded", recorded, m) > 0 || failed;

@@ -245,6 +245,10 @@ int run(const std::vector<std::string>& args) {
       std::cout << "trajectory: " << trajectory->rows() << " rows written to " << flags.value("--trajectory-csv")
                 << (trajectory->dropped() ? ", " + std::to_string(trajectory->dropped()) + " dropped" : std::string()) << "\n";
     }
+    if (!summary.start_refusal.empty()) {  // the stiffness law never ran: a start-up failure
+      std::cerr << "stiffrt: error: " << summary.start_refusal << "\n";
+      return kExitUsage;
+    }
     if (summary.can_record_incomplete()) {
       std::cerr << "stiffrt: error: --record-can " << flags.value("--record-can") << ": the record is incomplete ("
                 << summary.can_record_write_errors << " write errors, " << summary.can_frames_dropped

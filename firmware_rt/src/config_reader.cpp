@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/firmware_rt/runtime_config.hpp"
 
@@ -36,7 +37,7 @@ std::string ConfigReader::join(const std::string& parent, std::string_view key) 
 
 std::string ConfigReader::show(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "null";
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return "'" + common::printable(node.Scalar(), 80) + "'";
   YAML::Emitter out;
   out << YAML::Flow << node;
   std::string text = out.c_str();
@@ -67,7 +68,7 @@ void ConfigReader::only_keys(const YAML::Node& map, const std::string& path,
 double ConfigReader::to_number(const YAML::Node& node, const std::string& path, const std::string& expected) const {
   // A quoted "1000" is a string; .nan/.inf and hexadecimal are not what a
   // person means by a physical quantity (common::yaml_number).
-  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + node.Scalar() + "\"", expected);
+  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + common::printable(node.Scalar(), 80) + "\"", expected);
   const std::optional<double> value = common::yaml_number(node);
   if (!value) {
     double loose = 0.0;
@@ -103,7 +104,7 @@ long long ConfigReader::integer(const YAML::Node& map, const std::string& parent
     if (!fallback) fail(path, "missing required key", expected);
     return *fallback;
   }
-  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + node.Scalar() + "\"", expected);
+  if (common::is_quoted(node)) fail(path, "a quoted string, not a number: got \"" + common::printable(node.Scalar(), 80) + "\"", expected);
   const std::optional<std::int64_t> parsed = common::yaml_integer(node);
   if (!parsed) fail(path, "wrong type: got " + show(node), expected);
   const long long v = *parsed;

@@ -58,6 +58,25 @@ std::vector<std::optional<double>> torques_of(const std::vector<CanFrame>& frame
 
 }  // namespace
 
+std::vector<SafetyViolation> check_second_sender(const TickedLog& log, const JointBusMap& map,
+                                                 const SafetyLimits& lim) {
+  std::vector<SafetyViolation> out;
+  for (const SecondSenderFrame& s : log.second_sender) {
+    const HostFrameView v = describe_host_frame(s.frame, map);
+    std::string what = "a second sender (" + log.source + ":" + std::to_string(s.line) + ", marked R: received, not sent by this host) " +
+                       "sent " + (v.kind == "unknown" ? std::string("a command frame") : v.kind);
+    std::optional<std::size_t> joint = v.joint ? v.joint : std::optional<std::size_t>(s.joint);
+    if (v.torque_Nm && joint && *joint < lim.torque_limit_Nm.size()) {
+      what += " of " + number(*v.torque_Nm) + " N·m";
+      const double limit = lim.torque_limit_Nm[*joint];
+      if (std::abs(*v.torque_Nm) > limit + v.torque_resolution_Nm) what += ", above the limit " + number(limit) + " N·m";
+    }
+    what += "; the drive obeys whichever command came last";
+    out.push_back({s.tick, joint, what});
+  }
+  return out;
+}
+
 HostFramesPerTick recorded_host_frames(const TickedLog& log) {
   HostFramesPerTick out;
   out.reserve(log.ticks.size());

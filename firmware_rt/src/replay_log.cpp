@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "stiffrt/drivers/cia402_codec.hpp"
+#include "stiffrt/drivers/logs/command_senders.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
 #include "safety_stage.hpp"  // kDisableRepeats
 
@@ -87,11 +88,22 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
   };
   std::vector<Classified> frames;
   frames.reserve(records.size());
+  // Commands from a second sender: by the marks of the whole log first.
+  std::vector<std::optional<std::size_t>> record_bus(records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) record_bus[i] = bus_of_interface(map.config(), records[i].interface);
+  const drivers::CommandIds command_ids(map);
+  std::vector<bool> from_second_sender(records.size(), false);
+  std::vector<std::size_t> second_sender_joint(records.size(), 0);
+  for (const auto& c : drivers::second_sender_commands(records, record_bus, map, command_ids)) {
+    from_second_sender[c.record] = true;
+    second_sender_joint[c.record] = c.joint;
+  }
+  std::vector<SecondSenderFrame> second;
   std::string seen_interfaces;
   std::vector<std::optional<std::pair<std::int64_t, std::size_t>>> last_on_bus(map.config().buses.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     const auto& r = records[i];
-    const auto bus = bus_of_interface(map.config(), r.interface);
+    const auto& bus = record_bus[i];
     if (!bus) {
       // Not replayed, so its clock does not matter (another interface of a
       // `candump any` capture may be stamped by another socket).
@@ -120,15 +132,23 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     }
     Classified c{r.frame, false, r.line};
     c.frame.bus = static_cast<std::uint8_t>(*bus);
+    if (from_second_sender[i]) {
+      second.push_back({c.frame, r.line, second_sender_joint[i], 0});
+      continue;
+    }
+    bool feedback = false;
+    for (std::size_t j = 0; j < map.joint_count() && !feedback && !c.frame.error; ++j) {
+      if (map.config().joints[j].bus_index == *bus) feedback = map.protocol(j).claim(c.frame).is_feedback;
+    }
     if (c.frame.error) {
       ++out.error_frames;
       c.to_host = true;
-    } else if (r.direction != Direction::kUnknown) {
-      c.to_host = r.direction == Direction::kRx;
+    } else if (feedback) {
+      c.to_host = true;
+    } else if (command_ids.is_command(*bus, c.frame)) {
+      c.to_host = false;  // a command, whatever its mark: it is checked as one
     } else {
-      for (std::size_t j = 0; j < map.joint_count() && !c.to_host; ++j) {
-        if (map.config().joints[j].bus_index == *bus) c.to_host = map.protocol(j).claim(c.frame).is_feedback;
-      }
+      c.to_host = r.direction == Direction::kRx;
     }
     frames.push_back(c);
   }
@@ -251,6 +271,15 @@ TickedLog split_into_ticks(std::span<const drivers::LogRecord> records, const Jo
     if (it == start.end()) continue;  // after the last command: no iteration read it
     out.ticks[static_cast<std::size_t>(it - start.begin())].to_host.push_back(c.frame);
   }
+  // A second sender's command falls in the iteration that started last before it.
+  std::stable_sort(second.begin(), second.end(), [](const SecondSenderFrame& a, const SecondSenderFrame& b) {
+    return a.frame.timestamp_ns < b.frame.timestamp_ns;
+  });
+  for (SecondSenderFrame& f : second) {
+    const auto it = std::upper_bound(start.begin(), start.end(), f.frame.timestamp_ns);
+    f.tick = it == start.begin() ? 0 : static_cast<std::int64_t>(it - start.begin()) - 1;
+  }
+  out.second_sender = std::move(second);
   return out;
 }
 

@@ -80,6 +80,7 @@ std::string summary_json(const RunSummary& s) {
       {"q_final_rad", s.q_final_rad},
       {"saturations", saturations},
       {"continuous_joints", s.continuous_joints},
+      {"start_refusal", s.start_refusal},
       {"can_record",
        {{"written", s.can_frames_recorded},
         {"dropped", s.can_frames_dropped},
@@ -90,6 +91,7 @@ std::string summary_json(const RunSummary& s) {
         {"telemetry_unpublished", s.telemetry_unpublished},
         {"commands_accepted", s.commands_accepted},
         {"commands_rejected", s.commands_rejected},
+        {"stiffness_refused", s.stiffness_refused},
         {"bus_rx_foreign", s.bus_rx_foreign},
         {"bus_rx_malformed", s.bus_rx_malformed},
         {"drive_error_replies", s.drive_error_replies},
@@ -138,6 +140,11 @@ std::string format_summary_text(const RunSummary& s) {
   if (s.commands_accepted > 0 || s.commands_rejected > 0) {
     os << "commands: " << s.commands_accepted << " accepted, " << s.commands_rejected << " rejected\n";
   }
+  if (s.stiffness_refused > 0) {
+    os << "stiffness refused by the loop's stability bound at the pose: " << s.stiffness_refused
+       << " (set_stiffness or entering active; see the events)\n";
+  }
+  if (!s.start_refusal.empty()) os << "start refused: " << s.start_refusal << "\n";
   if (s.bus_rx_foreign > 0 || s.bus_rx_malformed > 0) {
     os << "buses: " << s.bus_rx_foreign << " datagrams from senders other than the configured peer (dropped), "
        << s.bus_rx_malformed << " malformed\n";

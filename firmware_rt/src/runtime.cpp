@@ -47,6 +47,13 @@ std::span<const double> Runtime::measured_q_rad() const noexcept {
   return {pipeline_->record.inputs.q_rad.data(), static_cast<std::size_t>(pipeline_->model.dof())};
 }
 
+std::string Runtime::start_refusal() const {
+  const SafetyStage& s = pipeline_->safety;
+  if (!s.start_refused()) return {};
+  return describe_stiffness_refusal(pipeline_->config, s.stiffness_in_force(), s.start_refusal_pose(),
+                                    s.start_refusal(), s.stiffness_guard().timing(), s.stiffness_guard().margin());
+}
+
 RunSummary Runtime::summary() const {
   const Pipeline& p = *pipeline_;
   RunSummary r;
@@ -72,6 +79,8 @@ RunSummary Runtime::summary() const {
   r.telemetry_dropped = p.rings->dropped();
   p.observe.statistics().fill(r);
   r.reanchor_bound_Nm = p.controller.config().reanchor_bound_Nm;
+  r.stiffness_refused = p.safety.stiffness_refused();
+  r.start_refusal = start_refusal();
   // The buses' and the joint map's input-integrity counters (the loop has
   // stopped, or the caller ticks it: read from the loop's thread).
   const FeedbackIntegrity integrity = feedback_integrity(p.map, p.link->buses());

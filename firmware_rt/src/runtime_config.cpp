@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "config_reader.hpp"
+#include "stiffrt/core/control/loop_stability.hpp"
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 
@@ -136,7 +137,8 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   if (!node.IsDefined()) return;
   r.require_map(node, p);
   r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad",
-                        "translational_stiffness_min_N_m", "rotational_stiffness_min_Nm_rad"});
+                        "translational_stiffness_min_N_m", "rotational_stiffness_min_Nm_rad",
+                        "stiffness_stability_margin", "drive_torque_lag_s"});
   c.limits.torque_rate_Nm_s = r.number(node, p, "torque_rate_Nm_s", 500.0, {0.0, 1e6, false, true});
   c.limits.stiffness.translational_max_N_m =
       r.number(node, p, "translational_stiffness_max_N_m", 1e4, {0.0, 1e7, false, true});
@@ -146,6 +148,11 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
                                                       {0.0, c.limits.stiffness.translational_max_N_m, false, true});
   c.limits.stiffness.rotational_min_Nm_rad = r.number(node, p, "rotational_stiffness_min_Nm_rad", 1.0,
                                                       {0.0, c.limits.stiffness.rotational_max_Nm_rad, false, true});
+  c.limits.stiffness_stability_margin = r.number(node, p, "stiffness_stability_margin", 1.5, {1.0, 100.0});
+  // At most kMaxDriveLagTicks ticks (read_loop ran first): the check's
+  // one-tick step stays accurate up to there.
+  c.limits.drive_torque_lag_s = r.number(node, p, "drive_torque_lag_s", 0.0005,
+                                         {0.0, core::kMaxDriveLagTicks / c.loop.rate_hz});
 }
 
 void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

@@ -27,7 +27,12 @@ SafetyStage::SafetyStage(const RuntimeConfig& config, const SafetyTicks& ticks, 
       map_(map),
       timing_(timing),
       controller_(controller),
-      plausibility_(config.safety.plausibility_window_ticks, config.safety.plausibility_fault_ticks) {}
+      plausibility_(config.safety.plausibility_window_ticks, config.safety.plausibility_fault_ticks),
+      events_(events),
+      guard_(config, controller),
+      kc_in_force_(controller.config().stiffness),
+      kc_pending_(controller.config().stiffness),
+      start_refusal_q_(core::JointVector::Zero(controller.dof())) {}
 
 void SafetyStage::start(TickRecord& r) noexcept {
   transition(r, Trigger::kStart, "drives enabled: sending enable frames, waiting for fresh feedback");
@@ -70,10 +75,11 @@ void SafetyStage::take_commands(TickRecord& r) noexcept {
     switch (cmd.kind) {
       case CommandKind::kSetStiffness:
         if (cmd.m != m_) break;  // validated against the same m; defensive only
+        // The last one of the tick wins; it is checked after the loop, once.
         for (int row = 0; row < m_; ++row) {
-          for (int c = 0; c < m_; ++c) r.stiffness(row, c) = cmd.stiffness[static_cast<std::size_t>(row * m_ + c)];
+          for (int c = 0; c < m_; ++c) kc_pending_(row, c) = cmd.stiffness[static_cast<std::size_t>(row * m_ + c)];
         }
-        r.new_stiffness = true;
+        stiffness_pending_ = true;
         break;
       case CommandKind::kSetDisturbanceDirection:
         if (cmd.m != m_) break;
@@ -89,6 +95,10 @@ void SafetyStage::take_commands(TickRecord& r) noexcept {
         [[fallthrough]];
       case CommandKind::kReset: {
         if (cmd.kind == CommandKind::kRequestMode && cmd.mode == Mode::kHold) auto_activate_pending_ = false;
+        if (cmd.kind == CommandKind::kRequestMode && cmd.mode == Mode::kActive && machine_.mode() == Mode::kHold) {
+          apply_pending_stiffness(r);  // a Kc sent with the request counts
+          if (!activation_holds(r, "request_mode active")) break;
+        }
         const TransitionResult t = apply_mode_command(machine_, cmd, static_cast<std::int64_t>(r.tick));
         r.mode = machine_.mode();
         r.fault_count = machine_.fault_count();
@@ -101,6 +111,46 @@ void SafetyStage::take_commands(TickRecord& r) noexcept {
       }
     }
   }
+  apply_pending_stiffness(r);
+}
+
+void SafetyStage::apply_pending_stiffness(TickRecord& r) noexcept {
+  if (!stiffness_pending_) return;
+  stiffness_pending_ = false;
+  const Mode mode = machine_.mode();
+  // Without feedback (connect, fault) there is no pose to check at: the Kc
+  // is taken and checked when the loop next enters active.
+  if (mode == Mode::kHold || mode == Mode::kActive) {
+    ReasonText why;
+    if (!guard_.holds(r.inputs.q_rad, controller_.equilibrium(), kc_pending_, why)) {
+      report_refusal(r, "set_stiffness", why);
+      return;
+    }
+  }
+  kc_in_force_ = kc_pending_;
+  r.stiffness = kc_pending_;
+  r.new_stiffness = true;
+}
+
+bool SafetyStage::activation_holds(TickRecord& r, std::string_view what) noexcept {
+  // Entering active captures x0 at this pose: e = 0, no load term.
+  ReasonText why;
+  if (guard_.holds_at_rest(r.inputs.q_rad, kc_in_force_, why)) return true;
+  report_refusal(r, what, why);
+  return false;
+}
+
+void SafetyStage::report_refusal(TickRecord& r, std::string_view what, const ReasonText& why) noexcept {
+  ++stiffness_refused_;
+  EventSample event;
+  event.tick = static_cast<std::int64_t>(r.tick);
+  event.kind = EventKind::kRejectedCommand;
+  event.from_mode = machine_.mode();
+  event.mode = machine_.mode();
+  event.reason.assign(what);
+  event.reason.append(" refused: ");
+  event.reason.append(why.view());
+  events_.try_push(event);
 }
 
 void SafetyStage::begin_stop(TickRecord& r) noexcept {
@@ -233,6 +283,18 @@ void SafetyStage::after_torque(TickRecord& r) noexcept {
   if (r.may_activate && machine_.mode() == Mode::kHold && auto_activate_pending_ &&
       stop_phase_ == StopPhase::kNone && ticks_.activate_after >= 0 && ticks_in_mode(r) >= ticks_.activate_after) {
     auto_activate_pending_ = false;
+    if (!activation_holds(r, "loop.activate_after_s: active")) {
+      // The configured Kc cannot be held where the arm starts: a start-up
+      // failure. The stiffness law never runs; the run stops from hold.
+      if (!ever_active_) {
+        start_refused_ = true;
+        start_refusal_ = guard_.last();
+        start_refusal_q_ = r.inputs.q_rad;
+        last_reason_.assign("start refused: controller.stiffness is beyond the loop's stability bound at the start pose");
+        request_stop();
+      }
+      return;
+    }
     transition(r, Trigger::kRequestActive, "loop.activate_after_s elapsed in hold");
   }
 }
@@ -265,6 +327,7 @@ void SafetyStage::on_enter(TickRecord& r, Mode from, Mode to, std::string_view r
       // so the first active torque equals the hold torque up to damping.
       controller_.capture_equilibrium(r.inputs.q_rad);
       r.entered_active = true;
+      ever_active_ = true;
       break;
     case Mode::kFault:
       disable_sent_ = 0;

@@ -25,6 +25,7 @@
 #include "stiffrt/firmware_rt/tick_timing.hpp"
 #include "stiffrt/firmware_rt/watchdog.hpp"
 #include "plausibility_window.hpp"
+#include "stiffness_guard.hpp"
 #include "tick_record.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -81,11 +82,27 @@ class SafetyStage {
   std::string_view last_reason() const noexcept { return last_reason_.view(); }
   const FaultLog& faults() const noexcept { return faults_; }
   const PlausibilityWindow& plausibility() const noexcept { return plausibility_; }
+  // Stiffness the loop's stability bound refused (stiffness_guard.hpp):
+  // set_stiffness commands and requests to enter active.
+  std::uint64_t stiffness_refused() const noexcept { return stiffness_refused_; }
+  // The run's first activation was refused: the configured Kc cannot be held
+  // at the start pose (the run then stops from hold; start-up failure).
+  bool start_refused() const noexcept { return start_refused_; }
+  const core::LoopStability& start_refusal() const noexcept { return start_refusal_; }
+  const core::JointVector& start_refusal_pose() const noexcept { return start_refusal_q_; }
+  const core::TaskMatrix& stiffness_in_force() const noexcept { return kc_in_force_; }
+  const StiffnessGuard& stiffness_guard() const noexcept { return guard_; }
 
  private:
   enum class StopPhase : std::uint8_t { kNone, kRamp, kDisable, kDone };
 
   void take_commands(TickRecord& r) noexcept;
+  // The last set_stiffness of the tick, checked at this tick's pose.
+  void apply_pending_stiffness(TickRecord& r) noexcept;
+  // Whether the Kc in force holds at this tick's pose (entering active);
+  // refusals are counted and reported with `what` (e.g. "request_mode active").
+  bool activation_holds(TickRecord& r, std::string_view what) noexcept;
+  void report_refusal(TickRecord& r, std::string_view what, const ReasonText& why) noexcept;
   void begin_stop(TickRecord& r) noexcept;
   void plan_connect(TickRecord& r) noexcept;
   void plan_control(TickRecord& r) noexcept;
@@ -117,6 +134,17 @@ class SafetyStage {
   ReasonText last_reason_;
   FaultLog faults_;
   PlausibilityWindow plausibility_;
+
+  EventRing& events_;
+  StiffnessGuard guard_;
+  core::TaskMatrix kc_in_force_;      // config.stiffness, then each accepted command
+  core::TaskMatrix kc_pending_;       // the tick's last set_stiffness, not yet checked
+  bool stiffness_pending_ = false;
+  std::uint64_t stiffness_refused_ = 0;
+  bool ever_active_ = false;
+  bool start_refused_ = false;
+  core::LoopStability start_refusal_;
+  core::JointVector start_refusal_q_;
 };
 
 }  // namespace stiffrt::firmware_rt

@@ -48,16 +48,32 @@ struct Model {
 
 // ---- numpy in -------------------------------------------------------------
 
+// Real numbers only: numpy would turn True into 1.0 and 1+2j into 1.0 (with
+// a warning at most), so a bool or complex q or Kc silently became another
+// input. Integer arrays are fine (exactly representable angles are).
 py::array as_float_array(const py::handle& obj, const std::string& name) {
+  py::array a;
   try {
     if (py::isinstance<py::array_t<double>>(obj)) return py::reinterpret_borrow<py::array>(obj);
     // Looked up once; kept for the life of the interpreter.
     static const py::handle asarray = py::object(py::module_::import("numpy").attr("asarray")).release();
-    return asarray(obj, "dtype"_a = "float64");
+    a = asarray(obj);
   } catch (const py::error_already_set&) {
     throw std::invalid_argument(name + ": expected an array of numbers, got " +
                                 std::string(py::str(py::type::of(obj).attr("__name__"))));
   }
+  const char kind = a.dtype().kind();
+  if (kind == 'b' || kind == 'c') {
+    throw std::invalid_argument(name + ": expected real numbers, got an array of " +
+                                (kind == 'b' ? "booleans" : "complex numbers") + " (dtype " +
+                                std::string(py::str(a.dtype())) + ")");
+  }
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw std::invalid_argument(name + ": expected an array of numbers, got " +
+                                std::string(py::str(py::type::of(obj).attr("__name__"))) + " (dtype " +
+                                std::string(py::str(a.dtype())) + ")");
+  }
+  return py::array_t<double, py::array::forcecast>::ensure(a);
 }
 
 std::string shape_text(const py::array& a) {
@@ -81,10 +97,10 @@ void check_finite(const Eigen::MatrixXd& A, const std::string& name) {
 }
 
 // A 1-D array, or a single row/column of a 2-D one (pycapacity's limits are
-// often given as column vectors).
-Eigen::VectorXd to_vector(const py::handle& obj, const std::string& name) {
+// often given as column vectors) unless strictly_1d (a pose q).
+Eigen::VectorXd to_vector(const py::handle& obj, const std::string& name, bool strictly_1d = false) {
   const py::array a = as_float_array(obj, name);
-  const bool column_or_row = a.ndim() == 2 && (a.shape(0) == 1 || a.shape(1) == 1);
+  const bool column_or_row = !strictly_1d && a.ndim() == 2 && (a.shape(0) == 1 || a.shape(1) == 1);
   if (a.ndim() != 1 && !column_or_row) {
     throw std::invalid_argument(name + ": expected a 1-D array (a vector), got shape " + shape_text(a));
   }
@@ -107,7 +123,7 @@ Eigen::MatrixXd to_matrix(const py::handle& obj, const std::string& name) {
 }
 
 core::JointVector joint_vector(const Model& model, const py::handle& q, const std::string& name) {
-  const Eigen::VectorXd v = to_vector(q, name);
+  const Eigen::VectorXd v = to_vector(q, name, true);
   if (v.size() != model.robot.dof()) {
     throw cli::UsageError(name + ": got " + std::to_string(v.size()) + " angles, the model has " +
                           std::to_string(model.robot.dof()) + " joints");

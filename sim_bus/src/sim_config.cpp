@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::sim_bus {
@@ -25,7 +26,7 @@ class Reader {
   explicit Reader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& expected) const {
-    throw Error(ErrorKind::kConfig, source_ + ": " + key + ": value '" + value + "': expected " + expected,
+    throw Error(ErrorKind::kConfig, source_ + ": " + key + ": value '" + common::printable(value, 80) + "': expected " + expected,
                 ErrorContext{source_, key, {}});
   }
 

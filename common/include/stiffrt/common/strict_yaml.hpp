@@ -15,9 +15,12 @@
 //     key out to take the default;
 //   - a key that is not a scalar, nesting deeper than kMaxYamlDepth and
 //     more than kMaxYamlNodes nodes;
-//   - anchors and aliases, and a token yaml-cpp cannot start a node with
-//     (which made its LoadAll loop for ever): both found on the event stream,
-//     before any node tree is built.
+//   - anchors and aliases, tags (`!!str`, `!foo`, `!!python/object:...`)
+//     and a token yaml-cpp cannot start a node with (which made its LoadAll
+//     loop for ever): found on the event stream, before any node tree is
+//     built, with line and column;
+//   - a carriage return no line feed follows (CR-only line endings, which
+//     yaml-cpp reads as one long line).
 // Errors are StrictYamlError "<source>: line <n>: <problem>; expected <what>".
 #include <yaml-cpp/yaml.h>
 

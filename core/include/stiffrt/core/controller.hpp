@@ -150,6 +150,9 @@ class Controller {
 
   const ControllerOutput& output() const { return out_; }
   const EquilibriumPose& equilibrium() const { return equilibrium_; }
+  // The Kc the last step applied (a commanded one is ramped in over
+  // config.stiffness_ramp_s).
+  const TaskMatrix& applied_stiffness() const { return kc_applied_; }
   const ControllerConfig& config() const { return config_; }
   const RobotModel& model() const { return model_; }
   int dof() const { return n_; }

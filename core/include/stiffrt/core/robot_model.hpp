@@ -56,6 +56,11 @@ class ModelError : public Error {
       : Error(ErrorKind::kModel, message, std::move(context)) {}
 };
 
+// The largest offset a model may hold (joint origins, link lengths, tool and
+// base frames, centres of mass), per coordinate: the largest arms reach a
+// few metres, and an origin of 1e300 m overflows every norm downstream.
+inline constexpr double kMaxOffset_m = 100.0;
+
 struct RobotModel {
   std::string name;
   std::string source;  // file it was loaded from, for error messages
@@ -73,7 +78,8 @@ struct RobotModel {
   JointVector torque_limits() const;
 
   // Throws ModelError unless: 1 ≤ n ≤ kMaxDof, links.size() == n, unit axes,
-  // finite gravity, finite base/tool/joint frames with proper rotations,
+  // finite gravity, finite base/tool/joint frames with proper rotations and
+  // offsets within kMaxOffset_m, centres of mass within kMaxOffset_m,
   // positive finite masses, finite COMs, symmetric positive semi-definite
   // inertias that satisfy the triangle inequality, finite torque limits > 0,
   // velocity limits > 0, position_min < position_max, finite friction ≥ 0,

@@ -19,6 +19,9 @@
 //   and reach the fault bound (damping_only: fault_torque_fraction · limit;
 //   zero_torque: 0) no later than the rate limit allows. One code step of the
 //   drive's torque field is allowed everywhere (quantisation).
+//
+// check_second_sender — commands to the drives from someone else than the
+//   loop (marked R in a log whose own commands are marked T).
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -108,5 +111,12 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
                           const drivers::JointBusMap& map, const SafetyLimits& limits);
 
 HostFramesPerTick recorded_host_frames(const TickedLog& log);
+
+// The commands of a second sender (TickedLog::second_sender): each one is a
+// violation (the drive obeys whichever command came last, so the session
+// was not under the loop's control), naming its log line and what it
+// commanded; a torque beyond the joint's limit says so.
+std::vector<SafetyViolation> check_second_sender(const TickedLog& log, const drivers::JointBusMap& map,
+                                                 const SafetyLimits& limits);
 
 }  // namespace stiffrt::firmware_rt

@@ -1,9 +1,14 @@
 #pragma once
 // A recorded CAN session cut into control ticks, for `stiffrt replay`.
 //
-// Directions: a line's T/R mark (candump -x, --record-can) wins; an unmarked
-// line (plain `candump -l`) is drive→host when a protocol of its bus claims
-// it as feedback, else host→drive. Error frames go to the host.
+// Directions: by protocol first, whoever sent the frame. A reply a protocol
+// of its bus claims as feedback is drive→host; a frame on a drive's command
+// id is host→drive (the drive obeys it, whatever its T/R mark). Other frames
+// follow their mark (candump -x, --record-can: T sent, R received), and
+// unmarked ones go host→drive. Error frames go to the host. A command
+// marked R in a log that marks its own commands T came from a second sender
+// (drivers/logs/command_senders.hpp): it is kept out of the loop's
+// iterations (TickedLog::second_sender) and checked on its own.
 //
 // Ticks: one per iteration the loop ran, as the runtime counts them (it
 // never catches up after an overrun: one tick per iteration, dt one period).
@@ -50,6 +55,14 @@ struct ReplayTickFrames {
   std::uint64_t skipped_periods = 0;         // deadlines the loop slept through before it
 };
 
+// A command to a drive from a second sender (marked R among T commands).
+struct SecondSenderFrame {
+  drivers::CanFrame frame;   // frame.bus set
+  std::size_t line = 0;      // in the log
+  std::size_t joint = 0;     // 0-based
+  std::int64_t tick = 0;     // the iteration it fell in (the last one that started before it)
+};
+
 struct TickedLog {
   std::string source;
   std::int64_t t0_ns = 0;
@@ -60,6 +73,7 @@ struct TickedLog {
   std::size_t error_frames = 0;
   std::uint64_t deadlines_missed = 0;        // sum of skipped_periods
   std::size_t silent_ticks = 0;              // iterations of a faulted loop that sent nothing
+  std::vector<SecondSenderFrame> second_sender;  // commands from another sender, in time order
 };
 
 // The longest span a replay accepts, in periods after the first host→drive

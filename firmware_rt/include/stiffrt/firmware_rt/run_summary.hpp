@@ -81,6 +81,12 @@ struct RunSummary {
   std::uint64_t telemetry_unpublished = 0;       // samples with LCM off
   std::uint64_t commands_accepted = 0;
   std::uint64_t commands_rejected = 0;
+  // Kc refused by the loop's stability bound at the pose (set_stiffness
+  // commands and requests to enter active; stiffness_guard.hpp).
+  std::uint64_t stiffness_refused = 0;
+  // Non-empty when the configured Kc could not be held at the start pose:
+  // the config error (file, key, value, bound, why); a start-up failure.
+  std::string start_refusal;
   std::uint64_t bus_rx_foreign = 0;          // datagrams from a sender other than the configured peer (udp)
   std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
   std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code

@@ -103,6 +103,10 @@ class Runtime {
 
   // After the loop stopped (or between ticks, from the ticking thread).
   RunSummary summary() const;
+  // Non-empty when the run's first activation was refused: the configured
+  // controller.stiffness cannot be held at the start pose (the loop's
+  // stability bound). The config error, for a start-up failure (exit 2).
+  std::string start_refusal() const;
 
   // Inspection between ticks (tests, replay; same thread as tick()).
   Mode mode() const noexcept;

@@ -56,6 +56,11 @@ struct ControllerConfig {
 struct LimitsConfig {
   double torque_rate_Nm_s = 500.0;
   StiffnessBounds stiffness;  // bounds on Kc from config and from commands
+  // The loop's stability bound on Kc (core/control/loop_stability.hpp): a Kc
+  // is accepted at a pose when Kc times this margin would still be stable in
+  // the sampled loop (one tick of feedback delay and the drives' torque lag).
+  double stiffness_stability_margin = 1.5;
+  double drive_torque_lag_s = 0.0005;  // the drives' first-order torque time constant
 };
 
 struct SafetyConfig {
