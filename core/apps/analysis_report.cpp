@@ -3,6 +3,7 @@
 #include "analysis_report.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -211,16 +212,20 @@ TaskVector checked_direction(const std::vector<double>& dir, const RobotModel& m
     throw UsageError(what + ": got " + std::to_string(k) + " components, the task space (" + task_name(model.task) +
                      ") needs " + std::to_string(m) + (m == 6 ? " (or 3: translation)" : ""));
   }
-  TaskVector d = TaskVector::Zero(m);
-  for (int i = 0; i < k; ++i) d[i] = dir[i];
-  if (!d.allFinite()) throw UsageError(what + ": the direction has a NaN or infinite component (expected finite numbers)");
-  // A direction has no length: normalised on the scaled vector d / max|dᵢ|
-  // (stableNormalized), so [1e308, 1e308] is not "zero length" (its norm
-  // overflows to inf and d / inf is 0) and [1e-200, 0] does not underflow.
-  if (!(d.cwiseAbs().maxCoeff() >= std::numeric_limits<double>::min())) {
+  // A direction has no length: normalised on the scaled vector d / max|dᵢ|,
+  // so [1e308, 1e308] is not "zero length" (its norm overflows to inf and
+  // d / inf is 0) and [1e-200, 0] does not underflow.
+  double largest = 0.0;
+  for (const double v : dir) {
+    if (!std::isfinite(v)) throw UsageError(what + ": the direction has a NaN or infinite component (expected finite numbers)");
+    largest = std::max(largest, std::abs(v));
+  }
+  if (!(largest >= std::numeric_limits<double>::min())) {
     throw UsageError(what + ": the direction has zero length (expected a non-zero vector)");
   }
-  return d.stableNormalized();
+  TaskVector d = TaskVector::Zero(m);
+  for (int i = 0; i < k; ++i) d[i] = dir[static_cast<std::size_t>(i)] / largest;
+  return d / d.norm();
 }
 
 void check_not_singular(const RobotModel& model, const JointVector& q) {

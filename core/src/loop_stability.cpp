@@ -15,6 +15,8 @@ namespace stiffrt::core {
 namespace {
 
 constexpr int kMaxModalStates = 3 + kMaxLoopDelayTicks;
+// |ω²| below this share of the largest: the self-motion of a redundant arm.
+constexpr double kSelfMotionFraction = 1e-3;
 using ModalMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxModalStates, kMaxModalStates>;
 using Coefficients = std::array<double, kMaxModalStates + 1>;
 
@@ -124,25 +126,28 @@ LoopStability modal_stability(const JointMatrix& M, const JointMatrix& K_q, cons
     out.critical_scale = 0.0;
     return out;
   }
-  const Eigen::GeneralizedSelfAdjointEigenSolver<JointMatrix> modes(K_q, M, Eigen::ComputeEigenvectors | Eigen::ABx_lx);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<JointMatrix> modes(K_q, M, Eigen::ComputeEigenvectors | Eigen::Ax_lBx);
   if (modes.info() != Eigen::Success) {
     out.status = FeasibilityStatus::kSingular;
     out.critical_scale = 0.0;
     return out;
   }
-  const auto& w2 = modes.eigenvalues();  // ascending; eigenvectors M-normalised
+  const auto& w2 = modes.eigenvalues();  // ascending
   const double w2_max = w2.maxCoeff();
   const double T = timing.period_s;
   for (Eigen::Index i = 0; i < w2.size(); ++i) {
-    if (w2[i] < -1e-9 * std::abs(w2_max)) {  // the load term outweighs the spring along this mode
+    // The redundancy (self-motion) has no spring: the load term alone moves
+    // its ω² a little either way, and the nullspace terms, not Kc, hold it.
+    if (std::abs(w2[i]) <= kSelfMotionFraction * w2_max) continue;
+    if (w2[i] < 0.0) {  // the load term outweighs the spring along this mode
       out.status = FeasibilityStatus::kNotPositiveDefinite;
       out.critical_scale = 0.0;
       out.mode = static_cast<int>(i);
       return out;
     }
-    if (!(w2[i] > 1e-9 * w2_max)) continue;  // the redundancy: no stiffness along it
+    // Eigen returns unit eigenvectors here, not M-normalised ones.
     const auto phi = modes.eigenvectors().col(i);
-    const double c = phi.dot(D_q * phi);
+    const double c = phi.dot(D_q * phi) / phi.dot(M * phi);
     const double omega = std::sqrt(w2[i]);
     const double s = critical_scale(w2[i] * T * T, std::max(0.0, c) * T, damping_scales_with_root ? 0.5 : 0.0, timing);
     if (s < out.critical_scale || out.mode < 0) {

@@ -1,6 +1,8 @@
 #include "stiffness_guard.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "stiffrt/firmware_rt/controller_settings.hpp"
@@ -72,8 +74,9 @@ std::string describe_stiffness_refusal(const RuntimeConfig& config, const core::
                                        const core::JointVector& q, const core::LoopStability& s,
                                        const core::LoopTiming& timing, double margin) {
   std::ostringstream os;
-  os << config.source_file << ": controller.stiffness: value " << matrix_text(Kc) << ": ";
+  os << config.source_file << ": controller.stiffness: value " << matrix_text(Kc) << ": " << std::setprecision(3);
   std::ostringstream pose;
+  pose << std::setprecision(3);
   for (Eigen::Index i = 0; i < q.size(); ++i) pose << (i ? ", " : "") << q[i];
   if (s.status != core::FeasibilityStatus::kOk) {
     os << "the loop's stability cannot be checked at the start pose q = (" << pose.str()
@@ -81,12 +84,13 @@ std::string describe_stiffness_refusal(const RuntimeConfig& config, const core::
     return os.str();
   }
   const double largest = Eigen::SelfAdjointEigenSolver<core::TaskMatrix>(Kc, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  os << "the loop cannot hold it at the start pose q = (" << pose.str() << ") rad: its mode of " << s.omega_rad_s
-     << " rad/s (damping ratio " << s.damping_ratio << ") is stable only up to " << s.critical_scale
+  os << "the loop cannot hold it at the start pose q = (" << pose.str() << ") rad: its mode of "
+     << std::lround(s.omega_rad_s) << " rad/s (damping ratio " << s.damping_ratio << ") is stable only up to "
+     << s.critical_scale
      << " x this Kc with a " << timing.period_s * 1e3 << " ms tick, " << timing.delay_ticks
      << " tick of feedback delay and a " << timing.drive_lag_s * 1e3
      << " ms drive torque lag (limits.drive_torque_lag_s); expected at most " << s.critical_scale / margin
-     << " x this Kc (largest eigenvalue <= " << largest * s.critical_scale / margin
+     << " x this Kc (largest eigenvalue <= " << std::lround(largest * s.critical_scale / margin)
      << " N/m), the stability margin being " << margin << " (limits.stiffness_stability_margin)";
   return os.str();
 }

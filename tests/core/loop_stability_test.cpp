@@ -32,27 +32,29 @@ bool jury_cubic_stable(double alpha, double beta) {
 // tick units, u held over the tick; the step by the matrix exponential of
 // the augmented system; u = −(α x + β v) of `delay` ticks ago.
 MatrixXd modal_step_by_expm(double alpha, double beta, double r, int delay) {
-  MatrixXd C = MatrixXd::Zero(4, 4);  // [x v τ | u]
+  const int p = r > 0.0 ? 3 : 2;  // [x v τ], or [x v] when the torque is the command
+  MatrixXd C = MatrixXd::Zero(p + 1, p + 1);  // the plant and the held u
   C(0, 1) = 1.0;
   if (r > 0.0) {
     C(1, 2) = 1.0;
     C(2, 2) = -1.0 / r;
     C(2, 3) = 1.0 / r;
   } else {
-    C(1, 3) = 1.0;  // the torque is the command
+    C(1, 2) = 1.0;
   }
   const MatrixXd E = C.exp();
-  const MatrixXd Ad = E.topLeftCorner(3, 3), Bd = E.topRightCorner(3, 1);
-  MatrixXd K = MatrixXd::Zero(1, 3);
-  K << alpha, beta, 0.0;
-  const int n = 3 + 3 * delay;  // the state and `delay` old copies of it
+  const MatrixXd Ad = E.topLeftCorner(p, p), Bd = E.topRightCorner(p, 1);
+  MatrixXd K = MatrixXd::Zero(1, p);
+  K(0, 0) = alpha;
+  K(0, 1) = beta;
+  const int n = p + p * delay;  // the state and `delay` old copies of it
   MatrixXd A = MatrixXd::Zero(n, n);
-  A.topLeftCorner(3, 3) = Ad;
+  A.topLeftCorner(p, p) = Ad;
   if (delay == 0) {
-    A.topLeftCorner(3, 3) -= Bd * K;
+    A.topLeftCorner(p, p) -= Bd * K;
   } else {
-    A.block(0, 3 * delay, 3, 3) = -Bd * K;
-    for (int j = 0; j < delay; ++j) A.block(3 + 3 * j, 3 * j, 3, 3) = MatrixXd::Identity(3, 3);
+    A.block(0, p * delay, p, p) = -Bd * K;
+    for (int j = 0; j < delay; ++j) A.block(p + p * j, p * j, p, p) = MatrixXd::Identity(p, p);
   }
   return A;
 }
@@ -240,7 +242,10 @@ TEST(LoopStability, EvaluateDoesNotAllocate) {
   JointVector q(4);
   q << 0.3, 0.6, 0.6, 0.6;
   const TaskMatrix Kc = TaskMatrix::Identity(2, 2) * 2000.0;
-  EquilibriumPose x0;
+  EquilibriumPose x0;  // 5 mm from the tool: a small load term
+  Workspace ws(model);
+  forward_kinematics(model, q, ws);
+  x0.position_m.head(2) = ws.x.head(2) + Eigen::Vector2d(0.005, 0.0);
   test::AllocationCounter counter;
   const double s1 = check.evaluate_at_rest(q, Kc).critical_scale;
   const double s2 = check.evaluate(q, x0, Kc).critical_scale;

@@ -76,8 +76,11 @@ std::vector<std::string> run_args(const std::string& config, std::vector<std::st
   return a;
 }
 
-std::vector<std::string> analyze_model(const std::string& model, const std::string& q_deg) {
-  return {"/usr/bin/timeout", "60", STIFFRT_ANALYZE_BIN, "model", "--config", model, "--q-deg", q_deg};
+std::vector<std::string> analyze_model(const std::string& model, const std::string& q_deg,
+                                       const std::string& tip = "") {
+  std::vector<std::string> a = {"/usr/bin/timeout", "60", STIFFRT_ANALYZE_BIN, "model", "--config", model, "--q-deg", q_deg};
+  if (!tip.empty()) a.insert(a.end(), {"--tip", tip});
+  return a;
 }
 
 // ---- URDFs: a two-joint arm, and what a row adds to it ------------------
@@ -257,7 +260,11 @@ std::vector<Row> table() {
        2, "implausible"},
       // ---- URDF structure: depth, loops, xacro
       {"DeepFixedSubtreeLoads",  // 20 000 fixed links in a row, about 2 MB: no recursion on the file's depth
-       [] { return analyze_model(urdf("deep_fixed", arm_urdf(deep_fixed_subtree(20000))), "0,0"); }, 0, ""},
+       [] { return analyze_model(urdf("deep_fixed", arm_urdf(deep_fixed_subtree(20000))), "0,0", "link2"); }, 0,
+       "2 joints"},
+      {"DeepFixedSubtreeWithoutATipNamesTheLeaves",  // the same file: the fixed chain is a leaf too
+       [] { return analyze_model(urdf("deep_fixed2", arm_urdf(deep_fixed_subtree(20000))), "0,0"); }, 2,
+       "leaves 'f019999', 'link2'"},
       {"DeepXmlNesting",
        [] {
          std::string nest;

@@ -74,9 +74,10 @@ inline constexpr double kMaxCheckedScale = 1e4;
 
 // Per mode of (K_q, M) with the damping D_q: the critical scale. The damping
 // scales with √s when damping_scales_with_root, else it stays. Modes with
-// ω² ≤ 1e-9 ω²max are the arm's redundancy (no stiffness) and are skipped;
-// a clearly negative ω² (the load term outweighs the spring) is
-// kNotPositiveDefinite with s* = 0. No heap, no throw.
+// |ω²| ≤ 1e-3 ω²max are the arm's self-motion (no spring along them; the
+// load term moves them a little either way, the nullspace terms hold them)
+// and are skipped; a larger negative ω² (the load term outweighs the spring)
+// is kNotPositiveDefinite with s* = 0. No heap, no throw.
 LoopStability modal_stability(const JointMatrix& M, const JointMatrix& K_q, const JointMatrix& D_q,
                               const LoopTiming& timing, bool damping_scales_with_root) noexcept;
 
