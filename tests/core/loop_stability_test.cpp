@@ -12,9 +12,9 @@
 
 #include "alloc_counter.hpp"
 #include "stiffrt/core/control/loop_stability.hpp"
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
 
 namespace stiffrt::core {
 namespace {

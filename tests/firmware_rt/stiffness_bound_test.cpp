@@ -14,9 +14,9 @@
 
 #include "lockstep_harness.hpp"
 #include "stiffrt/core/control/loop_stability.hpp"
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/firmware_rt/command_validation.hpp"
-#include "stiffrt/firmware_rt/controller_settings.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/firmware_rt/safety/command_validation.hpp"
+#include "stiffrt/firmware_rt/configuration/controller_settings.hpp"
 
 namespace stiffrt::firmware_rt::test {
 namespace {

@@ -36,12 +36,12 @@
 // the model's errors and the pose moving away from where it was checked.
 #include <limits>
 
-#include "stiffrt/core/controller.hpp"
-#include "stiffrt/core/controller_config.hpp"
-#include "stiffrt/core/feasibility_status.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/core/control/controller_config.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

@@ -7,8 +7,7 @@
 // record). `stiffrt replay` checks such frames as commands and fails on
 // them; `stiffrt-can decode` reports them. A log with every command marked R
 // (captured on another node) or unmarked (plain candump -l) cannot tell
-// senders apart. Moves with issue 20's layout: this header is already in its
-// room (logs/), its source drivers/src/command_senders.cpp goes to src/logs/.
+// senders apart.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -16,8 +15,8 @@
 #include <utility>
 #include <vector>
 
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 
 namespace stiffrt::drivers {
 

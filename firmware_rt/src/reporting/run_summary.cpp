@@ -1,0 +1,185 @@
+#include "stiffrt/error.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+namespace stiffrt::firmware_rt {
+namespace {
+
+// JSON has no infinity: an unbounded margin is written as null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json percentiles(const PercentilesUs& p) {
+  return {{"p50", number(p.p50)}, {"p99", number(p.p99)}, {"max", number(p.max)}};
+}
+
+std::string mm(double m) {
+  if (!std::isfinite(m)) return "inf";
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2) << m * 1e3 << " mm";
+  return os.str();
+}
+
+std::uint64_t total(const std::vector<std::uint64_t>& v) {
+  std::uint64_t t = 0;
+  for (const std::uint64_t x : v) t += x;
+  return t;
+}
+
+std::string per_joint(const std::vector<std::uint64_t>& v) {
+  std::ostringstream os;
+  for (std::size_t j = 0; j < v.size(); ++j) os << (j ? ", " : "") << v[j];
+  return os.str();
+}
+
+}  // namespace
+
+std::string summary_json(const RunSummary& s) {
+  nlohmann::json faults = nlohmann::json::array();
+  for (const auto& f : s.faults) faults.push_back({{"tick", f.tick}, {"reason", f.reason}});
+  nlohmann::json saturations = nlohmann::json::array();
+  for (const auto& j : s.saturations) {
+    saturations.push_back({{"joint", j.joint},
+                           {"ticks", j.ticks},
+                           {"first_tick", j.first_tick},
+                           {"predicted_sfr_margin_m", number(j.predicted_margin_m)},
+                           {"predicted_joint", j.predicted_joint}});
+  }
+  const nlohmann::json out = {
+      {"config", s.config},
+      {"lockstep", s.lockstep},
+      {"simulated", s.simulated},
+      {"rate_hz", s.rate_hz},
+      {"ticks", s.ticks},
+      {"active_ticks", s.active_ticks},
+      {"deadline_misses", s.deadline_misses},
+      {"faults", faults},
+      {"faults_not_listed", s.faults_not_listed},
+      {"final_mode", to_string(s.final_mode)},
+      {"end_mode", to_string(s.end_mode)},
+      {"final_reason", s.final_reason},
+      {"timing", {{"wake_latency_us", percentiles(s.wake_latency_us)}, {"step_us", percentiles(s.step_us)}}},
+      {"telemetry", {{"published", s.telemetry_published}, {"dropped", s.telemetry_dropped}}},
+      {"feasibility",
+       {{"sigma_initial_m", number(s.sigma_initial_m)},
+        {"sigma_final_m", number(s.sigma_final_m)},
+        {"sfr_margin_initial_m", number(s.sfr_margin_initial_m)},
+        {"sfr_margin_final_m", number(s.sfr_margin_final_m)},
+        {"disturbance_direction", s.disturbance_direction}}},
+      {"ee_error_max_m", number(s.ee_error_max_m)},
+      {"incremental_law",
+       {{"reanchors", s.reanchors},
+        {"difference_max_Nm", number(s.incremental_difference_max_Nm)},
+        {"reanchor_bound_Nm", number(s.reanchor_bound_Nm)}}},
+      {"q_initial_rad", s.q_initial_rad},
+      {"q_final_rad", s.q_final_rad},
+      {"saturations", saturations},
+      {"continuous_joints", s.continuous_joints},
+      {"start_refusal", s.start_refusal},
+      {"can_record",
+       {{"written", s.can_frames_recorded},
+        {"dropped", s.can_frames_dropped},
+        {"write_errors", s.can_record_write_errors},
+        {"incomplete", s.can_record_incomplete()}}},
+      {"counters",
+       {{"telemetry_publish_failures", s.telemetry_publish_failures},
+        {"telemetry_unpublished", s.telemetry_unpublished},
+        {"commands_accepted", s.commands_accepted},
+        {"commands_rejected", s.commands_rejected},
+        {"stiffness_refused", s.stiffness_refused},
+        {"bus_rx_foreign", s.bus_rx_foreign},
+        {"bus_rx_malformed", s.bus_rx_malformed},
+        {"drive_error_replies", s.drive_error_replies},
+        {"drive_over_temperature_replies", s.drive_over_temperature_replies},
+        {"feedback_position_jumps", total(s.feedback_position_jumps)},
+        {"feedback_excess_replies", total(s.feedback_excess_replies)},
+        {"feedback_position_jumps_per_joint", s.feedback_position_jumps},
+        {"feedback_excess_replies_per_joint", s.feedback_excess_replies}}},
+  };
+  return out.dump(2) + "\n";
+}
+
+void write_summary_json(const RunSummary& s, const std::string& path) {
+  std::ofstream f(path);
+  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": cannot open for writing");
+  f << summary_json(s);
+  f.close();
+  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": write failed");
+}
+
+std::string format_summary_text(const RunSummary& s) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1);
+  os << "== stiffrt summary (" << s.config << (s.lockstep ? ", lockstep" : ", real time")
+     << (s.simulated ? ", simulated robot" : "") << ")\n";
+  os << "ticks " << s.ticks << " at " << s.rate_hz << " Hz (" << s.active_ticks << " active), deadline misses "
+     << s.deadline_misses << "\n";
+  os << "mode at the stop " << to_string(s.final_mode) << "; ended in " << to_string(s.end_mode) << ": "
+     << s.final_reason << "\n";
+  os << "wake-up latency us: p50 " << s.wake_latency_us.p50 << ", p99 " << s.wake_latency_us.p99 << ", max "
+     << s.wake_latency_us.max << "\n";
+  os << "compute us:         p50 " << s.step_us.p50 << ", p99 " << s.step_us.p99 << ", max " << s.step_us.max << "\n";
+  os << "sigma along the disturbance: " << mm(s.sigma_initial_m) << " -> " << mm(s.sigma_final_m)
+     << "; predicted SFR margin: " << mm(s.sfr_margin_initial_m) << " -> " << mm(s.sfr_margin_final_m) << "\n";
+  os << "largest end-effector displacement from x0: " << mm(s.ee_error_max_m) << "\n";
+  os << "eq. (3) re-anchored to the direct law on " << s.reanchors << " active ticks (largest difference "
+     << std::setprecision(4) << s.incremental_difference_max_Nm << " N·m, bound " << s.reanchor_bound_Nm
+     << " N·m)\n" << std::setprecision(1);
+  os << "telemetry: " << s.telemetry_published << " published, " << s.telemetry_dropped << " dropped\n";
+  if (s.can_recording || s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
+    os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped, "
+       << s.can_record_write_errors << " write errors"
+       << (s.can_record_incomplete() ? " - RECORD INCOMPLETE (frames missing from the file)" : "") << "\n";
+  }
+  if (s.telemetry_publish_failures > 0) os << "telemetry: " << s.telemetry_publish_failures << " publish failures\n";
+  if (s.commands_accepted > 0 || s.commands_rejected > 0) {
+    os << "commands: " << s.commands_accepted << " accepted, " << s.commands_rejected << " rejected\n";
+  }
+  if (s.stiffness_refused > 0) {
+    os << "stiffness refused by the loop's stability bound at the pose: " << s.stiffness_refused
+       << " (set_stiffness or entering active; see the events)\n";
+  }
+  if (!s.start_refusal.empty()) os << "start refused: " << s.start_refusal << "\n";
+  if (s.bus_rx_foreign > 0 || s.bus_rx_malformed > 0) {
+    os << "buses: " << s.bus_rx_foreign << " datagrams from senders other than the configured peer (dropped), "
+       << s.bus_rx_malformed << " malformed\n";
+  }
+  if (s.drive_error_replies > 0 || s.drive_over_temperature_replies > 0) {
+    os << "drives: " << s.drive_error_replies << " replies with an error code, " << s.drive_over_temperature_replies
+       << " above max_temperature_C\n";
+  }
+  if (total(s.feedback_position_jumps) > 0 || total(s.feedback_excess_replies) > 0) {
+    os << "feedback: " << total(s.feedback_position_jumps) << " position jumps beyond the reported velocity (per joint "
+       << per_joint(s.feedback_position_jumps) << "), " << total(s.feedback_excess_replies)
+       << " excess replies (per joint " << per_joint(s.feedback_excess_replies) << ")\n";
+  }
+  for (const auto& j : s.saturations) {
+    if (j.ticks == 0) continue;
+    os << "joint " << j.joint << " saturated " << j.ticks << " ticks (first at tick " << j.first_tick
+       << ", predicted SFR margin " << mm(j.predicted_margin_m) << ", joint " << j.predicted_joint << " first)\n";
+  }
+  // One line each, comma separated, so scripts (scripts/demo) can hand them to stiffrt-analyze --q-deg.
+  const auto degrees = [](const std::vector<double>& q) {
+    std::ostringstream d;
+    d << std::setprecision(6);
+    for (std::size_t i = 0; i < q.size(); ++i) d << (i ? "," : "") << q[i] * 180.0 / 3.14159265358979323846;
+    return d.str();
+  };
+  if (!s.q_initial_rad.empty()) os << "q at activation (deg): " << degrees(s.q_initial_rad) << "\n";
+  if (!s.q_final_rad.empty()) os << "q at the stop (deg): " << degrees(s.q_final_rad) << "\n";
+  if (!s.continuous_joints.empty()) {
+    os << "continuous joints (no position limit, not position-checked):";
+    for (std::size_t i = 0; i < s.continuous_joints.size(); ++i) os << (i ? ", " : " ") << s.continuous_joints[i];
+    os << "\n";
+  }
+  os << "faults: " << s.faults.size() + s.faults_not_listed << "\n";
+  for (const auto& f : s.faults) os << "  tick " << f.tick << ": " << f.reason << "\n";
+  return os.str();
+}
+
+}  // namespace stiffrt::firmware_rt
