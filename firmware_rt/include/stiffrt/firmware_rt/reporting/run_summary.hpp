@@ -83,6 +83,12 @@ struct RunSummary {
   std::uint64_t commands_rejected = 0;
   std::uint64_t commands_refused = 0;             // sender not allowed (unsigned from the network, forged, replayed)
   std::uint64_t command_datagrams_malformed = 0;  // no complete LCM small message on the command group
+  // Kc refused by the loop's stability bound at the pose (set_stiffness
+  // commands and requests to enter active; stiffness_guard.hpp).
+  std::uint64_t stiffness_refused = 0;
+  // Non-empty when the configured Kc could not be held at the start pose:
+  // the config error (file, key, value, bound, why); a start-up failure.
+  std::string start_refusal;
   std::uint64_t bus_rx_foreign = 0;          // datagrams from a sender other than the configured peer (udp)
   std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
   std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code
