@@ -3,7 +3,8 @@
 # ours; yaml-cpp only for the joint-map config loader.
 find_package(yaml-cpp REQUIRED)
 
-file(GLOB STIFFRT_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB STIFFRT_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/protocols/damiao/*.cpp)
 add_library(stiffrt_drivers ${STIFFRT_DRIVERS_SOURCES})
 add_library(stiffrt::drivers ALIAS stiffrt_drivers)
 target_include_directories(stiffrt_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

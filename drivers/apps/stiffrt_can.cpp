@@ -12,6 +12,7 @@
 #include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 
 using namespace stiffrt::drivers;
 
@@ -50,6 +51,33 @@ std::optional<std::size_t> joint_of(const JointMapConfig& c, std::size_t bus, st
   return std::nullopt;
 }
 
+// A Damiao register frame: a request on 0x7FF or a reply from a master id,
+// naming the ESC id of a damiao joint on this bus.
+struct RegisterLine {
+  std::size_t joint = 0;
+  const char* kind = "";
+  damiao::RegisterFrame frame;
+};
+std::optional<RegisterLine> damiao_register(const JointMapConfig& c, std::size_t bus, const CanFrame& f) {
+  RegisterLine line;
+  if (f.extended || !damiao::DamiaoCodec::decode_register(f, line.frame)) return std::nullopt;
+  const bool request = f.id == damiao::kRegisterCanId;
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const JointConfig& jc = c.joints[j];
+    if (jc.bus_index != bus || jc.protocol != "damiao" || jc.drive_id != line.frame.esc_id) continue;
+    if (!request && f.id != jc.reply_id) continue;
+    line.joint = j;
+    switch (line.frame.op) {
+      case damiao::RegisterOp::kRead: line.kind = request ? "register_read" : "register_value"; break;
+      case damiao::RegisterOp::kWrite: line.kind = request ? "register_write" : "register_written"; break;
+      case damiao::RegisterOp::kSave: line.kind = "register_save"; break;
+      case damiao::RegisterOp::kRefresh: line.kind = "refresh"; break;
+    }
+    return line;
+  }
+  return std::nullopt;
+}
+
 int decode(const std::string& log_path, const std::string& config_path) {
   const JointBusMap map(load_joint_map(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
@@ -61,10 +89,11 @@ int decode(const std::string& log_path, const std::string& config_path) {
                              "expected a candump -l log");
   }
   std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
-              "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V\n");
+              "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V,rotor_temperature_C,status,frame,"
+              "register,register_value\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
   for (const LogRecord& r : records) {
-    const CanFrame& f = r.frame;
+    CanFrame f = r.frame;
     const double t = static_cast<double>(f.timestamp_ns) * 1e-9;
     const auto bus = bus_of(c, r.interface);
     if (!bus) {
@@ -104,25 +133,39 @@ int decode(const std::string& log_path, const std::string& config_path) {
       } else {
         std::printf(",%u,", q.error_code);
       }
-      if (q.has_bus_voltage) {
-        std::printf("%.4f\n", q.bus_voltage_V);
+      if (q.has_bus_voltage) std::printf("%.4f", q.bus_voltage_V);
+      if (q.has_rotor_temperature) {
+        std::printf(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
+                    std::string(map.protocol(*j).status_name(q.error_code, q.status_word)).c_str(), f.fd ? "fd" : "classical");
       } else {
-        std::printf("\n");
+        std::printf(",,,%s,,\n", f.fd ? "fd" : "classical");
       }
+      continue;
+    }
+    if (const auto reg = damiao_register(c, *bus, f)) {
+      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
+                  c.joints[reg->joint].name.c_str(), reg->kind, f.fd ? "fd" : "classical",
+                  std::string(damiao::rid_name(reg->frame.rid)).c_str(), reg->frame.value());
       continue;
     }
     // Command: standard id = drive id.
     // (MIT commands only; CiA 402 RPDOs are counted as not decoded.)
     const auto j = f.extended ? std::nullopt : joint_of(c, *bus, static_cast<std::uint8_t>(f.id & 0x7F));
-    if (!j || f.id > 0x7F || c.joints[*j].protocol != "mit") {
+    if (!j || f.id > 0x7F || (c.joints[*j].protocol != "mit" && c.joints[*j].protocol != "damiao")) {
       ++unknown;
       continue;
     }
+    // Damiao commands may come as FD frames; the MIT layout is the same.
+    CanFrame classical = f;
+    classical.fd = false;
+    classical.fd_flags = 0;
+    if (c.joints[*j].protocol == "damiao") f = classical;
     if (const auto special = MitCodec::special_kind(f)) {
       const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                          : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                                    : "set_zero";
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
+      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind,
+                  r.frame.fd ? "fd" : "classical");
       continue;
     }
     MitCommand cmd;
@@ -133,10 +176,11 @@ int decode(const std::string& log_path, const std::string& config_path) {
     const JointConfig& jc = c.joints[*j];
     const double sign = jc.direction;
     // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,\n", t, r.interface.c_str(), *j + 1,
+    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1,
                 jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
                 sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
-                cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio);
+                cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio,
+                r.frame.fd ? "fd" : "classical");
   }
   std::fprintf(stderr, "stiffrt-can: %zu frames; %zu on interfaces not in %s, %zu not for any joint, %zu malformed, %zu error frames\n",
                records.size(), unmapped_interface, config_path.c_str(), unknown, malformed, error_frames);
@@ -144,8 +188,26 @@ int decode(const std::string& log_path, const std::string& config_path) {
 }
 
 int budget(const std::string& config_path) {
-  const BudgetReport r = check_bus_budget(load_joint_map(config_path));
+  const JointMapConfig config = load_joint_map(config_path);
+  const BudgetReport r = check_bus_budget(config);
   std::fputs(r.summary().c_str(), stdout);
+  // An FD bus, and what the same joints would need on classical CAN.
+  JointMapConfig classical = config;
+  bool any_fd = false;
+  for (BusConfig& b : classical.buses) {
+    any_fd = any_fd || b.data_bitrate_bps > 0;
+    b.data_bitrate_bps = 0;
+  }
+  if (any_fd) {
+    const BudgetReport without = check_bus_budget(classical);
+    for (std::size_t b = 0; b < config.buses.size(); ++b) {
+      if (config.buses[b].data_bitrate_bps == 0) continue;
+      std::printf("bus %s without CAN FD (classical frames at %u bit/s): %zu joints fit, %zu with 25 %% headroom "
+                  "(%.1f %% for these %zu joints)\n",
+                  config.buses[b].name.c_str(), config.buses[b].bitrate_bps, without.buses[b].joints_fit,
+                  without.buses[b].joints_fit_headroom, 100.0 * without.buses[b].load, without.buses[b].joints);
+    }
+  }
   return r.refused() ? 1 : 0;
 }
 

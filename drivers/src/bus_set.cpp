@@ -14,6 +14,13 @@ BusSet BusSet::open(const JointMapConfig& config) {
     } catch (const BusOpenError& e) {
       throw BusOpenError(e.failure(), config.source + ": buses[" + std::to_string(b) + "] (" + bc.name + "): " + e.what(), bc.uri);
     }
+    if (bc.data_bitrate_bps > 0 && !buses.back()->fd_enabled()) {
+      throw BusOpenError(BusOpenFailure::kBadUri,
+                         config.source + ": buses[" + std::to_string(b) + "] (" + bc.name + "): uri '" + bc.uri +
+                             "': data_bitrate_bps " + std::to_string(bc.data_bitrate_bps) +
+                             " asks for CAN FD; expected a bus opened with FD (socketcan:IFACE?fd=1&brs=1, udp ...&fd=1)",
+                         bc.uri);
+    }
   }
   return BusSet(std::move(buses));
 }

@@ -10,7 +10,7 @@ namespace stiffrt::drivers {
 namespace {
 
 constexpr const char* kForms =
-    "expected socketcan:IFACE[?fd=1&filter=ID:MASK,...&retries=N], "
+    "expected socketcan:IFACE[?fd=1&brs=1&filter=ID:MASK,...&retries=N], "
     "udp://HOST:PORT?remote=HOST:PORT[&fd=0] or loopback:NAME[?capacity=N]";
 
 [[noreturn]] void bad(std::string_view uri, const std::string& why) {
@@ -83,6 +83,8 @@ std::unique_ptr<CanBus> open_bus(std::string_view uri) {
     for (const auto& [key, value] : u.params) {
       if (key == "fd") {
         o.fd = flag(uri, key, value);
+      } else if (key == "brs") {
+        o.brs = flag(uri, key, value);
       } else if (key == "retries") {
         o.tx_retry_budget = static_cast<std::uint32_t>(parse_number(uri, value, 10, 1000, "retries"));
       } else if (key == "filter") {
@@ -102,9 +104,10 @@ std::unique_ptr<CanBus> open_bus(std::string_view uri) {
           list.remove_prefix(comma + 1);
         }
       } else {
-        bad(uri, "unknown socketcan option '" + key + "' (fd, filter, retries)");
+        bad(uri, "unknown socketcan option '" + key + "' (fd, brs, filter, retries)");
       }
     }
+    if (o.brs && !o.fd) bad(uri, "brs=1 needs fd=1 (bit-rate switching is a CAN FD feature)");
     auto bus = std::make_unique<SocketCanBus>(u.target, o);
     return bus;
   }

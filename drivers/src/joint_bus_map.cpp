@@ -10,6 +10,14 @@
 #include "stiffrt/drivers/bus_split.hpp"
 
 namespace stiffrt::drivers {
+namespace {
+
+// The temperature a limit applies to: the drive's, or the rotor's when higher.
+double hottest_C(const JointFeedback& f) noexcept {
+  return f.has_rotor_temperature ? std::max(f.temperature_C, f.rotor_temperature_C) : f.temperature_C;
+}
+
+}  // namespace
 
 JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(std::move(config)) {
   validate(config_);
@@ -73,11 +81,14 @@ JointFeedback JointBusMap::to_joint(std::size_t j, const DriveFeedback& d) const
   f.has_velocity = d.has_velocity;
   f.has_status = d.has_status;
   f.temperature_C = d.temperature_C;
+  f.has_rotor_temperature = d.has_rotor_temperature;
+  f.rotor_temperature_C = d.rotor_temperature_C;
   f.error_code = d.error_code;
   f.has_bus_voltage = d.has_bus_voltage;
   f.bus_voltage_V = d.bus_voltage_V;
   f.status_word = d.status_word;
   f.operational = d.operational;
+  f.fd = d.fd;
   return f;
 }
 
@@ -130,10 +141,14 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
     joint.feedback.timestamp_ns = frame.timestamp_ns;
     ++joint.counters.replies;
     if (drive.error_code != 0) ++joint.counters.drive_faults;
-    const double t_max = config_.joints[j].max_temperature_C;
-    if (t_max > 0.0 && joint.feedback.has_status && joint.feedback.temperature_C > t_max) {
-      ++joint.counters.over_temperature;
+    if (frame.fd) ++joint.counters.replies_fd;
+    const JointFeedback& fb = joint.feedback;
+    if (fb.has_status) joint.counters.max_temperature_C = std::max(joint.counters.max_temperature_C, fb.temperature_C);
+    if (fb.has_rotor_temperature) {
+      joint.counters.max_rotor_temperature_C = std::max(joint.counters.max_rotor_temperature_C, fb.rotor_temperature_C);
     }
+    const double t_max = config_.joints[j].max_temperature_C;
+    if (t_max > 0.0 && fb.has_status && hottest_C(fb) > t_max) ++joint.counters.over_temperature;
     return;
   }
   ++bus.unknown_id;
@@ -238,8 +253,8 @@ bool JointBusMap::drive_status_fault(std::size_t joint) const noexcept {
   const JointFeedback& f = joints_[joint].feedback;
   const JointConfig& c = config_.joints[joint];
   if (!f.received || !f.has_status) return false;
-  if (c.fault_on_drive_error && f.error_code != 0) return true;
-  return c.max_temperature_C > 0.0 && f.temperature_C > c.max_temperature_C;
+  if (c.fault_on_drive_error && (f.error_code != 0 || !f.operational)) return true;
+  return c.max_temperature_C > 0.0 && hottest_C(f) > c.max_temperature_C;
 }
 
 }  // namespace stiffrt::drivers

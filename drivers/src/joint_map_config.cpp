@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_motor_protocol.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 
 namespace stiffrt::drivers {
@@ -91,8 +92,9 @@ void check_keys(const YAML::Node& map, const std::set<std::string>& allowed, con
   }
 }
 
-MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::string& source) {
-  MitRanges r;
+MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::string& source,
+                       const MitRanges& base = MitRanges{}) {
+  MitRanges r = base;
   if (!n.IsDefined()) return r;
   if (!n.IsMap()) fail(source, path.substr(0, path.size() - 1), show(n), "a map of motor ranges");
   check_keys(n,
@@ -157,7 +159,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     const std::string path = "buses[" + std::to_string(i) + "].";
     const YAML::Node b = buses[i];
     if (!b.IsMap()) fail(source, path.substr(0, path.size() - 1), show(b), "a map with name, uri, bitrate_bps");
-    check_keys(b, {"name", "uri", "bitrate_bps", "host_id"}, path, source);
+    check_keys(b, {"name", "uri", "bitrate_bps", "data_bitrate_bps", "host_id"}, path, source);
     BusConfig bus;
     bus.name = get<std::string>(b, "name", path, source, "a bus name");
     bus.uri = get<std::string>(b, "uri", path, source, "a bus URI such as socketcan:can0 or loopback:sim");
@@ -165,6 +167,12 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     if (bitrate < 10'000 || bitrate > 8'000'000) fail(source, path + "bitrate_bps", show(b["bitrate_bps"]),
                                                       "a bitrate in 10000..8000000 bit/s");
     bus.bitrate_bps = static_cast<std::uint32_t>(bitrate);
+    const auto data_rate = get_or<long long>(b, "data_bitrate_bps", 0, path, source, "a CAN FD data bit rate in bit/s");
+    if (data_rate != 0 && (data_rate < bitrate || data_rate > 10'000'000)) {
+      fail(source, path + "data_bitrate_bps", show(b["data_bitrate_bps"]),
+           "0 (classical CAN) or a CAN FD data-phase rate from bitrate_bps up to 10000000 bit/s");
+    }
+    bus.data_bitrate_bps = static_cast<std::uint32_t>(data_rate);
     const auto host = get_or<long long>(b, "host_id", bus.host_id, path, source, "an 11-bit CAN id");
     if (host < 0 || host > 0x7FF) fail(source, path + "host_id", show(b["host_id"]), "an 11-bit CAN id 0..2047");
     bus.host_id = static_cast<std::uint32_t>(host);
@@ -179,7 +187,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
     check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
                    "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille",
-                   "max_temperature_C", "fault_on_drive_error"},
+                   "max_temperature_C", "fault_on_drive_error", "motor", "reply_id"},
                path, source);
     JointConfig jc;
     jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
@@ -188,7 +196,27 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
     if (id < 1 || id > 127) fail(source, path + "drive_id", show(j["drive_id"]), "a drive id 1..127");
     jc.drive_id = static_cast<std::uint8_t>(id);
     jc.protocol = get_or<std::string>(j, "protocol", jc.protocol, path, source, "a protocol name");
-    if (jc.protocol != "mit" && jc.protocol != "cia402") fail(source, path + "protocol", jc.protocol, "one of: mit, cia402");
+    if (jc.protocol != "mit" && jc.protocol != "cia402" && jc.protocol != "damiao") {
+      fail(source, path + "protocol", jc.protocol, "one of: mit, cia402, damiao");
+    }
+    MitRanges base_ranges;
+    if (jc.protocol == "damiao") {
+      jc.motor = get<std::string>(j, "motor", path, source, std::string("a Damiao motor type (") +
+                                                               std::string(damiao::motor_type_list()) + ")");
+      const auto type = damiao::find_motor_type(jc.motor);
+      if (!type) fail(source, path + "motor", jc.motor, "one of " + std::string(damiao::motor_type_list()));
+      base_ranges = damiao::ranges_of(*type);
+      const auto reply = get<long long>(j, "reply_id", path, source, "the motor's master id (11-bit CAN id)");
+      if (reply < 0 || reply >= 0x7FF) fail(source, path + "reply_id", show(j["reply_id"]), "an 11-bit CAN id 0..2046 (0x7FF is the register id)");
+      jc.reply_id = static_cast<std::uint32_t>(reply);
+      for (const char* key : {"reply_len", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
+        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol damiao (8-byte replies)");
+      }
+    } else {
+      for (const char* key : {"motor", "reply_id"}) {
+        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol " + jc.protocol + " (damiao only)");
+      }
+    }
     if (jc.protocol == "cia402") {
       jc.cia402.counts_per_rad = get<double>(j, "counts_per_rad", path, source, "encoder counts per drive radian (> 0)");
       if (!(jc.cia402.counts_per_rad > 0.0) || !std::isfinite(jc.cia402.counts_per_rad)) {
@@ -204,12 +232,12 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
       for (const char* key : {"ranges", "reply_len", "kd_Nm_s_per_rad"}) {
         if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol cia402 (mit only)");
       }
-    } else {
+    } else if (jc.protocol == "mit") {
       for (const char* key : {"counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
         if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol mit (cia402 only)");
       }
     }
-    jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source);
+    jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source, base_ranges);
     const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6, 7 or 8");
     if (!is_mit_reply_length(static_cast<std::size_t>(reply < 0 ? 0 : reply))) {
       fail(source, path + "reply_len", show(j["reply_len"]),
@@ -231,6 +259,7 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
       fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
            "a temperature in [0, 200] °C (0: not checked)");
     }
+    if (jc.protocol == "damiao") jc.reply_len = 8;
     if (jc.max_temperature_C > 0.0 && jc.reply_len != 8) {
       fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
            "reply_len: 8 (only 8-byte MIT replies carry a temperature)");
@@ -245,6 +274,36 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 JointMapConfig load_joint_map(const std::string& path) {
   return parse_joint_map(common::read_bounded_file(path, common::kMaxConfigBytes, "joint map config file"), path);
 }
+
+namespace {
+
+// A Damiao master id shares the bus with every ESC id, every other master id
+// and the MIT host id: equal to any of them, replies and commands mix.
+void validate_reply_id(const JointMapConfig& c, std::size_t j) {
+  const JointConfig& jc = c.joints[j];
+  const std::string key = "joints[" + std::to_string(j) + "].reply_id";
+  const std::string value = std::to_string(jc.reply_id);
+  if (jc.reply_id >= 0x7FF) fail(c.source, key, value, "an 11-bit CAN id 0..2046 (0x7FF is the register id)");
+  const BusConfig& bus = c.buses[jc.bus_index];
+  for (std::size_t k = 0; k < c.joints.size(); ++k) {
+    const JointConfig& other = c.joints[k];
+    if (other.bus != jc.bus) continue;
+    if (other.drive_id == jc.reply_id) {
+      fail(c.source, key, value, "an id that is no drive_id on bus " + jc.bus + " (joint " + std::to_string(k + 1) +
+                                     " " + other.name + " has it)");
+    }
+    if (k != j && other.protocol == "damiao" && other.reply_id == jc.reply_id) {
+      fail(c.source, key, value, "a reply id not used by another joint on bus " + jc.bus + " (joint " +
+                                     std::to_string(k + 1) + " " + other.name + " has it)");
+    }
+    if (other.protocol == "mit" && bus.host_id == jc.reply_id) {
+      fail(c.source, key, value, "an id other than the bus host_id " + std::to_string(bus.host_id) +
+                                     " (the mit joints on bus " + jc.bus + " reply there)");
+    }
+  }
+}
+
+}  // namespace
 
 void validate(JointMapConfig& c) {
   if (c.buses.empty()) fail(c.source, "buses", "<empty>", "at least one bus");
@@ -278,6 +337,7 @@ void validate(JointMapConfig& c) {
            "a drive id different from the bus host_id " + std::to_string(c.buses[b].host_id));
     }
     if (const auto why = check_ranges(jc.ranges); !why.empty()) fail(c.source, path + "ranges", "", std::string(why));
+    if (jc.protocol == "damiao") validate_reply_id(c, j);
     if (jc.protocol == "cia402" && c.buses[b].host_id == 0) {
       for (const JointConfig& other : c.joints) {
         if (other.bus == jc.bus && other.protocol == "mit") {
@@ -299,7 +359,14 @@ std::unique_ptr<MotorProtocol> make_motor_protocol(const JointConfig& joint, con
                                               joint.kd_Nm_s_per_rad);
   }
   if (joint.protocol == "cia402") return std::make_unique<Cia402MotorProtocol>(joint.drive_id, joint.cia402);
-  throw Error(ErrorKind::kConfig, "joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit, cia402");
+  if (joint.protocol == "damiao") {
+    // FD frames when the bus has a data phase, with BRS when it is faster.
+    const damiao::FrameFormat format{bus.data_bitrate_bps > 0, bus.data_bitrate_bps > bus.bitrate_bps};
+    return std::make_unique<DamiaoMotorProtocol>(joint.drive_id, joint.reply_id, joint.ranges, format,
+                                                 joint.kd_Nm_s_per_rad);
+  }
+  throw Error(ErrorKind::kConfig,
+              "joint " + joint.name + ": protocol '" + joint.protocol + "': expected one of: mit, cia402, damiao");
 }
 
 }  // namespace stiffrt::drivers

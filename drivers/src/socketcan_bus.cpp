@@ -124,7 +124,9 @@ SendStatus SocketCanBus::send(const CanFrame& frame) noexcept {
     return SendStatus::kInvalid;
   }
   alignas(canfd_frame) std::uint8_t buf[kSocketCanFdMtu];
-  const std::size_t n = to_socketcan(frame, std::span<std::uint8_t, kSocketCanFdMtu>(buf));
+  CanFrame out = frame;
+  if (options_.brs && out.fd) out.fd_flags |= kFdFlagBrs;  // URI brs=1: the data phase at the data rate
+  const std::size_t n = to_socketcan(out, std::span<std::uint8_t, kSocketCanFdMtu>(buf));
   if (n == 0) {
     ++stats_.tx_invalid;
     return SendStatus::kInvalid;

@@ -168,11 +168,29 @@ void SafetyStage::plan_control(TickRecord& r) noexcept {
     ReasonText reason;
     reason.assign("joint ");
     reason.append_int(static_cast<long long>(k) + 1);
-    reason.append(" drive reports error code ");
-    reason.append_int(f.error_code);
+    // The protocol's name for the state (Damiao: "over-current",
+    // "disabled" while the loop expects the motor enabled).
+    const std::string_view state = map_.protocol(k).status_name(f.error_code, f.status_word);
+    if (!state.empty()) {
+      reason.append(" drive reports ");
+      reason.append(state);
+      reason.append(" (status ");
+      reason.append_int(f.status_word);
+      reason.append(")");
+    } else {
+      reason.append(" drive reports error code ");
+      reason.append_int(f.error_code);
+    }
     reason.append(" at ");
     reason.append_number(f.temperature_C);
-    reason.append(" C (joint map fault_on_drive_error / max_temperature_C)");
+    if (f.has_rotor_temperature) {
+      reason.append(" C (MOS), ");
+      reason.append_number(f.rotor_temperature_C);
+      reason.append(" C (rotor)");
+    } else {
+      reason.append(" C");
+    }
+    reason.append(" (joint map fault_on_drive_error / max_temperature_C)");
     raise_fault(r, reason.view());
     r.action = fault_action(r);
     return;

@@ -2,6 +2,7 @@
 // Bus URIs, as written in configs and on the command line:
 //   socketcan:can0                      raw SocketCAN socket on can0
 //   socketcan:vcan0?fd=1                ... with CAN FD
+//   socketcan:can0?fd=1&brs=1           ... every FD frame sent with bit-rate switching
 //   socketcan:can0?filter=123:7FF,00000200:1FFFFF00&retries=16
 //                                       receive filters id:mask (hex; 8 digits =
 //                                       extended id), TX retry budget

@@ -46,16 +46,22 @@ struct JointFeedback {
   std::int64_t timestamp_ns = 0;      // receive timestamp of the last valid reply
   bool has_velocity = true;           // false: the protocol reports no velocity (CiA 402 TPDO1)
   bool has_status = false;
-  double temperature_C = 0.0;
+  double temperature_C = 0.0;         // the drive's (Damiao: MOS) temperature
+  bool has_rotor_temperature = false;  // Damiao: the rotor temperature too
+  double rotor_temperature_C = 0.0;
   std::uint8_t error_code = 0;        // last drive error code (0 = none)
   bool has_bus_voltage = false;       // the drive reports its bus voltage (MIT 7-byte reply)
   double bus_voltage_V = 0.0;         // drive-side, not transformed by the transmission
-  std::uint16_t status_word = 0;      // CiA 402 statusword (0 for MIT)
+  std::uint16_t status_word = 0;      // CiA 402 statusword, Damiao status nibble (0 for MIT)
   bool operational = false;           // the drive applies torque commands (MIT: after any reply)
+  bool fd = false;                    // the last reply came as a CAN FD frame
 };
 
 struct JointCounters {
   std::uint64_t replies = 0;          // valid replies decoded
+  std::uint64_t replies_fd = 0;       // ... of which came as CAN FD frames
+  double max_temperature_C = 0.0;     // highest drive (Damiao: MOS) temperature reported
+  double max_rotor_temperature_C = 0.0;  // highest rotor temperature reported (Damiao)
   std::uint64_t wrong_length = 0;     // replies naming this joint with a bad length
   std::uint64_t stale_ticks = 0;      // update_freshness() calls that found it stale
   std::uint64_t drive_faults = 0;     // replies with a non-zero error code
@@ -114,8 +120,10 @@ class JointBusMap {
   std::uint64_t age_ticks(std::size_t joint, std::uint64_t tick) const noexcept;  // kNeverReceived if never
   bool fresh(std::size_t joint, std::uint64_t tick) const noexcept;
   // The joint's last reply reports a drive problem its config says to fault
-  // on: an error code (fault_on_drive_error) or a temperature above
-  // max_temperature_C. For the loop's safety checks; noexcept, no heap.
+  // on: an error code (fault_on_drive_error), a temperature above
+  // max_temperature_C, or (fault_on_drive_error, protocols whose replies
+  // carry the drive state: Damiao) a drive that says it is not enabled. The
+  // loop asks only once every drive was operational. noexcept, no heap.
   bool drive_status_fault(std::size_t joint) const noexcept;
   bool all_fresh(std::uint64_t tick) const noexcept;
   const JointCounters& counters(std::size_t joint) const noexcept { return joints_[joint].counters; }

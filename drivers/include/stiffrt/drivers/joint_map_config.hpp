@@ -11,7 +11,6 @@
 #include "stiffrt/drivers/cia402_motor_protocol.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
 #include "stiffrt/drivers/mit_motor_protocol.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
 #include "stiffrt/drivers/motor_protocol.hpp"
 
 namespace stiffrt::drivers {
@@ -19,7 +18,11 @@ namespace stiffrt::drivers {
 struct BusConfig {
   std::string name;                   // referred to by joints[].bus
   std::string uri;                    // see open_bus()
-  std::uint32_t bitrate_bps = 1'000'000;
+  std::uint32_t bitrate_bps = 1'000'000;  // nominal (arbitration-phase) bit rate
+  // CAN FD: the data-phase bit rate; 0 = classical CAN. When set, the
+  // protocols that can (damiao) send CAN FD frames, with bit-rate switching
+  // when it is above bitrate_bps, and the bus must be opened with FD (URI fd=1).
+  std::uint32_t data_bitrate_bps = 0;
   std::uint32_t host_id = 0;          // CAN id the MIT drives reply on (0 is also the
                                       // CANopen NMT id: not with cia402 joints on the bus)
 };
@@ -31,8 +34,10 @@ struct JointConfig {
   std::string bus;
   std::size_t bus_index = 0;          // filled by the loader / validate()
   std::uint8_t drive_id = 1;
-  std::string protocol = "mit";       // "mit" or "cia402"
-  MitRanges ranges;                   // mit only
+  std::string protocol = "mit";       // "mit", "cia402" or "damiao"
+  MitRanges ranges;                   // mit; damiao: the motor type's, unless `ranges` overrides
+  std::string motor;                  // damiao only: the motor type (DM4310, DM8009, ...)
+  std::uint32_t reply_id = 0;         // damiao only: the master id its replies come from
   Cia402Params cia402;                // cia402 only: counts_per_rad, rated_torque_Nm, max_torque_permille
   std::uint8_t reply_len = 6;         // 6 (older bgkatz builds, SPIne), 7 (current bgkatz
                                       // motorcontrol: + bus voltage) or 8 (CubeMars: +
@@ -42,8 +47,8 @@ struct JointConfig {
   int direction = 1;                  // +1 or -1
   double zero_offset_rad = 0.0;       // drive position at joint zero
   double gear_ratio = 1.0;            // external transmission, drive turns per joint turn
-  // Drive status in 8-byte MIT replies (reply_len 8): replies above this
-  // temperature are counted (JointCounters::over_temperature); 0 = not checked.
+  // Drive status in 8-byte MIT replies (reply_len 8) and Damiao replies (the
+  // higher of MOS and rotor): replies above this temperature are counted (JointCounters::over_temperature); 0 = not checked.
   double max_temperature_C = 0.0;
   // A reply with a non-zero error code (always counted, drive_faults) makes
   // the joint's feedback unhealthy (JointBusMap::drive_status_fault) when set.

@@ -2,8 +2,9 @@
 // The seam between the joint bus map (and so the loop) and one drive protocol.
 // The map holds one MotorProtocol per joint, made at start-up by
 // make_motor_protocol(). Two protocols sit behind it today: MIT motor mode
-// (mit_protocol.hpp) and CANopen CiA 402 cyclic synchronous torque
-// (cia402_motor_protocol.hpp); each is a subclass and a name in the factory,
+// (mit_protocol.hpp), CANopen CiA 402 cyclic synchronous torque
+// (cia402_motor_protocol.hpp) and Damiao DM-J MIT mode
+// (protocols/damiao/damiao_motor_protocol.hpp); each is a subclass and a name in the factory,
 // and the loop does not know which one it drives. All per-tick methods are
 // noexcept and allocation-free.
 // Per-bus frames (CiA 402 SYNC) and enable sequences that advance on the
@@ -28,12 +29,15 @@ struct DriveFeedback {
   double torque_Nm = 0.0;
   bool has_velocity = true;     // false when the protocol's feedback carries none (CiA 402 TPDO1)
   bool has_status = false;
-  double temperature_C = 0.0;
+  double temperature_C = 0.0;   // the drive's (Damiao: its MOS) temperature
+  bool has_rotor_temperature = false;  // Damiao: the rotor (coil) temperature too
+  double rotor_temperature_C = 0.0;
   std::uint8_t error_code = 0;  // 0 = no fault reported
   bool has_bus_voltage = false;  // MIT 7-byte reply (current bgkatz firmware)
   double bus_voltage_V = 0.0;
-  std::uint16_t status_word = 0;  // CiA 402 statusword (0 for MIT)
+  std::uint16_t status_word = 0;  // CiA 402 statusword, Damiao status nibble (0 for MIT)
   bool operational = true;      // the drive says it applies torque commands (MIT: assumed)
+  bool fd = false;              // the frame came as CAN FD
 };
 
 // The smallest step of a reply's position and velocity (drive side): the
@@ -70,7 +74,8 @@ class MotorProtocol {
 
   // The frames one tick puts on the bus for this drive (command + reply), for
   // the start-up bus budget: {data length, extended id} pairs.
-  struct WireFrame { std::uint8_t len; bool extended; };
+  // fd/brs: a CAN FD frame, its data phase at the data bit rate with BRS.
+  struct WireFrame { std::uint8_t len; bool extended; bool fd = false; bool brs = false; };
   virtual std::size_t frames_per_tick(std::span<WireFrame> out) const noexcept = 0;
   // Frames a bus needs once per tick for all drives of this protocol (CiA 402:
   // SYNC), sent after the commands; the map sends them once per bus.
@@ -81,6 +86,11 @@ class MotorProtocol {
   virtual std::uint8_t drive_id() const noexcept = 0;
   virtual double max_abs_torque_Nm() const noexcept = 0;
   virtual FeedbackResolution feedback_resolution() const noexcept = 0;
+  // A person's name for the drive state a feedback reports (error_code,
+  // status_word), for fault reasons; empty when the protocol has none.
+  virtual std::string_view status_name(std::uint8_t /*error_code*/, std::uint16_t /*status_word*/) const noexcept {
+    return {};
+  }
 };
 
 }  // namespace stiffrt::drivers

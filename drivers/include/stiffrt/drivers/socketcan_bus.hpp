@@ -28,6 +28,7 @@ struct CanFilter {
 
 struct SocketCanOptions {
   bool fd = false;                    // CAN_RAW_FD_FRAMES: send and receive CAN FD
+  bool brs = false;                   // set bit-rate switching on every FD frame sent (needs fd)
   std::vector<CanFilter> filters;     // empty: receive everything
   bool error_frames = true;           // CAN_RAW_ERR_FILTER = every error class
   std::uint32_t tx_retry_budget = 8;  // extra write() attempts on a full TX queue
