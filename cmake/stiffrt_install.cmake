@@ -152,7 +152,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATA
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT stiffrt)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT stiffrt)
 
-# System files: the systemd unit, the networkd files for can0 and the site
+# System files: the systemd units (stiffrt, and stiffrt-openarm@BUS for each
+# OpenArm arm), the networkd files for can0 and the site
 # config. Their place is fixed by the system, not by the prefix: with the
 # prefix /usr (the .deb, or `cmake --install --prefix /usr`) they go to
 # /lib/systemd/system, /lib/systemd/network and /etc/stiffrt; under any other
@@ -168,7 +169,7 @@ install(CODE "
     set(_stiffrt_root \"\${CMAKE_INSTALL_PREFIX}\")
   endif()
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/system\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
-       FILES \"${_stiffrt_systemd_src}/stiffrt.service\")
+       FILES \"${_stiffrt_systemd_src}/stiffrt.service\" \"${_stiffrt_systemd_src}/stiffrt-openarm@.service\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/network\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
        FILES \"${_stiffrt_systemd_src}/80-can0.network\" \"${_stiffrt_systemd_src}/80-can0.link\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/etc/stiffrt\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ

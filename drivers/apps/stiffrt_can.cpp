@@ -1,22 +1,46 @@
 // stiffrt-can: look at CAN traffic as joint values.
 //   stiffrt-can decode LOG --config FILE    candump log -> CSV of joint values over time
 //   stiffrt-can budget --config FILE        bus load per bus at the configured tick rate
+//   stiffrt-can probe --config FILE         ask every Damiao motor what it is (read-only)
+#include <chrono>
 #include <cstdio>
+#include <thread>
 #include <cstring>
 #include <exception>
 #include <iostream>
 #include <optional>
 #include <string>
 
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/drivers/bus_budget.hpp"
 #include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/drivers/joint_bus_map.hpp"
+#include "stiffrt/drivers/bus_set.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_probe.hpp"
 
 using namespace stiffrt::drivers;
 
 namespace {
+
+// A joint map, or a runtime config (stiffrt --config) whose joint_bus_map it
+// follows: a path relative to the config's folder, or the inline map.
+JointMapConfig load_config(const std::string& path) {
+  const std::string text = stiffrt::common::read_bounded_file(path, stiffrt::common::kMaxConfigBytes, "config file");
+  const YAML::Node root = stiffrt::common::load_strict_yaml(text, path);
+  if (root.IsMap() && root["joint_bus_map"].IsDefined()) {
+    const YAML::Node m = root["joint_bus_map"];
+    if (m.IsScalar()) return load_joint_map((std::filesystem::path(path).parent_path() / m.Scalar()).string());
+    return parse_joint_map(stiffrt::common::emit_yaml(m), path + " (joint_bus_map)");
+  }
+  return parse_joint_map(text, path);
+}
 
 int usage(const char* why) {
   if (why) std::fprintf(stderr, "stiffrt-can: %s\n", why);
@@ -24,7 +48,8 @@ int usage(const char* why) {
                "usage:\n"
                "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
                "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
-               "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n");
+               "  stiffrt-can probe --config FILE        read-only check of the Damiao motors against the map\n"
+               "exit codes: 0 done, 1 budget refused / probe found a problem, 2 bad flag, config, log or bus\n");
   return 2;
 }
 
@@ -79,7 +104,7 @@ std::optional<RegisterLine> damiao_register(const JointMapConfig& c, std::size_t
 }
 
 int decode(const std::string& log_path, const std::string& config_path) {
-  const JointBusMap map(load_joint_map(config_path), BudgetPolicy::kWarnOnly);
+  const JointBusMap map(load_config(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
   const auto records = read_candump_file(log_path);
   // An empty, binary or all-comment file holds no frame: that is bad input,
@@ -187,8 +212,21 @@ int decode(const std::string& log_path, const std::string& config_path) {
   return 0;
 }
 
+// Read-only: register reads and one state refresh per Damiao motor, never an
+// enable or a write. About 1 ms per round, 20 rounds a try, 3 tries a motor.
+int probe(const std::string& config_path) {
+  const JointMapConfig config = load_config(config_path);
+  BusSet buses = BusSet::open(config);
+  const auto pump = [] { std::this_thread::sleep_for(std::chrono::milliseconds(1)); };
+  const damiao::ProbeReport r = damiao::probe_damiao_motors(config, buses, pump);
+  if (r.survey.empty()) throw std::runtime_error(config_path + ": joints: no joint with protocol: damiao to probe");
+  std::fputs(r.table.c_str(), stdout);
+  std::fputs(r.findings.c_str(), stdout);
+  return r.exit_code;
+}
+
 int budget(const std::string& config_path) {
-  const JointMapConfig config = load_joint_map(config_path);
+  const JointMapConfig config = load_config(config_path);
   const BudgetReport r = check_bus_budget(config);
   std::fputs(r.summary().c_str(), stdout);
   // An FD bus, and what the same joints would need on classical CAN.
@@ -238,6 +276,11 @@ int main(int argc, char** argv) {
       if (log.empty()) return usage("decode needs a LOG file");
       if (config.empty()) return usage("decode needs --config FILE");
       return decode(log, config);
+    }
+    if (cmd == "probe") {
+      if (config.empty()) return usage("probe needs --config FILE");
+      if (!log.empty()) return usage(("unexpected argument " + log).c_str());
+      return probe(config);
     }
     if (cmd == "budget") {
       if (config.empty()) return usage("budget needs --config FILE");

@@ -98,6 +98,7 @@ ReplayRun replay_through_runtime(const RuntimeConfig& config, const TickedLog& l
 
   RuntimeOptions ro;
   ro.lockstep = true;
+  ro.verify_drives = false;  // the log's motors cannot be asked
   Runtime runtime(cfg, ro);
 
   ReplayRun run;

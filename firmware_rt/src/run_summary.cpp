@@ -50,6 +50,17 @@ std::string summary_json(const RunSummary& s) {
                            {"predicted_sfr_margin_m", number(j.predicted_margin_m)},
                            {"predicted_joint", j.predicted_joint}});
   }
+  nlohmann::json temperatures = nlohmann::json::array();
+  for (const auto& t : s.drive_temperatures) {
+    nlohmann::json j = {{"joint", t.joint}, {"last_C", t.last_C}, {"max_C", t.max_C}};
+    if (t.has_rotor) {
+      j["mos_last_C"] = t.last_C;
+      j["mos_max_C"] = t.max_C;
+      j["rotor_last_C"] = t.rotor_last_C;
+      j["rotor_max_C"] = t.rotor_max_C;
+    }
+    temperatures.push_back(j);
+  }
   const nlohmann::json out = {
       {"config", s.config},
       {"lockstep", s.lockstep},
@@ -85,6 +96,7 @@ std::string summary_json(const RunSummary& s) {
         {"dropped", s.can_frames_dropped},
         {"write_errors", s.can_record_write_errors},
         {"incomplete", s.can_record_incomplete()}}},
+      {"drive_temperatures", temperatures},
       {"counters",
        {{"telemetry_publish_failures", s.telemetry_publish_failures},
         {"telemetry_unpublished", s.telemetry_unpublished},
@@ -145,6 +157,15 @@ std::string format_summary_text(const RunSummary& s) {
   if (s.drive_error_replies > 0 || s.drive_over_temperature_replies > 0) {
     os << "drives: " << s.drive_error_replies << " replies with an error code, " << s.drive_over_temperature_replies
        << " above max_temperature_C\n";
+  }
+  if (!s.drive_temperatures.empty()) {
+    os << "drive temperatures C (last / max):";
+    for (const auto& t : s.drive_temperatures) {
+      os << " j" << t.joint << " " << (t.has_rotor ? "MOS " : "") << t.last_C << "/" << t.max_C;
+      if (t.has_rotor) os << " rotor " << t.rotor_last_C << "/" << t.rotor_max_C;
+      os << ";";
+    }
+    os << "\n";
   }
   if (total(s.feedback_position_jumps) > 0 || total(s.feedback_excess_replies) > 0) {
     os << "feedback: " << total(s.feedback_position_jumps) << " position jumps beyond the reported velocity (per joint "

@@ -80,6 +80,12 @@ RunSummary Runtime::summary() const {
   r.drive_error_replies = integrity.drive_error_replies;
   r.drive_over_temperature_replies = integrity.drive_over_temperature_replies;
   for (std::size_t j = 0; j < p.map.joint_count(); ++j) {
+    const drivers::JointFeedback& f = p.map.feedback(j);
+    if (f.received && f.has_status) {
+      r.drive_temperatures.push_back({static_cast<int>(j) + 1, f.has_rotor_temperature, f.temperature_C,
+                                      p.map.counters(j).max_temperature_C, f.rotor_temperature_C,
+                                      p.map.counters(j).max_rotor_temperature_C});
+    }
     r.feedback_position_jumps.push_back(p.map.counters(j).position_jumps);
     r.feedback_excess_replies.push_back(p.map.counters(j).excess_replies);
   }

@@ -8,7 +8,12 @@
 #include <cmath>
 #include <string>
 
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
 #include "stiffrt/core/model_loader.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_check.hpp"
 #include "stiffrt/firmware_rt/controller_settings.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -99,6 +104,23 @@ TickRecord sized_record(const core::RobotModel& model) {
   return r;
 }
 
+// Start-up, before the loop's first tick: the Damiao motors are asked what
+// they are (register reads, bounded rounds and retries) and the run refused
+// when they differ from the joint map. The simulated robot answers one round
+// per simulated tick; real buses get about a millisecond per round.
+void verify_drives(const drivers::JointMapConfig& joint_map, RobotLink& link) {
+  const auto pump = [&link] {
+    if (link.simulated()) {
+      link.on_tick();
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  };
+  for (const auto& w : drivers::damiao::verify_damiao_motors(joint_map, link.buses(), pump)) {
+    std::fprintf(stderr, "stiffrt: warning: %s -> %s\n", w.what.c_str(), w.fix.c_str());
+  }
+}
+
 }  // namespace
 
 drivers::JointMapConfig load_joint_map_config(const RuntimeConfig& c) {
@@ -139,6 +161,7 @@ Runtime::Pipeline::Pipeline(const RuntimeConfig& cfg, const RuntimeOptions& opt)
       control(cfg, model, controller, safety, act.last_sent_Nm()),
       read(*link, map, opt.recorder, model.dof()) {
   record.inputs.dt_s = static_cast<double>(period_ns) * 1e-9;
+  if (opt.verify_drives) verify_drives(map.config(), *link);
   start_ns = clock->now_ns();
   schedule.emplace(*clock, period_ns, start_ns);
   safety.start(record);

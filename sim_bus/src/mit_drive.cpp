@@ -50,7 +50,7 @@ double MitDrive::joint_torque_Nm(double q, double qd) const noexcept {
   return joint_.direction * joint_.gear_ratio * tau_m;
 }
 
-void MitDrive::handle(const CanFrame& frame, const JointMeasurement& meas, CanFrame& reply) noexcept {
+bool MitDrive::handle(const CanFrame& frame, const JointMeasurement& meas, CanFrame& reply) noexcept {
   if (const auto special = MitCodec::special_kind(frame)) {
     ++counters_.specials;
     switch (*special) {
@@ -92,6 +92,7 @@ void MitDrive::handle(const CanFrame& frame, const JointMeasurement& meas, CanFr
   r.bus_voltage_V = 24.0;
   MitCodec::encode_reply(r, joint_.ranges, host_id_, joint_.reply_len, reply);
   ++counters_.replies;
+  return true;
 }
 
 void MitDrive::end_tick() noexcept {

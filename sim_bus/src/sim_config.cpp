@@ -302,8 +302,27 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
                                                   c.friction.coulomb_smoothing_rad_s, 1e-9, 10.0);
   }
   if (const YAML::Node n = root["drive"]; n.IsDefined()) {
-    r.check_map(n, "drive", {"watchdog_ticks"});
+    r.check_map(n, "drive", {"watchdog_ticks", "damiao"});
     c.drive.watchdog_ticks = static_cast<std::uint32_t>(r.integer(n, "drive", "watchdog_ticks", 20, 0, 1000000));
+    if (const YAML::Node d = n["damiao"]; d.IsDefined()) {
+      if (!d.IsSequence()) r.fail("drive.damiao", Reader::show(d), "a list of {joint, motor, esc_id, mst_id, ...}");
+      for (std::size_t i = 0; i < d.size(); ++i) {
+        const std::string path = "drive.damiao[" + std::to_string(i) + "]";
+        r.check_map(d[i], path, {"joint", "motor", "esc_id", "mst_id", "ctrl_mode", "silent", "classical_replies"});
+        DamiaoSetup s;
+        s.joint = static_cast<int>(r.integer(d[i], path, "joint", 0, 1, 64)) - 1;
+        if (s.joint < 0) r.fail(path + ".joint", "<missing>", "a joint number 1..64");
+        if (d[i]["motor"].IsDefined()) s.motor = d[i]["motor"].as<std::string>("");
+        s.esc_id = static_cast<int>(r.integer(d[i], path, "esc_id", 0, 1, 127));
+        if (!d[i]["esc_id"].IsDefined()) s.esc_id = -1;
+        s.mst_id = static_cast<int>(r.integer(d[i], path, "mst_id", 0, 0, 0x7FE));
+        if (!d[i]["mst_id"].IsDefined()) s.mst_id = -1;
+        s.ctrl_mode = static_cast<std::uint32_t>(r.integer(d[i], path, "ctrl_mode", 1, 0, 4));
+        s.silent = r.boolean(d[i], path, "silent", false);
+        s.classical_replies = r.boolean(d[i], path, "classical_replies", false);
+        c.drive.damiao.push_back(s);
+      }
+    }
   }
   if (const YAML::Node n = root["environment"]; n.IsDefined()) read_environment(r, n, c.environment);
   if (const YAML::Node n = root["faults"]; n.IsDefined()) read_faults(r, n, c.faults);

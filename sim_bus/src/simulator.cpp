@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "stiffrt/sim_bus/damiao_drive.hpp"
+
 namespace stiffrt::sim_bus {
 
 using drivers::CanFrame;
@@ -74,13 +76,31 @@ Simulator::Simulator(core::RobotModel model, drivers::JointMapConfig joint_map, 
   drive_lookup_.assign(map_.buses.size() * 128u, kNoJoint);
   for (std::size_t j = 0; j < n; ++j) {
     const drivers::JointConfig& jc = map_.joints[j];
-    if (jc.protocol != "mit") {
+    if (jc.protocol == "mit") {
+      drives_.push_back(std::make_unique<MitDrive>(jc, map_.buses[jc.bus_index].host_id, config_.drive.watchdog_ticks));
+    } else if (jc.protocol == "damiao") {
+      DamiaoSetup setup;
+      setup.joint = static_cast<int>(j);
+      for (const DamiaoSetup& s : config_.drive.damiao) {
+        if (s.joint == static_cast<int>(j)) setup = s;
+      }
+      try {
+        drives_.push_back(std::make_unique<DamiaoDrive>(jc, setup, config_.drive.watchdog_ticks));
+      } catch (const std::invalid_argument& e) {
+        fail(config_, e.what());
+      }
+    } else {
       fail(config_, "joint_map: joint " + std::to_string(j + 1) + " protocol: value '" + jc.protocol +
-                        "': expected mit (the only protocol the simulator emulates)");
+                        "': expected mit or damiao (the protocols the simulator emulates)");
     }
-    drives_.emplace_back(jc, map_.buses[jc.bus_index].host_id, config_.drive.watchdog_ticks);
     joint_bus_.push_back(jc.bus_index);
-    drive_lookup_[jc.bus_index * 128u + (jc.drive_id & 0x7Fu)] = static_cast<std::uint16_t>(j);
+    drive_lookup_[jc.bus_index * 128u + (drives_.back()->address() & 0x7Fu)] = static_cast<std::uint16_t>(j);
+  }
+  for (const DamiaoSetup& s : config_.drive.damiao) {
+    if (s.joint >= static_cast<int>(n) || map_.joints[static_cast<std::size_t>(s.joint)].protocol != "damiao") {
+      fail(config_, "drive.damiao: joint: value '" + std::to_string(s.joint + 1) +
+                        "': expected a joint of this arm whose protocol is damiao");
+    }
   }
   meas_.resize(n);
   stuck_value_.resize(n);
@@ -107,7 +127,7 @@ void Simulator::reset() {
   load(config_.initial_q, q, "initial_q");
   load(config_.initial_qd, qd, "initial_qd");
   plant_.reset(q, qd);
-  for (MitDrive& d : drives_) d.reset();
+  for (auto& d : drives_) d->reset();
   fault_rng_ = Rng(derive_seed(config_.seed, 1));
   noise_rng_ = Rng(derive_seed(config_.seed, 2));
   drop_remaining_ = 0;
@@ -140,7 +160,7 @@ void Simulator::set_faults(const FaultConfig& faults) noexcept {
 void Simulator::motor_torque(const JointVector& q, const JointVector& qd, JointVector& tau_Nm) noexcept {
   for (std::size_t j = 0; j < drives_.size(); ++j) {
     const auto i = static_cast<Eigen::Index>(j);
-    tau_Nm[i] = drives_[j].joint_torque_Nm(q[i], qd[i]);
+    tau_Nm[i] = drives_[j]->joint_torque_Nm(q[i], qd[i]);
   }
 }
 
@@ -246,6 +266,14 @@ void Simulator::send_due_late() noexcept {
   late_.resize(keep);  // shrinking never reallocates
 }
 
+std::uint16_t Simulator::drive_for(std::size_t bus, const CanFrame& frame) const noexcept {
+  if (frame.extended) return kNoJoint;
+  std::uint32_t address = frame.id;
+  // Damiao register frames on 0x7FF name the ESC id in bytes 0-1.
+  if (frame.id == drivers::damiao::kRegisterCanId && frame.len >= 2) address = frame.data[0] | (frame.data[1] << 8u);
+  return address < 128u ? drive_lookup_[bus * 128u + address] : kNoJoint;
+}
+
 void Simulator::on_tick() noexcept {
   sample_sensors();  // 1
   const bool down = config_.faults.bus_down.active(tick_);
@@ -267,8 +295,8 @@ void Simulator::on_tick() noexcept {
         }
         for (std::size_t k = 0; k < got; ++k) {
           const CanFrame& frame = rx_[k];
-          const std::uint16_t j = (!frame.extended && frame.id < 128u) ? drive_lookup_[b * 128u + frame.id] : kNoJoint;
-          if (j == kNoJoint || !drives_[j].addressed(frame)) {
+          const std::uint16_t j = drive_for(b, frame);
+          if (j == kNoJoint || !drives_[j]->addressed(frame)) {
             ++counters_.unaddressed;
             continue;
           }
@@ -281,14 +309,13 @@ void Simulator::on_tick() noexcept {
             continue;
           }
           CanFrame reply;
-          drives_[j].handle(frame, meas_[j], reply);
-          send_reply(b, reply);
+          if (drives_[j]->handle(frame, meas_[j], reply)) send_reply(b, reply);
         }
         if (got < rx_.size()) break;
       }
     }
   }
-  for (MitDrive& d : drives_) d.end_tick();  // 4
+  for (auto& d : drives_) d->end_tick();  // 4
   plant_.step(*this, period_s_, config_.substeps);  // 5
   ++tick_;  // 6
   ++counters_.ticks;

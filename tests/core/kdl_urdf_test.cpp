@@ -138,7 +138,9 @@ INSTANTIATE_TEST_SUITE_P(Arms, ShippedArmVsKdl,
                          ::testing::Values(ShippedArm{"franka_panda", "panda_link0", "panda_hand_tcp", 7},
                                            ShippedArm{"kuka_iiwa14", "iiwa_link_0", "iiwa_tcp", 7},
                                            ShippedArm{"kinova_gen3", "base_link", "gen3_tcp", 7},
-                                           ShippedArm{"ur5e", "base_link", "ur5e_tcp", 6}),
+                                           ShippedArm{"ur5e", "base_link", "ur5e_tcp", 6},
+                                           ShippedArm{"openarm_v1_right", "base_link", "openarm_tcp", 7},
+                                           ShippedArm{"openarm_v1_left", "base_link", "openarm_tcp", 7}),
                          [](const ::testing::TestParamInfo<ShippedArm>& info) { return std::string(info.param.name); });
 
 }  // namespace

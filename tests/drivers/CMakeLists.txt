@@ -4,7 +4,8 @@
 file(GLOB DRIVERS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(test_drivers ${DRIVERS_TEST_SOURCES})
 target_link_libraries(test_drivers PRIVATE stiffrt::drivers stiffrt_test_support GTest::gtest_main)
-target_compile_definitions(test_drivers PRIVATE STIFFRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(test_drivers PRIVATE STIFFRT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                           STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 gtest_discover_tests(test_drivers DISCOVERY_TIMEOUT 60)
 if(TARGET stiffrt-can)
   add_dependencies(test_drivers stiffrt-can)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -163,5 +164,75 @@ TEST(StiffrtCanTool, BudgetPrintsEveryBus) {
   EXPECT_EQ(r.status, 0) << r.out;
   EXPECT_NE(r.out.find("bus a: 3 joints need 750 of 1000 bit-times"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("bus c:"), std::string::npos) << r.out;
+}
+// An OpenArm session (data/openarm_session.log, written by hand from the
+// Damiao layout): classical and FD lines mixed; a register read of TMAX and
+// its reply, an FD enable, an FD state reply, a classical reply with the
+// over-current status, an FD torque command.
+TEST(StiffrtCanTool, DecodesOpenArmTrafficFdAndClassicalMixed) {
+  const std::string map = STIFFRT_CONFIG_DIR "/sim/openarm_v1_joints.yaml";
+  const ToolRun r = run("decode " STIFFRT_TEST_DATA_DIR "/openarm_session.log --config " + map);
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto rows = csv_rows(r.out);
+  ASSERT_EQ(rows.size(), 6u) << r.out;
+  for (const auto& row : rows) ASSERT_EQ(row.size(), 18u) << r.out;
+  EXPECT_EQ(rows[0][4], "register_read");
+  EXPECT_EQ(rows[0][16], "TMAX");
+  EXPECT_EQ(rows[1][4], "register_value");
+  EXPECT_EQ(rows[1][2], "3");
+  EXPECT_EQ(std::stod(rows[1][17]), 28.0);  // 0x41E00000 as a float
+  EXPECT_EQ(rows[2][4], "enter_motor_mode");
+  EXPECT_EQ(rows[2][15], "fd");
+  // Joint 3 (DM4340, +-12.5 rad, +-10 rad/s, +-28 N m): p 0x87AD, v 0x6CC, t 0x924.
+  const auto& fb = rows[3];
+  EXPECT_EQ(fb[4], "feedback");
+  EXPECT_NEAR(std::stod(fb[5]), 0x87AD * 25.0 / 65535.0 - 12.5, 1e-5);
+  EXPECT_NEAR(std::stod(fb[6]), 0x6CC * 20.0 / 4095.0 - 10.0, 1e-5);
+  EXPECT_NEAR(std::stod(fb[7]), 0x924 * 56.0 / 4095.0 - 28.0, 1e-5);
+  EXPECT_EQ(fb[10], "35.0");  // MOS
+  EXPECT_EQ(fb[13], "41.0");  // rotor
+  EXPECT_EQ(fb[14], "enabled");
+  EXPECT_EQ(fb[15], "fd");
+  // Joint 1 (DM8009) classical, status 0xA.
+  EXPECT_EQ(rows[4][2], "1");
+  EXPECT_EQ(rows[4][11], "10");
+  EXPECT_EQ(rows[4][14], "over-current");
+  EXPECT_EQ(rows[4][15], "classical");
+  EXPECT_EQ(rows[4][10], "40.0");
+  EXPECT_EQ(rows[4][13], "50.0");
+  // Joint 5 (DM4310, +-10 N m): torque code 0x999 = 2457 -> 2 N m, an FD command.
+  EXPECT_EQ(rows[5][4], "command");
+  EXPECT_NEAR(std::stod(rows[5][7]), 2457 * 20.0 / 4095.0 - 10.0, 1e-9);
+  EXPECT_EQ(rows[5][15], "fd");
+}
+
+TEST(StiffrtCanTool, BudgetSaysHowManyDamiaoJointsFitWithAndWithoutFd) {
+  const ToolRun r = run("budget --config " STIFFRT_CONFIG_DIR "/sim/openarm_v1_joints.yaml");
+  EXPECT_EQ(r.status, 0) << r.out;  // 78 %: a warning, not a refusal
+  EXPECT_NE(r.out.find("bus can0: 7 joints need 782 of 1000 bit-times per tick (78.1 % with worst-case stuffing) at "
+                       "1000000 bit/s, CAN FD data phase at 5000000 bit/s and 1000 Hz: warning: over 75 %; 8 joints fit, "
+                       "6 with 25 % headroom"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("bus can0 without CAN FD (classical frames at 1000000 bit/s): 3 joints fit, 2 with 25 % headroom"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(StiffrtCanTool, ProbeOfAMissingInterfaceIsOneLine) {
+  const std::string cfg = temp_file("probe.yaml");
+  {
+    std::FILE* f = std::fopen(cfg.c_str(), "w");
+    std::fputs("buses:\n  - {name: a, uri: 'socketcan:nosuchcan9?fd=1&brs=1', data_bitrate_bps: 5000000}\n"
+               "joints:\n  - {name: j1, bus: a, protocol: damiao, motor: DM4310, drive_id: 1, reply_id: 0x11}\n",
+               f);
+    std::fclose(f);
+  }
+  const ToolRun r = run("probe --config " + cfg);
+  std::filesystem::remove(cfg);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+  EXPECT_NE(r.out.find("stiffrt-can: error: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("nosuchcan9"), std::string::npos) << r.out;
 }
 #endif

@@ -58,6 +58,7 @@ INSTANTIATE_TEST_SUITE_P(Arms, ArmDemoRun,
                                            ArmDemo{"kuka_iiwa14", "demo_kuka_iiwa14_sim.yaml", {}},
                                            ArmDemo{"kinova_gen3", "demo_kinova_gen3_sim.yaml", {1, 3, 5, 7}},
                                            ArmDemo{"ur5e", "demo_ur5e_sim.yaml", {}},
+                                           ArmDemo{"openarm_v1", "demo_openarm_sim.yaml", {}},
                                            // The paper's LWR experiment (Fig. 11): Kc 3 kN/m, 0.3 kN·m/rad.
                                            ArmDemo{"paper_lwr4_experiment", "paper_lwr4_experiment_sim.yaml", {}}),
                          [](const ::testing::TestParamInfo<ArmDemo>& info) { return std::string(info.param.arm); });

@@ -15,11 +15,11 @@ set_tests_properties(kernel_guest_image PROPERTIES LABELS kernel FIXTURES_SETUP 
 # TIMEOUT is 60 s more). vCPUs: 1, the two-process scenario 2. RUN_SERIAL: an
 # emulated guest wants the whole machine; beside other tests the 100 Hz
 # two-process loop missed enough deadlines to fail its tick count.
-set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process)
+set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process openarm_fd)
 foreach(scenario ${STIFFRT_GUEST_SCENARIOS})
   set(smp 1)
   set(limit_s 240)
-  if(scenario STREQUAL "two_process")
+  if(scenario STREQUAL "two_process" OR scenario STREQUAL "openarm_fd")
     set(smp 2)
   endif()
   add_test(NAME kernel_${scenario}

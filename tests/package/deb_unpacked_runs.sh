@@ -12,6 +12,7 @@ for exe in stiffrt stiffrt-sim stiffrt-can stiffrt-analyze stiffrt-lcm-spy; do
   check "usr/bin/$exe"; check "usr/share/man/man1/$exe.1.gz"
 done
 check lib/systemd/system/stiffrt.service
+check lib/systemd/system/stiffrt-openarm@.service
 check lib/systemd/network/80-can0.network
 check lib/systemd/network/80-can0.link
 check etc/stiffrt/robot.yaml
@@ -30,6 +31,11 @@ grep -q -- '--config /etc/stiffrt/robot.yaml' "$root/lib/systemd/system/stiffrt.
 doc=$(sed -n 's#^Documentation=.*file://\([^ ]*\).*#\1#p' "$root/lib/systemd/system/stiffrt.service")
 check "${doc#/}"
 grep -q '^Documentation=man:stiffrt(1) ' "$root/lib/systemd/system/stiffrt.service" || { echo "no man: reference"; fail=1; }
+# The OpenArm unit: one instance per arm bus, each with a packaged config.
+for bus in can0 can1; do
+  unit_config=$(sed -n 's/^ExecStart=.*--config \([^ ]*\).*/\1/p' "$root/lib/systemd/system/stiffrt-openarm@.service" | sed "s/%i/$bus/")
+  check "${unit_config#/}"
+done
 
 bin=$root/usr/bin share=$root/usr/share/stiffrt
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT

@@ -19,12 +19,12 @@ struct BusConfig {
   std::string name;                   // referred to by joints[].bus
   std::string uri;                    // see open_bus()
   std::uint32_t bitrate_bps = 1'000'000;  // nominal (arbitration-phase) bit rate
+  std::uint32_t host_id = 0;          // CAN id the MIT drives reply on (0 is also the
+                                      // CANopen NMT id: not with cia402 joints on the bus)
   // CAN FD: the data-phase bit rate; 0 = classical CAN. When set, the
   // protocols that can (damiao) send CAN FD frames, with bit-rate switching
   // when it is above bitrate_bps, and the bus must be opened with FD (URI fd=1).
   std::uint32_t data_bitrate_bps = 0;
-  std::uint32_t host_id = 0;          // CAN id the MIT drives reply on (0 is also the
-                                      // CANopen NMT id: not with cia402 joints on the bus)
 };
 
 // joint = direction * (drive - zero_offset) / gear_ratio for position;

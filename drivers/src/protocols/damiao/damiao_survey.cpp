@@ -50,6 +50,7 @@ void take(const JointMapConfig& config, MotorSurvey& s, const CanFrame& f) {
   const auto type = find_motor_type(jc.motor);
   if (DamiaoCodec::decode_reply(f, type ? ranges_of(*type) : jc.ranges, s.state) == DecodeStatus::kOk) {
     s.has_state = true;
+    s.state_fd = f.fd;
     note_reply(s, f);
   }
 }

@@ -85,6 +85,16 @@ struct RunSummary {
   std::uint64_t bus_rx_malformed = 0;        // undecodable datagrams/frames
   std::uint64_t drive_error_replies = 0;     // feedback with a non-zero drive error code
   std::uint64_t drive_over_temperature_replies = 0;  // feedback above a joint's max_temperature_C
+  // Drive temperatures, per joint (index = joint - 1), for drives whose
+  // replies carry them (Damiao: MOS and rotor; MIT 8-byte: one): the last
+  // reply's and the highest seen, °C. Empty when no drive reports one.
+  struct DriveTemperatures {
+    int joint = 0;                  // 1-based
+    bool has_rotor = false;         // two temperatures (MOS = temperature_C)
+    double last_C = 0.0, max_C = 0.0;
+    double rotor_last_C = 0.0, rotor_max_C = 0.0;
+  };
+  std::vector<DriveTemperatures> drive_temperatures;
   // Feedback plausibility (JointBusMap), per joint (index = joint - 1) and in total.
   std::vector<std::uint64_t> feedback_position_jumps;  // position changes the reported velocity does not allow
   std::vector<std::uint64_t> feedback_excess_replies;  // replies beyond one per tick (forged or duplicated)

@@ -72,6 +72,10 @@ struct RuntimeOptions {
   // (the joint map's buses by URI). The in-process simulated robot:
   // sim_link::robot_link_factory() (target stiffrt::sim_link).
   RobotLinkFactory make_link;
+  // Before the first tick, read every Damiao motor's registers and refuse to
+  // start when one differs from the joint map (drivers/protocols/damiao/
+  // damiao_check.hpp). Off for a replay: a log has no motor to ask.
+  bool verify_drives = true;
 };
 
 class Runtime {

@@ -16,39 +16,25 @@
 #include "stiffrt/drivers/can_frame.hpp"
 #include "stiffrt/drivers/joint_map_config.hpp"
 #include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/sim_bus/sim_drive.hpp"
 
 namespace stiffrt::sim_bus {
 
-// What the joint's sensors report this tick, joint side, after faults.
-struct JointMeasurement {
-  double position_rad = 0.0;
-  double velocity_rad_s = 0.0;
-  double torque_Nm = 0.0;
-};
-
-struct DriveCounters {
-  std::uint64_t commands = 0;        // command frames applied
-  std::uint64_t ignored_commands = 0;  // command frames received outside motor mode
-  std::uint64_t malformed = 0;       // frames for this drive that were not a command
-  std::uint64_t specials = 0;        // enter/exit/zero frames
-  std::uint64_t replies = 0;
-  std::uint64_t watchdog_trips = 0;  // times the command was zeroed by the watchdog
-};
-
-class MitDrive {
+class MitDrive final : public SimDrive {
  public:
   MitDrive(const drivers::JointConfig& joint, std::uint32_t host_id, std::uint32_t watchdog_ticks);
 
   std::uint8_t drive_id() const noexcept { return joint_.drive_id; }
+  std::uint16_t address() const noexcept override { return joint_.drive_id; }
   // Is this frame addressed to this drive (standard data frame, id = drive id)?
-  bool addressed(const drivers::CanFrame& frame) const noexcept;
-  // Process one addressed frame; writes the reply (always one). noexcept.
-  void handle(const drivers::CanFrame& frame, const JointMeasurement& meas, drivers::CanFrame& reply) noexcept;
+  bool addressed(const drivers::CanFrame& frame) const noexcept override;
+  // Process one addressed frame; writes the reply (always one: returns true). noexcept.
+  bool handle(const drivers::CanFrame& frame, const JointMeasurement& meas, drivers::CanFrame& reply) noexcept override;
   // Once per tick after all frames: the watchdog.
-  void end_tick() noexcept;
+  void end_tick() noexcept override;
 
   // Joint-side torque the drive produces at joint state (q, q̇).
-  double joint_torque_Nm(double q_rad, double qd_rad_s) const noexcept;
+  double joint_torque_Nm(double q_rad, double qd_rad_s) const noexcept override;
   // The law itself in motor space (clipped to the drive's torque range).
   double motor_torque_Nm(double p_motor_rad, double v_motor_rad_s) const noexcept;
 
@@ -56,11 +42,11 @@ class MitDrive {
   double to_motor_velocity(double qd_rad_s) const noexcept;
   double to_motor_torque(double tau_joint_Nm) const noexcept;
 
-  bool motor_mode() const noexcept { return motor_mode_; }
+  bool motor_mode() const noexcept override { return motor_mode_; }
   const drivers::MitCommand& command() const noexcept { return command_; }
   std::uint32_t missed_ticks() const noexcept { return missed_; }
-  const DriveCounters& counters() const noexcept { return counters_; }
-  void reset() noexcept;
+  const DriveCounters& counters() const noexcept override { return counters_; }
+  void reset() noexcept override;
 
  private:
   void zero_command() noexcept;

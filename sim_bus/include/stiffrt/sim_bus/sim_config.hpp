@@ -65,8 +65,22 @@ struct FrictionConfig {
   double coulomb_smoothing_rad_s = 1e-3;  // τc = Fc · tanh(q̇ / this)
 };
 
+// How one simulated Damiao motor is really set up, when it differs from the
+// joint map: the commissioning mistakes the start-up check and the probe
+// must find. Unset fields follow the joint map.
+struct DamiaoSetup {
+  int joint = 0;                   // 0-based in code, 1-based in config
+  std::string motor;               // the motor type it really is ("" = the joint map's)
+  int esc_id = -1;                 // its ESC id (-1 = the joint map's drive_id)
+  int mst_id = -1;                 // its master id (-1 = the joint map's reply_id)
+  std::uint32_t ctrl_mode = 1;     // CTRL_MODE register (1 = MIT)
+  bool silent = false;             // answers nothing (another baud rate, no power)
+  bool classical_replies = false;  // answers CAN FD frames with classical ones
+};
+
 struct DriveConfig {
   std::uint32_t watchdog_ticks = 20;  // zero the command after this many ticks with no command; 0 = off
+  std::vector<DamiaoSetup> damiao;    // drive.damiao: per-joint Damiao set-up (protocol damiao only)
 };
 
 // A fault that is on from start_tick for duration_ticks (0 = for ever).

@@ -8,7 +8,8 @@
 //     faults) — this is what every reply of this tick reports;
 //  2. replies held back by the late-frame fault and now due are sent;
 //  3. every bus is drained; each frame addressed to a drive is handled
-//     (special frame or command, decoded through the MIT codec) and answered
+//     (special frame or command, decoded through the MIT codec; Damiao
+//     register frames on 0x7FF go to the drive their bytes 0-1 name) and answered
 //     at once with the step-1 measurement (drop/late/corrupt faults apply);
 //  4. each drive's watchdog counts a tick without a command;
 //  5. the plant is integrated from t_k to t_k+1 (substeps; the drive law runs
@@ -72,7 +73,7 @@ struct SimCounters {
 class Simulator final : private TorqueSource {
  public:
   // Start-up. Throws std::runtime_error (config source named) when the model
-  // and the joint map disagree (joint count), a protocol is not "mit", the
+  // and the joint map disagree (joint count), a protocol is neither "mit" nor "damiao", the
   // initial state has the wrong size, or a value is out of range.
   Simulator(core::RobotModel model, drivers::JointMapConfig joint_map, SimConfig config);
   ~Simulator() override;
@@ -96,7 +97,7 @@ class Simulator final : private TorqueSource {
 
   const GroundTruth& truth() const noexcept { return truth_; }
   const SimCounters& counters() const noexcept { return counters_; }
-  const MitDrive& drive(std::size_t joint) const noexcept { return drives_[joint]; }
+  const SimDrive& drive(std::size_t joint) const noexcept { return *drives_[joint]; }
   const JointMeasurement& measurement(std::size_t joint) const noexcept { return meas_[joint]; }
   const Plant& plant() const noexcept { return plant_; }
   const SimConfig& config() const noexcept { return config_; }
@@ -108,6 +109,7 @@ class Simulator final : private TorqueSource {
  private:
   void motor_torque(const JointVector& q, const JointVector& qd, JointVector& tau_Nm) noexcept override;
   void sample_sensors() noexcept;
+  std::uint16_t drive_for(std::size_t bus, const drivers::CanFrame& frame) const noexcept;
   void send_reply(std::size_t bus, drivers::CanFrame& reply) noexcept;
   void send_due_late() noexcept;
   bool draw_drop() noexcept;
@@ -122,7 +124,7 @@ class Simulator final : private TorqueSource {
   drivers::JointMapConfig map_;
   SimConfig config_;
   Plant plant_;
-  std::vector<MitDrive> drives_;
+  std::vector<std::unique_ptr<SimDrive>> drives_;  // MitDrive or DamiaoDrive, one per joint
   std::vector<std::size_t> joint_bus_;          // joint -> bus index
   std::vector<std::uint16_t> drive_lookup_;     // bus*128 + drive id -> joint (0xFFFF none)
   std::vector<drivers::CanBus*> buses_;

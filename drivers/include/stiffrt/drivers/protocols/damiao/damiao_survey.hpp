@@ -34,6 +34,7 @@ struct MotorSurvey {
   std::uint32_t fd_replies = 0, classical_replies = 0;
   std::array<RegisterReading, kSurveyRids.size()> registers{};  // by kSurveyRids order
   bool has_state = false;                      // the refresh was answered
+  bool state_fd = false;                       // ... with a CAN FD frame
   Reply state;                                 // status nibble, temperatures
   int tries = 0;                               // request rounds sent
   const RegisterReading& reading(std::uint8_t rid) const noexcept;

@@ -1,0 +1,22 @@
+# The simulated OpenArm v1.0 right arm for stiffrt-sim at 100 Hz over an FD
+# vcan (config/two_process_openarm_vcan.yaml is the loop; tests/kernel runs
+# both in the qemu guest):
+#   stiffrt-sim --config config/sim/openarm_v1_vcan.yaml --bus 'socketcan:vcan0?fd=1&brs=1'
+# Physics at 100 Hz x 20 substeps; a push along +y ramping to 5 N from 1 s.
+model: ../robots/openarm_v1_right.yaml
+joint_map: openarm_v1_vcan_joints.yaml
+rate_hz: 100
+substeps: 20
+seed: 1
+initial_q: [0.5236, 0.1745, -0.5236, 1.0472, 0.6981, -0.3491, 0.5236]
+actuator: {time_constant_s: 0.0005}
+sensors: {torque_noise_Nm: 0.01, velocity_noise_rad_s: 0.0, encoder_counts_per_rev: 524288}
+friction: {enabled: true, coulomb_smoothing_rad_s: 0.001}
+drive: {watchdog_ticks: 20}
+environment:
+  type: force
+  direction: [0.0, 1.0, 0.0]
+  profile: ramp
+  amplitude: 5
+  rate: 5.0
+  start_s: 1.0

@@ -1,0 +1,29 @@
+# The OpenArm v1.0 right arm against a simulated robot in ANOTHER process
+# over one CAN FD vcan, at 100 Hz (an emulated machine keeps that rate; the
+# kernel test guest in tests/kernel runs it under qemu without KVM). Start the
+# robot first, then the loop:
+#   ip link add dev vcan0 type vcan && ip link set vcan0 mtu 72 up
+#   stiffrt-sim --config config/sim/openarm_v1_vcan.yaml --bus 'socketcan:vcan0?fd=1&brs=1'
+#   stiffrt --config config/two_process_openarm_vcan.yaml --seconds 10 --summary-json run.json --record-can run.candump
+# The start-up verification reads the emulated motors' registers over the
+# vcan before the loop starts. Gains for 100 Hz: softer than the 1 kHz demo.
+robot:
+  model: robots/openarm_v1_right.yaml
+joint_bus_map: sim/openarm_v1_vcan_joints.yaml
+controller:
+  stiffness: [150, 150, 150, 2, 2, 2]   # N/m (N·m/rad)
+  damping_ratio: 0.3
+  nullspace:
+    gain: 2.0
+    damping_Nms_rad: 0.01
+limits:
+  torque_rate_Nm_s: 200
+loop:
+  rate_hz: 100
+  activate_after_s: 0.5
+safety:
+  stale_feedback_ticks: 10
+  missed_deadline_burst: 50
+  fault_damping_Nms_rad: 0.02
+lcm:
+  allow_without_telemetry: true
