@@ -17,11 +17,11 @@
 
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
-#include "stiffrt/drivers/bus_budget.hpp"
-#include "stiffrt/drivers/bus_uri.hpp"
-#include "stiffrt/drivers/candump_log.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/bus_set.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
+#include "stiffrt/drivers/logs/candump_log.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_probe.hpp"
 

@@ -8,9 +8,9 @@
 #include <memory>
 #include <string>
 
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/drivers/bus_set.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_motor_protocol.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_probe.hpp"
 #include "stiffrt/error.hpp"

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "stiffrt/drivers/bus_budget.hpp"
+#include "stiffrt/drivers/joint_map/bus_budget.hpp"
 #include "stiffrt/error.hpp"
 
 namespace stiffrt::drivers::damiao {

@@ -22,7 +22,7 @@
 #include <array>
 #include <cstdint>
 
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/sim_drive.hpp"

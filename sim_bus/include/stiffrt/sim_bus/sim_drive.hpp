@@ -5,7 +5,7 @@
 // every plant substep. Everything is noexcept and allocation-free.
 #include <cstdint>
 
-#include "stiffrt/drivers/can_frame.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
 
 namespace stiffrt::sim_bus {
 

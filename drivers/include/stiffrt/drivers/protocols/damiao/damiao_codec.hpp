@@ -19,8 +19,8 @@
 #include <span>
 #include <string_view>
 
-#include "stiffrt/drivers/can_frame.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/can_frame.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
 
 namespace stiffrt::drivers::damiao {
 

@@ -10,7 +10,7 @@
 // as FD or classical frames, whichever the motor sends.
 #include <cstdint>
 
-#include "stiffrt/drivers/motor_protocol.hpp"
+#include "stiffrt/drivers/protocols/motor_protocol.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 
 namespace stiffrt::drivers {

@@ -13,8 +13,8 @@
 #include <functional>
 #include <vector>
 
-#include "stiffrt/drivers/bus_set.hpp"
-#include "stiffrt/drivers/joint_map_config.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/drivers/joint_map/joint_map_config.hpp"
 #include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 
 namespace stiffrt::drivers::damiao {
