@@ -4,7 +4,7 @@
 #include <stdexcept>
 
 #include "stiffrt/sim_bus/simulator.hpp"
-#if __has_include("stiffrt/core/model_loader.hpp")
+#if __has_include("stiffrt/core/model/model_loader.hpp")
 #include "stiffrt/core/model/model_loader.hpp"
 #define STIFFRT_SIM_HAVE_MODEL_LOADER 1
 #else
