@@ -99,4 +99,35 @@ TEST(ArmDemos, Gen3ContinuousJointsBeyondOneTurnRunWithoutPositionFault) {
   EXPECT_LT(q[6], -6.5);
 }
 
+// Property: the OpenArm demo with its simulated motors set up wrongly (joint
+// 3 a DM4310 where the map says DM4340, joint 7 silent) never starts: the
+// start-up verification refuses (exit 2) naming the joint, the register, the
+// motor's value, the config's and the likely motor type, and the silent one.
+TEST(ArmDemos, OpenArmStartupVerificationRefusesAMisconfiguredArm) {
+  std::string text = stiffrt::test::read_file(std::string(STIFFRT_CONFIG_DIR) + "/demo_openarm_sim.yaml");
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+      text.replace(at, from.size(), to);
+    }
+  };
+  const std::string dir = std::string(STIFFRT_CONFIG_DIR) + "/";
+  replace(" robots/", " " + dir + "robots/");
+  replace(" sim/", " " + dir + "sim/");
+  const std::string drive = "drive: {watchdog_ticks: 20}";
+  ASSERT_NE(text.find(drive), std::string::npos) << "the demo's drive section changed; update this test";
+  replace(drive, "drive: {watchdog_ticks: 20, damiao: [{joint: 3, motor: DM4310}, {joint: 7, silent: true}]}");
+  const std::string config = ::testing::TempDir() + "stiffrt_openarm_wrong.yaml";
+  std::ofstream(config) << text;
+  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", config, "--lockstep", "--seconds", "2", "--lcm-url",
+                                     "memq://"},
+                                    "stiffrt_openarm_wrong");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("refusing to start"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("joint 3 joint3 (DM4340): VMAX 30 rad/s on the motor, 10 rad/s in the config; TMAX 10 N·m "
+                       "on the motor, 28 N·m in the config (motor: DM4310?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("joint 7 joint7 (DM4310): no answer from ESC id 0x07"), std::string::npos) << r.err;
+}
+
 }  // namespace
