@@ -9,7 +9,14 @@ rate_hz: 100
 substeps: 20
 seed: 1
 initial_q: [0.5236, 0.1745, -0.5236, 1.0472, 0.6981, -0.3491, 0.5236]
-actuator: {time_constant_s: 0.0005}
+# Armature: the motors' rotor inertia seen at the joint, not published; these
+# are estimates of its order (DM8009 / DM4340 / DM4310 rotors through their
+# gearboxes). They and the soft end stops keep a 2 kHz integration stable
+# while the arm hangs unpowered (start-up verification, enabling): the
+# wrist links' own inertia (1e-4 kg m^2) against the default 1e4 N m/rad
+# stop diverges at that step.
+actuator: {time_constant_s: 0.0005, armature_kgm2: [0.02, 0.02, 0.01, 0.01, 0.005, 0.005, 0.005]}
+end_stops: {stiffness_Nm_per_rad: 100.0, damping_Nm_s_per_rad: 0.5}
 sensors: {torque_noise_Nm: 0.01, velocity_noise_rad_s: 0.0, encoder_counts_per_rev: 524288}
 friction: {enabled: true, coulomb_smoothing_rad_s: 0.001}
 drive: {watchdog_ticks: 20}
