@@ -66,6 +66,8 @@ TEST(BusUri, WrongUrisSayWhatIsWrong) {
       {"loopback:", "missing bus name"},
       {"socketcan:vcan0?fd=2", "fd='2' must be 0 or 1"},
       {"socketcan:vcan0?speed=1", "unknown socketcan option 'speed'"},
+      {"socketcan:vcan0?brs=1", "brs=1 needs fd=1"},
+      {"socketcan:vcan0?fd=1&brs=yes", "brs='yes' must be 0 or 1"},
       {"socketcan:vcan0?filter=123", "must be ID:MASK"},
       {"socketcan:vcan0?filter=800:7FF", "filter id '800'"},
       {"udp://127.0.0.1:20000", "missing remote=HOST:PORT"},
