@@ -177,7 +177,8 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${CMAKE_INSTALL_DATA
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT stiffrt)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs COMPONENT stiffrt)
 
-# System files: the systemd unit, the networkd files for can0 and the site
+# System files: the systemd units (stiffrt, and stiffrt-openarm@BUS for each
+# OpenArm arm), the networkd files for can0 and the site
 # config. Their place is fixed by the system, not by the prefix: with the
 # prefix /usr (the .deb, or `cmake --install --prefix /usr`) they go to
 # /lib/systemd/system, /lib/systemd/network and /etc/stiffrt; under any other
@@ -207,8 +208,12 @@ install(CODE "
          \"ExecStart=\${_stiffrt_prefix}/${CMAKE_INSTALL_BINDIR}/stiffrt --config \${_stiffrt_root}/etc/stiffrt/robot.yaml\"
          _stiffrt_text \"\${_stiffrt_text}\")
   file(WRITE \"${_stiffrt_generated}/stiffrt.service\" \"\${_stiffrt_text}\")
+  file(READ \"${_stiffrt_systemd_src}/stiffrt-openarm@.service\" _stiffrt_text)
+  string(REPLACE \"ExecStart=/usr/bin/stiffrt \" \"ExecStart=\${_stiffrt_prefix}/${CMAKE_INSTALL_BINDIR}/stiffrt \" _stiffrt_text \"\${_stiffrt_text}\")
+  string(REPLACE \"--config /usr/share/stiffrt/\" \"--config \${_stiffrt_prefix}/${CMAKE_INSTALL_DATADIR}/stiffrt/\" _stiffrt_text \"\${_stiffrt_text}\")
+  file(WRITE \"${_stiffrt_generated}/stiffrt-openarm@.service\" \"\${_stiffrt_text}\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/system\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
-       FILES \"${_stiffrt_generated}/stiffrt.service\")
+       FILES \"${_stiffrt_generated}/stiffrt.service\" \"${_stiffrt_generated}/stiffrt-openarm@.service\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/lib/systemd/network\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ
        FILES \"${_stiffrt_systemd_src}/80-can0.network\" \"${_stiffrt_systemd_src}/80-can0.link\")
   file(INSTALL DESTINATION \"\${_stiffrt_root}/etc/stiffrt\" TYPE FILE PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ

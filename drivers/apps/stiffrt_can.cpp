@@ -3,8 +3,11 @@
 //   stiffrt-can budget --config FILE        bus load per bus at the configured tick rate
 // FILE is a joint map, or a runtime config (a `robot:` key) whose joint map
 // is inline or referenced; a runtime config's map is checked at its loop rate.
-#include <cstdio>
+//   stiffrt-can probe --config FILE         ask every Damiao motor what it is (read-only)
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <thread>
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -17,11 +20,14 @@
 
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
+#include "stiffrt/drivers/buses/bus_set.hpp"
 #include "stiffrt/drivers/joint_map/bus_budget.hpp"
 #include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/drivers/logs/candump_log.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/drivers/logs/command_senders.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_probe.hpp"
 
 using namespace stiffrt::drivers;
 
@@ -31,10 +37,11 @@ constexpr const char* kUsage =
     "usage:\n"
     "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
     "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
+    "  stiffrt-can probe --config FILE        read-only check of the Damiao motors against the map\n"
     "  stiffrt-can --help                     this text\n"
     "FILE: a joint map, or a runtime config (with a robot: key) whose joint_bus_map\n"
     "is inline or a path; a runtime config's map is checked at its loop.rate_hz.\n"
-    "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n";
+    "exit codes: 0 done, 1 budget refused or probe found a problem, 2 bad flag, config, log or bus\n";
 
 // A usage error: the reason and the usage on stderr, exit 2.
 int usage(const char* why) {
@@ -99,6 +106,33 @@ std::optional<std::size_t> joint_of(const JointMapConfig& c, std::size_t bus, st
   return std::nullopt;
 }
 
+// A Damiao register frame: a request on 0x7FF or a reply from a master id,
+// naming the ESC id of a damiao joint on this bus.
+struct RegisterLine {
+  std::size_t joint = 0;
+  const char* kind = "";
+  damiao::RegisterFrame frame;
+};
+std::optional<RegisterLine> damiao_register(const JointMapConfig& c, std::size_t bus, const CanFrame& f) {
+  RegisterLine line;
+  if (f.extended || !damiao::DamiaoCodec::decode_register(f, line.frame)) return std::nullopt;
+  const bool request = f.id == damiao::kRegisterCanId;
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const JointConfig& jc = c.joints[j];
+    if (jc.bus_index != bus || jc.protocol != "damiao" || jc.drive_id != line.frame.esc_id) continue;
+    if (!request && f.id != jc.reply_id) continue;
+    line.joint = j;
+    switch (line.frame.op) {
+      case damiao::RegisterOp::kRead: line.kind = request ? "register_read" : "register_value"; break;
+      case damiao::RegisterOp::kWrite: line.kind = request ? "register_write" : "register_written"; break;
+      case damiao::RegisterOp::kSave: line.kind = "register_save"; break;
+      case damiao::RegisterOp::kRefresh: line.kind = "refresh"; break;
+    }
+    return line;
+  }
+  return std::nullopt;
+}
+
 int decode(const std::string& log_path, const std::string& config_path) {
   const JointBusMap map(joint_map_of(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
@@ -110,7 +144,8 @@ int decode(const std::string& log_path, const std::string& config_path) {
                              "expected a candump -l log");
   }
   std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
-              "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V\n");
+              "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V,rotor_temperature_C,status,frame,"
+              "register,register_value\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
   // Commands marked R among commands marked T: a second sender on the
   // drives' ids (command_senders.hpp). They are decoded like the others and
@@ -120,7 +155,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
   for (const LogRecord& r : records) record_bus.push_back(bus_of(c, r.interface));
   const auto second = second_sender_commands(records, record_bus, map, CommandIds(map));
   for (const LogRecord& r : records) {
-    const CanFrame& f = r.frame;
+    CanFrame f = r.frame;
     const double t = static_cast<double>(f.timestamp_ns) * 1e-9;
     const auto bus = bus_of(c, r.interface);
     if (!bus) {
@@ -160,25 +195,39 @@ int decode(const std::string& log_path, const std::string& config_path) {
       } else {
         std::printf(",%u,", q.error_code);
       }
-      if (q.has_bus_voltage) {
-        std::printf("%.4f\n", q.bus_voltage_V);
+      if (q.has_bus_voltage) std::printf("%.4f", q.bus_voltage_V);
+      if (q.has_rotor_temperature) {
+        std::printf(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
+                    std::string(map.protocol(*j).status_name(q.error_code, q.status_word)).c_str(), f.fd ? "fd" : "classical");
       } else {
-        std::printf("\n");
+        std::printf(",,,%s,,\n", f.fd ? "fd" : "classical");
       }
+      continue;
+    }
+    if (const auto reg = damiao_register(c, *bus, f)) {
+      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
+                  c.joints[reg->joint].name.c_str(), reg->kind, f.fd ? "fd" : "classical",
+                  std::string(damiao::rid_name(reg->frame.rid)).c_str(), reg->frame.value());
       continue;
     }
     // Command: standard id = drive id.
     // (MIT commands only; CiA 402 RPDOs are counted as not decoded.)
     const auto j = f.extended ? std::nullopt : joint_of(c, *bus, static_cast<std::uint8_t>(f.id & 0x7F));
-    if (!j || f.id > 0x7F || c.joints[*j].protocol != "mit") {
+    if (!j || f.id > 0x7F || (c.joints[*j].protocol != "mit" && c.joints[*j].protocol != "damiao")) {
       ++unknown;
       continue;
     }
+    // Damiao commands may come as FD frames; the MIT layout is the same.
+    CanFrame classical = f;
+    classical.fd = false;
+    classical.fd_flags = 0;
+    if (c.joints[*j].protocol == "damiao") f = classical;
     if (const auto special = MitCodec::special_kind(f)) {
       const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                          : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                                    : "set_zero";
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
+      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind,
+                  r.frame.fd ? "fd" : "classical");
       continue;
     }
     MitCommand cmd;
@@ -189,10 +238,11 @@ int decode(const std::string& log_path, const std::string& config_path) {
     const JointConfig& jc = c.joints[*j];
     const double sign = jc.direction;
     // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,\n", t, r.interface.c_str(), *j + 1,
+    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1,
                 jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
                 sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
-                cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio);
+                cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio,
+                r.frame.fd ? "fd" : "classical");
   }
   std::fprintf(stderr, "stiffrt-can: %zu frames; %zu on interfaces not in %s, %zu not for any joint, %zu malformed, %zu error frames\n",
                records.size(), unmapped_interface, config_path.c_str(), unknown, malformed, error_frames);
@@ -206,9 +256,40 @@ int decode(const std::string& log_path, const std::string& config_path) {
   return 0;
 }
 
+// Read-only: register reads and one state refresh per Damiao motor, never an
+// enable or a write. About 1 ms per round, 20 rounds a try, 3 tries a motor.
+int probe(const std::string& config_path) {
+  const JointMapConfig config = joint_map_of(config_path);
+  BusSet buses = BusSet::open(config);
+  const auto pump = [] { std::this_thread::sleep_for(std::chrono::milliseconds(1)); };
+  const damiao::ProbeReport r = damiao::probe_damiao_motors(config, buses, pump);
+  if (r.survey.empty()) throw std::runtime_error(config_path + ": joints: no joint with protocol: damiao to probe");
+  std::fputs(r.table.c_str(), stdout);
+  std::fputs(r.findings.c_str(), stdout);
+  return r.exit_code;
+}
+
 int budget(const std::string& config_path) {
-  const BudgetReport r = check_bus_budget(joint_map_of(config_path));
+  const JointMapConfig config = joint_map_of(config_path);
+  const BudgetReport r = check_bus_budget(config);
   std::fputs(r.summary().c_str(), stdout);
+  // An FD bus, and what the same joints would need on classical CAN.
+  JointMapConfig classical = config;
+  bool any_fd = false;
+  for (BusConfig& b : classical.buses) {
+    any_fd = any_fd || b.data_bitrate_bps > 0;
+    b.data_bitrate_bps = 0;
+  }
+  if (any_fd) {
+    const BudgetReport without = check_bus_budget(classical);
+    for (std::size_t b = 0; b < config.buses.size(); ++b) {
+      if (config.buses[b].data_bitrate_bps == 0) continue;
+      std::printf("bus %s without CAN FD (classical frames at %u bit/s): %zu joints fit, %zu with 25 %% headroom "
+                  "(%.1f %% for these %zu joints)\n",
+                  config.buses[b].name.c_str(), config.buses[b].bitrate_bps, without.buses[b].joints_fit,
+                  without.buses[b].joints_fit_headroom, 100.0 * without.buses[b].load, without.buses[b].joints);
+    }
+  }
   return r.refused() ? 1 : 0;
 }
 
@@ -240,6 +321,11 @@ int main(int argc, char** argv) {
       if (log.empty()) return usage("decode needs a LOG file");
       if (config.empty()) return usage("decode needs --config FILE");
       return decode(log, config);
+    }
+    if (cmd == "probe") {
+      if (config.empty()) return usage("probe needs --config FILE");
+      if (!log.empty()) return usage(("unexpected argument " + log).c_str());
+      return probe(config);
     }
     if (cmd == "budget") {
       if (config.empty()) return usage("budget needs --config FILE");
