@@ -3,7 +3,10 @@
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
-file(GLOB STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# src/feasibility/ and src/maps/: the first rooms of the per-concern layout
+# (issue 20); listed until the layout's own globs land.
+file(GLOB STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/feasibility/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/maps/*.cpp)
 # The start-up error base, header-only, shared by core and drivers (error/).
 add_library(stiffrt_error INTERFACE)
 add_library(stiffrt::error ALIAS stiffrt_error)

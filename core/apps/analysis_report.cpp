@@ -65,7 +65,10 @@ RegionReport compute_region(const RobotModel& model, const RegionRequest& in) {
   RegionReport r;
   const int m = model.task_dim();
   r.planar = m == 2;
-  r.options.step_m = in.step_m;
+  if (in.step_m > 0.0) {
+    r.options.mode = SfrMarchMode::kFixedStep;
+    r.options.step_m = in.step_m;
+  }
   r.options.resolution = in.resolution;
 
   Workspace ws(model);
@@ -106,7 +109,12 @@ nlohmann::json region_json(const RobotModel& model, const RegionRequest& in, con
   out["Kc_N_per_m"] = to_json(in.Kc);
   out["direction"] = to_json(in.direction);
   out["resolution"] = to_string(in.resolution);
-  out["step_m"] = r.options.step_m;
+  out["march"] = to_string(r.options.mode);
+  if (r.options.mode == SfrMarchMode::kFixedStep) {
+    out["step_m"] = r.options.step_m;
+  } else {
+    out["step_m"] = nullptr;  // the bracketed march has no fixed step
+  }
   out["extent_m"] = {{"sfr", r.ray.extent_m}, {"sfp", r.sfp_extent_m}, {"sfe", r.sigma_m}};
   out["saturating_joint"] = sat;  // 1-based; 0: none within the march range
   out["sfr_status"] = to_string(r.ray.status);
@@ -225,8 +233,21 @@ void check_direction_count(double v, const std::string& what, const std::string&
 }
 
 void check_step(double v, const std::string& what, const std::string& text) {
-  if (!(v > 0.0) || v > 0.1) {
-    throw UsageError(what + ": expected one step in metres, 0 < step <= 0.1, got '" + text + "'");
+  if (!(v >= kSmallestStep_m) || v > 0.1) {
+    std::ostringstream os;
+    os << what << ": expected one step in metres, " << kSmallestStep_m << " <= step <= 0.1, got '" << text
+       << "' (a smaller step would take more than " << SfrOptions{}.max_steps << " steps a ray)";
+    throw UsageError(os.str());
+  }
+}
+
+void check_march_work(double step_m, int rays, const std::string& what) {
+  const double steps = (rays + 1.0) * SfrOptions{}.max_extent_m / step_m;
+  if (steps > kMaxMarchStepsPerCall) {
+    std::ostringstream os;
+    os << what << ": a fixed step of " << step_m << " m over " << rays << " directions may take up to " << steps
+       << " march steps (at most " << kMaxMarchStepsPerCall << " a call); use a larger step or fewer directions";
+    throw UsageError(os.str());
   }
 }
 

@@ -43,7 +43,9 @@ struct RegionRequest {
   TaskVector direction;    // unit (checked_direction)
   RedundancyResolution resolution = RedundancyResolution::kMoorePenrose;
   int directions = 360;    // SFR directions of the whole region (check_direction_count)
-  double step_m = 1e-4;    // SFR march step (check_step)
+  // 0: the default march (bracketed, SfrOptions{}); > 0: the fixed-step
+  // march of eq. (3) with this step (check_step), e.g. the 1e-5 m reference.
+  double step_m = 0.0;
 };
 
 struct RegionReport {
@@ -103,8 +105,14 @@ void check_not_singular(const RobotModel& model, const JointVector& q);
 
 // Whole number from 8 to 100000 (`text` is what the user gave, for the message).
 void check_direction_count(double v, const std::string& what, const std::string& text);
-// 0 < step <= 0.1 m.
+// kSmallestStep_m <= step <= 0.1 m (a smaller step would take more than
+// SfrOptions::max_steps steps a ray).
+inline constexpr double kSmallestStep_m = 2e-6;
 void check_step(double v, const std::string& what, const std::string& text);
+// Bounded work per call: `rays` fixed-step marches of up to
+// SfrOptions::max_extent_m each must stay within kMaxMarchStepsPerCall steps.
+inline constexpr double kMaxMarchStepsPerCall = 2.5e8;
+void check_march_work(double step_m, int rays, const std::string& what);
 // Whole number from 1 to 100000.
 void check_iterations(double v, const std::string& what, const std::string& text);
 

@@ -23,7 +23,8 @@ namespace {
 std::vector<FlagSpec> region_flags() {
   auto f = analysis_flags();
   f.push_back({"--directions", "N", false, "number of SFR directions (default 360 in a plane, 400 in 3-D)"});
-  f.push_back({"--step", "M", false, "SFR march step in metres (default 1e-4; error is O(step))"});
+  f.push_back({"--step", "M", false,
+               "fixed SFR march step in metres (2e-6..0.1; error O(step)); default: the bracketed march"});
   f.push_back({"--svg", "FILE", false, "write the figure (arm | displacement regions | force regions)"});
   return f;
 }
@@ -48,7 +49,7 @@ int parse_direction_count(const Flags& flags, const std::string& name, int fallb
 }
 
 double parse_step(const Flags& flags) {
-  if (!flags.has("--step")) return 1e-4;
+  if (!flags.has("--step")) return 0.0;  // the default march
   const std::vector<double> v = parse_number_list(flags.value("--step"), "--step");
   check_step(v.size() == 1 ? v[0] : 0.0, "--step", flags.value("--step"));
   return v[0];
@@ -80,6 +81,7 @@ int run_region(const std::vector<std::string>& args) {
   req.resolution = in.resolution;
   req.directions = parse_direction_count(flags, "--directions", planar_region ? 360 : 400);
   req.step_m = parse_step(flags);
+  if (req.step_m > 0.0) check_march_work(req.step_m, req.directions, "--step");
   const RegionReport rep = compute_region(model, req);
   const SfrOptions& opt = rep.options;
   const SfrRay& ray = rep.ray;
@@ -117,7 +119,9 @@ int run_region(const std::vector<std::string>& args) {
   os << "  q0 [rad]            " << fmt_vec(in.q0) << "\n";
   os << "  x0 [m]              " << fmt_vec(x0) << "\n";
   os << "  direction (unit)    " << fmt_vec(in.direction) << "\n";
-  os << "  redundancy resolution " << to_string(in.resolution) << ", step " << opt.step_m << " m\n";
+  os << "  redundancy resolution " << to_string(in.resolution) << ", " << to_string(opt.mode) << " march";
+  if (opt.mode == SfrMarchMode::kFixedStep) os << ", step " << opt.step_m << " m";
+  os << "\n";
   os << "extent along the direction [m]:\n";
   os << "  SFR (eq. 3 march)   " << ray.extent_m << "   saturating joint " << (sat ? std::to_string(sat) : "none")
      << (ray.status != FeasibilityStatus::kOk ? std::string(" (") + to_string(ray.status) + ")" : "") << "\n";

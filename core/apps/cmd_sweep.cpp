@@ -5,6 +5,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_report.hpp"
 #include "analysis_setup.hpp"
 #include "stiffrt/core/sfr.hpp"
 #include "svg_plots.hpp"
@@ -15,7 +16,7 @@ namespace {
 std::vector<FlagSpec> sweep_flags() {
   auto f = analysis_flags();
   f.push_back({"--poses", "A,B,...", false, "several named configurations of the analysis config"});
-  f.push_back({"--step", "M", false, "march step in metres (default 1e-4)"});
+  f.push_back({"--step", "M", false, "fixed march step in metres (2e-6..0.1, default 1e-4)"});
   f.push_back({"--svg", "FILE", false, "write the figure (force and joint torques vs displacement)"});
   return f;
 }
@@ -52,8 +53,7 @@ int run_sweep(const std::vector<std::string>& args) {
   double step = 1e-4;
   if (flags.has("--step")) {
     const auto v = parse_number_list(flags.value("--step"), "--step");
-    if (v.size() != 1 || !(v[0] > 0.0) || v[0] > 0.1)
-      throw UsageError("--step: expected one step in metres, 0 < step <= 0.1, got '" + flags.value("--step") + "'");
+    check_step(v.size() == 1 ? v[0] : 0.0, "--step", flags.value("--step"));
     step = v[0];
   }
   // One resolved input set per pose: re-parse the shared flags with --pose NAME.
@@ -78,6 +78,7 @@ int run_sweep(const std::vector<std::string>& args) {
   std::vector<SweepCurve> curves;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     SfrOptions opt;
+    opt.mode = SfrMarchMode::kFixedStep;  // the plot is the march's trace: one point a step
     opt.step_m = step;
     opt.resolution = inputs[i].resolution;
     opt.record_trace = true;

@@ -18,6 +18,8 @@ const char* to_string(FeasibilityStatus s) {
       return "singular configuration (Jacobian loses rank)";
     case FeasibilityStatus::kUnbounded:
       return "no torque limit is reached along this direction";
+    case FeasibilityStatus::kStepLimit:
+      return "the step budget ran out before a torque limit was reached";
   }
   return "unknown";
 }

@@ -304,8 +304,11 @@ py::dict region(const Model& model, const py::handle& q_obj, const py::handle& K
   const double directions = number_arg(directions_obj, "directions");
   cli::check_direction_count(directions, "directions", number_text(directions));
   req.directions = static_cast<int>(directions);
-  req.step_m = number_arg(step_obj, "step_m");
-  cli::check_step(req.step_m, "step_m", number_text(req.step_m));
+  if (!step_obj.is_none()) {  // None: the default (bracketed) march
+    req.step_m = number_arg(step_obj, "step_m");
+    cli::check_step(req.step_m, "step_m", number_text(req.step_m));
+    cli::check_march_work(req.step_m, req.directions, "step_m");
+  }
   cli::check_not_singular(model.robot, req.q0);
 
   cli::RegionReport rep;
@@ -461,7 +464,7 @@ PYBIND11_MODULE(stiffrt, m) {
   m.def("model_terms", &model_terms, "model"_a, "q"_a,
         "The model at q (rad): the keys and values of `stiffrt-analyze model --json`.");
   m.def("region", &region, "model"_a, "q"_a, "Kc"_a, "direction"_a = py::none(), "directions"_a = 720,
-        "step_m"_a = 1e-4, "resolution"_a = "pinv",
+        "step_m"_a = py::none(), "resolution"_a = "pinv",
         "SFR, SFP and SFE at q: the keys and values of `stiffrt-analyze region --json`, plus 'boundary'.");
   m.def("optimize", &optimize, "model"_a, "q0"_a, "Kc"_a, "direction"_a, "iterations"_a = 200,
         "resolution"_a = "pinv",

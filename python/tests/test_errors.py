@@ -94,6 +94,9 @@ def test_not_redundant(analyze, two):
     ({"directions": 3}, "directions: expected one whole number from 8 to 100000, got '3'"),
     ({"directions": 10.5}, "directions: expected one whole number"),
     ({"step_m": 0.0}, "step_m: expected one step in metres"),
+    # Bug 6 (issue 21): a step that would never end is refused, not marched.
+    ({"step_m": 1e-300}, "step_m: expected one step in metres, 2e-06 <= step <= 0.1, got '1e-300'"),
+    ({"step_m": 2e-6, "directions": 100000}, "at most 2.5e+08 a call"),
     ({"step_m": "x"}, "step_m: expected a number"),
     ({"resolution": "fast"}, "resolution: expected 'pinv'"),
 ])

@@ -313,5 +313,16 @@ TEST(RegionCliErrors, BadStepOrDirections) {
   expect_bad_input("region " + k2Link + " --pose A --directions 2.5", "--directions");
 }
 
+// Bug 6 of issue 21: a step that would never end is refused at once, with
+// the smallest step allowed; so is a call whose marches could take more
+// than the per-call budget, and sweep takes the same bound.
+TEST(RegionCliErrors, StepTooSmallToEndIsRefused) {
+  for (const char* step : {"1e-300", "1e-8", "1e-6"}) {
+    expect_bad_input("region " + k2Link + " --pose A --step " + step, "2e-06 <= step <= 0.1");
+  }
+  expect_bad_input("region " + k2Link + " --pose A --step 2e-6 --directions 100000", "at most 2.5e+08 a call");
+  expect_bad_input("sweep " + k2Link + " --pose A --step 1e-300", "2e-06 <= step <= 0.1");
+}
+
 }  // namespace
 }  // namespace stiffrt::test_cli

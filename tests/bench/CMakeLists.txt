@@ -15,3 +15,9 @@ foreach(src ${BENCH_SOURCES})
   endforeach()
   target_compile_definitions(${name} PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 endforeach()
+
+# The ray-by-ray comparison of the SFR marches with the fixed 1e-5 m
+# reference on every shipped arm (prints a table; docs/benchmarks.md).
+add_executable(sfr_march_accuracy sfr_march_accuracy.cpp)
+target_link_libraries(sfr_march_accuracy PRIVATE stiffrt::core)
+target_compile_definitions(sfr_march_accuracy PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -47,18 +47,9 @@ struct Lwr {
   }
 };
 
-SfrOptions fast_options() {
-  SfrOptions o;
-  o.adaptive = true;
-  o.step_m = 1e-6;
-  o.adaptive_fraction = 1.1;
-  o.max_step_m = 0.02;
-  o.torque_update = SfrTorqueUpdate::kDirect;
-  return o;
-}
-
 SfrOptions incremental_options(double step) {
   SfrOptions o;
+  o.mode = SfrMarchMode::kFixedStep;
   o.step_m = step;
   return o;
 }
@@ -164,10 +155,10 @@ void BM_SfpPolytope4Link2D(benchmark::State& state) {
 }
 BENCHMARK(BM_SfpPolytope4Link2D)->Unit(benchmark::kMicrosecond);
 
-// 2-D SFR, 720 directions. Arg 0: adaptive steps + direct torque (the fast
-// accurate mode); Arg 1: eq. (3) incremental with a fixed 1e-4 m step.
+// 2-D SFR, 720 directions. Arg 0: the default (bracketed) march; Arg 1:
+// eq. (3) incremental with a fixed 1e-4 m step.
 void sfr_plane(benchmark::State& state, const RobotModel& model, const JointVector& q) {
-  const SfrOptions o = state.range(0) == 0 ? fast_options() : incremental_options(1e-4);
+  const SfrOptions o = state.range(0) == 0 ? SfrOptions{} : incremental_options(1e-4);
   for (auto _ : state) benchmark::DoNotOptimize(sfr_region_plane(model, q, paper_kc(), 720, {0, 1}, o).measure);
 }
 void BM_SfrPlane2Link720(benchmark::State& state) {
@@ -193,7 +184,7 @@ void BM_Sfr3d7Dof1000(benchmark::State& state) {
     model.task = TaskSpace::kPosition3D;
     Kc = TaskMatrix::Identity(3, 3) * 3000.0;
   }
-  const SfrOptions o = fast_options();
+  const SfrOptions o;  // the default (bracketed) march
   for (auto _ : state) benchmark::DoNotOptimize(sfr_region_3d(model, lwr_q(), Kc, 1000, {0, 1, 2}, o).measure);
 }
 BENCHMARK(BM_Sfr3d7Dof1000)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

@@ -131,6 +131,7 @@ TEST(NullspaceOptimizer, RaisesSigmaAndHoldsTheEndEffector) {
     EXPECT_NEAR(r.sigma_final_m * r.sigma_final_m, r.V_final_m2, 1e-12 * r.V_final_m2);
     SfrOptions so;
     so.step_m = 1e-4;
+    so.mode = SfrMarchMode::kFixedStep;
     const double before = sfr_march(model, q0, Kc, cost.directions[0], so).extent_m;
     const double after = sfr_march(model, r.q_final, Kc, cost.directions[0], so).extent_m;
     EXPECT_GT(after, before) << to_string(metric);

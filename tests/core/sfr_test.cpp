@@ -112,6 +112,7 @@ TEST(Sfr, TwoLinkMarchMatchesTheClosedForm) {
         const ClosedForm ref = closed_form_extent(arm, q0, Kc, lim, d, f0);
         SfrOptions o;
         o.step_m = 2e-5;
+        o.mode = SfrMarchMode::kFixedStep;
         o.f0 = f0;
         const SfrRay ray = sfr_march(model, q0, Kc, d, o);
         if (ref.reach_m < ref.extent) {  // the ray leaves the workspace before any joint saturates
@@ -146,6 +147,7 @@ TEST(Sfr, StepErrorIsFirstOrder) {
   for (double h : {8e-4, 4e-4, 2e-4, 1e-4}) {
     SfrOptions o;
     o.step_m = h;
+    o.mode = SfrMarchMode::kFixedStep;
     err_inc.push_back(std::abs(sfr_march(model, q0, Kc, d, o).extent_m - ref));
     o.torque_update = SfrTorqueUpdate::kDirect;
     err_dir.push_back(std::abs(sfr_march(model, q0, Kc, d, o).extent_m - ref));
@@ -165,6 +167,7 @@ TEST(Sfr, ConfigurationBSaturatesLaterThanA) {
   const RobotModel model = stiffrt::test::make_paper_2link();
   SfrOptions o;
   o.step_m = 1e-5;
+  o.mode = SfrMarchMode::kFixedStep;
   const TaskVector d = unit2(-90);
   const double yA = sfr_march(model, q2(10, 110), stiffrt::test::paper_kc(), d, o).extent_m;
   const double yB = sfr_march(model, q2(31, 59), stiffrt::test::paper_kc(), d, o).extent_m;
@@ -191,6 +194,8 @@ TEST(Sfr, AgreesWithTheSfpToFirstOrder) {
       ASSERT_EQ(sfp_extent(arm.jacobian(q0), Kc, w, d, e, j), FeasibilityStatus::kOk);
       SfrOptions o;
       o.step_m = e / 2000;
+      o.mode = SfrMarchMode::kFixedStep;
+      o.max_extent_m = 10.0 * e;  // bounded work: the ray ends near e
       o.torque_update = SfrTorqueUpdate::kDirect;
       const SfrRay ray = sfr_march(model, q0, Kc, d, o);
       worst = std::max(worst, std::abs(ray.extent_m - e) / e);
@@ -213,6 +218,7 @@ TEST(Sfr, RedundantResolutionsBothTrackTheRay) {
   const TaskVector d = unit2(20);
   SfrOptions o;
   o.step_m = 1e-4;
+  o.mode = SfrMarchMode::kFixedStep;
   double extents[2];
   JointVector ends[2];
   int k = 0;
@@ -245,6 +251,7 @@ TEST(Sfr, TraceAndAdaptiveSteps) {
           .extent;
   SfrOptions o;
   o.step_m = 1e-4;
+  o.mode = SfrMarchMode::kFixedStep;
   o.record_trace = true;
   const SfrRay ray = sfr_march(model, q0, stiffrt::test::paper_kc(), d, o);
   ASSERT_GE(ray.trace.size(), 3u);
@@ -252,7 +259,7 @@ TEST(Sfr, TraceAndAdaptiveSteps) {
   EXPECT_TRUE(ray.trace.front().tau_Nm.isZero());
   EXPECT_DOUBLE_EQ(ray.trace.back().s_m, ray.extent_m);
   SfrOptions a;
-  a.adaptive = true;
+  a.mode = SfrMarchMode::kAdaptive;
   a.step_m = 1e-6;
   a.adaptive_fraction = 1.1;
   a.torque_update = SfrTorqueUpdate::kDirect;
@@ -269,7 +276,7 @@ TEST(Sfr, PlaneRegionAreaApproachesTheSfpArea) {
   const JointVector q0 = q2(10, 110);
   const TaskMatrix Kc = 1000.0 * stiffrt::test::paper_kc();
   SfrOptions o;
-  o.adaptive = true;
+  o.mode = SfrMarchMode::kAdaptive;
   o.step_m = 1e-9;
   o.max_step_m = 1e-5;
   o.torque_update = SfrTorqueUpdate::kDirect;
@@ -292,7 +299,7 @@ TEST(Sfr, SevenDofTranslationalRegionMatchesTheSfp) {
   Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
   Kc *= 1000.0;
   SfrOptions o;
-  o.adaptive = true;
+  o.mode = SfrMarchMode::kAdaptive;
   o.step_m = 1e-10;
   o.max_step_m = 1e-4;
   o.torque_update = SfrTorqueUpdate::kDirect;
@@ -354,7 +361,7 @@ TEST(Sfr, SixDimensionalPlaneSectionsMatchTheSfp) {
   forward_kinematics(model, q0, ws);
   task_jacobian(model, ws);
   SfrOptions o;
-  o.adaptive = true;
+  o.mode = SfrMarchMode::kAdaptive;
   o.step_m = 1e-10;
   o.max_step_m = 1e-4;
   o.adaptive_fraction = 1.1;

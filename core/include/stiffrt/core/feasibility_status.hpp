@@ -13,6 +13,7 @@ enum class FeasibilityStatus {
   kNotPositiveDefinite,  // Kc or M is not symmetric positive definite
   kSingular,          // J M⁻¹ Jᵀ or J Jᵀ is singular (J loses rank)
   kUnbounded,         // no torque limit is reached along the direction (result = +inf)
+  kStepLimit,         // an iterative analysis ran out of its step budget first
 };
 
 // Short English name ("ok", "singular Jacobian", ...) for messages.

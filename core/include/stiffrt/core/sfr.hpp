@@ -31,18 +31,43 @@ const char* to_string(RedundancyResolution r);
 //           ray-tracking error remain, so large (adaptive) steps stay accurate.
 enum class SfrTorqueUpdate { kIncremental, kDirect };
 
+// How the march advances along the ray.
+//  kBracketed (default): the direct torque τ(s) = Jᵀ(q(s)) f(s) at
+//    equilibria on the ray, sampled with coarse steps that no torque can
+//    cross a limit within — each step is bounded by where the worst case of
+//    a quadratic model (the torque, its rate dτ/ds and the largest curvature
+//    seen so far, doubled) reaches ±τlim, and by max_step_m — so a thin
+//    infeasible interval or a torque that turns back is not stepped over;
+//    a cubic through both ends' torques and rates checks each step inside.
+//    The first crossing found is refined by a safeguarded bisection to a
+//    bracket of relative width `tolerance`.
+//  kFixedStep: eq. (3) with the fixed step step_m (the reference march;
+//    first order, the extent error is O(step)).
+//  kAdaptive: step = clamp(adaptive_fraction · predicted margin, step_m,
+//    max_step_m) (predicted_sfr_margin), secant refinement of a crossing.
+//    Kept for comparison: it trusts the linear prediction, so it can step
+//    over an interval where a torque crosses its limit and comes back.
+enum class SfrMarchMode { kBracketed, kFixedStep, kAdaptive };
+const char* to_string(SfrMarchMode mode);
+
 struct SfrOptions {
-  // Fixed step (m or rad along d) when adaptive is false; the smallest step
-  // when it is true. The march is first order: the extent error is O(step).
+  SfrMarchMode mode = SfrMarchMode::kBracketed;
+  // kFixedStep: the step (m or rad along d); kAdaptive: the smallest step.
   double step_m = 1e-4;
-  // Adaptive: step = clamp(adaptive_fraction · predicted margin, step_m,
-  // max_step_m), so steps shrink toward the boundary (predicted_sfr_margin).
-  bool adaptive = false;
-  double adaptive_fraction = 0.1;
-  double max_step_m = 0.01;
+  double adaptive_fraction = 0.1;  // kAdaptive
+  // kAdaptive: the largest step. kBracketed: the coarse step's upper bound.
+  double max_step_m = 0.02;
+  // kBracketed: the crossing is refined until the bracket is narrower than
+  // tolerance · extent (and 1e-12 m).
+  double tolerance = 1e-4;
   double max_extent_m = 2.0;  // give up (status kUnbounded) beyond this
+  // The work of one ray is bounded: kFixedStep refuses a step with
+  // max_extent_m / step_m > max_steps (std::invalid_argument); the other
+  // modes end the ray with status kStepLimit after max_steps steps.
+  int max_steps = 1000000;
   RedundancyResolution resolution = RedundancyResolution::kMoorePenrose;
   bool load_term = true;      // the ∂(Jᵀ f)/∂q δq term of eq. (3) (kIncremental)
+  // kFixedStep / kAdaptive only (kBracketed always evaluates the direct torque).
   SfrTorqueUpdate torque_update = SfrTorqueUpdate::kIncremental;
   TaskVector f0;              // initial task force (empty: zero)
   bool record_trace = false;
@@ -59,7 +84,8 @@ struct SfrRay {
   double extent_m = 0.0;      // where the first joint saturates
   int saturating_joint = -1;  // 0-based (print +1); −1 if none within max_extent_m
   // kUnbounded: no limit within max_extent_m; kSingular: the ray left the
-  // reachable workspace / met a singularity first (extent = last tracked point).
+  // reachable workspace / met a singularity first (extent = last tracked point);
+  // kStepLimit: max_steps ran out first (extent = last tracked point).
   FeasibilityStatus status = FeasibilityStatus::kOk;
   int steps = 0;
   JointVector q_end;          // configuration at the extent
@@ -68,7 +94,8 @@ struct SfrRay {
 };
 
 // One ray. Throws for a zero/NaN direction, a Kc that is not SPD, wrong sizes,
-// step ≤ 0, or a singular start pose.
+// step ≤ 0 (or, kFixedStep, more than max_steps steps to max_extent_m), bad
+// tolerances, or a singular start pose.
 SfrRay sfr_march(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc,
                  const TaskVector& direction, const SfrOptions& options = {});
 

@@ -1,0 +1,368 @@
+// The bracketed SFR march (SfrMarchMode::kBracketed, the default).
+//
+// The torque along the ray is the direct one, τ(s) = Jᵀ(q(s)) (f0 + s Kc d),
+// at equilibria q(s) tracked onto the ray x0 + s d (the quantity eq. (3)
+// linearises step by step). The march has to find the FIRST s where some
+// |τi(s)| reaches τlim,i. A long step that trusts the linear prediction of
+// the margin (the adaptive march) fails in two ways, both seen on real arms:
+// a torque that rises to its limit and turns back inside one step (a thin
+// infeasible interval) is stepped over, and a torque whose rate changes sign
+// is predicted to stay clear when it does not. Both are curvature effects,
+// so each coarse step here is bounded by the worst case of a quadratic
+// model of every joint's torque:
+//   |τi(s + t)| ≤ |τi| ± τ'i t + ½ ci t²,   ci = 2 × the largest |τi''| seen
+// on the previous step (from the torques and rates at both of its ends), and
+// a step that turns out to have met more curvature than it assumed is
+// redone. Where the best estimate predicts a crossing the step goes a little
+// past it, so that a feasible start and an infeasible end bracket it; a
+// cubic through both ends' torques and rates checks each accepted step for a
+// crossing inside it. The bracket is then narrowed by a safeguarded
+// bisection (regula falsi with the Illinois modification, a plain halving
+// whenever that stalls) to a width of tolerance × extent.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sfr_march_context.hpp"
+#include "stiffrt/core/kinematics.hpp"
+
+namespace stiffrt::core::sfr_detail {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kCurvatureSafety = 2.0;  // assumed curvature = this × the largest seen
+constexpr double kOvershoot = 1.1;         // a predicted crossing is stepped past by 10 %
+constexpr double kFirstStepFraction = 0.5; // of the linear prediction, before any curvature is known
+constexpr double kGrowth = 2.0;            // a step is at most this × the previous one
+constexpr double kSmallestStep_m = 1e-12;
+constexpr int kNewtonCorrections = 4;
+// A redundant arm's step whose Euler and Heun configurations differ by more
+// than this (rad or m, largest joint) is redone shorter: where the self-
+// motion turns quickly, the path needs short steps.
+constexpr double kPathTolerance = 1e-3;
+// Newton stops this close to the ray (m, rad; 1e-7 m moves no torque by a
+// measurable amount), and a point left further off than kConvergedTolerance
+// is refused (the step was too long).
+constexpr double kOnRay = 1e-7;
+constexpr double kConvergedTolerance = 1e-6;
+// A coarse step that does not track is halved down to this before the ray
+// is called singular.
+constexpr double kShortestTrackedStep_m = 1e-9;
+constexpr int kMaxRefinements = 100;
+
+// One point of the ray and its equilibrium.
+struct RayPoint {
+  double s = 0.0;
+  JointVector q;
+  JointVector tau;   // Jᵀ(q) f(s)
+  JointVector dtau;  // dτ/ds (coarse points only)
+  JointVector dq_ds; // P(q) d (coarse points only)
+};
+
+// Earliest t ≥ 0 with m = v t + ½ k t² (m ≥ 0 the distance to the limit,
+// v the rate toward it, k ≥ 0 the curvature toward it); +inf if never.
+double time_to_limit(double m, double v, double k) {
+  if (m <= 0.0) return 0.0;
+  const double den = v + std::sqrt(v * v + 2.0 * k * m);
+  return den > 0.0 ? 2.0 * m / den : kInf;
+}
+
+class BracketedMarch {
+ public:
+  BracketedMarch(MarchContext& c, const TaskVector& d)
+      : c_(c),
+        o_(c.options),
+        n_(c.model.dof()),
+        d_(d),
+        Kd_(c.Kc * d),
+        curvature_(JointVector::Zero(c.model.dof())),
+        redundant_(c.model.dof() > c.model.task_dim()) {
+    ray_.direction = d;
+  }
+
+  SfrRay run();
+
+ private:
+  // Largest |τi|/τlim,i − 1 (≥ 0: at or past a limit) and its joint.
+  double excess(const JointVector& tau, int* joint = nullptr) const {
+    Eigen::Index j = 0;
+    const double r = tau.cwiseAbs().cwiseQuotient(c_.limits).maxCoeff(&j);
+    if (joint) *joint = static_cast<int>(j);
+    return r - 1.0;
+  }
+
+  TaskVector force(double s) const { return c_.f0 + s * Kd_; }
+
+  // The equilibrium at s, tracked from the configuration the workspace
+  // holds (q_ws_): a predictor, then Newton corrections onto the ray. A
+  // redundant arm's configuration follows the integral curve of
+  // dq/ds = P(q) d (the resolution of eq. (3)'s steps); a long step must
+  // integrate it to second order or the self-motion drifts off the fine
+  // march's. `curve` (if given) is d²q/ds² from the last two points: the
+  // predictor adds ½ h² q'' (a two-step Adams–Bashforth step, no extra
+  // kinematics). False when the step stops tracking the ray (the ray left
+  // the reachable workspace, met a singularity, or the step was too long to
+  // converge): the caller shortens it.
+  bool track(double s, RayPoint& p, const JointVector* curve = nullptr, double h = 0.0) {
+    c_.task_error(d_, s, e_);
+    const double dist = e_.norm();
+    c_.resolve(e_, dq_);
+    p.q = q_ws_ + dq_;
+    if (curve) p.q.noalias() += (0.5 * h * h) * *curve;
+    if (!c_.update(p.q)) return false;
+    q_ws_ = p.q;
+    c_.task_error(d_, s, e_);
+    if (!(e_.norm() <= 0.5 * dist + 1e-9)) return false;
+    for (int k = 0; k < kNewtonCorrections && e_.norm() > kOnRay; ++k) {
+      c_.resolve(e_, dq_);
+      p.q += dq_;
+      if (!c_.update(p.q)) return false;
+      q_ws_ = p.q;
+      c_.task_error(d_, s, e_);
+    }
+    if (!(e_.norm() <= kConvergedTolerance)) return false;
+    p.s = s;
+    p.tau.noalias() = c_.ws.J.transpose() * force(s);
+    ++ray_.steps;
+    return true;
+  }
+
+  // dτ/ds at p (the workspace holds p.q): Jᵀ Kc d + ∂(Jᵀ f)/∂q · dq/ds,
+  // the rate of eq. (3).
+  void rate(RayPoint& p) {
+    jacobian_transpose_force_derivative(c_.model, force(p.s), c_.ws);
+    c_.resolve(d_, p.dq_ds);
+    p.dtau.noalias() = c_.ws.J.transpose() * Kd_;
+    p.dtau.noalias() += c_.ws.dJtf_dq * p.dq_ds;
+  }
+
+  double next_step(const RayPoint& a, double previous_h) const;
+  void learn_curvature(const RayPoint& a, const RayPoint& b, JointVector& seen) const;
+  bool was_safe(const RayPoint& a, const JointVector& seen, double h) const;
+  bool cubic_crossing(const RayPoint& a, const RayPoint& b, double& s_peak) const;
+  SfrRay refine(RayPoint a, RayPoint b);
+
+  SfrRay finish(double s, const JointVector& q, const JointVector& tau, int joint, FeasibilityStatus status) {
+    ray_.extent_m = s;
+    ray_.q_end = q;
+    ray_.tau_end_Nm = tau;
+    ray_.saturating_joint = joint;
+    ray_.status = status;
+    record(s, q, tau);
+    return ray_;
+  }
+  void record(double s, const JointVector& q, const JointVector& tau) {
+    if (o_.record_trace) ray_.trace.push_back({s, q, tau});
+  }
+
+  MarchContext& c_;
+  const SfrOptions& o_;
+  int n_;
+  TaskVector d_, Kd_, e_;
+  JointVector curvature_;  // per joint: the largest |τi''| of the last step (N·m/m²)
+  bool curvature_known_ = false;
+  bool redundant_;
+  JointVector q_ws_, dq_;
+  SfrRay ray_;
+};
+
+// The coarse step from a: no joint can reach its limit within it if its
+// curvature stays within kCurvatureSafety × what was seen, unless the best
+// estimate predicts a crossing, which the step then passes by kOvershoot.
+double BracketedMarch::next_step(const RayPoint& a, double previous_h) const {
+  double safe = kInf, predicted = kInf;
+  for (int i = 0; i < n_; ++i) {
+    const double up = c_.limits[i] - a.tau[i], down = c_.limits[i] + a.tau[i];
+    const double v = a.dtau[i];
+    const double k = curvature_known_ ? kCurvatureSafety * curvature_[i] : 0.0;
+    safe = std::min({safe, time_to_limit(up, v, k), time_to_limit(down, -v, k)});
+    predicted = std::min({predicted, time_to_limit(up, v, 0.0), time_to_limit(down, -v, 0.0)});
+  }
+  double h = curvature_known_ ? std::max(safe, std::min(kOvershoot * predicted, previous_h * kGrowth))
+                              : kFirstStepFraction * predicted;
+  h = std::min(h, o_.max_step_m);
+  if (previous_h > 0.0) h = std::min(h, kGrowth * previous_h);
+  return std::max(h, kSmallestStep_m);
+}
+
+// The largest |τi''| on the step a → b per joint, from the torques and rates
+// at both ends (the three estimates agree for a quadratic).
+void BracketedMarch::learn_curvature(const RayPoint& a, const RayPoint& b, JointVector& seen) const {
+  const double h = b.s - a.s;
+  seen.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    const double from_rates = std::abs(b.dtau[i] - a.dtau[i]) / h;
+    const double from_start = 2.0 * std::abs(b.tau[i] - a.tau[i] - a.dtau[i] * h) / (h * h);
+    const double from_end = 2.0 * std::abs(a.tau[i] - b.tau[i] + b.dtau[i] * h) / (h * h);
+    seen[i] = std::max({from_rates, from_start, from_end});
+  }
+}
+
+// In hindsight, with the curvature this step met: could a joint have
+// reached its limit within it? (A step that passes a predicted crossing is
+// judged by the cubic check instead.)
+bool BracketedMarch::was_safe(const RayPoint& a, const JointVector& seen, double h) const {
+  for (int i = 0; i < n_; ++i) {
+    const double up = c_.limits[i] - a.tau[i], down = c_.limits[i] + a.tau[i];
+    const double t = std::min(time_to_limit(up, a.dtau[i], seen[i]), time_to_limit(down, -a.dtau[i], seen[i]));
+    if (t < h && !(time_to_limit(up, a.dtau[i], 0.0) < h || time_to_limit(down, -a.dtau[i], 0.0) < h)) return false;
+  }
+  return true;
+}
+
+// The cubic Hermite interpolant of each joint's torque on a → b (both
+// feasible): true with s_peak where one of them exceeds its limit inside.
+bool BracketedMarch::cubic_crossing(const RayPoint& a, const RayPoint& b, double& s_peak) const {
+  const double h = b.s - a.s;
+  double worst = -1.0;
+  for (int i = 0; i < n_; ++i) {
+    // H(t) = c0 + c1 t + c2 t² + c3 t³ on t ∈ [0, 1].
+    const double p0 = a.tau[i], p1 = b.tau[i], m0 = a.dtau[i] * h, m1 = b.dtau[i] * h;
+    const double c1 = m0, c2 = 3.0 * (p1 - p0) - 2.0 * m0 - m1, c3 = 2.0 * (p0 - p1) + m0 + m1;
+    // H'(t) = c1 + 2 c2 t + 3 c3 t² = 0.
+    double roots[2];
+    int count = 0;
+    if (std::abs(c3) < 1e-300) {
+      if (std::abs(c2) > 1e-300) roots[count++] = -c1 / (2.0 * c2);
+    } else {
+      const double disc = c2 * c2 - 3.0 * c3 * c1;
+      if (disc >= 0.0) {
+        const double r = std::sqrt(disc);
+        roots[count++] = (-c2 + r) / (3.0 * c3);
+        roots[count++] = (-c2 - r) / (3.0 * c3);
+      }
+    }
+    for (int k = 0; k < count; ++k) {
+      const double t = roots[k];
+      if (!(t > 0.0 && t < 1.0)) continue;
+      const double value = p0 + t * (c1 + t * (c2 + t * c3));
+      const double over = std::abs(value) / c_.limits[i] - 1.0;
+      if (over >= 0.0 && over >= worst) {
+        worst = over;
+        s_peak = a.s + t * h;
+      }
+    }
+  }
+  return worst >= 0.0;
+}
+
+// a feasible, b at or past a limit: narrow the bracket to the crossing.
+SfrRay BracketedMarch::refine(RayPoint a, RayPoint b) {
+  double ga = excess(a.tau), gb = excess(b.tau);
+  int kept = 0;  // +1: b kept last time, −1: a kept (Illinois)
+  double width_before = 2.0 * (b.s - a.s);
+  RayPoint p;
+  for (int it = 0; it < kMaxRefinements && b.s - a.s > o_.tolerance * b.s + kSmallestStep_m; ++it) {
+    const double w = b.s - a.s;
+    double s = a.s + w * (-ga) / (gb - ga);
+    if (!(s > a.s && s < b.s) || w > 0.5 * width_before) s = a.s + 0.5 * w;  // stalled: halve
+    if (it % 2 == 0) width_before = w;
+    if (ray_.steps >= o_.max_steps) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kStepLimit);
+    if (!track(s, p)) {
+      // From the far end the step may be too long to track: from a, once.
+      if (!c_.update(a.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      q_ws_ = a.q;
+      if (!track(s, p)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+    }
+    const double g = excess(p.tau);
+    if (g >= 0.0) {
+      b = p;
+      gb = g;
+      if (kept == -1) ga *= 0.5;
+      kept = -1;
+    } else {
+      a = p;
+      ga = g;
+      if (kept == 1) gb *= 0.5;
+      kept = 1;
+    }
+  }
+  ga = excess(a.tau);
+  int joint = -1;
+  gb = excess(b.tau, &joint);
+  const double t = std::clamp(-ga / (gb - ga), 0.0, 1.0);
+  return finish(a.s + t * (b.s - a.s), a.q + t * (b.q - a.q), a.tau + t * (b.tau - a.tau), joint,
+                FeasibilityStatus::kOk);
+}
+
+SfrRay BracketedMarch::run() {
+  RayPoint a;
+  a.s = 0.0;
+  a.q = c_.q0;
+  a.tau = c_.tau0;
+  int joint = -1;
+  if (excess(a.tau, &joint) >= 0.0) return finish(0.0, a.q, a.tau, joint, FeasibilityStatus::kOk);
+  if (!c_.update(a.q)) return finish(0.0, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+  q_ws_ = a.q;
+  rate(a);
+  record(0.0, a.q, a.tau);
+  RayPoint b;
+  JointVector seen, curve = JointVector::Zero(n_), curve_seen(n_);
+  double h_prev = 0.0;
+  double h_cap = kInf;  // after a step was redone: the next one is shorter
+  while (true) {
+    if (a.s >= o_.max_extent_m) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kUnbounded);
+    if (ray_.steps >= o_.max_steps) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kStepLimit);
+    double h = std::min({next_step(a, h_prev), h_cap, o_.max_extent_m - a.s});
+    const double curve_max = curve.cwiseAbs().maxCoeff();
+    if (redundant_ && curve_max > 0.0) h = std::min(h, std::sqrt(2.0 * kPathTolerance / curve_max));
+    if (q_ws_ != a.q) {  // a step from a was redone: back to a's kinematics
+      if (!c_.update(a.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      q_ws_ = a.q;
+    }
+    if (!track(a.s + h, b, redundant_ ? &curve : nullptr, h)) {
+      if (h <= kShortestTrackedStep_m) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      h_cap = 0.5 * h;
+      ++ray_.steps;
+      continue;
+    }
+    if (excess(b.tau) >= 0.0) return refine(a, b);
+    rate(b);
+    if (redundant_) {
+      // The self-motion's curvature on this step; where it differs from the
+      // one predicted with by more than the tolerance allows, redo shorter.
+      curve_seen = (b.dq_ds - a.dq_ds) / h;
+      const double miss = 0.5 * h * h * (curve_seen - curve).cwiseAbs().maxCoeff();
+      if (miss > kPathTolerance && h > kShortestTrackedStep_m) {
+        curve = curve_seen;
+        h_cap = h * std::max(0.2, 0.9 * std::sqrt(kPathTolerance / miss));
+        continue;
+      }
+    }
+    learn_curvature(a, b, seen);
+    if (curvature_known_ && h > kSmallestStep_m && !was_safe(a, seen, h)) {
+      curvature_ = curvature_.cwiseMax(seen);  // more curvature than assumed: redo shorter
+      h_cap = 0.5 * h;
+      continue;
+    }
+    double s_peak = a.s;
+    if (cubic_crossing(a, b, s_peak)) {
+      RayPoint p;
+      if (!track(s_peak, p)) {  // redo the step shorter
+        h_cap = 0.5 * h;
+        continue;
+      }
+      if (excess(p.tau) >= 0.0) return refine(a, p);
+      // A false alarm: b stands (the workspace now holds p, track() follows q_ws_).
+    }
+    curvature_ = seen;
+    curvature_known_ = true;
+    if (redundant_) curve = curve_seen;
+    h_prev = h;
+    h_cap = kInf;
+    a = b;
+    record(a.s, a.q, a.tau);
+    if (q_ws_ != a.q) {
+      if (!c_.update(a.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      q_ws_ = a.q;
+    }
+  }
+}
+
+}  // namespace
+
+SfrRay bracketed_march(MarchContext& c, const TaskVector& unit_direction) {
+  return BracketedMarch(c, unit_direction).run();
+}
+
+}  // namespace stiffrt::core::sfr_detail
