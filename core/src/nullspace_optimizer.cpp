@@ -45,6 +45,13 @@ void hold(const RobotModel& model, JointVector& q, const TaskVector& x0, const E
   }
 }
 
+bool within_joint_limits(const RobotModel& model, const JointVector& q) {
+  for (int i = 0; i < model.dof(); ++i) {
+    if (!(q[i] >= model.joints[i].limits.position_min && q[i] <= model.joints[i].limits.position_max)) return false;
+  }
+  return true;
+}
+
 double sigma_along(const RobotModel& model, const JointVector& q, const TaskMatrix& Kc, const JointVector& w,
                    const TaskVector& d, Workspace& ws) {
   forward_kinematics(model, q, ws);
@@ -115,6 +122,7 @@ NullspaceOptimizerResult optimize_nullspace(const RobotModel& model, const Joint
     for (int tries = 0; tries < 30 && !accepted; ++tries, alpha *= 0.5) {
       JointVector q_try = q + alpha * dir;
       hold(model, q_try, x0, R0, o, ws);
+      if (o.respect_joint_limits && !within_joint_limits(model, q_try)) continue;
       double V_try = 0.0;
       JointVector g_try;
       if (sigma_cost_gradient(model, q_try, Kc, w, cost, ws, V_try, g_try) != FeasibilityStatus::kOk) continue;

@@ -22,6 +22,9 @@ struct NullspaceOptimizerOptions {
   int newton_iterations = 10;       // task-error corrections per iteration
   double task_tolerance = 1e-12;    // m (rad for 6-D rotation), Newton stops below
   RedundancyResolution metric = RedundancyResolution::kDynamicallyConsistent;
+  // A step that would put a joint beyond its position limits is refused
+  // (halved like a step that does not raise V); the capability maps use it.
+  bool respect_joint_limits = false;
 };
 
 struct NullspaceOptimizerResult {
