@@ -5,10 +5,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "analysis_report.hpp"
-#include "analysis_setup.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "svg_plots.hpp"
+#include "analysis/analysis_report.hpp"
+#include "analysis/analysis_setup.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "figures/svg_plots.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

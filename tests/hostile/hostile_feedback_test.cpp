@@ -20,14 +20,15 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
-#include "stiffrt/drivers/joint_bus_map.hpp"
-#include "stiffrt/drivers/loopback_bus.hpp"
-#include "stiffrt/drivers/mit_protocol.hpp"
-#include "stiffrt/drivers/udp_bus.hpp"
-#include "stiffrt/firmware_rt/feedback_integrity.hpp"
-#include "stiffrt/firmware_rt/run_summary.hpp"
-#include "stiffrt/firmware_rt/runtime.hpp"
-#include "stiffrt/firmware_rt/telemetry_publisher.hpp"
+#include "one_joint_map.hpp"
+#include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
+#include "stiffrt/drivers/buses/loopback_bus.hpp"
+#include "stiffrt/drivers/protocols/mit/mit_protocol.hpp"
+#include "stiffrt/drivers/buses/udp_bus.hpp"
+#include "stiffrt/firmware_rt/safety/feedback_integrity.hpp"
+#include "stiffrt/firmware_rt/reporting/run_summary.hpp"
+#include "stiffrt/firmware_rt/tick/runtime.hpp"
+#include "stiffrt/firmware_rt/telemetry/telemetry_publisher.hpp"
 #include "stiffrt/sim_link/simulated_link.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -41,15 +42,7 @@ constexpr double kVelocityStep_rad_s = 130.0 / 4095.0;
 constexpr double kTolerance_rad = 0.005;
 
 drivers::JointBusMap one_joint_map() {
-  drivers::JointMapConfig c;
-  c.buses.push_back({"a", "loopback:hostile_feedback", 1'000'000, 0});
-  drivers::JointConfig j;
-  j.name = "j1";
-  j.bus = "a";
-  j.drive_id = 1;
-  c.joints.push_back(j);
-  drivers::validate(c);
-  return drivers::JointBusMap(c);
+  return drivers::JointBusMap(test_support::one_joint_map_config("hostile_feedback"));
 }
 
 drivers::CanFrame reply(double q_rad, double v_rad_s) {
