@@ -1,5 +1,5 @@
 // The full ray-by-ray comparison of the SFR marches against the fixed 1e-5 m
-// reference (issue 23): for every shipped arm case (tests/core/
+// reference (issue 23): for every shipped arm case (tests/core/feasibility/
 // sfr_shipped_arms.hpp) and N directions (default 1000), the largest
 // relative difference of each mode, how many rays are off by more than
 // 0.5 %, how many come out longer than the reference by more than that, and
@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "../core/sfr_shipped_arms.hpp"
+#include "../core/feasibility/sfr_shipped_arms.hpp"
 
 using namespace stiffrt;
 

@@ -1,6 +1,6 @@
 #include "stiffrt/core/feasibility/sfr.hpp"
 
-#include "feasibility/sfr_march_context.hpp"
+#include "sfr_march_context.hpp"
 
 #include <algorithm>
 #include <cmath>

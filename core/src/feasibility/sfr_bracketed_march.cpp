@@ -24,7 +24,7 @@
 #include <limits>
 
 #include "sfr_march_context.hpp"
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 
 namespace stiffrt::core::sfr_detail {
 namespace {

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 
-#include "stiffrt/core/dynamics.hpp"
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/sfe.hpp"
+#include "stiffrt/core/model/dynamics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
 
 namespace stiffrt::core::sfr_detail {
 

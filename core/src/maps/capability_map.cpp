@@ -10,10 +10,10 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/nullspace.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/control/nullspace.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 

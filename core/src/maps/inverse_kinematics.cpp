@@ -10,8 +10,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 
-#include "stiffrt/core/kinematics.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core {
 namespace {

@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/feasibility_status.hpp"
+#include "stiffrt/core/feasibility/feasibility_status.hpp"
 #include "stiffrt/core/maps/inverse_kinematics.hpp"
-#include "stiffrt/core/nullspace_optimizer.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/control/nullspace_optimizer.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -15,8 +15,8 @@
 
 #include <Eigen/Core>
 
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::core {
 

@@ -13,8 +13,8 @@
 #include <string>
 
 #include "sfr_shipped_arms.hpp"
-#include "stiffrt/core/polygon_geometry.hpp"
-#include "stiffrt/core/sfr.hpp"
+#include "stiffrt/core/feasibility/polygon_geometry.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
 
 using namespace stiffrt::core;
 using stiffrt::test::ShippedSfrCase;

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/core/model_loader.hpp"
-#include "stiffrt/core/robot_model.hpp"
-#include "stiffrt/core/sfr.hpp"
-#include "stiffrt/core/types.hpp"
+#include "stiffrt/core/model/model_loader.hpp"
+#include "stiffrt/core/model/robot_model.hpp"
+#include "stiffrt/core/feasibility/sfr.hpp"
+#include "stiffrt/core/model/types.hpp"
 
 namespace stiffrt::test {
 

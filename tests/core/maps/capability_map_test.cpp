@@ -8,10 +8,10 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "stiffrt/core/kinematics.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
 #include "stiffrt/core/maps/capability_map.hpp"
-#include "stiffrt/core/sfe.hpp"
-#include "stiffrt/core/workspace.hpp"
+#include "stiffrt/core/feasibility/sfe.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 #include "test_models.hpp"
 
 using namespace stiffrt::core;
