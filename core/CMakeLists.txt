@@ -3,7 +3,8 @@
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
-# src/ by the paper's layers: model/, feasibility/ (on model), control/ (on both).
+# src/ by the paper's layers: model/, feasibility/ (on model), control/ (on both),
+# maps/ (capability maps, on all three).
 file(GLOB_RECURSE STIFFRT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 
 add_library(stiffrt_core ${STIFFRT_CORE_SOURCES})
