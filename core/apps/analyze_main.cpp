@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "stiffrt/common/checked_stdout.hpp"
+#include "stiffrt/common/output_file.hpp"
 
 namespace {
 
@@ -15,12 +17,13 @@ void print_usage(std::ostream& os) {
     if (name.size() < 14) name.resize(14, ' ');
     os << name << " " << c.summary << "\n";
   }
-  os << "\nexit codes: 0 ok, 2 bad input (flags, numbers, unreadable file, bad model)\n";
+  os << "\nexit codes: 0 ok, 2 bad input (flags, numbers, unreadable file, bad model), 3 output lost\n"
+        "(stdout or an --svg file could not be written: closed pipe, full disk, FIFO without reader)\n";
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   namespace cli = stiffrt::core::cli;
   const std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) {
@@ -41,4 +44,11 @@ int main(int argc, char** argv) {
   for (const auto& c : cli::subcommands()) known += (known.empty() ? "" : ", ") + c.name;
   std::cerr << "stiffrt-analyze: error: unknown command '" << args[0] << "' (commands: " << known << ")\n";
   return cli::kExitBadInput;
+}
+
+// Every command's text, --json and --svg output is checked: lost output is
+// exit 3 naming stdout or the file (checked_stdout.hpp, output_file.hpp).
+int main(int argc, char** argv) {
+  stiffrt::common::install_checked_stdout();
+  return stiffrt::common::finish_stdout("stiffrt-analyze", run(argc, argv));
 }

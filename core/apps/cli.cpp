@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include "stiffrt/common/output_file.hpp"
 #include "stiffrt/common/strict_number.hpp"
 
 #include <algorithm>
@@ -115,6 +116,9 @@ std::string task_name(TaskSpace task) {
 int run_guarded(const std::string& command, const std::function<int()>& body) {
   try {
     return body();
+  } catch (const common::OutputError& e) {
+    std::cerr << "stiffrt-analyze " << command << ": error: " << e.what() << "\n";
+    return common::kExitOutputLost;
   } catch (const std::exception& e) {
     std::string what = e.what();
     std::replace(what.begin(), what.end(), '\n', ' ');

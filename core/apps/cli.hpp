@@ -78,7 +78,8 @@ nlohmann::json to_json(const Eigen::MatrixBase<Derived>& m) {
 std::string task_name(TaskSpace task);
 
 // Runs `body`; any exception becomes "stiffrt-analyze <command>: error: <what>"
-// on stderr (one line) and exit code 2.
+// on stderr (one line) and exit code 2, a common::OutputError (an --svg file
+// that could not be written) exit code 3.
 int run_guarded(const std::string& command, const std::function<int()>& body);
 
 struct Subcommand {

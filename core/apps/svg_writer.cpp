@@ -1,6 +1,8 @@
 // SVG output for the analysis figures.
 #include "svg_writer.hpp"
 
+#include "stiffrt/common/output_file.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -112,10 +114,7 @@ std::string SvgWriter::str() const {
 }
 
 void SvgWriter::save(const std::string& path) const {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("--svg: cannot write '" + path + "'");
-  out << str();
-  if (!out) throw std::runtime_error("--svg: writing '" + path + "' failed");
+  common::write_output_file(path, str(), "--svg");  // temporary + rename; OutputError (exit 3) naming the path
 }
 
 SvgPanel::SvgPanel(SvgRect box, Eigen::Vector2d lo, Eigen::Vector2d hi, bool equal_aspect)

@@ -29,7 +29,8 @@ class SvgWriter {
   void text(Eigen::Vector2d p, const std::string& t, double size_px = 12, const std::string& anchor = "start",
             double rotate_deg = 0.0);
   std::string str() const;  // closes any open group
-  // Throws std::runtime_error naming the file when it cannot be written.
+  // common::write_output_file: a temporary renamed over path when complete;
+  // throws common::OutputError (exit 3) naming the file when it cannot be written.
   void save(const std::string& path) const;
 
  private:

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 
+#include "stiffrt/common/checked_stdout.hpp"
 #include "stiffrt/drivers/bus_budget.hpp"
 #include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
@@ -23,7 +24,8 @@ int usage(const char* why) {
                "usage:\n"
                "  stiffrt-can decode LOG --config FILE   print a candump log as joint values (CSV)\n"
                "  stiffrt-can budget --config FILE       print the bus budget of a joint map\n"
-               "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log\n");
+               "exit codes: 0 done, 1 budget refused, 2 bad flag, config or log, 3 output lost\n"
+               "(stdout closed, full or stalled)\n");
   return 2;
 }
 
@@ -60,7 +62,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     throw std::runtime_error(log_path + ": no candump frame lines (\"(seconds.micros) iface id#data\"); "
                              "expected a candump -l log");
   }
-  std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
+  stiffrt::common::print("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
               "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
   for (const LogRecord& r : records) {
@@ -95,19 +97,19 @@ int decode(const std::string& log_path, const std::string& config_path) {
         continue;
       }
       const JointFeedback q = map.to_joint(*j, d);
-      std::printf("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
+      stiffrt::common::print("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
                   q.position_rad);
-      if (q.has_velocity) std::printf("%.6g", q.velocity_rad_s);
-      std::printf(",%.6g,,,", q.torque_Nm);
+      if (q.has_velocity) stiffrt::common::print("%.6g", q.velocity_rad_s);
+      stiffrt::common::print(",%.6g,,,", q.torque_Nm);
       if (q.has_status) {
-        std::printf("%.1f,%u,", q.temperature_C, q.error_code);
+        stiffrt::common::print("%.1f,%u,", q.temperature_C, q.error_code);
       } else {
-        std::printf(",%u,", q.error_code);
+        stiffrt::common::print(",%u,", q.error_code);
       }
       if (q.has_bus_voltage) {
-        std::printf("%.4f\n", q.bus_voltage_V);
+        stiffrt::common::print("%.4f\n", q.bus_voltage_V);
       } else {
-        std::printf("\n");
+        stiffrt::common::print("\n");
       }
       continue;
     }
@@ -122,7 +124,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
       const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                          : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                                    : "set_zero";
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
+      stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind);
       continue;
     }
     MitCommand cmd;
@@ -133,7 +135,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     const JointConfig& jc = c.joints[*j];
     const double sign = jc.direction;
     // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,\n", t, r.interface.c_str(), *j + 1,
+    stiffrt::common::print("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,\n", t, r.interface.c_str(), *j + 1,
                 jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
                 sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
                 cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio);
@@ -145,13 +147,13 @@ int decode(const std::string& log_path, const std::string& config_path) {
 
 int budget(const std::string& config_path) {
   const BudgetReport r = check_bus_budget(load_joint_map(config_path));
-  std::fputs(r.summary().c_str(), stdout);
+  std::cout << r.summary();
   return r.refused() ? 1 : 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 2) return usage("missing command");
   const std::string cmd = argv[1];
   std::string config, log;
@@ -187,4 +189,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stiffrt-can: error: %s\n", e.what());
     return 2;
   }
+}
+
+// Every line of a decode must reach stdout: a closed pipe, /dev/full or a
+// full disk is exit 3 naming stdout (checked_stdout.hpp), never exit 0.
+int main(int argc, char** argv) {
+  stiffrt::common::install_checked_stdout();
+  return stiffrt::common::finish_stdout("stiffrt-can", run(argc, argv));
 }

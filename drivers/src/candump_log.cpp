@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/output_file.hpp"
 
 namespace stiffrt::drivers {
 namespace {
@@ -272,12 +273,15 @@ std::vector<LogRecord> read_candump_file(const std::string& path) {
   return read_candump(in, path);
 }
 
-void write_candump_file(const std::string& path, std::span<const LogRecord> records) {
-  std::ofstream out(path);
-  if (!out) throw Error(ErrorKind::kIo, path + ": cannot create the candump log", ErrorContext{path, {}, {}});
+std::string format_candump(std::span<const LogRecord> records) {
+  std::ostringstream out;
   CandumpWriter w(out);
   for (const auto& r : records) w.write(r);
-  if (!out) throw Error(ErrorKind::kIo, path + ": write failed", ErrorContext{path, {}, {}});
+  return out.str();
+}
+
+void write_candump_file(const std::string& path, std::span<const LogRecord> records) {
+  common::write_output_file(path, format_candump(records), "candump log");
 }
 
 }  // namespace stiffrt::drivers

@@ -1,6 +1,8 @@
 #include "stiffrt/drivers/udp_bus.hpp"
 
 #include <arpa/inet.h>
+#include <linux/filter.h>
+#include <linux/sock_diag.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -21,6 +23,37 @@ sockaddr_in make_address(const std::string& host, std::uint16_t port, const std:
   }
   return a;
 }
+// The kernel keeps only the configured peer's datagrams (classic BPF on the
+// socket, run before a datagram is queued): a flood from any other address
+// or port is dropped there and never takes room in the receive buffer, so
+// the peer's replies keep their place whatever else arrives. Loads are in
+// host order (BPF converts); offset 0 is the UDP header, the IPv4 source
+// address is read through SKF_NET_OFF.
+void attach_peer_filter(int fd, const sockaddr_in& peer) {
+  sock_filter code[] = {
+      BPF_STMT(BPF_LD | BPF_H | BPF_ABS, 0),  // UDP source port
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, ntohs(peer.sin_port), 0, 3),
+      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, static_cast<std::uint32_t>(SKF_NET_OFF) + 12),  // IPv4 source
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, ntohl(peer.sin_addr.s_addr), 0, 1),
+      BPF_STMT(BPF_RET | BPF_K, 0xffffffffu),  // the peer: keep all of it
+      BPF_STMT(BPF_RET | BPF_K, 0),            // anyone else: drop (counted in the socket's drops)
+  };
+  sock_fprog program{static_cast<unsigned short>(sizeof code / sizeof code[0]), code};
+  if (::setsockopt(fd, SOL_SOCKET, SO_ATTACH_FILTER, &program, sizeof program) != 0) {
+    throw BusOpenError(BusOpenFailure::kSystem, std::string("SO_ATTACH_FILTER: ") + std::strerror(errno));
+  }
+}
+
+// The socket's drop counter (filtered, or the buffer full), cumulative.
+std::uint32_t socket_drops(int fd) noexcept {
+  std::uint32_t info[SK_MEMINFO_VARS] = {};
+  socklen_t len = sizeof info;
+  if (::getsockopt(fd, SOL_SOCKET, SO_MEMINFO, info, &len) != 0 || len <= SK_MEMINFO_DROPS * sizeof(std::uint32_t)) {
+    return 0;
+  }
+  return info[SK_MEMINFO_DROPS];
+}
+
 }  // namespace
 
 UdpBus::UdpBus(UdpBusOptions options) : options_(std::move(options)) {
@@ -32,13 +65,17 @@ UdpBus::UdpBus(UdpBusOptions options) : options_(std::move(options)) {
   remote_ = make_address(options_.remote_host, options_.remote_port, "remote address", name_);
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw BusOpenError(BusOpenFailure::kSystem, name_ + ": socket: " + std::strerror(errno));
-  const int on = 1;
-  if (::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &on, sizeof on) != 0 ||
-      (options_.socket_rx_buffer_bytes > 0 &&
-       ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options_.socket_rx_buffer_bytes, sizeof(int)) != 0)) {
+  if (options_.socket_rx_buffer_bytes > 0 &&
+      ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &options_.socket_rx_buffer_bytes, sizeof(int)) != 0) {
     const int e = errno;
     ::close(fd_);
     throw BusOpenError(BusOpenFailure::kSystem, name_ + ": setsockopt: " + std::strerror(e));
+  }
+  try {
+    attach_peer_filter(fd_, remote_);  // before bind: no foreign datagram is ever queued
+  } catch (const BusOpenError& e) {
+    ::close(fd_);
+    throw BusOpenError(BusOpenFailure::kSystem, name_ + ": " + e.what());
   }
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     const int e = errno;
@@ -91,8 +128,15 @@ SendStatus UdpBus::send(const CanFrame& frame) noexcept {
 }
 
 std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
+  // Datagrams the kernel dropped since the last call: with the peer filter
+  // that is everyone else's (a full buffer, which only the peer can cause
+  // now, shows in its sequence numbers as well: sequence_gaps()).
+  const std::uint32_t drops = socket_drops(fd_);
+  stats_.rx_foreign += drops - kernel_drops_seen_;  // cumulative in the kernel, wraps like it
+  kernel_drops_seen_ = drops;
   std::size_t n = 0;
-  while (n < out.size()) {
+  // A budget per call: even the peer cannot hold the tick in this loop.
+  for (std::size_t datagrams = 0; n < out.size() && datagrams < kMaxDatagramsPerReceive;) {
     if (pending_count_ > 0) {
       out[n] = pending_[pending_head_];
       out[n].bus = bus_index();
@@ -107,15 +151,12 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
       continue;
     }
     iovec iov{packet_.data(), packet_.size()};
-    alignas(cmsghdr) char control[CMSG_SPACE(sizeof(std::uint32_t))];
     msghdr msg{};
     sockaddr_in from{};
     msg.msg_name = &from;
     msg.msg_namelen = sizeof from;
     msg.msg_iov = &iov;
     msg.msg_iovlen = 1;
-    msg.msg_control = control;
-    msg.msg_controllen = sizeof control;
     const ssize_t r = ::recvmsg(fd_, &msg, MSG_DONTWAIT);
     if (r < 0) {
       if (errno == EINTR) continue;
@@ -123,17 +164,10 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
       if (errno != EAGAIN && errno != EWOULDBLOCK) ++stats_.io_errors;
       break;
     }
-    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c != nullptr; c = CMSG_NXTHDR(&msg, c)) {
-      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
-        std::uint32_t drops = 0;
-        std::memcpy(&drops, CMSG_DATA(c), sizeof drops);
-        stats_.rx_overflow += drops - kernel_drops_seen_;  // cumulative in the kernel
-        kernel_drops_seen_ = drops;
-      }
-    }
-    // Only the configured peer speaks for the drives: a datagram from any
-    // other address or port (a forged MIT reply from a third process) is
-    // dropped and counted, never decoded as feedback.
+    ++datagrams;
+    // Only the configured peer speaks for the drives. The kernel filter has
+    // dropped everyone else already; this check stays for a datagram queued
+    // before the filter or a filter the kernel did not run.
     if (msg.msg_namelen < sizeof from || from.sin_family != AF_INET ||
         from.sin_addr.s_addr != remote_.sin_addr.s_addr || from.sin_port != remote_.sin_port) {
       ++stats_.rx_foreign;

@@ -6,14 +6,18 @@
 // Exit codes: 0 all checks passed; 1 the commands diverge beyond the
 // tolerance (with --compare) or a safety property fails; 2 bad input (flag,
 // config, unreadable or malformed log — file:line — or a log that cannot be
-// replayed).
+// replayed); 3 the checks passed but output was lost (--out or stdout could
+// not be written: common::OutputError, checked_stdout.hpp).
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "flags.hpp"
+#include "stiffrt/common/checked_stdout.hpp"
+#include "stiffrt/common/output_file.hpp"
 #include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/drivers/candump_log.hpp"
 #include "stiffrt/firmware_rt/replay.hpp"
@@ -53,7 +57,7 @@ std::string usage() {
          "the joint map's stale_after_ticks + safety.stale_feedback_ticks.\n\nflags:\n" +
          flags_usage(replay_flags()) +
          "\nexit codes: 0 checks passed, 1 divergence beyond the tolerance or a safety violation,\n"
-         "2 bad flag, config or log\n";
+         "2 bad flag, config or log, 3 checks passed but output was lost (--out or stdout)\n";
 }
 
 std::int64_t parse_tick(const std::string& text) {
@@ -80,10 +84,10 @@ std::string joint_name(const drivers::JointMapConfig& m, std::optional<std::size
 std::size_t print_safety(const char* stream, const SafetyResult& s, const drivers::JointMapConfig& m) {
   std::size_t reacting = 0;
   for (const auto& g : s.gaps) reacting += g.needs_reaction;
-  std::printf("safety (%s): %zu torque commands, %zu feedback gaps (%zu longer than the stale limit): %s\n", stream,
+  common::print("safety (%s): %zu torque commands, %zu feedback gaps (%zu longer than the stale limit): %s\n", stream,
               s.torque_commands, s.gaps.size(), reacting, s.violations.empty() ? "ok" : "VIOLATED");
   for (const auto& v : s.violations) {
-    std::printf("  tick %lld, joint %s: %s\n", static_cast<long long>(v.tick), joint_name(m, v.joint).c_str(), v.what.c_str());
+    common::print("  tick %lld, joint %s: %s\n", static_cast<long long>(v.tick), joint_name(m, v.joint).c_str(), v.what.c_str());
   }
   return s.violations.size();
 }
@@ -127,6 +131,15 @@ int replay(const std::vector<std::string>& args) {
   }
 
   const std::string log_path = flags.value("--log");
+  // --out opened before the replay: an unwritable path or a FIFO without a
+  // reader fails now; written (temporary + rename) after it.
+  std::unique_ptr<common::OutputFile> out_file;
+  try {
+    if (flags.has("--out")) out_file = std::make_unique<common::OutputFile>(flags.value("--out"), "--out");
+  } catch (const common::OutputError& e) {
+    std::cerr << "stiffrt replay: error: " << e.what() << "\n";
+    return kExitUsage;
+  }
   RuntimeConfig config;
   TickedLog log;
   ReplayRun run;
@@ -148,22 +161,22 @@ int replay(const std::vector<std::string>& args) {
   }
   const auto& m = map->config();
 
-  std::printf("stiffrt replay: %s: %zu ticks at %g Hz, %zu frames on the map's buses (%zu fed to the loop",
+  common::print("stiffrt replay: %s: %zu ticks at %g Hz, %zu frames on the map's buses (%zu fed to the loop",
               log_path.c_str(), log.ticks.size(), config.loop.rate_hz, log.frames, run.frames_fed);
-  if (run.error_frames_not_fed > 0) std::printf(", %zu error frames not fed", run.error_frames_not_fed);
-  std::printf("), %zu on other interfaces\n", log.frames_other_interfaces);
-  std::printf("iterations: %zu with commands, %zu silent (a faulted loop); %llu deadlines slept through by the "
+  if (run.error_frames_not_fed > 0) common::print(", %zu error frames not fed", run.error_frames_not_fed);
+  common::print("), %zu on other interfaces\n", log.frames_other_interfaces);
+  common::print("iterations: %zu with commands, %zu silent (a faulted loop); %llu deadlines slept through by the "
               "recorded loop, %llu counted missed by the replayed one\n",
               log.ticks.size() - log.silent_ticks, log.silent_ticks, static_cast<unsigned long long>(log.deadlines_missed),
               static_cast<unsigned long long>(run.summary.deadline_misses));
   if (run.stop_tick >= 0) {
-    std::printf("stop: asked before tick %lld (%s)\n", static_cast<long long>(run.stop_tick),
+    common::print("stop: asked before tick %lld (%s)\n", static_cast<long long>(run.stop_tick),
                 options.stop_tick ? "--stop-tick" : "inferred from the recorded shutdown");
   } else {
-    std::printf("stop: not asked\n");
+    common::print("stop: not asked\n");
   }
-  std::printf("replayed loop: final mode %s, %zu faults\n", to_string(run.summary.final_mode), run.summary.faults.size());
-  for (const auto& f : run.summary.faults) std::printf("  fault at tick %lld: %s\n", static_cast<long long>(f.tick), f.reason.c_str());
+  common::print("replayed loop: final mode %s, %zu faults\n", to_string(run.summary.final_mode), run.summary.faults.size());
+  for (const auto& f : run.summary.faults) common::print("  fault at tick %lld: %s\n", static_cast<long long>(f.tick), f.reason.c_str());
 
   bool failed = false;
   if (flags.has("--compare")) {
@@ -180,36 +193,36 @@ int replay(const std::vector<std::string>& args) {
           if (v.joint && v.torque_Nm) code_step[*v.joint] = v.torque_resolution_Nm;
         }
       }
-      std::printf("compare: tolerance per joint = %lld x its largest one-tick torque change + one code step:",
+      common::print("compare: tolerance per joint = %lld x its largest one-tick torque change + one code step:",
                   static_cast<long long>(tolerance_ticks));
       for (std::size_t j = 0; j < per_joint.size(); ++j) {
         per_joint[j] = static_cast<double>(tolerance_ticks) * step[j] + code_step[j];
-        std::printf(" %zu: %.6g N·m", j + 1, per_joint[j]);
+        common::print(" %zu: %.6g N·m", j + 1, per_joint[j]);
       }
-      std::printf("\n");
+      common::print("\n");
     }
     const CompareResult c = compare_host_frames(recorded_host_frames(log), run.produced, *map, per_joint);
     if (c.bit_exact) {
-      std::printf("compare: bit-exact over %zu ticks\n", c.ticks_compared);
+      common::print("compare: bit-exact over %zu ticks\n", c.ticks_compared);
     } else {
       const auto& d = *c.first;
-      std::printf("compare: first divergence at tick %lld (t = %.6f s), joint %s, %s: recorded %s, produced %s\n",
+      common::print("compare: first divergence at tick %lld (t = %.6f s), joint %s, %s: recorded %s, produced %s\n",
                   static_cast<long long>(d.tick),
                   static_cast<double>(log.ticks.at(static_cast<std::size_t>(d.tick)).start_ns - log.t0_ns) * 1e-9,
                   joint_name(m, d.joint).c_str(), d.field.c_str(), d.recorded.c_str(), d.produced.c_str());
       if (tolerance_ticks > 0) {
-        std::printf("compare: %s (torque tolerance per joint above)\n", c.within_tolerance ? "within tolerance" : "DIVERGES");
+        common::print("compare: %s (torque tolerance per joint above)\n", c.within_tolerance ? "within tolerance" : "DIVERGES");
       } else {
-        std::printf("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
+        common::print("compare: %s (torque tolerance %g N·m)\n", c.within_tolerance ? "within tolerance" : "DIVERGES", tolerance);
       }
       failed = failed || !c.within_tolerance;
     }
-    std::printf("torque difference per joint (produced - recorded):\n");
+    common::print("torque difference per joint (produced - recorded):\n");
     for (std::size_t j = 0; j < c.per_joint.size(); ++j) {
       const auto& p = c.per_joint[j];
-      std::printf("  joint %s: max %.6g N·m", joint_name(m, j).c_str(), p.max_abs_Nm);
-      if (p.max_tick >= 0) std::printf(" at tick %lld", static_cast<long long>(p.max_tick));
-      std::printf(", rms %.6g N·m, %zu of %zu ticks differ\n", p.rms_Nm, p.differing_ticks, p.compared_ticks);
+      common::print("  joint %s: max %.6g N·m", joint_name(m, j).c_str(), p.max_abs_Nm);
+      if (p.max_tick >= 0) common::print(" at tick %lld", static_cast<long long>(p.max_tick));
+      common::print(", rms %.6g N·m, %zu of %zu ticks differ\n", p.rms_Nm, p.differing_ticks, p.compared_ticks);
     }
   }
 
@@ -222,22 +235,25 @@ int replay(const std::vector<std::string>& args) {
   failed = print_safety("replayed", replayed, m) > 0 || failed;
   for (const auto& g : replayed.gaps) {
     if (!g.needs_reaction) continue;
-    std::printf("  gap: joint %s silent from tick %lld for %lld ticks%s; fault required by tick %lld\n",
+    common::print("  gap: joint %s silent from tick %lld for %lld ticks%s; fault required by tick %lld\n",
                 joint_name(m, g.joint).c_str(), static_cast<long long>(g.first_tick),
                 static_cast<long long>(g.length_ticks), g.open_at_end ? " (to the end of the log)" : "",
                 static_cast<long long>(g.reaction_tick));
   }
 
-  if (flags.has("--out")) {
+  bool out_lost = false;
+  if (out_file) {
     try {
-      drivers::write_candump_file(flags.value("--out"), replay_output_records(log, run, m));
-    } catch (const std::exception& e) {
-      std::cerr << "stiffrt replay: error: --out " << flags.value("--out") << ": " << e.what() << "\n";
-      return kExitUsage;
+      out_file->commit(drivers::format_candump(replay_output_records(log, run, m)));
+    } catch (const common::OutputError& e) {
+      std::cerr << "stiffrt replay: error: " << e.what() << "\n";
+      out_lost = true;
     }
   }
-  std::printf("result: %s\n", failed ? "FAIL" : "PASS");
-  return failed ? kExitCheckFailed : kExitOk;
+  common::print("result: %s\n", failed ? "FAIL" : "PASS");
+  // A verdict outranks lost output (main() keeps a 1); lost output alone is 3.
+  if (failed) return kExitCheckFailed;
+  return out_lost ? common::kExitOutputLost : kExitOk;
 }
 
 const bool kRegistered = register_subcommand(

@@ -5,7 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <fstream>
+#include <cerrno>
 #include <future>
 #include <iostream>
 #include <memory>
@@ -15,6 +15,9 @@
 #include <thread>
 
 #include "flags.hpp"
+#include "stiffrt/common/checked_stdout.hpp"
+#include "stiffrt/common/output_file.hpp"
+#include "stiffrt/common/signal_policy.hpp"
 #include "stiffrt/firmware_rt/can_recorder.hpp"
 #include "stiffrt/firmware_rt/kernel_check.hpp"
 #include "stiffrt/firmware_rt/robot_link.hpp"
@@ -31,7 +34,7 @@ namespace {
 const std::vector<FlagSpec>& run_flags() {
   static const std::vector<FlagSpec> spec = {
       {"--config", "FILE", "runtime config (YAML, docs/configuration.md); required"},
-      {"--seconds", "S", "stop after S seconds of loop time (default: until SIGINT/SIGTERM)"},
+      {"--seconds", "S", "stop after S seconds of loop time (default: until a stop signal)"},
       {"--lockstep", "", "virtual time: the simulated robot is advanced by the loop, as fast as the CPU allows"},
       {"--summary-json", "PATH", "write the run summary as JSON"},
       {"--record-can", "PATH", "write every frame sent and received in candump log format"},
@@ -46,10 +49,13 @@ std::string usage() {
   return "usage: stiffrt [run] --config FILE [--seconds S] [--lockstep] [--summary-json PATH]\n"
          "               [--record-can PATH] [--trajectory-csv PATH] [--lcm-url URL]\n\n"
          "Runs the 1 kHz stiffness-control loop on the config's buses, or on the in-process\n"
-         "simulated robot when the config has a `simulation` section. SIGINT/SIGTERM ramp the\n"
-         "torque down, disable the drives, write the summary and exit 0.\n\nflags:\n" +
-         flags_usage(run_flags()) + "\nexit codes: 0 run completed, 2 bad flag, config or start-up failure, 3 run completed but the\n"
-         "--record-can log is incomplete (write errors or dropped frames; see the summary)\n";
+         "simulated robot when the config has a `simulation` section. SIGINT, SIGTERM, SIGHUP,\n"
+         "SIGQUIT, SIGUSR1 and every other signal that would end the process ramp the torque\n"
+         "down, disable the drives, write the summary (naming the signal) and exit 0; so does\n"
+         "a closed stdout (EPIPE), with exit 3.\n\nflags:\n" +
+         flags_usage(run_flags()) + "\nexit codes: 0 run completed, 2 bad flag, config or start-up failure, 3 run completed but\n"
+         "output was lost: the --record-can log is incomplete (write errors or dropped frames; see\n"
+         "the summary), --summary-json or --trajectory-csv could not be written, or stdout failed\n";
 }
 
 // The RT thread's setup (policy from the config) and loop. In lockstep the
@@ -80,22 +86,34 @@ void rt_thread(Runtime& runtime, RtSetupOptions rt, bool lockstep, std::promise<
   done.store(true, std::memory_order_release);
 }
 
+// What the supervisor saw: who asked for the stop, status lines lost.
+struct SupervisorReport {
+  std::string stop_cause;
+  std::uint64_t status_lines_dropped = 0;
+};
+
 // Status about twice a second and signals, until the RT thread is done.
-void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& signals, const CanRecorder* recorder) {
+// Status lines never wait for stdout (stall limit 0): a stalled reader (a
+// paused pager, a terminal stopped with Ctrl-S) costs lines, never the
+// thread that takes the stop signals. A reader that is gone (EPIPE) is what
+// SIGPIPE used to mean, so it stops the run the same clean way.
+SupervisorReport supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& signals,
+                           const CanRecorder* recorder) {
   using clock = std::chrono::steady_clock;
   auto last_print = clock::now();
   std::int64_t last_tick = 0;
   std::optional<StatusSnapshot> latest;
-  bool told = false;
+  SupervisorReport report;
+  const auto stop = [&](const std::string& cause) {
+    if (!report.stop_cause.empty()) return;
+    report.stop_cause = cause;
+    std::cerr << "stiffrt: " << cause << ": stopping (torque ramp-down, drives disabled)" << std::endl;
+    runtime.request_stop();
+  };
   while (!done.load(std::memory_order_acquire)) {
     const timespec wait{0, 50'000'000};
     siginfo_t info;
-    if (sigtimedwait(&signals, &info, &wait) > 0 && !told) {
-      told = true;
-      std::cout << "stiffrt: " << (info.si_signo == SIGINT ? "SIGINT" : "SIGTERM")
-                << ": stopping (torque ramp-down, drives disabled)" << std::endl;
-      runtime.request_stop();
-    }
+    if (sigtimedwait(&signals, &info, &wait) > 0) stop(common::signal_name(info.si_signo));
     StatusSnapshot s;
     while (runtime.status_ring().try_pop(s)) latest = s;
     const auto now = clock::now();
@@ -108,11 +126,16 @@ void supervise(Runtime& runtime, const std::atomic<bool>& done, const sigset_t& 
         line += " | CAN record INCOMPLETE: " + std::to_string(recorder->write_errors()) + " write errors, " +
                 std::to_string(recorder->dropped()) + " dropped";
       }
+      const std::uint64_t stalled_before = common::flush_stdout().stalled;
       std::cout << line << std::endl;
+      const common::StdoutState out = common::flush_stdout();
+      if (out.stalled > stalled_before) ++report.status_lines_dropped;
+      if (out.error == EPIPE) stop("stdout closed (EPIPE)");
       last_tick = latest->tick;
       last_print = now;
     }
   }
+  return report;
 }
 
 int run(const std::vector<std::string>& args) {
@@ -129,15 +152,13 @@ int run(const std::vector<std::string>& args) {
     return kExitUsage;
   }
 
-  // The stop signals keep their default action (end the process) through
-  // the whole start-up: reading a config, a model or a log, opening buses.
-  // They are blocked only just before the first thread starts (every thread
-  // inherits the mask), and from then on the main thread takes them with
-  // sigtimedwait and stops the loop cleanly.
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
+  // The stop signals (common::stop_signals: every catchable signal that
+  // would end the process) keep their default action through the whole
+  // start-up: reading a config, a model or a log, opening buses; no drive is
+  // enabled yet. They are blocked only just before the first thread starts
+  // (every thread inherits the mask), and from then on the main thread takes
+  // them with sigtimedwait and stops the loop cleanly.
+  const sigset_t signals = common::stop_signals();
 
   try {
     const RuntimeConfig config = load_runtime_config(flags.value("--config"));
@@ -159,17 +180,19 @@ int run(const std::vector<std::string>& args) {
       }
       options.max_ticks = static_cast<std::uint64_t>(ticks);
     }
-    // An unwritable --summary-json must fail now, not after the run it was to record.
+    // An unwritable --summary-json must fail now, not after the run it was to
+    // record; so must a FIFO without a reader (OutputFile opens it without
+    // blocking). Opened here, written after the run (a FIFO stays open, so
+    // its reader does not see an end of file in between).
+    std::unique_ptr<common::OutputFile> summary_file;
     if (flags.has("--summary-json")) {
-      const std::string path = flags.value("--summary-json");
-      std::ofstream probe(path, std::ios::app);  // creates, never truncates: the run overwrites it at the end
-      if (!probe) throw UsageError("--summary-json " + path + ": cannot open for writing");
+      summary_file = std::make_unique<common::OutputFile>(flags.value("--summary-json"), "--summary-json");
     }
+    std::unique_ptr<common::OutputFile> trajectory_file;
     if (flags.has("--trajectory-csv")) {
       if (!options.lockstep) throw UsageError("--trajectory-csv needs --lockstep (it samples between virtual-time ticks)");
       if (!flags.has("--seconds")) throw UsageError("--trajectory-csv needs --seconds S (its storage is reserved up front)");
-      std::ofstream probe(flags.value("--trajectory-csv"), std::ios::app);
-      if (!probe) throw UsageError("--trajectory-csv " + flags.value("--trajectory-csv") + ": cannot open for writing");
+      trajectory_file = std::make_unique<common::OutputFile>(flags.value("--trajectory-csv"), "--trajectory-csv");
     }
     // Before any other thread exists: they inherit this mask (rt.cpu pinned only).
     if (!options.lockstep) {
@@ -220,8 +243,10 @@ int run(const std::vector<std::string>& args) {
       loop.join();
       throw;
     }
-    supervise(*runtime, done, signals, recorder.get());
+    common::set_stdout_stall_limit_ms(0);
+    const SupervisorReport supervised = supervise(*runtime, done, signals, recorder.get());
     loop.join();
+    common::set_stdout_stall_limit_ms(common::kOutputStallLimitMs);
     if (recorder) recorder->stop();
     telemetry.stop();
 
@@ -232,16 +257,33 @@ int run(const std::vector<std::string>& args) {
     summary.telemetry_unpublished = telemetry.unpublished();
     summary.commands_accepted = telemetry.commands_accepted();
     summary.commands_rejected = telemetry.commands_rejected();
+    summary.stop_cause = supervised.stop_cause;
+    if (summary.stop_cause.empty() && options.max_ticks > 0 && summary.ticks >= options.max_ticks) {
+      summary.stop_cause = "--seconds " + flags.value("--seconds");
+    }
+    summary.status_lines_dropped = supervised.status_lines_dropped;
     if (recorder) {
       summary.can_recording = true;
+      summary.can_record_stop_dropped = recorder->stop_dropped();
       summary.can_frames_recorded = recorder->written();
       summary.can_frames_dropped = recorder->dropped();
       summary.can_record_write_errors = recorder->write_errors();
     }
     std::cout << format_summary_text(summary);
-    if (flags.has("--summary-json")) write_summary_json(summary, flags.value("--summary-json"));
-    if (trajectory) {
-      trajectory->write(flags.value("--trajectory-csv"));
+    // Each output on its own: a failed one is reported, the others still written.
+    int rc = kExitOk;
+    const auto write_output = [&](common::OutputFile& file, const std::string& text) {
+      try {
+        file.commit(text);
+        return true;
+      } catch (const common::OutputError& e) {
+        std::cerr << "stiffrt: error: " << e.what() << "\n";
+        rc = common::kExitOutputLost;
+        return false;
+      }
+    };
+    if (summary_file) write_output(*summary_file, summary_json(summary));
+    if (trajectory && write_output(*trajectory_file, trajectory->csv())) {
       std::cout << "trajectory: " << trajectory->rows() << " rows written to " << flags.value("--trajectory-csv")
                 << (trajectory->dropped() ? ", " + std::to_string(trajectory->dropped()) + " dropped" : std::string()) << "\n";
     }
@@ -251,7 +293,7 @@ int run(const std::vector<std::string>& args) {
                 << " frames dropped); exit code " << kExitRecordIncomplete << "\n";
       return kExitRecordIncomplete;
     }
-    return kExitOk;
+    return rc;  // main() turns a 0 into 3 when stdout lost output
   } catch (const UsageError& e) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
     return kExitUsage;

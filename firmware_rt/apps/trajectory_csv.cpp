@@ -1,7 +1,7 @@
 #include "trajectory_csv.hpp"
 
 #include <algorithm>
-#include <fstream>
+#include <sstream>
 #include <iomanip>
 #include <stdexcept>
 
@@ -27,9 +27,8 @@ void TrajectoryCsv::after_tick(std::uint64_t tick, double t_s, Mode mode, std::s
   ++rows_;
 }
 
-void TrajectoryCsv::write(const std::string& path) const {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error("--trajectory-csv " + path + ": cannot open for writing");
+std::string TrajectoryCsv::csv() const {
+  std::ostringstream f;
   f << "t_s,mode";
   for (int j = 1; j <= n_; ++j) f << ",q" << j << "_rad";
   f << "\n" << std::setprecision(12);
@@ -38,8 +37,7 @@ void TrajectoryCsv::write(const std::string& path) const {
     for (int j = 0; j < n_; ++j) f << "," << q_[r * static_cast<std::size_t>(n_) + static_cast<std::size_t>(j)];
     f << "\n";
   }
-  f.close();
-  if (!f) throw std::runtime_error("--trajectory-csv " + path + ": write failed");
+  return f.str();
 }
 
 }  // namespace stiffrt::firmware_rt::app

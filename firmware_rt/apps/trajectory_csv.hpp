@@ -26,8 +26,8 @@ class TrajectoryCsv {
   std::uint64_t dropped() const noexcept { return dropped_; }
   std::size_t rows() const noexcept { return rows_; }
 
-  // Throws std::runtime_error naming the path when it cannot be written.
-  void write(const std::string& path) const;
+  // The CSV text (header and rows); cmd_run writes it with common::OutputFile.
+  std::string csv() const;
 
  private:
   int n_;

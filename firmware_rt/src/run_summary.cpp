@@ -1,8 +1,9 @@
 #include "stiffrt/error.hpp"
 #include "stiffrt/firmware_rt/run_summary.hpp"
 
+#include "stiffrt/common/output_file.hpp"
+
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -58,6 +59,7 @@ std::string summary_json(const RunSummary& s) {
       {"ticks", s.ticks},
       {"active_ticks", s.active_ticks},
       {"deadline_misses", s.deadline_misses},
+      {"stop_cause", s.stop_cause},
       {"faults", faults},
       {"faults_not_listed", s.faults_not_listed},
       {"final_mode", to_string(s.final_mode)},
@@ -84,6 +86,7 @@ std::string summary_json(const RunSummary& s) {
        {{"written", s.can_frames_recorded},
         {"dropped", s.can_frames_dropped},
         {"write_errors", s.can_record_write_errors},
+        {"dropped_at_stop", s.can_record_stop_dropped},
         {"incomplete", s.can_record_incomplete()}}},
       {"counters",
        {{"telemetry_publish_failures", s.telemetry_publish_failures},
@@ -103,11 +106,7 @@ std::string summary_json(const RunSummary& s) {
 }
 
 void write_summary_json(const RunSummary& s, const std::string& path) {
-  std::ofstream f(path);
-  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": cannot open for writing");
-  f << summary_json(s);
-  f.close();
-  if (!f) throw Error(ErrorKind::kIo, "--summary-json " + path + ": write failed");
+  common::write_output_file(path, summary_json(s), "--summary-json");
 }
 
 std::string format_summary_text(const RunSummary& s) {
@@ -119,6 +118,10 @@ std::string format_summary_text(const RunSummary& s) {
      << s.deadline_misses << "\n";
   os << "mode at the stop " << to_string(s.final_mode) << "; ended in " << to_string(s.end_mode) << ": "
      << s.final_reason << "\n";
+  if (!s.stop_cause.empty()) os << "stop asked by " << s.stop_cause << "\n";
+  if (s.status_lines_dropped > 0) {
+    os << "status: " << s.status_lines_dropped << " status lines dropped (stdout had no room: a stalled reader)\n";
+  }
   os << "wake-up latency us: p50 " << s.wake_latency_us.p50 << ", p99 " << s.wake_latency_us.p99 << ", max "
      << s.wake_latency_us.max << "\n";
   os << "compute us:         p50 " << s.step_us.p50 << ", p99 " << s.step_us.p99 << ", max " << s.step_us.max << "\n";
@@ -132,6 +135,9 @@ std::string format_summary_text(const RunSummary& s) {
   if (s.can_recording || s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
     os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped, "
        << s.can_record_write_errors << " write errors"
+       << (s.can_record_stop_dropped > 0
+               ? " (" + std::to_string(s.can_record_stop_dropped) + " of the dropped still queued when the writer gave up at the stop)"
+               : std::string())
        << (s.can_record_incomplete() ? " - RECORD INCOMPLETE (frames missing from the file)" : "") << "\n";
   }
   if (s.telemetry_publish_failures > 0) os << "telemetry: " << s.telemetry_publish_failures << " publish failures\n";

@@ -2,15 +2,17 @@
 // (cannelloni) or SocketCAN bus.
 //   stiffrt-sim --config FILE --bus URI [--bus URI2 ...] [--seconds S] [--rate-hz R]
 // One --bus per bus of the joint map, in its order. Absolute deadlines on
-// CLOCK_MONOTONIC; a status line about twice a second; SIGINT/SIGTERM stop it
-// cleanly (exit 0). Bad flags or config: one line on stderr, exit 2.
+// CLOCK_MONOTONIC; a status line about twice a second. Every signal that
+// would end the process (SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGUSR1...: the
+// runtime's policy, common/signal_policy.hpp) stops it cleanly at the next
+// tick (exit 0, naming the signal); SIGPIPE is ignored. Bad flags or config:
+// one line on stderr, exit 2.
 #include <signal.h>
 #include <time.h>
 
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -19,14 +21,12 @@
 #include <vector>
 
 #include "stiffrt/drivers/bus_uri.hpp"
+#include "stiffrt/common/signal_policy.hpp"
 #include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
 
 namespace {
-
-volatile std::sig_atomic_t g_stop = 0;
-void on_signal(int) { g_stop = 1; }
 
 constexpr const char* kUsage =
     "usage: stiffrt-sim --config FILE --bus URI [--bus URI ...] [--seconds S] [--rate-hz R]";
@@ -52,8 +52,9 @@ void sleep_until(std::int64_t t_ns) {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
   ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  // EINTR (a signal) returns early; the loop then sees g_stop.
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+  // The stop signals are blocked (taken between ticks); resume after any other.
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
 }
 
 void print_status(const stiffrt::sim_bus::Simulator& sim, std::uint64_t missed) {
@@ -138,11 +139,19 @@ int main(int argc, char** argv) {
     return 2;
   }
 
-  struct sigaction sa {};
-  sa.sa_handler = on_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  // Blocked and taken with sigtimedwait between ticks, never by a handler: a
+  // handler on SEGV or BUS would return into the fault. The kernel still
+  // delivers a fault of this process itself whatever the mask.
+  const sigset_t stop_signals = stiffrt::common::stop_signals();
+  sigprocmask(SIG_BLOCK, &stop_signals, nullptr);
+  stiffrt::common::ignore_daemon_signals();
+  const auto stop_asked = [&stop_signals] {
+    const timespec now{0, 0};
+    siginfo_t info;
+    if (sigtimedwait(&stop_signals, &info, &now) <= 0) return false;
+    std::fprintf(stderr, "stiffrt-sim: %s: stopping\n", stiffrt::common::signal_name(info.si_signo).c_str());
+    return true;
+  };
 
   const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * sim->period_s()));
   const auto status_every = static_cast<std::uint64_t>(std::max<std::int64_t>(1, 500'000'000 / period_ns));
@@ -154,10 +163,10 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   std::uint64_t missed = 0;
   std::int64_t deadline = now_ns();
-  while (!g_stop && (max_ticks == 0 || sim->tick() < max_ticks)) {
+  while (max_ticks == 0 || sim->tick() < max_ticks) {
     deadline += period_ns;
     sleep_until(deadline);
-    if (g_stop) break;
+    if (stop_asked()) break;
     sim->on_tick();
     // Count every overrun; never skip ticks silently: the next deadline stays
     // on the grid, so a late tick is followed by catch-up ticks.

@@ -73,6 +73,10 @@ class CandumpWriter {
 // at the first malformed line.
 std::vector<LogRecord> read_candump(std::istream& in, const std::string& source_name);
 std::vector<LogRecord> read_candump_file(const std::string& path);
+// The records as candump log text.
+std::string format_candump(std::span<const LogRecord> records);
+// format_candump written with common::write_output_file (temporary + rename);
+// throws common::OutputError naming the path.
 void write_candump_file(const std::string& path, std::span<const LogRecord> records);
 
 }  // namespace stiffrt::drivers

@@ -2,9 +2,17 @@
 // A CAN bus carried in cannelloni packets over UDP, so that a simulator in
 // another process (or a cannelloni bridge to a real bus) is just another bus.
 // One frame per datagram on send (lowest latency); any number per datagram on
-// receive. Non-blocking; no allocation after construction. Datagrams the
-// kernel dropped (full socket buffer, SO_RXQ_OVFL) and packets with more
-// frames than rx_capacity count as rx_overflow.
+// receive. Non-blocking; no allocation after construction.
+//
+// Only the configured peer is heard: a socket filter (classic BPF, attached
+// before bind) makes the kernel drop every datagram from another address or
+// port before it takes room in the receive buffer, so a flood of foreign
+// datagrams cannot crowd out the peer's replies. Those drops are counted
+// (the socket's drop counter, SO_MEMINFO) as rx_foreign. One receive() reads
+// at most kMaxDatagramsPerReceive datagrams, so not even the peer can hold
+// the tick in it. Packets with more frames than rx_capacity count as
+// rx_overflow; the peer's datagrams lost on the way (or to a full buffer)
+// show as sequence_gaps().
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -17,6 +25,8 @@
 #include "stiffrt/drivers/can_bus.hpp"
 
 namespace stiffrt::drivers {
+
+inline constexpr std::size_t kMaxDatagramsPerReceive = 64;
 
 struct UdpBusOptions {
   std::string local_host = "127.0.0.1";

@@ -40,6 +40,9 @@ struct RunSummary {
   Mode final_mode = Mode::kBoot;      // the operating mode when the stop began (active = a healthy run)
   Mode end_mode = Mode::kBoot;        // the mode the loop ended in (shutdown after a completed stop)
   std::string final_reason;           // reason of the last transition
+  // Who asked for the stop: "--seconds", "SIGHUP", "stdout closed (EPIPE)"...
+  // (cmd_run); empty when the loop ended on its own (a fault's shutdown).
+  std::string stop_cause;
   PercentilesUs wake_latency_us;      // wake-up latency (0 in lockstep: virtual time)
   PercentilesUs step_us;              // compute time per tick, measured on CLOCK_MONOTONIC
   std::uint64_t telemetry_published = 0;
@@ -90,6 +93,8 @@ struct RunSummary {
   std::vector<std::uint64_t> feedback_excess_replies;  // replies beyond one per tick (forged or duplicated)
   // The record lacks frames (write errors or ring drops): the run went on,
   // but its log is incomplete (exit code kExitRecordIncomplete).
+  std::uint64_t can_record_stop_dropped = 0;  // frames still queued when the writer gave up at the stop
+  std::uint64_t status_lines_dropped = 0;     // status lines stdout had no room for (a stalled reader)
   bool can_record_incomplete() const noexcept {
     return can_recording && (can_record_write_errors > 0 || can_frames_dropped > 0);
   }
@@ -99,7 +104,7 @@ struct RunSummary {
 std::string format_summary_text(const RunSummary& s);
 // The --summary-json object (keys in docs/deployment.md, "Running the runtime").
 std::string summary_json(const RunSummary& s);
-// Writes summary_json to path; throws std::runtime_error naming the path.
+// Writes summary_json to path (common::write_output_file); throws common::OutputError naming it.
 void write_summary_json(const RunSummary& s, const std::string& path);
 
 }  // namespace stiffrt::firmware_rt
