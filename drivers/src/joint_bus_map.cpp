@@ -19,6 +19,7 @@ JointBusMap::JointBusMap(JointMapConfig config, BudgetPolicy policy) : config_(s
                              suggest_bus_split(config_).message);
   }
   if (config_.joints.size() >= kNoJoint) throw Error(ErrorKind::kConfig, config_.source + ": too many joints");
+  reply_credit_cap_ = static_cast<int>(std::clamp<std::uint32_t>(config_.stale_after_ticks + 1, 2, 64));
   by_bus_and_id_.assign(config_.buses.size() * 256u, kNoJoint);
   joints_on_bus_.resize(config_.buses.size());
   bus_counters_.resize(config_.buses.size());
@@ -177,11 +178,15 @@ bool JointBusMap::all_fresh(std::uint64_t tick) const noexcept {
 void JointBusMap::update_freshness(std::uint64_t tick) noexcept {
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     if (!fresh(j, tick)) ++joints_[j].counters.stale_ticks;
-    // One reply per tick, and one more kept from a tick that had none: a
-    // reply drained a tick late is then not an excess one, a second reply
-    // to every command is.
+    // One reply per tick, and the replies of ticks that had none kept for
+    // as long as the feedback is not stale: a drive (or the process standing
+    // in for one) that fell behind by up to stale_after_ticks delivers its
+    // backlog at once without an excess reply (an emulated machine stalls
+    // the robot process for several ticks). A second reply to every command
+    // is still one too many each tick: the credit is back at 1 after a
+    // prompt reply.
     int& credit = joints_[j].plausibility.reply_credit;
-    credit = credit < 2 ? credit + 1 : 2;
+    credit = credit < reply_credit_cap_ ? credit + 1 : reply_credit_cap_;
   }
 }
 

@@ -136,7 +136,8 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
   kernel_drops_seen_ = drops;
   std::size_t n = 0;
   // A budget per call: even the peer cannot hold the tick in this loop.
-  for (std::size_t datagrams = 0; n < out.size() && datagrams < kMaxDatagramsPerReceive;) {
+  std::size_t datagrams = 0;
+  while (n < out.size()) {
     if (pending_count_ > 0) {
       out[n] = pending_[pending_head_];
       out[n].bus = bus_index();
@@ -150,6 +151,7 @@ std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
       ++n;
       continue;
     }
+    if (datagrams == kMaxDatagramsPerReceive) break;
     iovec iov{packet_.data(), packet_.size()};
     msghdr msg{};
     sockaddr_in from{};

@@ -95,8 +95,23 @@ std::vector<FeedbackRow> feedback_table() {
   rows.push_back({"LateReplyThenTwoInOneTick",
                   {{{0.0, 1.0}}, {}, {{0.001, 1.0}, {0.002, 1.0}}, {{0.003, 1.0}}, {}, {{0.004, 1.0}, {0.005, 1.0}}},
                   0, 0});
-  // Two silent ticks carry only one reply over: the third reply is one too many.
-  rows.push_back({"ThreeRepliesAfterTwoSilentTicks", {{{0.0, 0.0}}, {}, {}, {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}}, 1, 0});
+  // A drive (or robot process) that fell behind delivers its backlog at
+  // once: up to stale_after_ticks (3) silent ticks carry their replies over
+  // (issue 21: the emulated kernel guest, where the robot process stalls for
+  // ticks, saw "excess replies" that were one reply per command, late).
+  rows.push_back({"ThreeRepliesAfterTwoSilentTicks", {{{0.0, 0.0}}, {}, {}, {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}}, 0, 0});
+  rows.push_back({"FourRepliesAfterThreeSilentTicks", {{{0.0, 0.0}}, {}, {}, {}, {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}}, 0, 0});
+  // Beyond the stale limit the backlog is not credited: five silent ticks,
+  // six replies, credit 1 + 3: two too many.
+  rows.push_back({"SixRepliesAfterFiveSilentTicks",
+                  {{{0.0, 0.0}}, {}, {}, {}, {}, {}, {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}},
+                  2, 0});
+  {
+    // After the backlog the allowance is one per tick again: a copy of every reply is caught at once.
+    std::vector<std::vector<Sample>> t = {{{0.0, 0.0}}, {}, {}, {}, {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}}};
+    for (int k = 0; k < 5; ++k) t.push_back({{0.0, 0.0}, {0.0, 0.0}});
+    rows.push_back({"DuplicatesAfterABacklogAreCaughtAtOnce", t, 5, 0});
+  }
   rows.push_back({"JumpWithZeroVelocity", {{{0.0, 0.0}}, {{0.1, 0.0}}}, 0, 1});
   rows.push_back({"JumpOutAndBack", {{{0.0, 0.0}}, {{0.3, 0.0}}, {{0.0, 0.0}}}, 0, 2});
   rows.push_back({"StepWithinTheTolerance", {{{0.0, 0.0}}, {{0.004, 0.0}}}, 0, 0});

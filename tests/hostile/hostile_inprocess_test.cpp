@@ -206,6 +206,42 @@ TEST(HostileDatagram, ForgedRepliesFromAThirdProcessAreCountedNotDecoded) {
   EXPECT_EQ(bus.stats().rx_foreign, 600u);
 }
 
+// Issue 21, bug 10: a flood from a foreign port used to fill the socket's
+// receive buffer between two drains, and the peer's replies found no room
+// (feedback stale, a fault). The kernel now drops foreign datagrams before
+// they are queued: after 3000 datagrams of 60 kB (far more than any receive
+// buffer holds) the peer's one reply is still there, and every foreign one
+// is counted.
+TEST(HostileDatagram, AFloodFromAForeignPortCannotCrowdOutThePeer) {
+  Socket peer, intruder;
+  drivers::UdpBusOptions o;
+  o.remote_port = peer.port;
+  drivers::UdpBus bus(o);
+  const std::vector<std::uint8_t> big(60'000, 0x5a);
+  constexpr int kFlood = 3000;
+  for (int i = 0; i < kFlood; ++i) intruder.send_to(bus.local_port(), big);
+  peer.send_to(bus.local_port(), mit_reply_packet());
+  EXPECT_EQ(drain(bus), 1u);
+  EXPECT_EQ(bus.stats().frames_in, 1u);
+  EXPECT_EQ(bus.stats().rx_foreign, static_cast<std::uint64_t>(kFlood));
+}
+
+// The same from the peer's own address (the real peer gone mad, or a
+// spoofer): one receive() reads at most kMaxDatagramsPerReceive datagrams,
+// so the tick is not held in the drain; the rest waits for the next one.
+TEST(HostileDatagram, OneReceiveReadsABoundedNumberOfDatagrams) {
+  Socket peer;
+  drivers::UdpBusOptions o;
+  o.remote_port = peer.port;
+  drivers::UdpBus bus(o);
+  const auto packet = mit_reply_packet();
+  constexpr std::size_t kSent = 3 * drivers::kMaxDatagramsPerReceive;
+  for (std::size_t i = 0; i < kSent; ++i) peer.send_to(bus.local_port(), packet);
+  std::array<drivers::CanFrame, 1024> frames{};
+  EXPECT_EQ(bus.receive(frames), drivers::kMaxDatagramsPerReceive);
+  EXPECT_EQ(drain(bus), kSent - drivers::kMaxDatagramsPerReceive);  // nothing lost, only later
+}
+
 TEST(HostileDatagram, TheRightAddressFromTheWrongPortIsForeign) {
   Socket peer, same_host_other_port;
   drivers::UdpBusOptions o;

@@ -17,9 +17,11 @@
 //    Δq_res, Δv_res the protocol's quantisation on the joint side. Not
 //    checked for protocols without velocity (CiA 402 TPDO1);
 //  - more replies than the drive sends: a drive answers once per tick's
-//    command, so each tick allows one reply plus one carried over from a
-//    tick that had none (delivery jitter); every reply beyond is an excess
-//    reply (a forged or duplicated frame with the right id).
+//    command, so each tick allows one reply plus those of the ticks that had
+//    none, for up to stale_after_ticks of them (delivery jitter, a drive or
+//    robot process that fell behind and delivers its backlog at once);
+//    every reply beyond is an excess reply (a forged or duplicated frame
+//    with the right id). After a prompt reply the allowance is one again.
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -142,7 +144,7 @@ class JointBusMap {
     JointFeedback feedback;
     JointCounters counters;
     struct Plausibility {
-      int reply_credit = 1;            // replies this tick may still bring
+      int reply_credit = 1;            // replies this tick may still bring (up to reply_credit_cap_)
       std::uint64_t flagged_tick = kNeverReceived;  // last tick with an implausible reply
     } plausibility;
   };
@@ -162,6 +164,7 @@ class JointBusMap {
   std::vector<std::size_t> bus_frame_owners_;  // first joint of each protocol on each bus
   std::size_t frames_per_tick_ = 0;
   double position_jump_tolerance_rad_ = 0.005;
+  int reply_credit_cap_ = 2;  // 1 + stale_after_ticks (at least 2): set in the constructor
 };
 
 }  // namespace stiffrt::drivers
