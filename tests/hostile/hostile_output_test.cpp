@@ -126,15 +126,17 @@ struct StdoutRow {
   std::string name;
   std::function<std::vector<std::string>()> argv;
 };
+void PrintTo(const StdoutRow& row, std::ostream* os) { *os << row.name; }
+
 
 std::vector<StdoutRow> stdout_rows() {
   const std::string two_link = kConfigDir + "/paper_2link.yaml";
   const std::string four_link = kConfigDir + "/paper_4link.yaml";
   const std::string joints = kConfigDir + "/sim/paper_4link_joints.yaml";
   return {
-      {"AnalyzeModel", [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "model", "--config", two_link, "--q-deg", "30,60"}; }},
+      {"AnalyzeModel", [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "model", "--config", kConfigDir + "/robots/paper_2link.yaml", "--q-deg", "30,60"}; }},
       {"AnalyzeModelJson",
-       [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "model", "--config", two_link, "--q-deg", "30,60", "--json"}; }},
+       [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "model", "--config", kConfigDir + "/robots/paper_2link.yaml", "--q-deg", "30,60", "--json"}; }},
       {"AnalyzeRegion", [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "region", "--config", two_link, "--pose", "A"}; }},
       {"AnalyzeRegionJson",
        [=] { return std::vector<std::string>{STIFFRT_ANALYZE_BIN, "region", "--config", two_link, "--pose", "A", "--json"}; }},
@@ -326,7 +328,9 @@ TEST(LostFile, SummaryJsonFifoWithAReaderGetsTheWholeDocument) {
   const std::string f = fifo("summary_reader.fifo");
   const int rd = ::open(f.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   ASSERT_GE(rd, 0);
-  const Child c = stiffrt::test::spawn(lockstep({"--summary-json", f}), "summary_reader");
+  std::vector<std::string> argv = lockstep({"--summary-json", f});
+  argv.insert(argv.begin(), {"/usr/bin/timeout", "60"});  // the open of before blocked for ever
+  const Child c = stiffrt::test::spawn(argv, "summary_reader");
   const std::string got = read_fifo_to_end(rd);
   ::close(rd);
   EXPECT_EQ(stiffrt::test::wait_exit(c), 0) << stiffrt::test::read_file(c.err_path);

@@ -115,6 +115,8 @@ struct SignalRow {
   std::string name;  // as the summary names it
   int signo;
 };
+void PrintTo(const SignalRow& row, std::ostream* os) { *os << row.name; }
+
 
 class HostileSignal : public ::testing::TestWithParam<SignalRow> {};
 
@@ -196,14 +198,14 @@ std::string fifo(const std::string& name) {
 
 // 2 s of lockstep loop time is about 16 000 lines, far more than the pipe's
 // 64 KiB: the writer stalls on the first 1 500. The run must still end, with
-// the record reported incomplete (exit 3), under a `timeout 60` that would
-// say 124 for the hang of before.
+// the record reported incomplete (exit 3), under a `timeout -s KILL 60` that
+// says 137 for the hang of before (TERM was blocked: only KILL ended it).
 TEST(HostileStop, StalledRecordReaderCannotHoldTheStop) {
   const std::string f = fifo("stalled.fifo");
   const int rd = ::open(f.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);  // held, never read
   ASSERT_GE(rd, 0);
   const std::string summary = dir() + "/stalled.json";
-  const auto r = stiffrt::test::run({"/usr/bin/timeout", "60", STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml",
+  const auto r = stiffrt::test::run({"/usr/bin/timeout", "-s", "KILL", "60", STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml",
                                      "--lockstep", "--seconds", "2", "--record-can", f, "--summary-json", summary},
                                     "stalled");
   ::close(rd);
