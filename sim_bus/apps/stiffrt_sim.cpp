@@ -20,8 +20,8 @@
 #include <string>
 #include <vector>
 
-#include "stiffrt/drivers/bus_uri.hpp"
 #include "stiffrt/common/signal_policy.hpp"
+#include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/sim_bus/sim_config.hpp"
 #include "stiffrt/sim_bus/simulator.hpp"
