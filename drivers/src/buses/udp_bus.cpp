@@ -44,14 +44,20 @@ void attach_peer_filter(int fd, const sockaddr_in& peer) {
   }
 }
 
-// The socket's drop counter (filtered, or the buffer full), cumulative.
-std::uint32_t socket_drops(int fd) noexcept {
+// The socket's drop counter (filtered, or the buffer full), cumulative, and
+// whether the receive queue is at least half full now; `last` when the
+// kernel does not say (the count then waits, never jumps).
+struct SocketDrops {
+  std::uint32_t total = 0;
+  bool queue_filling = false;
+};
+SocketDrops socket_drops(int fd, std::uint32_t last) noexcept {
   std::uint32_t info[SK_MEMINFO_VARS] = {};
   socklen_t len = sizeof info;
   if (::getsockopt(fd, SOL_SOCKET, SO_MEMINFO, info, &len) != 0 || len <= SK_MEMINFO_DROPS * sizeof(std::uint32_t)) {
-    return 0;
+    return {last, false};
   }
-  return info[SK_MEMINFO_DROPS];
+  return {info[SK_MEMINFO_DROPS], 2ull * info[SK_MEMINFO_RMEM_ALLOC] >= info[SK_MEMINFO_RCVBUF]};
 }
 
 }  // namespace
@@ -128,12 +134,14 @@ SendStatus UdpBus::send(const CanFrame& frame) noexcept {
 }
 
 std::size_t UdpBus::receive(std::span<CanFrame> out) noexcept {
-  // Datagrams the kernel dropped since the last call: with the peer filter
-  // that is everyone else's (a full buffer, which only the peer can cause
-  // now, shows in its sequence numbers as well: sequence_gaps()).
-  const std::uint32_t drops = socket_drops(fd_);
-  stats_.rx_foreign += drops - kernel_drops_seen_;  // cumulative in the kernel, wraps like it
-  kernel_drops_seen_ = drops;
+  // Datagrams the kernel dropped since the last call.
+  // Only the peer can fill the queue now, so new drops while it is at least
+  // half full are the peer's datagrams lost to a full buffer (rx_overflow);
+  // otherwise they are the filter's (rx_foreign).
+  const SocketDrops drops = socket_drops(fd_, kernel_drops_seen_);
+  const std::uint32_t fresh = drops.total - kernel_drops_seen_;  // cumulative in the kernel, wraps like it
+  (drops.queue_filling ? stats_.rx_overflow : stats_.rx_foreign) += fresh;
+  kernel_drops_seen_ = drops.total;
   std::size_t n = 0;
   // A budget per call: even the peer cannot hold the tick in this loop.
   std::size_t datagrams = 0;

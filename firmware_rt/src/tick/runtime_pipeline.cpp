@@ -3,6 +3,7 @@
 // (tests/firmware_rt/runtime_loop_test.cpp counts the heap).
 #include "tick/runtime_pipeline.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 #include <cmath>
@@ -31,6 +32,8 @@ core::RobotModel load_model(const RuntimeConfig& c) {
 drivers::JointBusMap make_map(const RuntimeConfig& c, const core::RobotModel& model) {
   drivers::JointBusMap map(load_joint_map_config(c));
   map.set_position_jump_tolerance(c.safety.position_jump_tolerance_rad);
+  // Replies of a backlog are honest for as long as the loop tolerates the silence.
+  map.set_reply_backlog_ticks(static_cast<std::uint32_t>(std::max(0, c.safety.stale_feedback_ticks)));
   if (static_cast<int>(map.joint_count()) != model.dof()) {
     throw ConfigError(c.source_file + ": joint_bus_map: " + std::to_string(map.joint_count()) +
                       " joints; expected one per joint of robot.model (" + std::to_string(model.dof()) + ")");

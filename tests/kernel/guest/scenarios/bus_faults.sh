@@ -49,6 +49,11 @@ rt_rc=$?
 tail -3 $d/rt.out; tail -5 $d/rt.err
 reason=$(sed -n 's/^ *"reason": *"\([^"]*\)".*/\1/p' $d/summary.json | head -1)
 echo "bus_faults: vcan0 down -> loop exit $rt_rc, first fault: '${reason:-none}'"
+# What the emulated machine did to the replies: a robot process that stalls
+# delivers its backlog at once (credited up to stale_after_ticks per joint).
+excess=$(tr -d ' \n' < $d/summary.json | sed -n 's/.*"feedback_excess_replies_per_joint":\[\([0-9,]*\)\].*/\1/p')
+misses=$(sed -n 's/^ *"deadline_misses": *\([0-9]*\).*/\1/p' $d/summary.json | head -1)
+echo "bus_faults: vcan0 down run: excess replies per joint [${excess:-?}], loop deadline misses ${misses:-?}; simulator: $(tail -1 $d/sim.out)"
 # The act stage faults when every frame to a bus failed for 2 ticks, naming it.
 if [ "$rt_rc" -ge 128 ] || [ "$rt_rc" = 124 ] || ! echo "$reason" | grep -q 'bus a (socketcan:vcan0)'; then
   echo "bus_faults: vcan0 down: want the fault naming bus a (socketcan:vcan0) and a normal exit"

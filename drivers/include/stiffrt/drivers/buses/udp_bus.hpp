@@ -7,8 +7,11 @@
 // Only the configured peer is heard: a socket filter (classic BPF, attached
 // before bind) makes the kernel drop every datagram from another address or
 // port before it takes room in the receive buffer, so a flood of foreign
-// datagrams cannot crowd out the peer's replies. Those drops are counted
-// (the socket's drop counter, SO_MEMINFO) as rx_foreign. One receive() reads
+// datagrams cannot crowd out the peer's replies. The socket's drop counter
+// (SO_MEMINFO) is read on every receive(): new drops count as rx_foreign,
+// or as rx_overflow when the queue is at least half full then (only the
+// peer can fill it, so those are its datagrams lost to a full buffer; the
+// split is by that state, not per datagram). One receive() reads
 // at most kMaxDatagramsPerReceive datagrams, so not even the peer can hold
 // the tick in it. Packets with more frames than rx_capacity count as
 // rx_overflow; the peer's datagrams lost on the way (or to a full buffer)

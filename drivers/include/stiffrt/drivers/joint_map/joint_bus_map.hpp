@@ -22,6 +22,7 @@
 //    robot process that fell behind and delivers its backlog at once);
 //    every reply beyond is an excess reply (a forged or duplicated frame
 //    with the right id). After a prompt reply the allowance is one again.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -106,6 +107,13 @@ class JointBusMap {
   // The extra position change (rad, joint side) a reply may show beyond what
   // the velocities and the quantisation allow (start-up; default 0.005 rad).
   void set_position_jump_tolerance(double rad) noexcept { position_jump_tolerance_rad_ = rad; }
+  // The silence (ticks beyond stale_after_ticks) the loop tolerates before it
+  // faults (safety.stale_feedback_ticks): the replies of that many more ticks
+  // may arrive as one backlog without counting as excess replies.
+  void set_reply_backlog_ticks(std::uint32_t ticks) noexcept {
+    reply_credit_cap_ = static_cast<int>(std::min<std::uint64_t>(2ull + config_.stale_after_ticks + ticks, 64)) - 1;
+    if (reply_credit_cap_ < 2) reply_credit_cap_ = 2;
+  }
   double position_jump_tolerance() const noexcept { return position_jump_tolerance_rad_; }
   // A reply decoded at `tick` was an excess reply or a position jump.
   bool implausible_at(std::size_t joint, std::uint64_t tick) const noexcept {
@@ -164,7 +172,7 @@ class JointBusMap {
   std::vector<std::size_t> bus_frame_owners_;  // first joint of each protocol on each bus
   std::size_t frames_per_tick_ = 0;
   double position_jump_tolerance_rad_ = 0.005;
-  int reply_credit_cap_ = 2;  // 1 + stale_after_ticks (at least 2): set in the constructor
+  int reply_credit_cap_ = 2;  // 1 + stale_after_ticks (+ the backlog ticks), at least 2
 };
 
 }  // namespace stiffrt::drivers
