@@ -21,6 +21,7 @@
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 #include "stiffrt/drivers/buses/bus_set.hpp"
+#include "stiffrt/common/checked_stdout.hpp"
 #include "stiffrt/drivers/joint_map/bus_budget.hpp"
 #include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/drivers/logs/candump_log.hpp"
@@ -41,7 +42,8 @@ constexpr const char* kUsage =
     "  stiffrt-can --help                     this text\n"
     "FILE: a joint map, or a runtime config (with a robot: key) whose joint_bus_map\n"
     "is inline or a path; a runtime config's map is checked at its loop.rate_hz.\n"
-    "exit codes: 0 done, 1 budget refused or probe found a problem, 2 bad flag, config, log or bus\n";
+    "exit codes: 0 done, 1 budget refused or probe found a problem, 2 bad flag, config, log or bus,\n"
+    "3 output lost (stdout closed, full or stalled)\n";
 
 // A usage error: the reason and the usage on stderr, exit 2.
 int usage(const char* why) {
@@ -51,7 +53,7 @@ int usage(const char* why) {
 
 // --help: the usage on stdout, exit 0.
 int help() {
-  std::fputs(kUsage, stdout);
+  stiffrt::common::print("%s", kUsage);
   return 0;
 }
 
@@ -143,7 +145,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     throw std::runtime_error(log_path + ": no candump frame lines (\"(seconds.micros) iface id#data\"); "
                              "expected a candump -l log");
   }
-  std::printf("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
+  stiffrt::common::print("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
               "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V,rotor_temperature_C,status,frame,"
               "register,register_value\n");
   std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
@@ -186,26 +188,26 @@ int decode(const std::string& log_path, const std::string& config_path) {
         continue;
       }
       const JointFeedback q = map.to_joint(*j, d);
-      std::printf("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
+      stiffrt::common::print("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
                   q.position_rad);
-      if (q.has_velocity) std::printf("%.6g", q.velocity_rad_s);
-      std::printf(",%.6g,,,", q.torque_Nm);
+      if (q.has_velocity) stiffrt::common::print("%.6g", q.velocity_rad_s);
+      stiffrt::common::print(",%.6g,,,", q.torque_Nm);
       if (q.has_status) {
-        std::printf("%.1f,%u,", q.temperature_C, q.error_code);
+        stiffrt::common::print("%.1f,%u,", q.temperature_C, q.error_code);
       } else {
-        std::printf(",%u,", q.error_code);
+        stiffrt::common::print(",%u,", q.error_code);
       }
-      if (q.has_bus_voltage) std::printf("%.4f", q.bus_voltage_V);
+      if (q.has_bus_voltage) stiffrt::common::print("%.4f", q.bus_voltage_V);
       if (q.has_rotor_temperature) {
-        std::printf(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
+        stiffrt::common::print(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
                     std::string(map.protocol(*j).status_name(q.error_code, q.status_word)).c_str(), f.fd ? "fd" : "classical");
       } else {
-        std::printf(",,,%s,,\n", f.fd ? "fd" : "classical");
+        stiffrt::common::print(",,,%s,,\n", f.fd ? "fd" : "classical");
       }
       continue;
     }
     if (const auto reg = damiao_register(c, *bus, f)) {
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
+      stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
                   c.joints[reg->joint].name.c_str(), reg->kind, f.fd ? "fd" : "classical",
                   std::string(damiao::rid_name(reg->frame.rid)).c_str(), reg->frame.value());
       continue;
@@ -226,7 +228,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
       const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                          : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                                    : "set_zero";
-      std::printf("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind,
+      stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind,
                   r.frame.fd ? "fd" : "classical");
       continue;
     }
@@ -238,7 +240,7 @@ int decode(const std::string& log_path, const std::string& config_path) {
     const JointConfig& jc = c.joints[*j];
     const double sign = jc.direction;
     // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    std::printf("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1,
+    stiffrt::common::print("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1,
                 jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
                 sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
                 cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio,
@@ -264,15 +266,15 @@ int probe(const std::string& config_path) {
   const auto pump = [] { std::this_thread::sleep_for(std::chrono::milliseconds(1)); };
   const damiao::ProbeReport r = damiao::probe_damiao_motors(config, buses, pump);
   if (r.survey.empty()) throw std::runtime_error(config_path + ": joints: no joint with protocol: damiao to probe");
-  std::fputs(r.table.c_str(), stdout);
-  std::fputs(r.findings.c_str(), stdout);
+  stiffrt::common::print("%s", r.table.c_str());
+  stiffrt::common::print("%s", r.findings.c_str());
   return r.exit_code;
 }
 
 int budget(const std::string& config_path) {
   const JointMapConfig config = joint_map_of(config_path);
   const BudgetReport r = check_bus_budget(config);
-  std::fputs(r.summary().c_str(), stdout);
+  stiffrt::common::print("%s", r.summary().c_str());
   // An FD bus, and what the same joints would need on classical CAN.
   JointMapConfig classical = config;
   bool any_fd = false;
@@ -284,7 +286,7 @@ int budget(const std::string& config_path) {
     const BudgetReport without = check_bus_budget(classical);
     for (std::size_t b = 0; b < config.buses.size(); ++b) {
       if (config.buses[b].data_bitrate_bps == 0) continue;
-      std::printf("bus %s without CAN FD (classical frames at %u bit/s): %zu joints fit, %zu with 25 %% headroom "
+      stiffrt::common::print("bus %s without CAN FD (classical frames at %u bit/s): %zu joints fit, %zu with 25 %% headroom "
                   "(%.1f %% for these %zu joints)\n",
                   config.buses[b].name.c_str(), config.buses[b].bitrate_bps, without.buses[b].joints_fit,
                   without.buses[b].joints_fit_headroom, 100.0 * without.buses[b].load, without.buses[b].joints);
@@ -295,7 +297,7 @@ int budget(const std::string& config_path) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   if (argc < 2) return usage("missing command");
   const std::string cmd = argv[1];
   if (cmd == "--help" || cmd == "-h") return help();
@@ -337,4 +339,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stiffrt-can: error: %s\n", e.what());
     return 2;
   }
+}
+
+// Every line of a decode must reach stdout: a closed pipe, /dev/full or a
+// full disk is exit 3 naming stdout (checked_stdout.hpp), never exit 0.
+int main(int argc, char** argv) {
+  stiffrt::common::install_checked_stdout();
+  return stiffrt::common::finish_stdout("stiffrt-can", run(argc, argv));
 }

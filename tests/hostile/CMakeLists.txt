@@ -5,7 +5,8 @@
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(test_hostile hostile_process_test.cpp hostile_inprocess_test.cpp hostile_feedback_test.cpp
                common_mechanisms_test.cpp hostile_command_channel_test.cpp remote_commands_test.cpp
-               command_channel_support.cpp hostile_inputs_round2_test.cpp)
+               command_channel_support.cpp hostile_inputs_round2_test.cpp hostile_output_test.cpp
+               hostile_stop_test.cpp)
 target_link_libraries(test_hostile PRIVATE stiffrt::firmware_rt_lib stiffrt::sim_link stiffrt_test_support GTest::gtest_main
                       nlohmann_json::nlohmann_json)
 add_dependencies(test_hostile stiffrt stiffrt-can stiffrt-sim stiffrt-analyze)
