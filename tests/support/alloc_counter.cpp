@@ -3,10 +3,12 @@
 #include <cstdlib>
 #include <new>
 
-#if defined(__SANITIZE_ADDRESS__)
+// Address and thread sanitizers own malloc (interposing it here as well
+// crashes a TSan binary before main); both call the hooks below instead.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 #define STIFFRT_TEST_ASAN 1
 #elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
 #define STIFFRT_TEST_ASAN 1
 #endif
 #endif
@@ -21,7 +23,7 @@ inline void note_allocation() {
 }  // namespace
 
 #if defined(STIFFRT_TEST_ASAN)
-// AddressSanitizer owns malloc; it calls this hook on every allocation.
+// The sanitizer owns malloc; it calls this hook on every allocation.
 extern "C" void __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
                                                           void (*)(const volatile void*));
 namespace {
