@@ -76,4 +76,12 @@ core::ControllerConfig make_controller_config(const RuntimeConfig& config, const
   return c;
 }
 
+core::LoopTiming loop_timing(const RuntimeConfig& config) {
+  core::LoopTiming t;
+  t.period_s = static_cast<double>(config.loop.period_ns()) * 1e-9;
+  t.delay_ticks = kLoopDelayTicks;
+  t.drive_lag_s = config.limits.drive_torque_lag_s;
+  return t;
+}
+
 }  // namespace stiffrt::firmware_rt

@@ -9,14 +9,6 @@
 
 namespace stiffrt::firmware_rt {
 
-core::LoopTiming loop_timing(const RuntimeConfig& config) {
-  core::LoopTiming t;
-  t.period_s = static_cast<double>(config.loop.period_ns()) * 1e-9;
-  t.delay_ticks = kLoopDelayTicks;
-  t.drive_lag_s = config.limits.drive_torque_lag_s;
-  return t;
-}
-
 StiffnessGuard::StiffnessGuard(const RuntimeConfig& config, const core::Controller& controller)
     : check_(controller.model(), controller.config(), loop_timing(config)),
       margin_(config.limits.stiffness_stability_margin) {}

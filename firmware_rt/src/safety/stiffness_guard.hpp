@@ -12,16 +12,12 @@
 
 #include "stiffrt/core/control/loop_stability.hpp"
 #include "stiffrt/core/control/controller.hpp"
+#include "stiffrt/firmware_rt/configuration/controller_settings.hpp"
 #include "stiffrt/firmware_rt/telemetry/events.hpp"
 #include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
 namespace stiffrt::firmware_rt {
 
-// A reply is read in the tick after the command that asked for it
-// (Pipeline::tick_once): the torque of tick k acts on feedback from k − 1.
-inline constexpr int kLoopDelayTicks = 1;
-
-core::LoopTiming loop_timing(const RuntimeConfig& config);
 
 class StiffnessGuard {
  public:

@@ -3,6 +3,7 @@
 // one place where the YAML keys (docs/configuration.md) meet the control law
 // (core/include/stiffrt/core/controller_config.hpp). Start-up only.
 #include "stiffrt/core/control/controller_config.hpp"
+#include "stiffrt/core/control/loop_stability.hpp"
 #include "stiffrt/core/model/robot_model.hpp"
 #include "stiffrt/firmware_rt/configuration/runtime_config.hpp"
 
@@ -16,5 +17,13 @@ core::ControllerConfig make_controller_config(const RuntimeConfig& config, const
 // The fixed disturbance direction of the config as a task vector (empty when
 // the config leaves it to the estimator).
 core::TaskVector configured_disturbance_direction(const RuntimeConfig& config);
+
+// A reply is read in the tick after the command that asked for it
+// (Pipeline::tick_once): the torque of tick k acts on feedback from k − 1.
+inline constexpr int kLoopDelayTicks = 1;
+
+// The loop's timing as the stability check of Kc models it: the tick, that
+// one tick of delay and the drives' torque lag (limits.drive_torque_lag_s).
+core::LoopTiming loop_timing(const RuntimeConfig& config);
 
 }  // namespace stiffrt::firmware_rt
