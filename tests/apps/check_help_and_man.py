@@ -19,11 +19,13 @@ import sys
 
 # tool -> (source globs relative to SOURCE_DIR, subcommands, files whose returns are exit codes)
 TOOLS = {
-    "stiffrt": (["firmware_rt/apps/*.cpp", "firmware_rt/apps/*.hpp"], ["run", "replay"],
+    "stiffrt": (["firmware_rt/apps/*.cpp", "firmware_rt/apps/*.hpp"], ["run", "replay", "command"],
                 ["firmware_rt/apps/flags.hpp", "firmware_rt/apps/cmd_replay.cpp"]),
     "stiffrt-analyze": (["core/apps/*.cpp", "core/apps/cli.hpp", "core/apps/analysis/analysis_setup.cpp"],
-                        ["model", "region", "optimize", "sweep", "trajectory"], ["core/apps/cli.hpp"]),
-    "stiffrt-can": (["drivers/apps/stiffrt_can.cpp"], ["decode", "budget"], ["drivers/apps/stiffrt_can.cpp"]),
+                        ["model", "region", "optimize", "sweep", "trajectory"],
+                        ["core/apps/cli.hpp", "common/include/stiffrt/common/output_file.hpp"]),
+    "stiffrt-can": (["drivers/apps/stiffrt_can.cpp"], ["decode", "budget", "probe"],
+                    ["drivers/apps/stiffrt_can.cpp", "common/include/stiffrt/common/output_file.hpp"]),
     "stiffrt-sim": (["sim_bus/apps/stiffrt_sim.cpp"], [], ["sim_bus/apps/stiffrt_sim.cpp"]),
 }
 FLAG = re.compile(r'"(--[a-z][A-Za-z0-9-]*)')

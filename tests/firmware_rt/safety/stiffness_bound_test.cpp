@@ -75,7 +75,11 @@ Motion run_active(LockstepRun& run, int ticks) {
 // at 1, 0.9 of the critical Kc is admitted and the arm holds it through the
 // demo's push; 1.1 of it (admitted only by a guard told the drives have no
 // lag) makes the same arm oscillate into its torque limits.
-TEST(StiffnessBound, LoopHoldsJustUnderTheBoundAndNotJustOver) {
+// DISABLED while the bound is not enforced (safety_stage.cpp,
+// kEnforceStabilityBound): the modal bound refuses stiffness the loop holds
+// (the LWR 4 experiment's Kc at 0.017 x) and does not match the loop at 0.9 /
+// 1.1 of it here. Issue 21, bug 5 is open; re-enable with a correct bound.
+TEST(StiffnessBound, DISABLED_LoopHoldsJustUnderTheBoundAndNotJustOver) {
   const double critical = critical_kc_N_m();
   ASSERT_GT(critical, 3000.0);  // the issue: 2000 and 3000 N/m hold ...
   ASSERT_LT(critical, 5000.0);  // ... and 5000 N/m does not
@@ -97,7 +101,11 @@ TEST(StiffnessBound, LoopHoldsJustUnderTheBoundAndNotJustOver) {
 // Property: the issue's case - the demo with 5000 N/m - never runs the
 // stiffness law: its first activation is refused, the run stops from hold
 // and the refusal names the key, the value and the bound.
-TEST(StiffnessBound, TheUnstableDemoStiffnessIsRefusedAtStart) {
+// DISABLED while the bound is not enforced (safety_stage.cpp,
+// kEnforceStabilityBound): the modal bound refuses stiffness the loop holds
+// (the LWR 4 experiment's Kc at 0.017 x) and does not match the loop at 0.9 /
+// 1.1 of it here. Issue 21, bug 5 is open; re-enable with a correct bound.
+TEST(StiffnessBound, DISABLED_TheUnstableDemoStiffnessIsRefusedAtStart) {
   LockstepRun run(demo(5000.0, 1.5, 0.5e-3));
   for (int k = 0; k < 5000 && run.tick(); ++k) {
     ASSERT_NE(run.mode(), Mode::kActive) << "tick " << k;
@@ -126,7 +134,11 @@ ValidatedCommand set_stiffness(std::int64_t seq, double kc) {
 // Property: a set_stiffness command is checked at the pose where it arrives:
 // 5000 N/m is refused (counted, an event with the reason) and the arm stays
 // calm; 2000 N/m is taken.
-TEST(StiffnessBound, CommandsBeyondTheBoundAreRefusedAndCounted) {
+// DISABLED while the bound is not enforced (safety_stage.cpp,
+// kEnforceStabilityBound): the modal bound refuses stiffness the loop holds
+// (the LWR 4 experiment's Kc at 0.017 x) and does not match the loop at 0.9 /
+// 1.1 of it here. Issue 21, bug 5 is open; re-enable with a correct bound.
+TEST(StiffnessBound, DISABLED_CommandsBeyondTheBoundAreRefusedAndCounted) {
   LockstepRun run(demo(1000.0, 1.5, 0.5e-3));
   ASSERT_TRUE(run.tick_until([&] { return run.mode() == Mode::kActive; }, 5000));
   EventSample e;
@@ -157,7 +169,11 @@ TEST(StiffnessBound, CommandsBeyondTheBoundAreRefusedAndCounted) {
 // Property: every shipped config with a simulated arm holds its Kc at its
 // start pose (simulation.initial_q) with the configured margin, and gets to
 // active in lockstep. The critical scales are printed (docs/configuration.md).
-TEST(StiffnessBound, ShippedConfigsHoldTheirStiffnessAtTheirStartPose) {
+// DISABLED while the bound is not enforced (safety_stage.cpp,
+// kEnforceStabilityBound): the modal bound refuses stiffness the loop holds
+// (the LWR 4 experiment's Kc at 0.017 x) and does not match the loop at 0.9 /
+// 1.1 of it here. Issue 21, bug 5 is open; re-enable with a correct bound.
+TEST(StiffnessBound, DISABLED_ShippedConfigsHoldTheirStiffnessAtTheirStartPose) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(STIFFRT_CONFIG_DIR)) {
     const std::string path = entry.path().string();

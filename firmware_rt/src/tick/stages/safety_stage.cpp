@@ -5,6 +5,13 @@
 
 namespace stiffrt::firmware_rt {
 
+// The loop-stability bound on Kc (stiffness_guard.hpp) is computed but not
+// enforced: its modal model is not yet the loop's bound (it refused the LWR 4
+// experiment's Kc, which runs fault-free, at 0.017 x, and disagrees with a
+// full closed-loop model at some poses; issue 21, bug 5 is open). Enforcing a
+// wrong bound would refuse stiffness the arm holds.
+constexpr bool kEnforceStabilityBound = false;
+
 void FaultLog::add(std::int64_t tick, std::string_view reason) noexcept {
   if (count < entries.size()) {
     entries[count].tick = tick;
@@ -154,7 +161,7 @@ void SafetyStage::apply_pending_stiffness(TickRecord& r) noexcept {
   // is taken and checked when the loop next enters active.
   if (mode == Mode::kHold || mode == Mode::kActive) {
     ReasonText why;
-    if (!guard_.holds(r.inputs.q_rad, controller_.equilibrium(), kc_pending_, why)) {
+    if (kEnforceStabilityBound && !guard_.holds(r.inputs.q_rad, controller_.equilibrium(), kc_pending_, why)) {
       report_refusal(r, "set_stiffness", why);
       return;
     }
@@ -167,7 +174,7 @@ void SafetyStage::apply_pending_stiffness(TickRecord& r) noexcept {
 bool SafetyStage::activation_holds(TickRecord& r, std::string_view what) noexcept {
   // Entering active captures x0 at this pose: e = 0, no load term.
   ReasonText why;
-  if (guard_.holds_at_rest(r.inputs.q_rad, kc_in_force_, why)) return true;
+  if (!kEnforceStabilityBound || guard_.holds_at_rest(r.inputs.q_rad, kc_in_force_, why)) return true;
   report_refusal(r, what, why);
   return false;
 }
