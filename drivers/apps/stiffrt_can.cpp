@@ -42,8 +42,8 @@ constexpr const char* kUsage =
     "  stiffrt-can --help                     this text\n"
     "FILE: a joint map, or a runtime config (with a robot: key) whose joint_bus_map\n"
     "is inline or a path; a runtime config's map is checked at its loop.rate_hz.\n"
-    "exit codes: 0 done, 1 budget refused or probe found a problem, 2 bad flag, config, log or bus,\n"
-    "3 output lost (stdout closed, full or stalled)\n";
+    "exit codes: 0 done, 1 budget refused or probe found a problem, 2 bad flag, config, log or bus, 3 output lost\n"
+    "(3: stdout closed, full or stalled)\n";
 
 // A usage error: the reason and the usage on stderr, exit 2.
 int usage(const char* why) {
