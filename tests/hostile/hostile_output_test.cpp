@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_files.hpp"
 #include "subprocess.hpp"
 
 namespace {
@@ -30,20 +31,11 @@ using stiffrt::test::SpawnOptions;
 const std::string kConfigDir = STIFFRT_CONFIG_DIR;
 
 std::string dir() {
-  static const std::string d = [] {
-    const std::string p = ::testing::TempDir() + "/hostile_output_" + std::to_string(::getpid());
-    fs::create_directories(p);
-    return p;
-  }();
+  static const std::string d = stiffrt::test_support::scratch_dir("hostile_output_");
   return d;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using stiffrt::test_support::slurp;
 
 struct Ran {
   int exit_code = -1;

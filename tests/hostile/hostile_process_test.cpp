@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_files.hpp"
 #include "subprocess.hpp"
 
 namespace {
@@ -31,25 +32,14 @@ namespace fs = std::filesystem;
 const std::string kConfigDir = STIFFRT_CONFIG_DIR;
 
 std::string dir() {
-  static const std::string d = [] {
-    const std::string p = ::testing::TempDir() + "/hostile_" + std::to_string(::getpid());
-    fs::create_directories(p);
-    return p;
-  }();
+  static const std::string d = stiffrt::test_support::scratch_dir("hostile_");
   return d;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using stiffrt::test_support::slurp;
 
 std::string write(const std::string& name, const std::string& text) {
-  const std::string path = dir() + "/" + name;
-  std::ofstream(path) << text;
-  return path;
+  return stiffrt::test_support::write_file(dir(), name, text);
 }
 
 std::string replace(std::string text, const std::string& from, const std::string& to) {

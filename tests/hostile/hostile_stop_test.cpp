@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_files.hpp"
 #include "subprocess.hpp"
 
 namespace {
@@ -35,20 +36,11 @@ using stiffrt::test::SpawnOptions;
 const std::string kConfigDir = STIFFRT_CONFIG_DIR;
 
 std::string dir() {
-  static const std::string d = [] {
-    const std::string p = ::testing::TempDir() + "/hostile_stop_" + std::to_string(::getpid());
-    fs::create_directories(p);
-    return p;
-  }();
+  static const std::string d = stiffrt::test_support::scratch_dir("hostile_stop_");
   return d;
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using stiffrt::test_support::slurp;
 
 bool is_status_line(const std::string& line) { return line.starts_with("t="); }
 
