@@ -137,7 +137,8 @@ struct Authenticator : ::testing::Test {
 };
 
 TEST_F(Authenticator, AcceptsASignedCommandAndHandsOutItsBytes) {
-  const auto v = auth.check(signed_at(kStart + 1), "X_COMMAND", kStart + 1000);
+  const auto bytes = signed_at(kStart + 1);  // the verdict's command is a view into these bytes
+  const auto v = auth.check(bytes, "X_COMMAND", kStart + 1000);
   ASSERT_TRUE(v.accepted) << v.refusal;
   const auto expected = command_bytes();
   EXPECT_TRUE(std::equal(v.command.begin(), v.command.end(), expected.begin(), expected.end()));

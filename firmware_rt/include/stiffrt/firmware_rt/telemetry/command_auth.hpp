@@ -68,9 +68,10 @@ class CommandAuthenticator {
 
   struct Verdict {
     bool accepted = false;
-    std::span<const std::uint8_t> command;  // accepted: the inner command bytes
+    std::span<const std::uint8_t> command;  // accepted: the inner command bytes, a view into check's `bytes`
     std::string refusal;                    // not accepted: why, one line
   };
+  // The verdict's `command` points into `bytes`: keep them alive while it is read.
   Verdict check(std::span<const std::uint8_t> bytes, std::string_view channel, std::int64_t now_ns);
 
  private:
