@@ -45,6 +45,9 @@ controller:
     damping_Nms_rad: 0.05
 limits:
   torque_rate_Nm_s: 2000
+  # The simulated drives' armature (below): the stability check of Kc adds it
+  # to M(q); without it the light wrist cannot hold 300 N·m/rad at 1 kHz.
+  drive_armature_kgm2: [0.2, 0.2, 0.1, 0.1, 0.05, 0.03, 0.03]
 loop:
   rate_hz: 1000
   activate_after_s: 0.5

@@ -300,8 +300,20 @@ std::vector<Row> table() {
        [] { return analyze_model(urdf("xacro_expr", arm_urdf("", "0 0 1", "${length} 0 0")), "0,0"); }, 2,
        "unexpanded xacro expression"},
       // ---- the loop's stability bound on Kc (issue 21, bug 5)
-      // (DemoStiffness5000IsRefusedAtStart: out while the bound is not enforced,
-      // safety_stage.cpp kEnforceStabilityBound; issue 21 bug 5 is open.)
+      {"DemoStiffness5000IsRefusedAtStart",
+       [] {
+         return run_args(write("kc5000.yaml", replace(demo_text(), "stiffness: [[1000, 0], [0, 1000]]",
+                                                      "stiffness: [[5000, 0], [0, 5000]]")),
+                         {"--lockstep", "--seconds", "2"});
+       },
+       2, "controller.stiffness: value [[5000, 0], [0, 5000]]: the loop cannot hold it at the start pose"},
+      {"DemoStiffness3500IsRefusedByTheMargin",  // stable (s* ~ 4600 N/m) but not at 1.5 x
+       [] {
+         return run_args(write("kc3500.yaml", replace(demo_text(), "stiffness: [[1000, 0], [0, 1000]]",
+                                                      "stiffness: [[3500, 0], [0, 3500]]")),
+                         {"--lockstep", "--seconds", "2"});
+       },
+       2, "the stability margin being 1.5 (limits.stiffness_stability_margin)"},
       {"DemoStiffness2000Runs",  // the neighbour: inside the bound
        [] {
          return run_args(write("kc2000.yaml", replace(demo_text(), "stiffness: [[1000, 0], [0, 1000]]",
@@ -317,6 +329,14 @@ std::vector<Row> table() {
        [] { return run_args(write("lag.yaml", replace(demo_text(), "torque_rate_Nm_s: 200",
                                                       "torque_rate_Nm_s: 200\n  drive_torque_lag_s: 0.2"))); },
        2, "limits.drive_torque_lag_s"},
+      {"DriveArmatureOfTheWrongLength",
+       [] { return run_args(write("armature_len.yaml", replace(demo_text(), "torque_rate_Nm_s: 200",
+                                                               "torque_rate_Nm_s: 200\n  drive_armature_kgm2: [0.1, 0.1, 0.1]"))); },
+       2, "limits.drive_armature_kgm2: got 3 entries"},
+      {"DriveArmatureNegative",
+       [] { return run_args(write("armature_neg.yaml", replace(demo_text(), "torque_rate_Nm_s: 200",
+                                                               "torque_rate_Nm_s: 200\n  drive_armature_kgm2: -0.1"))); },
+       2, "limits.drive_armature_kgm2"},
       // ---- a second sender's command in a log (bug 8)
       {"ReplayRTaggedOverLimitCommandFails",
        [] { return replay_args(log_with("r_tagged", kOverLimitCommand + " R", 700)); }, 1, "above the limit 5 N·m"},

@@ -76,6 +76,10 @@ core::ControllerConfig make_controller_config(const RuntimeConfig& config, const
   return c;
 }
 
+core::JointVector drive_armature(const RuntimeConfig& config, const core::RobotModel& model) {
+  return per_joint(config, "limits.drive_armature_kgm2", config.limits.drive_armature_kgm2, model.dof());
+}
+
 core::LoopTiming loop_timing(const RuntimeConfig& config) {
   core::LoopTiming t;
   t.period_s = static_cast<double>(config.loop.period_ns()) * 1e-9;

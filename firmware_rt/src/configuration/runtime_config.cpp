@@ -138,7 +138,7 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   r.require_map(node, p);
   r.only_keys(node, p, {"torque_rate_Nm_s", "translational_stiffness_max_N_m", "rotational_stiffness_max_Nm_rad",
                         "translational_stiffness_min_N_m", "rotational_stiffness_min_Nm_rad",
-                        "stiffness_stability_margin", "drive_torque_lag_s"});
+                        "stiffness_stability_margin", "drive_torque_lag_s", "drive_armature_kgm2"});
   c.limits.torque_rate_Nm_s = r.number(node, p, "torque_rate_Nm_s", 500.0, {0.0, 1e6, false, true});
   c.limits.stiffness.translational_max_N_m =
       r.number(node, p, "translational_stiffness_max_N_m", 1e4, {0.0, 1e7, false, true});
@@ -153,6 +153,12 @@ void read_limits(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   // one-tick step stays accurate up to there.
   c.limits.drive_torque_lag_s = r.number(node, p, "drive_torque_lag_s", 0.0005,
                                          {0.0, core::kMaxDriveLagTicks / c.loop.rate_hz});
+  // The drives' reflected rotor inertia (N² J_rotor per joint; one number for
+  // all): the stability check adds it to M(q). Its length is checked against
+  // the model in drive_armature().
+  if (node["drive_armature_kgm2"].IsDefined()) {
+    c.limits.drive_armature_kgm2 = r.number_list(node["drive_armature_kgm2"], p + ".drive_armature_kgm2", {0.0, 100.0}, true);
+  }
 }
 
 void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

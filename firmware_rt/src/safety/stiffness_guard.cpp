@@ -10,39 +10,32 @@
 namespace stiffrt::firmware_rt {
 
 StiffnessGuard::StiffnessGuard(const RuntimeConfig& config, const core::Controller& controller)
-    : check_(controller.model(), controller.config(), loop_timing(config)),
+    : check_(controller.model(), controller.config(), loop_timing(config),
+             drive_armature(config, controller.model())),
       margin_(config.limits.stiffness_stability_margin) {}
 
-bool StiffnessGuard::holds(const core::JointVector& q, const core::EquilibriumPose& x0, const core::TaskMatrix& Kc,
+bool StiffnessGuard::holds(const core::JointVector& q, const core::EquilibriumPose* x0, const core::TaskMatrix& Kc,
                            ReasonText& why) noexcept {
-  last_ = check_.evaluate(q, x0, Kc);
-  return verdict(why);
-}
-
-bool StiffnessGuard::holds_at_rest(const core::JointVector& q, const core::TaskMatrix& Kc, ReasonText& why) noexcept {
-  last_ = check_.evaluate_at_rest(q, Kc);
-  return verdict(why);
-}
-
-bool StiffnessGuard::verdict(ReasonText& why) noexcept {
-  if (last_.holds(margin_)) return true;
-  if (last_.status != core::FeasibilityStatus::kOk) {
+  const core::LoopStability& at_kc = check_.evaluate(q, x0, Kc);
+  if (at_kc.status != core::FeasibilityStatus::kOk) {
     why.assign("Kc cannot be checked at this pose (");
-    why.append(core::to_string(last_.status));
+    why.append(core::to_string(at_kc.status));
     why.append(")");
     return false;
   }
-  // E.g. "the loop holds only 0.92 x this Kc at this pose (mode w 583 rad/s,
-  // zeta 0.62); need 1.5 (limits.stiffness_stability_margin)".
-  why.assign("the loop holds only ");
-  why.append_number(last_.critical_scale);
-  why.append(" x this Kc at this pose (mode w ");
-  why.append_int(static_cast<long long>(last_.omega_rad_s + 0.5));
-  why.append(" rad/s, zeta ");
-  why.append_number(static_cast<double>(static_cast<long long>(last_.damping_ratio * 100.0 + 0.5)) / 100.0);
-  why.append("); need ");
+  // E.g. "the sampled loop is unstable at 1.5 x this Kc at this pose
+  // (spectral radius 1.04); need it stable there (limits.stiffness_stability_margin)".
+  const double radius_at_kc = at_kc.spectral_radius;
+  const double scale = radius_at_kc < 1.0 ? margin_ : 1.0;
+  const double radius = scale == 1.0 ? radius_at_kc : check_.evaluate(q, x0, Kc, margin_).spectral_radius;
+  if (radius < 1.0) return true;
+  why.assign("the sampled loop is unstable at ");
+  why.append_number(scale);
+  why.append(" x this Kc at this pose (spectral radius ");
+  why.append_number(std::round(radius * 1000.0) / 1000.0);
+  why.append("); need it stable at ");
   why.append_number(margin_);
-  why.append(" (limits.stiffness_stability_margin)");
+  why.append(" x (limits.stiffness_stability_margin)");
   return false;
 }
 
@@ -62,28 +55,32 @@ std::string matrix_text(const core::TaskMatrix& K) {
 
 }  // namespace
 
-std::string describe_stiffness_refusal(const RuntimeConfig& config, const core::TaskMatrix& Kc,
-                                       const core::JointVector& q, const core::LoopStability& s,
-                                       const core::LoopTiming& timing, double margin) {
+std::string describe_stiffness_refusal(const RuntimeConfig& config, const core::Controller& controller,
+                                       const core::TaskMatrix& Kc, const core::JointVector& q) {
+  const core::LoopTiming timing = loop_timing(config);
+  const double margin = config.limits.stiffness_stability_margin;
+  core::StiffnessStability check(controller.model(), controller.config(), timing,
+                                 drive_armature(config, controller.model()));
   std::ostringstream os;
   os << config.source_file << ": controller.stiffness: value " << matrix_text(Kc) << ": " << std::setprecision(3);
   std::ostringstream pose;
   pose << std::setprecision(3);
   for (Eigen::Index i = 0; i < q.size(); ++i) pose << (i ? ", " : "") << q[i];
-  if (s.status != core::FeasibilityStatus::kOk) {
+  const core::LoopStability& at_kc = check.evaluate(q, nullptr, Kc);
+  if (at_kc.status != core::FeasibilityStatus::kOk) {
     os << "the loop's stability cannot be checked at the start pose q = (" << pose.str()
-       << ") rad: " << core::to_string(s.status) << "; expected a start pose away from singularities";
+       << ") rad: " << core::to_string(at_kc.status) << "; expected a start pose away from singularities";
     return os.str();
   }
+  const double critical = check.critical_scale(q, nullptr, Kc);
   const double largest = Eigen::SelfAdjointEigenSolver<core::TaskMatrix>(Kc, Eigen::EigenvaluesOnly).eigenvalues().maxCoeff();
-  os << "the loop cannot hold it at the start pose q = (" << pose.str() << ") rad: its mode of "
-     << std::lround(s.omega_rad_s) << " rad/s (damping ratio " << s.damping_ratio << ") is stable only up to "
-     << s.critical_scale
-     << " x this Kc with a " << timing.period_s * 1e3 << " ms tick, " << timing.delay_ticks
-     << " tick of feedback delay and a " << timing.drive_lag_s * 1e3
-     << " ms drive torque lag (limits.drive_torque_lag_s); expected at most " << s.critical_scale / margin
-     << " x this Kc (largest eigenvalue <= " << std::lround(largest * s.critical_scale / margin)
-     << " N/m), the stability margin being " << margin << " (limits.stiffness_stability_margin)";
+  os << "the loop cannot hold it at the start pose q = (" << pose.str() << ") rad: the sampled loop is stable only up to "
+     << critical << " x this Kc with a " << timing.period_s * 1e3 << " ms tick, " << timing.delay_ticks
+     << " tick of feedback delay, a " << timing.drive_lag_s * 1e3
+     << " ms drive torque lag (limits.drive_torque_lag_s) and the drives' armature (limits.drive_armature_kgm2)"
+     << "; expected at most " << critical / margin << " x this Kc (largest eigenvalue <= "
+     << std::lround(largest * critical / margin) << " N/m), the stability margin being " << margin
+     << " (limits.stiffness_stability_margin)";
   return os.str();
 }
 

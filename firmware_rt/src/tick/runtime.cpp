@@ -50,8 +50,8 @@ std::span<const double> Runtime::measured_q_rad() const noexcept {
 std::string Runtime::start_refusal() const {
   const SafetyStage& s = pipeline_->safety;
   if (!s.start_refused()) return {};
-  return describe_stiffness_refusal(pipeline_->config, s.stiffness_in_force(), s.start_refusal_pose(),
-                                    s.start_refusal(), s.stiffness_guard().timing(), s.stiffness_guard().margin());
+  return describe_stiffness_refusal(pipeline_->config, pipeline_->controller, s.stiffness_in_force(),
+                                    s.start_refusal_pose());
 }
 
 RunSummary Runtime::summary() const {

@@ -1,8 +1,8 @@
-// The loop's stability bound (core/control/loop_stability.hpp) against
-// computations written here without it: the closed-form Jury region of the
-// cubic, the spectral radius of the modal loop discretised by a matrix
-// exponential, and the eigenvalues of the whole joint-space discrete closed
-// loop of the 4-link demo arm.
+// The loop's stability bound (core/control/loop_stability.hpp) against a
+// computation written here without it: the joint-space closed loop built
+// from its continuous form, discretised by a matrix exponential, with the
+// delay as copies of the whole state; on the 4-link demo arm and the 7-DOF
+// KUKA LWR 4 with drive armature.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -21,149 +21,108 @@ namespace {
 
 using Eigen::MatrixXd;
 
-// The closed form of the header for no lag and one tick of delay:
-// z³ − 2z² + (1 + α/2 + β) z + (α/2 − β), by Jury's conditions.
-bool jury_cubic_stable(double alpha, double beta) {
-  const double a0 = alpha / 2.0 - beta;
-  return alpha > 0.0 && std::abs(a0) < 1.0 && 1.0 - a0 * a0 > std::abs(beta - 1.0 - 1.5 * alpha);
-}
-
-// The modal loop built from its continuous form: ẍ = τ, τ̇ = (u − τ)/r in
-// tick units, u held over the tick; the step by the matrix exponential of
-// the augmented system; u = −(α x + β v) of `delay` ticks ago.
-MatrixXd modal_step_by_expm(double alpha, double beta, double r, int delay) {
-  const int p = r > 0.0 ? 3 : 2;  // [x v τ], or [x v] when the torque is the command
-  MatrixXd C = MatrixXd::Zero(p + 1, p + 1);  // the plant and the held u
-  C(0, 1) = 1.0;
-  if (r > 0.0) {
-    C(1, 2) = 1.0;
-    C(2, 2) = -1.0 / r;
-    C(2, 3) = 1.0 / r;
-  } else {
-    C(1, 2) = 1.0;
-  }
-  const MatrixXd E = C.exp();
-  const MatrixXd Ad = E.topLeftCorner(p, p), Bd = E.topRightCorner(p, 1);
-  MatrixXd K = MatrixXd::Zero(1, p);
-  K(0, 0) = alpha;
-  K(0, 1) = beta;
-  const int n = p + p * delay;  // the state and `delay` old copies of it
-  MatrixXd A = MatrixXd::Zero(n, n);
-  A.topLeftCorner(p, p) = Ad;
-  if (delay == 0) {
-    A.topLeftCorner(p, p) -= Bd * K;
-  } else {
-    A.block(0, p * delay, p, p) = -Bd * K;
-    for (int j = 0; j < delay; ++j) A.block(p + p * j, p * j, p, p) = MatrixXd::Identity(p, p);
-  }
-  return A;
-}
-
-double spectral_radius(const MatrixXd& A) { return A.eigenvalues().cwiseAbs().maxCoeff(); }
-
-// Property: for no lag and one tick of delay, the Schur–Cohn test is the
-// closed-form Jury region (away from its boundary).
-TEST(LoopStability, ModalTestIsTheJuryRegionOfTheCubic) {
-  LoopTiming t;
-  t.period_s = 1e-3;
-  t.delay_ticks = 1;
-  t.drive_lag_s = 0.0;
-  int stable = 0, unstable = 0;
-  for (double alpha = 0.001; alpha < 1.5; alpha *= 1.15) {
-    for (double beta = 0.0; beta < 1.5; beta += 0.0123) {
-      const double rho = spectral_radius(modal_step_by_expm(alpha, beta, 0.0, 1));
-      if (std::abs(rho - 1.0) < 1e-6) continue;  // on the boundary either answer is right
-      EXPECT_EQ(modal_loop_stable(alpha, beta, t), jury_cubic_stable(alpha, beta)) << alpha << " " << beta;
-      EXPECT_EQ(modal_loop_stable(alpha, beta, t), rho < 1.0) << alpha << " " << beta;
-      (rho < 1.0 ? stable : unstable)++;
-    }
-  }
-  EXPECT_GT(stable, 100);
-  EXPECT_GT(unstable, 100);
-  // An undamped spring is never stable behind the delay.
-  EXPECT_FALSE(modal_loop_stable(0.01, 0.0, t));
-}
-
-// Property: with a drive lag and 0..2 ticks of delay, the verdict is the
-// spectral radius of the loop discretised by the matrix exponential.
-TEST(LoopStability, ModalTestMatchesTheExponentialOfTheContinuousLoop) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> a(0.0, 1.0), b(0.0, 1.2);
-  for (const double r : {0.0, 0.25, 0.5, 2.0}) {
-    for (int d = 0; d <= 2; ++d) {
-      LoopTiming t;
-      t.period_s = 2e-3;
-      t.delay_ticks = d;
-      t.drive_lag_s = r * t.period_s;
-      int agree = 0;
-      for (int i = 0; i < 300; ++i) {
-        const double alpha = a(rng) * a(rng), beta = b(rng);
-        const double rho = spectral_radius(modal_step_by_expm(alpha, beta, r, d));
-        if (std::abs(rho - 1.0) < 1e-6) continue;
-        EXPECT_EQ(modal_loop_stable(alpha, beta, t), rho < 1.0) << "r " << r << " d " << d << " " << alpha << " " << beta;
-        ++agree;
-      }
-      EXPECT_GT(agree, 250);
-    }
-  }
-}
-
-// Property: along a ray (α s, β √s), the stable scales are one interval from
-// 0, so the bisection of critical_scale finds its end.
-TEST(LoopStability, StableScalesAreOneInterval) {
-  LoopTiming t;
-  t.drive_lag_s = 0.5e-3;
-  for (const double zeta : {0.05, 0.3, 0.7, 1.0, 2.0}) {
-    const double alpha1 = 1e-4, beta1 = 2.0 * zeta * std::sqrt(alpha1);
-    bool left = false;  // left the stable set
-    for (double s = 1e-3; s < 1e4; s *= 1.01) {
-      const bool st = modal_loop_stable(alpha1 * s, beta1 * std::sqrt(s), t);
-      if (!st) left = true;
-      EXPECT_FALSE(left && st) << "zeta " << zeta << " re-enters at s " << s;
-    }
-    EXPECT_TRUE(left) << zeta;
-  }
-}
-
 RobotModel demo_arm() { return load_robot_model(std::string(STIFFRT_CONFIG_DIR) + "/robots/paper_4link.yaml"); }
+RobotModel lwr4() { return load_robot_model(std::string(STIFFRT_CONFIG_DIR) + "/robots/kuka_lwr4.yaml"); }
 
-// The whole joint-space loop: M q̈ = τ, τ̇ = (u − τ)/τa, u = −(K q + D q̇) of
-// one tick ago, by the matrix exponential; its spectral radius over the
-// eigenvalues not at 1 (the redundancy has no stiffness: it integrates).
+// The whole joint-space loop: M q̈ = τ, τ̇ = (u − τ)/τa (τ = u without a
+// lag), u held over the tick, u = −(K q + D q̇) of `delay` ticks ago; the
+// step by the matrix exponential of the continuous system augmented with
+// the held u; its spectral radius over the eigenvalues not within
+// kSlowModeRadius of 1.
 double full_loop_radius(const JointMatrix& M, const JointMatrix& K, const JointMatrix& D, const LoopTiming& t) {
   const int n = static_cast<int>(M.rows());
+  const bool lag = t.drive_lag_s > 0.0;
+  const int p = lag ? 3 * n : 2 * n;  // [q v τ] or [q v]
   const MatrixXd Minv = MatrixXd(M).inverse();
-  MatrixXd C = MatrixXd::Zero(4 * n, 4 * n);  // [q v τ | u]
+  MatrixXd C = MatrixXd::Zero(p + n, p + n);  // [state | u]
   C.block(0, n, n, n) = MatrixXd::Identity(n, n);
-  C.block(n, 2 * n, n, n) = Minv;
-  C.block(2 * n, 2 * n, n, n) = -MatrixXd::Identity(n, n) / t.drive_lag_s;
-  C.block(2 * n, 3 * n, n, n) = MatrixXd::Identity(n, n) / t.drive_lag_s;
+  if (lag) {
+    C.block(n, 2 * n, n, n) = Minv;
+    C.block(2 * n, 2 * n, n, n) = -MatrixXd::Identity(n, n) / t.drive_lag_s;
+    C.block(2 * n, p, n, n) = MatrixXd::Identity(n, n) / t.drive_lag_s;
+  } else {
+    C.block(n, p, n, n) = Minv;
+  }
   const MatrixXd E = (C * t.period_s).exp();
-  const MatrixXd Ad = E.topLeftCorner(3 * n, 3 * n), Bd = E.topRightCorner(3 * n, n);
-  MatrixXd G = MatrixXd::Zero(n, 3 * n);
+  const MatrixXd Ad = E.topLeftCorner(p, p), Bd = E.topRightCorner(p, n);
+  MatrixXd G = MatrixXd::Zero(n, p);
   G.leftCols(n) = K;
   G.middleCols(n, n) = D;
-  MatrixXd A = MatrixXd::Zero(6 * n, 6 * n);  // the state and its copy of one tick ago
-  A.topLeftCorner(3 * n, 3 * n) = Ad;
-  A.topRightCorner(3 * n, 3 * n) = -Bd * G;
-  A.bottomLeftCorner(3 * n, 3 * n) = MatrixXd::Identity(3 * n, 3 * n);
+  const int d = t.delay_ticks;
+  MatrixXd A = MatrixXd::Zero(p * (d + 1), p * (d + 1));  // the state and d old copies of it
+  A.topLeftCorner(p, p) = Ad;
+  A.block(0, p * d, p, p) -= Bd * G;
+  for (int j = 0; j < d; ++j) A.block(p * (j + 1), p * j, p, p) = MatrixXd::Identity(p, p);
   const Eigen::VectorXcd ev = A.eigenvalues();
   double rho = 0.0;
   for (Eigen::Index i = 0; i < ev.size(); ++i) {
-    if (std::abs(ev[i] - 1.0) > 1e-5) rho = std::max(rho, std::abs(ev[i]));
+    if (std::abs(ev[i] - 1.0) > kSlowModeRadius) rho = std::max(rho, std::abs(ev[i]));
   }
   return rho;
 }
 
-// Property: the modal bound is the full loop's: the scale where the whole
-// discrete closed loop of the demo arm loses stability agrees with s*
-// within 3 %, at the demo's start pose and at others.
-// DISABLED (known open problem, issue 21 bug 5): at some poses of the demo
-// arm the modal bound is about 5x below the full closed loop's critical scale
-// (0.19 of it), and evaluate() with a 5 mm load returns 0. The modal check is
-// conservative at those poses (it refuses stiffness the loop could hold),
-// but it is not shown to be the loop's bound; re-enable once it is.
-TEST(LoopStability, DISABLED_CriticalScaleIsTheFullClosedLoopsAtTheDemoArm) {
+JointVector random_pose(const RobotModel& model, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  JointVector q(model.dof());
+  for (int i = 0; i < model.dof(); ++i) {
+    const auto& joint = model.joints[static_cast<std::size_t>(i)];
+    const double lo = std::max(joint.limits.position_min, -2.5), hi = std::min(joint.limits.position_max, 2.5);
+    q[i] = lo + (hi - lo) * u(rng);
+  }
+  return q;
+}
+
+// Property: the check's tick-unit step has the eigenvalues of the loop
+// discretised by the matrix exponential, for 0-2 ticks of delay, with and
+// without a drive lag, on a 2-D and a 6-D task, with armature.
+TEST(LoopStability, StepIsTheMatrixExponentialOfTheContinuousLoop) {
+  std::mt19937 rng(11);
+  struct Arm {
+    RobotModel model;
+    TaskMatrix Kc;
+    JointVector armature;
+  };
+  std::vector<Arm> arms;
+  arms.push_back({demo_arm(), TaskMatrix::Identity(2, 2) * 2500.0, JointVector::Zero(4)});
+  TaskMatrix kc6 = TaskMatrix::Zero(6, 6);
+  kc6.diagonal() << 3000, 3000, 3000, 300, 300, 300;
+  JointVector armature(7);
+  armature << 0.2, 0.2, 0.1, 0.1, 0.05, 0.03, 0.03;
+  arms.push_back({lwr4(), kc6, armature});
+  int compared = 0, unstable = 0;
+  for (const Arm& arm : arms) {
+    ControllerConfig config = default_controller_config(arm.model);
+    config.damping_ratio = 0.7;
+    for (const double lag_s : {0.0, 0.5e-3}) {
+      for (int d = 0; d <= 2; ++d) {
+        LoopTiming t;
+        t.delay_ticks = d;
+        t.drive_lag_s = lag_s;
+        StiffnessStability check(arm.model, config, t, arm.armature);
+        for (int k = 0; k < 4; ++k) {
+          const JointVector q = random_pose(arm.model, rng);
+          for (const double scale : {0.3, 1.0, 3.0}) {
+            const LoopStability& s = check.evaluate(q, nullptr, arm.Kc, scale);
+            if (s.status != FeasibilityStatus::kOk) continue;  // a singular pose
+            const LawGains& g = check.gains();
+            const double reference = full_loop_radius(g.M, g.K_q, g.D_q, t);
+            EXPECT_NEAR(s.spectral_radius, reference, 1e-7 * std::max(1.0, reference))
+                << "dof " << arm.model.dof() << " lag " << lag_s << " delay " << d << " scale " << scale;
+            ++compared;
+            unstable += reference >= 1.0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(unstable, 5);  // the comparison covers both sides of the boundary
+  EXPECT_LT(unstable, compared - 5);
+}
+
+// Property: the bisection's s* is where the loop's stability ends (the
+// reference radius crosses 1 there), and it scales as 1/Kc.
+TEST(LoopStability, CriticalScaleIsWhereTheLoopLosesStability) {
   const RobotModel model = demo_arm();
   ControllerConfig config = default_controller_config(model);
   config.damping_ratio = 0.7;
@@ -172,36 +131,21 @@ TEST(LoopStability, DISABLED_CriticalScaleIsTheFullClosedLoopsAtTheDemoArm) {
   StiffnessStability check(model, config, t);
   const TaskMatrix Kc = TaskMatrix::Identity(2, 2) * 1000.0;
   std::mt19937 rng(3);
-  std::uniform_real_distribution<double> angle(-2.5, 2.5);
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < 5; ++k) {
     JointVector q(4);
     if (k == 0) {
       q << 0.3, 0.6, 0.6, 0.6;  // config/demo_4link_sim.yaml's initial_q
     } else {
-      for (int i = 0; i < 4; ++i) q[i] = angle(rng);
+      q = random_pose(model, rng);
     }
-    const LoopStability& s = check.evaluate_at_rest(q, Kc);
-    ASSERT_EQ(s.status, FeasibilityStatus::kOk);
-    ASSERT_TRUE(std::isfinite(s.critical_scale));
-    // The full loop at scale c: K and D recomputed for c Kc (D grows with √c).
-    const auto radius_at = [&](double c) {
-      check.evaluate_at_rest(q, c * Kc);
+    const double s = check.critical_scale(q, nullptr, Kc);
+    ASSERT_TRUE(std::isfinite(s) && s > 0.0) << q.transpose();
+    for (const double f : {0.98, 1.02}) {
+      ASSERT_EQ(check.evaluate(q, nullptr, Kc, f * s).status, FeasibilityStatus::kOk);
       const LawGains& g = check.gains();
-      return full_loop_radius(g.M, g.K_q, g.D_q, t);
-    };
-    double lo = 0.01, hi = 1000.0;
-    ASSERT_LT(radius_at(lo), 1.0);
-    ASSERT_GT(radius_at(hi), 1.0);
-    for (int i = 0; i < 50; ++i) {
-      const double mid = std::sqrt(lo * hi);
-      (radius_at(mid) < 1.0 ? lo : hi) = mid;
+      EXPECT_EQ(full_loop_radius(g.M, g.K_q, g.D_q, t) < 1.0, f < 1.0) << "pose " << q.transpose() << " x " << f;
     }
-    EXPECT_NEAR(s.critical_scale / lo, 1.0, 0.03) << "pose " << q.transpose();
-    if (k == 0) {
-      // The issue's numbers: 2000 and 3000 N/m hold, 5000 N/m does not.
-      EXPECT_GT(lo * 1000.0, 3000.0);
-      EXPECT_LT(lo * 1000.0, 5000.0);
-    }
+    EXPECT_NEAR(check.critical_scale(q, nullptr, 2.0 * Kc) * 2.0 / s, 1.0, 1e-5);
   }
 }
 
@@ -218,7 +162,7 @@ TEST(LoopStability, StiffnessIsTheDerivativeOfTheSpringTorque) {
   x0.position_m.head(2) = ws.x.head(2) + Eigen::Vector2d(0.02, -0.03);  // a push of a few cm
   TaskMatrix Kc(2, 2);
   Kc << 1500, 200, 200, 900;
-  check.evaluate(q, x0, Kc);
+  check.evaluate(q, &x0, Kc);
   const auto torque = [&](const JointVector& qq) {
     forward_kinematics(model, qq, ws);
     task_jacobian(model, ws);
@@ -234,38 +178,64 @@ TEST(LoopStability, StiffnessIsTheDerivativeOfTheSpringTorque) {
     qm[j] -= h;
     K_fd.col(j) = -(torque(qp) - torque(qm)) / (2.0 * h);
   }
-  const JointMatrix K_sym = 0.5 * (K_fd + K_fd.transpose());
-  EXPECT_LT((check.gains().K_q - K_sym).cwiseAbs().maxCoeff(), 1e-5 * K_sym.cwiseAbs().maxCoeff())
-      << check.gains().K_q << "\n\n" << K_sym;
+  EXPECT_LT((check.gains().K_q - K_fd).cwiseAbs().maxCoeff(), 1e-5 * K_fd.cwiseAbs().maxCoeff())
+      << check.gains().K_q << "\n\n" << K_fd;
+}
+
+// Property: the plant's inertia is the model's M(q) plus the armature on its
+// diagonal, and on the LWR 4's light wrist that decides: the paper's Kc is
+// unstable on the bare links and holds with the drives' reflected inertia.
+TEST(LoopStability, ArmatureIsOnThePlantsDiagonalAndDecidesTheLightWrist) {
+  const RobotModel model = lwr4();
+  ControllerConfig config = default_controller_config(model);
+  config.damping_ratio = 0.3;  // config/paper_lwr4_experiment_sim.yaml
+  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
+  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
+  JointVector armature(7);
+  armature << 0.2, 0.2, 0.1, 0.1, 0.05, 0.03, 0.03;
+  LoopTiming t;
+  t.drive_lag_s = 0.5e-3;
+  JointVector q(7);
+  q << -1.0769, -0.2321, 0.3927, -0.7487, -1.6284, 0.9250, -0.6632;  // its start pose
+  StiffnessStability bare(model, config, t), geared(model, config, t, armature);
+  ASSERT_EQ(geared.evaluate(q, nullptr, Kc).status, FeasibilityStatus::kOk);
+  Workspace ws(model);
+  forward_kinematics(model, q, ws);
+  mass_matrix_and_gravity(model, ws);
+  JointMatrix expected = ws.M;
+  expected.diagonal() += armature;
+  EXPECT_LT((geared.gains().M - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_FALSE(bare.holds(q, nullptr, Kc, 1.0));
+  EXPECT_TRUE(geared.holds(q, nullptr, Kc, 1.5));
 }
 
 // Property: the check runs without touching the heap (it is called from the
 // loop when a stiffness command arrives).
-// DISABLED (known open problem, issue 21 bug 5): at some poses of the demo
-// arm the modal bound is about 5x below the full closed loop's critical scale
-// (0.19 of it), and evaluate() with a 5 mm load returns 0. The modal check is
-// conservative at those poses (it refuses stiffness the loop could hold),
-// but it is not shown to be the loop's bound; re-enable once it is.
-TEST(LoopStability, DISABLED_EvaluateDoesNotAllocate) {
+TEST(LoopStability, EvaluateAndHoldsDoNotAllocate) {
   const RobotModel model = demo_arm();
-  StiffnessStability check(model, default_controller_config(model), LoopTiming{});
+  LoopTiming t;
+  t.drive_lag_s = 0.5e-3;
+  StiffnessStability check(model, default_controller_config(model), t);
   JointVector q(4);
   q << 0.3, 0.6, 0.6, 0.6;
-  const TaskMatrix Kc = TaskMatrix::Identity(2, 2) * 2000.0;
+  const TaskMatrix Kc = TaskMatrix::Identity(2, 2) * 1000.0;  // the demo's, s* about 4.6 here
   EquilibriumPose x0;  // 5 mm from the tool: a small load term
   Workspace ws(model);
   forward_kinematics(model, q, ws);
   x0.position_m.head(2) = ws.x.head(2) + Eigen::Vector2d(0.005, 0.0);
   test::AllocationCounter counter;
-  const double s1 = check.evaluate_at_rest(q, Kc).critical_scale;
-  const double s2 = check.evaluate(q, x0, Kc).critical_scale;
+  const double r1 = check.evaluate(q, nullptr, Kc).spectral_radius;
+  const double r2 = check.evaluate(q, &x0, Kc).spectral_radius;
+  const bool held = check.holds(q, &x0, Kc, 1.5);
   EXPECT_EQ(counter.count(), 0u);
-  EXPECT_GT(s1, 0.0);
-  EXPECT_GT(s2, 0.0);
+  EXPECT_GT(r1, 0.0);
+  EXPECT_LT(r1, 1.0);
+  EXPECT_GT(r2, 0.0);
+  EXPECT_TRUE(held);
 }
 
-// Property: an undamped stiffness (ζ = 0) and nonsense timing are refused,
-// a stiffer Kc has a smaller critical scale in proportion.
+// Property: an undamped stiffness (ζ = 0) behind the delay and nonsense
+// inputs or timing are refused; nonsense is kNonFinite, never "stable".
 TEST(LoopStability, RefusesWhatNoLoopHolds) {
   const RobotModel model = demo_arm();
   ControllerConfig config = default_controller_config(model);
@@ -274,19 +244,21 @@ TEST(LoopStability, RefusesWhatNoLoopHolds) {
   q << 0.3, 0.6, 0.6, 0.6;
   const TaskMatrix Kc = TaskMatrix::Identity(2, 2) * 1000.0;
   StiffnessStability undamped(model, config, LoopTiming{});
-  EXPECT_FALSE(undamped.evaluate_at_rest(q, Kc).holds(1.0));
-  EXPECT_EQ(undamped.evaluate_at_rest(q, Kc).critical_scale, 0.0);
+  EXPECT_FALSE(undamped.holds(q, nullptr, Kc, 1.0));
+  EXPECT_GE(undamped.evaluate(q, nullptr, Kc).spectral_radius, 1.0);
   config.damping_ratio = 0.7;
-  StiffnessStability damped(model, config, LoopTiming{});
-  const double s1 = damped.evaluate_at_rest(q, Kc).critical_scale;
-  const double s2 = damped.evaluate_at_rest(q, 2.0 * Kc).critical_scale;
-  EXPECT_NEAR(s1 / s2, 2.0, 1e-6);
-  LoopTiming bad;
-  bad.period_s = 0.0;
-  EXPECT_FALSE(modal_loop_stable(0.01, 0.1, bad));
-  bad = LoopTiming{};
-  bad.delay_ticks = kMaxLoopDelayTicks + 1;
-  EXPECT_FALSE(modal_loop_stable(0.01, 0.1, bad));
+  for (LoopTiming bad : {LoopTiming{0.0, 1, 0.0}, LoopTiming{1e-3, kMaxLoopDelayTicks + 1, 0.0},
+                         LoopTiming{1e-3, 1, -1.0}, LoopTiming{1e-3, 1, std::nan("")}}) {
+    StiffnessStability check(model, config, bad);
+    EXPECT_EQ(check.evaluate(q, nullptr, Kc).status, FeasibilityStatus::kNonFinite);
+    EXPECT_FALSE(check.holds(q, nullptr, Kc, 1.0));
+  }
+  StiffnessStability check(model, config, LoopTiming{});
+  JointVector nan_q = q;
+  nan_q[2] = std::nan("");
+  EXPECT_EQ(check.evaluate(nan_q, nullptr, Kc).status, FeasibilityStatus::kNonFinite);
+  EXPECT_EQ(check.evaluate(q, nullptr, Kc, -1.0).status, FeasibilityStatus::kNonFinite);
+  EXPECT_EQ(check.critical_scale(nan_q, nullptr, Kc), 0.0);
 }
 
 }  // namespace

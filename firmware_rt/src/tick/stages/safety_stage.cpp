@@ -5,12 +5,6 @@
 
 namespace stiffrt::firmware_rt {
 
-// The loop-stability bound on Kc (stiffness_guard.hpp) is computed but not
-// enforced: its modal model is not yet the loop's bound (it refused the LWR 4
-// experiment's Kc, which runs fault-free, at 0.017 x, and disagrees with a
-// full closed-loop model at some poses; issue 21, bug 5 is open). Enforcing a
-// wrong bound would refuse stiffness the arm holds.
-constexpr bool kEnforceStabilityBound = false;
 
 void FaultLog::add(std::int64_t tick, std::string_view reason) noexcept {
   if (count < entries.size()) {
@@ -161,7 +155,7 @@ void SafetyStage::apply_pending_stiffness(TickRecord& r) noexcept {
   // is taken and checked when the loop next enters active.
   if (mode == Mode::kHold || mode == Mode::kActive) {
     ReasonText why;
-    if (kEnforceStabilityBound && !guard_.holds(r.inputs.q_rad, controller_.equilibrium(), kc_pending_, why)) {
+    if (!guard_.holds(r.inputs.q_rad, &controller_.equilibrium(), kc_pending_, why)) {
       report_refusal(r, "set_stiffness", why);
       return;
     }
@@ -174,7 +168,7 @@ void SafetyStage::apply_pending_stiffness(TickRecord& r) noexcept {
 bool SafetyStage::activation_holds(TickRecord& r, std::string_view what) noexcept {
   // Entering active captures x0 at this pose: e = 0, no load term.
   ReasonText why;
-  if (!kEnforceStabilityBound || guard_.holds_at_rest(r.inputs.q_rad, kc_in_force_, why)) return true;
+  if (guard_.holds(r.inputs.q_rad, nullptr, kc_in_force_, why)) return true;
   report_refusal(r, what, why);
   return false;
 }
@@ -345,7 +339,6 @@ void SafetyStage::after_torque(TickRecord& r) noexcept {
       // failure. The stiffness law never runs; the run stops from hold.
       if (!ever_active_) {
         start_refused_ = true;
-        start_refusal_ = guard_.last();
         start_refusal_q_ = r.inputs.q_rad;
         last_reason_.assign("start refused: controller.stiffness is beyond the loop's stability bound at the start pose");
         request_stop();

@@ -95,7 +95,6 @@ class SafetyStage {
   // The run's first activation was refused: the configured Kc cannot be held
   // at the start pose (the run then stops from hold; start-up failure).
   bool start_refused() const noexcept { return start_refused_; }
-  const core::LoopStability& start_refusal() const noexcept { return start_refusal_; }
   const core::JointVector& start_refusal_pose() const noexcept { return start_refusal_q_; }
   const core::TaskMatrix& stiffness_in_force() const noexcept { return kc_in_force_; }
   const StiffnessGuard& stiffness_guard() const noexcept { return guard_; }
@@ -162,7 +161,6 @@ class SafetyStage {
   std::uint64_t stiffness_refused_ = 0;
   bool ever_active_ = false;
   bool start_refused_ = false;
-  core::LoopStability start_refusal_;
   core::JointVector start_refusal_q_;
 };
 

@@ -26,4 +26,8 @@ inline constexpr int kLoopDelayTicks = 1;
 // one tick of delay and the drives' torque lag (limits.drive_torque_lag_s).
 core::LoopTiming loop_timing(const RuntimeConfig& config);
 
+// limits.drive_armature_kgm2 per joint of the model (ConfigError naming the
+// key when its length is neither 1 nor the model's joint count).
+core::JointVector drive_armature(const RuntimeConfig& config, const core::RobotModel& model);
+
 }  // namespace stiffrt::firmware_rt

@@ -61,6 +61,10 @@ struct LimitsConfig {
   // the sampled loop (one tick of feedback delay and the drives' torque lag).
   double stiffness_stability_margin = 1.5;
   double drive_torque_lag_s = 0.0005;  // the drives' first-order torque time constant
+  // The drives' reflected rotor inertia at each joint, kg·m² (one entry: the
+  // same on every joint). The stability check's plant is M(q) plus this; the
+  // default, none, under-estimates the inertia and so errs on the safe side.
+  std::vector<double> drive_armature_kgm2{0.0};
 };
 
 // The longest safety.shutdown_ramp_s a config may ask for. The systemd unit's
