@@ -6,15 +6,19 @@
 #   stiffrt-sim --config config/sim/openarm_v1_vcan.yaml --bus 'socketcan:vcan0?fd=1&brs=1'
 #   stiffrt --config config/two_process_openarm_vcan.yaml --seconds 10 --summary-json run.json --record-can run.candump
 # The start-up verification reads the emulated motors' registers over the
-# vcan before the loop starts. Gains for 100 Hz: softer than the 1 kHz demo.
+# vcan before the loop starts. Gains for 100 Hz: softer than the 1 kHz demo;
+# the loop's stability check (docs/configuration.md) holds 150 N/m, 2 N·m/rad
+# only up to 0.99 x at the start pose at 100 Hz, so 90 N/m, 1.2 N·m/rad
+# (the margin 1.5 and a little), and the nullspace gain down with it (σ grows
+# as Kc falls, and so does the optimiser's step).
 robot:
   model: robots/openarm_v1_right.yaml
 joint_bus_map: sim/openarm_v1_vcan_joints.yaml
 controller:
-  stiffness: [150, 150, 150, 2, 2, 2]   # N/m (N·m/rad)
+  stiffness: [90, 90, 90, 1.2, 1.2, 1.2]   # N/m (N·m/rad)
   damping_ratio: 0.3
   nullspace:
-    gain: 2.0
+    gain: 0.5
     damping_Nms_rad: 0.01
 limits:
   torque_rate_Nm_s: 200

@@ -11,16 +11,22 @@
 # (plus one tick of transport delay). Less damping, not more, and a softer
 # spring keep it. Measured over UDP on the host: at 250 Hz, 400 N/m with
 # damping ratio 1.0 or 0.7 faults on joint 4's velocity limit, 0.4..0.5 runs;
-# at 100 Hz, 400 N/m at 0.5 faults, 200 N/m at 0.3..0.5 runs.
+# at 100 Hz, 400 N/m at 0.5 faults, 200 N/m at 0.3..0.5 runs. The loop's
+# stability check (docs/configuration.md) puts the sampled loop's end at
+# 105 N/m at the start pose at 100 Hz (200 N/m: 0.52 x), so 200 N/m is
+# refused at start; 60 N/m holds with the margin 1.5. The nullspace gain
+# falls with it: σ and its gradient grow as Kc falls (σ ~ 1/Kc), and at
+# 100 Hz the optimiser's step (not modelled by the check) ran joint 4 away
+# at 60 N/m with gain 5 (lockstep: 7 rad/s; gain 0.2: 1 rad/s, no fault).
 robot:
   model: robots/paper_4link.yaml
 joint_bus_map: sim/paper_4link_vcan_joints.yaml
 controller:
-  stiffness: [[200, 0], [0, 200]]     # N/m
+  stiffness: [[60, 0], [0, 60]]     # N/m
   damping_ratio: 0.5
   disturbance_direction: [0, 1]
   nullspace:
-    gain: 5.0
+    gain: 0.3
     damping_Nms_rad: 0.01
 limits:
   torque_rate_Nm_s: 200

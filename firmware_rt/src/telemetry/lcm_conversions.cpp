@@ -25,6 +25,8 @@ stiffrt_lcm::joint_state to_lcm(const JointStateSample& s) {
   m.tau_cmd_Nm = first(s.tau_cmd_Nm, n);
   m.saturated.assign(s.saturated.begin(), s.saturated.begin() + n);
   m.stale.assign(s.stale.begin(), s.stale.begin() + n);
+  m.drive_temperature_C = first(s.drive_temperature_C, n);
+  m.rotor_temperature_C = first(s.rotor_temperature_C, n);
   return m;
 }
 

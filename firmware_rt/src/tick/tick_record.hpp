@@ -56,6 +56,8 @@ struct TickRecord {
 
   // --- read: this tick's measurements (n entries used)
   std::array<bool, kMaxJoints> fresh{};
+  std::array<double, kMaxJoints> drive_temperature_C{};  // the drive's own (Damiao: MOS), from its last reply
+  std::array<double, kMaxJoints> rotor_temperature_C{};  // Damiao's rotor temperature; NaN for other protocols
   core::ControllerInputs inputs;    // q, q̇, τ measured; control adds Kc and the direction
 
   // --- safety: the mode, the action, and what a mode entry asks of others

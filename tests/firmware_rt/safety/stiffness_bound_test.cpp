@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "lockstep_harness.hpp"
@@ -228,6 +229,49 @@ TEST(StiffnessBound, ShippedConfigsHoldTheirStiffnessAtTheirStartPose) {
     ++checked;
   }
   EXPECT_GE(checked, 7);
+}
+
+// The start pose of a config whose robot is another process (its simulator
+// config's initial_q) or the real arm (the same arm's simulated start pose,
+// a pose an owner brings it up in).
+const std::map<std::string, std::string>& start_pose_sources() {
+  static const std::map<std::string, std::string> sources = {
+      {"two_process_4link.yaml", "sim/paper_4link.yaml"},
+      {"two_process_vcan.yaml", "sim/paper_4link_vcan.yaml"},
+      {"two_process_openarm_vcan.yaml", "sim/openarm_v1_vcan.yaml"},
+      {"openarm_v1_can0.yaml", "sim/openarm_v1.yaml"},
+      {"openarm_v1_can1.yaml", "sim/openarm_v1.yaml"},
+  };
+  return sources;
+}
+
+// Property: every other shipped runtime config (a second process or a real
+// bus) holds its Kc at its start pose with its margin, at its own loop rate;
+// none is left out.
+TEST(StiffnessBound, ConfigsWithoutASimulationHoldTheirStiffnessAtTheirStartPose) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(STIFFRT_CONFIG_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    RuntimeConfig c;
+    try {
+      c = load_runtime_config(entry.path().string());
+    } catch (const ConfigError&) {
+      continue;  // an analysis config
+    }
+    if (!c.simulation_yaml.empty()) continue;  // the test above
+    const auto source = start_pose_sources().find(entry.path().filename().string());
+    ASSERT_NE(source, start_pose_sources().end()) << entry.path() << ": no start pose known for it";
+    const YAML::Node sim = YAML::LoadFile(ready_config(source->second));
+    const core::RobotModel model = core::load_robot_model(c.robot_model_path);
+    core::JointVector q(model.dof());
+    for (int i = 0; i < model.dof(); ++i) q[i] = sim["initial_q"][static_cast<std::size_t>(i)].as<double>();
+    core::StiffnessStability check(model, make_controller_config(c, model), loop_timing(c), drive_armature(c, model));
+    EXPECT_TRUE(check.holds(q, nullptr, c.controller.stiffness, c.limits.stiffness_stability_margin)) << entry.path();
+    std::printf("%s at %.0f Hz: critical scale %.3g\n", entry.path().filename().c_str(), c.loop.rate_hz,
+                check.critical_scale(q, nullptr, c.controller.stiffness));
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(start_pose_sources().size()));
 }
 
 }  // namespace

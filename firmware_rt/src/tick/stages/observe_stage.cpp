@@ -57,6 +57,8 @@ void ObserveStage::publish(const TickRecord& r) noexcept {
       s.tau_cmd_Nm[k] = r.tau_sent_Nm[k];
       s.saturated[k] = (r.saturated_mask & (std::uint32_t{1} << i)) != 0;
       s.stale[k] = !r.fresh[k];
+      s.drive_temperature_C[k] = r.drive_temperature_C[k];
+      s.rotor_temperature_C[k] = r.rotor_temperature_C[k];
     }
     producer_.push(s);
   }

@@ -1,5 +1,7 @@
 #include "tick/stages/read_stage.hpp"
 
+#include <limits>
+
 #include "stiffrt/firmware_rt/reporting/can_recorder.hpp"
 
 namespace stiffrt::firmware_rt {
@@ -21,6 +23,8 @@ void ReadStage::run(TickRecord& r) noexcept {
     r.inputs.q_rad[i] = f.position_rad;
     r.inputs.qd_rad_s[i] = f.velocity_rad_s;
     r.inputs.tau_measured_Nm[i] = f.torque_Nm;
+    r.drive_temperature_C[k] = f.temperature_C;
+    r.rotor_temperature_C[k] = f.has_rotor_temperature ? f.rotor_temperature_C : std::numeric_limits<double>::quiet_NaN();
   }
 }
 

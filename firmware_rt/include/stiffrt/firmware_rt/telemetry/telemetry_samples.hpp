@@ -23,6 +23,7 @@ struct JointStateSample {
   std::int32_t n = 0;  // joints in use, <= kMaxJoints
   std::array<double, kMaxJoints> q_rad{}, qd_rad_s{}, tau_meas_Nm{}, tau_cmd_Nm{};
   std::array<bool, kMaxJoints> saturated{}, stale{};
+  std::array<double, kMaxJoints> drive_temperature_C{}, rotor_temperature_C{};  // rotor: NaN if not reported
 };
 
 struct CartesianStateSample {
