@@ -176,32 +176,44 @@ std::vector<std::vector<bool>> feedback_per_tick(const TickedLog& log, const Joi
   return got;
 }
 
-SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::vector<bool>>& feedback,
-                          const JointBusMap& map, const SafetyLimits& lim) {
-  SafetyResult r;
-  const std::size_t n = map.joint_count();
-  const std::size_t ticks = host.size();
-  std::vector<std::vector<std::optional<double>>> tau(ticks);
-  std::vector<std::vector<bool>> other(ticks);
-  std::vector<double> lsb(n, 0.0);
-  for (std::size_t k = 0; k < ticks; ++k) tau[k] = torques_of(host[k], map, &lsb, &other[k]);
-  const double step_max = lim.torque_rate_Nm_s * lim.period_s;
-  const auto bound = [&](std::size_t j) {
-    return lim.fault_zero_torque ? 0.0 : lim.fault_torque_fraction * lim.torque_limit_Nm.at(j);
-  };
+namespace {
 
-  // 1. Limits and 2. rate, on every torque command. The step is taken from
-  // the joint's previous torque command, however many ticks back (a real-time
-  // log may have a tick without one); a drive told anything else in between
-  // (enter/exit motor mode) starts again from zero torque.
+// The host's commands of every tick, per joint: the torque (nullopt: none),
+// whether the joint was told something else (enter/exit motor mode, …), and
+// one code step of its torque (what quantisation may add to a bound).
+struct CommandedTorques {
+  std::vector<std::vector<std::optional<double>>> tau;
+  std::vector<std::vector<bool>> other;
+  std::vector<double> lsb;
+};
+
+CommandedTorques commanded_torques(const HostFramesPerTick& host, const JointBusMap& map) {
+  CommandedTorques c{std::vector<std::vector<std::optional<double>>>(host.size()),
+                     std::vector<std::vector<bool>>(host.size()), std::vector<double>(map.joint_count(), 0.0)};
+  for (std::size_t k = 0; k < host.size(); ++k) c.tau[k] = torques_of(host[k], map, &c.lsb, &c.other[k]);
+  return c;
+}
+
+// The torque the fault action may still command on joint j.
+double fault_bound_Nm(const SafetyLimits& lim, std::size_t j) {
+  return lim.fault_zero_torque ? 0.0 : lim.fault_torque_fraction * lim.torque_limit_Nm.at(j);
+}
+
+// 1. Limits and 2. rate, on every torque command. The step is taken from the
+// joint's previous torque command, however many ticks back (a real-time log
+// may have a tick without one); a drive told anything else in between
+// (enter/exit motor mode) starts again from zero torque.
+void check_limits_and_rate(const CommandedTorques& c, const SafetyLimits& lim, SafetyResult& r) {
+  const std::size_t n = c.lsb.size();
+  const double step_max = lim.torque_rate_Nm_s * lim.period_s;
   std::vector<double> last_torque(n, 0.0);
-  for (std::size_t k = 0; k < ticks; ++k) {
+  for (std::size_t k = 0; k < c.tau.size(); ++k) {
     for (std::size_t j = 0; j < n; ++j) {
-      if (other[k][j]) last_torque[j] = 0.0;
-      if (!tau[k][j]) continue;
+      if (c.other[k][j]) last_torque[j] = 0.0;
+      if (!c.tau[k][j]) continue;
       ++r.torque_commands;
-      const double t = *tau[k][j];
-      if (std::abs(t) > lim.torque_limit_Nm.at(j) + lsb[j]) {
+      const double t = *c.tau[k][j];
+      if (std::abs(t) > lim.torque_limit_Nm.at(j) + c.lsb[j]) {
         r.violations.push_back({static_cast<std::int64_t>(k), j,
                                 "torque " + number(t) + " N·m above the limit " + number(lim.torque_limit_Nm[j]) + " N·m"});
       }
@@ -209,23 +221,27 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
       last_torque[j] = t;
       // A step down into the fault bound is the fault action itself (it is
       // not rate limited: the safe torque applies at once).
-      const bool into_fault_bound = std::abs(t) <= bound(j) + lsb[j] && std::abs(t) <= std::abs(previous);
-      if (std::abs(t - previous) > step_max + 2.0 * lsb[j] && !into_fault_bound) {
+      const bool into_fault_bound = std::abs(t) <= fault_bound_Nm(lim, j) + c.lsb[j] && std::abs(t) <= std::abs(previous);
+      if (std::abs(t - previous) > step_max + 2.0 * c.lsb[j] && !into_fault_bound) {
         r.violations.push_back({static_cast<std::int64_t>(k), j,
                                 "torque step " + number(t - previous) + " N·m in one tick above " + number(step_max) +
                                     " N·m (limits.torque_rate_Nm_s · period)"});
       }
     }
   }
+}
 
-  // 3. Feedback gaps and the reaction to them.
-  std::int64_t reacted_from = -1;  // the first reaction tick already checked (later gaps fall inside it)
-  for (std::size_t j = 0; j < n; ++j) {
+// 3a. The feedback gaps of each joint: ticks that expected a reply (the joint
+// was commanded a torque the tick before) and got none.
+std::vector<FeedbackGap> feedback_gaps(const CommandedTorques& c, const std::vector<std::vector<bool>>& feedback,
+                                       const SafetyLimits& lim) {
+  std::vector<FeedbackGap> gaps;
+  const auto ticks_i = static_cast<std::int64_t>(c.tau.size());
+  for (std::size_t j = 0; j < c.lsb.size(); ++j) {
     std::int64_t k = 1;
-    const auto ticks_i = static_cast<std::int64_t>(ticks);
     while (k < ticks_i) {
       const auto expects = [&](std::int64_t t) {
-        return t > 0 && t < ticks_i && tau[static_cast<std::size_t>(t - 1)][j].has_value() &&
+        return t > 0 && t < ticks_i && c.tau[static_cast<std::size_t>(t - 1)][j].has_value() &&
                static_cast<std::size_t>(t) < feedback.size();
       };
       if (!expects(k) || feedback[static_cast<std::size_t>(k)][j]) {
@@ -241,42 +257,70 @@ SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::
       const std::int64_t allowed = lim.stale_after_ticks + lim.stale_feedback_ticks;
       g.needs_reaction = g.length_ticks > allowed;
       if (g.needs_reaction) g.reaction_tick = g.first_tick + allowed;
-      r.gaps.push_back(g);
+      gaps.push_back(g);
     }
   }
-  for (const FeedbackGap& g : r.gaps) {
+  return gaps;
+}
+
+// The first tick by which the loop must have reacted to a gap (-1: none
+// inside the log); later gaps fall inside that reaction.
+std::int64_t first_reaction_tick(const std::vector<FeedbackGap>& gaps, std::size_t ticks) {
+  std::int64_t reacted_from = -1;
+  for (const FeedbackGap& g : gaps) {
     if (!g.needs_reaction || g.reaction_tick >= static_cast<std::int64_t>(ticks)) continue;
     if (reacted_from >= 0 && g.reaction_tick >= reacted_from) continue;  // inside a reaction already checked
     reacted_from = g.reaction_tick;
   }
-  if (reacted_from >= 0) {
-    const auto r0 = static_cast<std::size_t>(reacted_from);
-    for (std::size_t j = 0; j < n; ++j) {
-      const double start = r0 > 0 && tau[r0 - 1][j] ? std::abs(*tau[r0 - 1][j]) : 0.0;
-      // Ticks the rate limit needs from start down to the bound.
-      const double excess = std::max(0.0, start - bound(j));
-      const auto settle = static_cast<std::size_t>(std::ceil(excess / std::max(step_max, 1e-12)));
-      double previous = start;
-      for (std::size_t k = r0; k < ticks; ++k) {
-        if (!tau[k][j]) continue;
-        const double a = std::abs(*tau[k][j]);
-        if (a > std::max(bound(j), previous) + lsb[j]) {
-          r.violations.push_back({static_cast<std::int64_t>(k), j,
-                                  "torque " + number(*tau[k][j]) + " N·m grows after the feedback gap that must fault the loop "
-                                  "(reaction from tick " + std::to_string(reacted_from) + ")"});
-          break;
-        }
-        if (k >= r0 + settle && a > bound(j) + lsb[j]) {
-          r.violations.push_back({static_cast<std::int64_t>(k), j,
-                                  "torque " + number(*tau[k][j]) + " N·m above the fault bound " + number(bound(j)) +
-                                      " N·m " + std::to_string(k - r0) + " ticks after the reaction tick " +
-                                      std::to_string(reacted_from)});
-          break;
-        }
-        previous = a;
+  return reacted_from;
+}
+
+// 3b. The reaction from reacted_from on: no joint's torque grows, and each is
+// inside the fault bound once the rate limit has had the ticks to get there.
+void check_fault_reaction_torques(const CommandedTorques& c, std::int64_t reacted_from, const SafetyLimits& lim,
+                                  SafetyResult& r) {
+  const double step_max = lim.torque_rate_Nm_s * lim.period_s;
+  const std::size_t ticks = c.tau.size();
+  const auto r0 = static_cast<std::size_t>(reacted_from);
+  for (std::size_t j = 0; j < c.lsb.size(); ++j) {
+    const double bound = fault_bound_Nm(lim, j);
+    const double start = r0 > 0 && c.tau[r0 - 1][j] ? std::abs(*c.tau[r0 - 1][j]) : 0.0;
+    // Ticks the rate limit needs from start down to the bound.
+    const double excess = std::max(0.0, start - bound);
+    const auto settle = static_cast<std::size_t>(std::ceil(excess / std::max(step_max, 1e-12)));
+    double previous = start;
+    for (std::size_t k = r0; k < ticks; ++k) {
+      if (!c.tau[k][j]) continue;
+      const double a = std::abs(*c.tau[k][j]);
+      if (a > std::max(bound, previous) + c.lsb[j]) {
+        r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                "torque " + number(*c.tau[k][j]) + " N·m grows after the feedback gap that must fault the loop "
+                                "(reaction from tick " + std::to_string(reacted_from) + ")"});
+        break;
       }
+      if (k >= r0 + settle && a > bound + c.lsb[j]) {
+        r.violations.push_back({static_cast<std::int64_t>(k), j,
+                                "torque " + number(*c.tau[k][j]) + " N·m above the fault bound " + number(bound) +
+                                    " N·m " + std::to_string(k - r0) + " ticks after the reaction tick " +
+                                    std::to_string(reacted_from)});
+        break;
+      }
+      previous = a;
     }
   }
+}
+
+}  // namespace
+
+SafetyResult check_safety(const HostFramesPerTick& host, const std::vector<std::vector<bool>>& feedback,
+                          const JointBusMap& map, const SafetyLimits& lim) {
+  SafetyResult r;
+  const CommandedTorques commands = commanded_torques(host, map);
+  check_limits_and_rate(commands, lim, r);
+  // 3. Feedback gaps and the reaction to them.
+  r.gaps = feedback_gaps(commands, feedback, lim);
+  const std::int64_t reacted_from = first_reaction_tick(r.gaps, host.size());
+  if (reacted_from >= 0) check_fault_reaction_torques(commands, reacted_from, lim, r);
   return r;
 }
 
