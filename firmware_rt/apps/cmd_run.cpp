@@ -138,8 +138,9 @@ SupervisorReport supervise(Runtime& runtime, const std::atomic<bool>& done, cons
   return report;
 }
 
-int run(const std::vector<std::string>& args) {
-  Flags flags;
+// The flags of `run`: nullopt to go on, or the exit code when --help was
+// printed or a flag is wrong.
+std::optional<int> read_run_flags(const std::vector<std::string>& args, Flags& flags) {
   try {
     flags = parse_flags(args, run_flags());
     if (flags.has("--help")) {
@@ -151,155 +152,214 @@ int run(const std::vector<std::string>& args) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
     return kExitUsage;
   }
+  return std::nullopt;
+}
+
+// --lockstep and --seconds as the runtime's options (with the link factory).
+RuntimeOptions options_from_flags(const Flags& flags, const RuntimeConfig& config) {
+  RuntimeOptions options;
+  options.lockstep = flags.has("--lockstep");
+  options.make_link = sim_link::robot_link_factory();
+  if (options.lockstep && config.simulation_yaml.empty()) {
+    throw UsageError("--lockstep needs a config with a `simulation` section (virtual time cannot drive real buses)");
+  }
+  if (flags.has("--seconds")) {
+    const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
+    // max_ticks 0 means "no limit": a positive duration must never round to it.
+    const long long ticks = std::llround(s * config.loop.rate_hz);
+    if (ticks < 1) {
+      std::ostringstream os;
+      os << "--seconds: got '" << flags.value("--seconds") << "', which is less than one tick at "
+         << config.loop.rate_hz << " Hz; expected at least " << 0.5 / config.loop.rate_hz << " s";
+      throw UsageError(os.str());
+    }
+    options.max_ticks = static_cast<std::uint64_t>(ticks);
+  }
+  return options;
+}
+
+// --summary-json and --trajectory-csv, opened before the run, written after it.
+struct RunOutputFiles {
+  std::unique_ptr<common::OutputFile> summary;
+  std::unique_ptr<common::OutputFile> trajectory;
+};
+
+// An unwritable --summary-json must fail now, not after the run it was to
+// record; so must a FIFO without a reader (OutputFile opens it without
+// blocking). Opened here, written after the run (a FIFO stays open, so its
+// reader does not see an end of file in between).
+RunOutputFiles open_output_files(const Flags& flags, const RuntimeOptions& options) {
+  RunOutputFiles files;
+  if (flags.has("--summary-json")) {
+    files.summary = std::make_unique<common::OutputFile>(flags.value("--summary-json"), "--summary-json");
+  }
+  if (flags.has("--trajectory-csv")) {
+    if (!options.lockstep) throw UsageError("--trajectory-csv needs --lockstep (it samples between virtual-time ticks)");
+    if (!flags.has("--seconds")) throw UsageError("--trajectory-csv needs --seconds S (its storage is reserved up front)");
+    files.trajectory = std::make_unique<common::OutputFile>(flags.value("--trajectory-csv"), "--trajectory-csv");
+  }
+  return files;
+}
+
+// --record-can: the recorder over the config's buses, handed to the runtime.
+std::unique_ptr<CanRecorder> open_can_recorder(const Flags& flags, const RuntimeConfig& config,
+                                               RuntimeOptions& options) {
+  if (!flags.has("--record-can")) return nullptr;
+  std::vector<std::string> bus_names;
+  for (const auto& b : load_joint_map_config(config).buses) bus_names.push_back(b.name);
+  auto recorder = std::make_unique<CanRecorder>(flags.value("--record-can"), bus_names);
+  options.recorder = recorder.get();
+  return recorder;
+}
+
+// --trajectory-csv: a row every 10 ms of loop time, its storage reserved up front.
+std::unique_ptr<TrajectoryCsv> make_trajectory(const Flags& flags, const RuntimeConfig& config,
+                                               const RuntimeOptions& options, const Runtime& runtime) {
+  if (!flags.has("--trajectory-csv")) return nullptr;
+  const auto every = static_cast<std::uint64_t>(std::max(1L, std::lround(0.01 * config.loop.rate_hz)));
+  // Room for the stop after max_ticks (ramp, disable): 5 s more than asked.
+  const auto stop_ticks = static_cast<std::uint64_t>(5.0 * config.loop.rate_hz);
+  return std::make_unique<TrajectoryCsv>(runtime.model().dof(), options.max_ticks + stop_ticks, every);
+}
+
+// What runs where, on stdout before the loop starts.
+void print_start_banner(const RuntimeConfig& config, const RuntimeOptions& options, Runtime& runtime,
+                        const TelemetryServices& telemetry) {
+  std::cout << "stiffrt: " << config.source_file << ": " << runtime.model().dof() << " joints, "
+            << config.loop.rate_hz << " Hz, " << (options.lockstep ? "lockstep (virtual time)" : "real time")
+            << (runtime.link().simulated() ? ", in-process simulated robot" : ", hardware buses")
+            << ", LCM " << (telemetry.warning().empty() ? telemetry.url() : std::string("off")) << std::endl;
+  // Real time only: the kernel decides the wake-up latency (PREEMPT_RT,
+  // isolation, throttling); lockstep never sleeps, so it does not matter there.
+  if (!options.lockstep) {
+    std::istringstream report(format_kernel_report(inspect_kernel("/", config.rt.cpu)));
+    for (std::string line; std::getline(report, line);) std::cout << "stiffrt: " << line << "\n";
+  }
+}
+
+// The run itself: blocks the stop signals, starts telemetry, the recorder and
+// the RT thread, supervises until the loop is done, and stops them again.
+// Rethrows an RT setup failure once the thread has ended.
+SupervisorReport run_loop(Runtime& runtime, const RuntimeConfig& config, const RuntimeOptions& options,
+                          const sigset_t& signals, TelemetryServices& telemetry, CanRecorder* recorder,
+                          TrajectoryCsv* trajectory) {
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread exists (see run())
+  if (recorder != nullptr) telemetry.watch_recorder(recorder);
+  telemetry.start();
+  if (recorder != nullptr) recorder->start();
+
+  std::atomic<bool> done{false};
+  std::promise<RtSetupReport> setup;
+  std::future<RtSetupReport> setup_result = setup.get_future();
+  std::thread loop(rt_thread, std::ref(runtime), config.rt, options.lockstep, std::move(setup), std::ref(done),
+                   trajectory);
+  try {
+    const RtSetupReport report = setup_result.get();
+    for (const auto& w : report.warnings) std::cerr << "stiffrt: warning: rt setup: " << w << "\n";
+  } catch (...) {
+    loop.join();
+    throw;
+  }
+  common::set_stdout_stall_limit_ms(0);
+  const SupervisorReport supervised = supervise(runtime, done, signals, recorder);
+  loop.join();
+  common::set_stdout_stall_limit_ms(common::kOutputStallLimitMs);
+  if (recorder != nullptr) recorder->stop();
+  telemetry.stop();
+  return supervised;
+}
+
+// The runtime's summary with what the threads around the loop counted.
+RunSummary collect_summary(Runtime& runtime, const TelemetryServices& telemetry, const SupervisorReport& supervised,
+                           const CanRecorder* recorder, const RuntimeOptions& options, const Flags& flags) {
+  RunSummary summary = runtime.summary();
+  summary.telemetry_published = telemetry.published();
+  summary.telemetry_dropped = telemetry.dropped();
+  summary.telemetry_publish_failures = telemetry.publish_failures();
+  summary.telemetry_unpublished = telemetry.unpublished();
+  summary.commands_accepted = telemetry.commands_accepted();
+  summary.commands_rejected = telemetry.commands_rejected();
+  summary.commands_refused = telemetry.commands_refused();
+  summary.command_datagrams_malformed = telemetry.command_datagrams_malformed();
+  summary.stop_cause = supervised.stop_cause;
+  if (summary.stop_cause.empty() && options.max_ticks > 0 && summary.ticks >= options.max_ticks) {
+    summary.stop_cause = "--seconds " + flags.value("--seconds");
+  }
+  summary.status_lines_dropped = supervised.status_lines_dropped;
+  if (recorder != nullptr) {
+    summary.can_recording = true;
+    summary.can_record_stop_dropped = recorder->stop_dropped();
+    summary.can_frames_recorded = recorder->written();
+    summary.can_frames_dropped = recorder->dropped();
+    summary.can_record_write_errors = recorder->write_errors();
+  }
+  return summary;
+}
+
+// Writes the output files and turns the run into an exit code.
+int finish_run(const RunSummary& summary, RunOutputFiles& files, const TrajectoryCsv* trajectory, const Flags& flags) {
+  // Each output on its own: a failed one is reported, the others still written.
+  int rc = kExitOk;
+  const auto write_output = [&](common::OutputFile& file, const std::string& text) {
+    try {
+      file.commit(text);
+      return true;
+    } catch (const common::OutputError& e) {
+      std::cerr << "stiffrt: error: " << e.what() << "\n";
+      rc = common::kExitOutputLost;
+      return false;
+    }
+  };
+  if (files.summary) write_output(*files.summary, summary_json(summary));
+  if (trajectory != nullptr && write_output(*files.trajectory, trajectory->csv())) {
+    std::cout << "trajectory: " << trajectory->rows() << " rows written to " << flags.value("--trajectory-csv")
+              << (trajectory->dropped() ? ", " + std::to_string(trajectory->dropped()) + " dropped" : std::string()) << "\n";
+  }
+  if (!summary.start_refusal.empty()) {  // the stiffness law never ran: a start-up failure
+    std::cerr << "stiffrt: error: " << summary.start_refusal << "\n";
+    return kExitUsage;
+  }
+  if (summary.can_record_incomplete()) {
+    std::cerr << "stiffrt: error: --record-can " << flags.value("--record-can") << ": the record is incomplete ("
+              << summary.can_record_write_errors << " write errors, " << summary.can_frames_dropped
+              << " frames dropped); exit code " << kExitRecordIncomplete << "\n";
+    return kExitRecordIncomplete;
+  }
+  return rc;  // main() turns a 0 into 3 when stdout lost output
+}
+
+int run(const std::vector<std::string>& args) {
+  Flags flags;
+  if (const std::optional<int> rc = read_run_flags(args, flags)) return *rc;
 
   // The stop signals (common::stop_signals: every catchable signal that
   // would end the process) keep their default action through the whole
   // start-up: reading a config, a model or a log, opening buses; no drive is
   // enabled yet. They are blocked only just before the first thread starts
-  // (every thread inherits the mask), and from then on the main thread takes
-  // them with sigtimedwait and stops the loop cleanly.
+  // (every thread inherits the mask, run_loop), and from then on the main
+  // thread takes them with sigtimedwait and stops the loop cleanly.
   const sigset_t signals = common::stop_signals();
 
   try {
     const RuntimeConfig config = load_runtime_config(flags.value("--config"));
-    RuntimeOptions options;
-    options.lockstep = flags.has("--lockstep");
-    options.make_link = sim_link::robot_link_factory();
-    if (options.lockstep && config.simulation_yaml.empty()) {
-      throw UsageError("--lockstep needs a config with a `simulation` section (virtual time cannot drive real buses)");
-    }
-    if (flags.has("--seconds")) {
-      const double s = parse_positive_number("--seconds", flags.value("--seconds"), 1e7);
-      // max_ticks 0 means "no limit": a positive duration must never round to it.
-      const long long ticks = std::llround(s * config.loop.rate_hz);
-      if (ticks < 1) {
-        std::ostringstream os;
-        os << "--seconds: got '" << flags.value("--seconds") << "', which is less than one tick at "
-           << config.loop.rate_hz << " Hz; expected at least " << 0.5 / config.loop.rate_hz << " s";
-        throw UsageError(os.str());
-      }
-      options.max_ticks = static_cast<std::uint64_t>(ticks);
-    }
-    // An unwritable --summary-json must fail now, not after the run it was to
-    // record; so must a FIFO without a reader (OutputFile opens it without
-    // blocking). Opened here, written after the run (a FIFO stays open, so
-    // its reader does not see an end of file in between).
-    std::unique_ptr<common::OutputFile> summary_file;
-    if (flags.has("--summary-json")) {
-      summary_file = std::make_unique<common::OutputFile>(flags.value("--summary-json"), "--summary-json");
-    }
-    std::unique_ptr<common::OutputFile> trajectory_file;
-    if (flags.has("--trajectory-csv")) {
-      if (!options.lockstep) throw UsageError("--trajectory-csv needs --lockstep (it samples between virtual-time ticks)");
-      if (!flags.has("--seconds")) throw UsageError("--trajectory-csv needs --seconds S (its storage is reserved up front)");
-      trajectory_file = std::make_unique<common::OutputFile>(flags.value("--trajectory-csv"), "--trajectory-csv");
-    }
+    RuntimeOptions options = options_from_flags(flags, config);
+    RunOutputFiles files = open_output_files(flags, options);
     // Before any other thread exists: they inherit this mask (rt.cpu pinned only).
     if (!options.lockstep) {
       if (const std::string w = keep_off_cpu(config.rt.cpu); !w.empty()) std::cerr << "stiffrt: warning: " << w << "\n";
     }
-    std::unique_ptr<CanRecorder> recorder;
-    if (flags.has("--record-can")) {
-      std::vector<std::string> bus_names;
-      for (const auto& b : load_joint_map_config(config).buses) bus_names.push_back(b.name);
-      recorder = std::make_unique<CanRecorder>(flags.value("--record-can"), bus_names);
-      options.recorder = recorder.get();
-    }
+    const std::unique_ptr<CanRecorder> recorder = open_can_recorder(flags, config, options);
     auto runtime = std::make_unique<Runtime>(config, options);
-    std::unique_ptr<TrajectoryCsv> trajectory;
-    if (flags.has("--trajectory-csv")) {
-      const auto every = static_cast<std::uint64_t>(std::max(1L, std::lround(0.01 * config.loop.rate_hz)));
-      // Room for the stop after max_ticks (ramp, disable): 5 s more than asked.
-      const auto stop_ticks = static_cast<std::uint64_t>(5.0 * config.loop.rate_hz);
-      trajectory = std::make_unique<TrajectoryCsv>(runtime->model().dof(), options.max_ticks + stop_ticks, every);
-    }
+    const std::unique_ptr<TrajectoryCsv> trajectory = make_trajectory(flags, config, options, *runtime);
     TelemetryServices telemetry(config.lcm, flags.get("--lcm-url").value_or(""), runtime->telemetry_rings(),
                                 runtime->command_ring(), runtime->command_limits());
     if (!telemetry.warning().empty()) std::cerr << "stiffrt: warning: " << telemetry.warning() << "\n";
-    std::cout << "stiffrt: " << config.source_file << ": " << runtime->model().dof() << " joints, "
-              << config.loop.rate_hz << " Hz, " << (options.lockstep ? "lockstep (virtual time)" : "real time")
-              << (runtime->link().simulated() ? ", in-process simulated robot" : ", hardware buses")
-              << ", LCM " << (telemetry.warning().empty() ? telemetry.url() : std::string("off")) << std::endl;
-    // Real time only: the kernel decides the wake-up latency (PREEMPT_RT,
-    // isolation, throttling); lockstep never sleeps, so it does not matter there.
-    if (!options.lockstep) {
-      std::istringstream report(format_kernel_report(inspect_kernel("/", config.rt.cpu)));
-      for (std::string line; std::getline(report, line);) std::cout << "stiffrt: " << line << "\n";
-    }
-    pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread exists (see above)
-    if (recorder) telemetry.watch_recorder(recorder.get());
-    telemetry.start();
-    if (recorder) recorder->start();
-
-    std::atomic<bool> done{false};
-    std::promise<RtSetupReport> setup;
-    std::future<RtSetupReport> setup_result = setup.get_future();
-    std::thread loop(rt_thread, std::ref(*runtime), config.rt, options.lockstep, std::move(setup), std::ref(done),
-                     trajectory.get());
-    try {
-      const RtSetupReport report = setup_result.get();
-      for (const auto& w : report.warnings) std::cerr << "stiffrt: warning: rt setup: " << w << "\n";
-    } catch (...) {
-      loop.join();
-      throw;
-    }
-    common::set_stdout_stall_limit_ms(0);
-    const SupervisorReport supervised = supervise(*runtime, done, signals, recorder.get());
-    loop.join();
-    common::set_stdout_stall_limit_ms(common::kOutputStallLimitMs);
-    if (recorder) recorder->stop();
-    telemetry.stop();
-
-    RunSummary summary = runtime->summary();
-    summary.telemetry_published = telemetry.published();
-    summary.telemetry_dropped = telemetry.dropped();
-    summary.telemetry_publish_failures = telemetry.publish_failures();
-    summary.telemetry_unpublished = telemetry.unpublished();
-    summary.commands_accepted = telemetry.commands_accepted();
-    summary.commands_rejected = telemetry.commands_rejected();
-    summary.commands_refused = telemetry.commands_refused();
-    summary.command_datagrams_malformed = telemetry.command_datagrams_malformed();
-    summary.stop_cause = supervised.stop_cause;
-    if (summary.stop_cause.empty() && options.max_ticks > 0 && summary.ticks >= options.max_ticks) {
-      summary.stop_cause = "--seconds " + flags.value("--seconds");
-    }
-    summary.status_lines_dropped = supervised.status_lines_dropped;
-    if (recorder) {
-      summary.can_recording = true;
-      summary.can_record_stop_dropped = recorder->stop_dropped();
-      summary.can_frames_recorded = recorder->written();
-      summary.can_frames_dropped = recorder->dropped();
-      summary.can_record_write_errors = recorder->write_errors();
-    }
+    print_start_banner(config, options, *runtime, telemetry);
+    const SupervisorReport supervised =
+        run_loop(*runtime, config, options, signals, telemetry, recorder.get(), trajectory.get());
+    const RunSummary summary = collect_summary(*runtime, telemetry, supervised, recorder.get(), options, flags);
     std::cout << format_summary_text(summary);
-    // Each output on its own: a failed one is reported, the others still written.
-    int rc = kExitOk;
-    const auto write_output = [&](common::OutputFile& file, const std::string& text) {
-      try {
-        file.commit(text);
-        return true;
-      } catch (const common::OutputError& e) {
-        std::cerr << "stiffrt: error: " << e.what() << "\n";
-        rc = common::kExitOutputLost;
-        return false;
-      }
-    };
-    if (summary_file) write_output(*summary_file, summary_json(summary));
-    if (trajectory && write_output(*trajectory_file, trajectory->csv())) {
-      std::cout << "trajectory: " << trajectory->rows() << " rows written to " << flags.value("--trajectory-csv")
-                << (trajectory->dropped() ? ", " + std::to_string(trajectory->dropped()) + " dropped" : std::string()) << "\n";
-    }
-    if (!summary.start_refusal.empty()) {  // the stiffness law never ran: a start-up failure
-      std::cerr << "stiffrt: error: " << summary.start_refusal << "\n";
-      return kExitUsage;
-    }
-    if (summary.can_record_incomplete()) {
-      std::cerr << "stiffrt: error: --record-can " << flags.value("--record-can") << ": the record is incomplete ("
-                << summary.can_record_write_errors << " write errors, " << summary.can_frames_dropped
-                << " frames dropped); exit code " << kExitRecordIncomplete << "\n";
-      return kExitRecordIncomplete;
-    }
-    return rc;  // main() turns a 0 into 3 when stdout lost output
+    return finish_run(summary, files, trajectory.get(), flags);
   } catch (const UsageError& e) {
     std::cerr << "stiffrt: error: " << e.what() << " (try stiffrt --help)\n";
     return kExitUsage;
