@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -132,6 +133,134 @@ MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::
   return r;
 }
 
+// buses[i]: name, URI, bit rates and the host id.
+BusConfig parse_bus(const YAML::Node& b, std::size_t i, const std::string& source) {
+  const std::string path = "buses[" + std::to_string(i) + "].";
+  if (!b.IsMap()) fail(source, path.substr(0, path.size() - 1), show(b), "a map with name, uri, bitrate_bps");
+  check_keys(b, {"name", "uri", "bitrate_bps", "data_bitrate_bps", "host_id"}, path, source);
+  BusConfig bus;
+  bus.name = get<std::string>(b, "name", path, source, "a bus name");
+  bus.uri = get<std::string>(b, "uri", path, source, "a bus URI such as socketcan:can0 or loopback:sim");
+  const auto bitrate = get_or<long long>(b, "bitrate_bps", bus.bitrate_bps, path, source, "a bitrate in bit/s");
+  if (bitrate < 10'000 || bitrate > 8'000'000) fail(source, path + "bitrate_bps", show(b["bitrate_bps"]),
+                                                    "a bitrate in 10000..8000000 bit/s");
+  bus.bitrate_bps = static_cast<std::uint32_t>(bitrate);
+  const auto data_rate = get_or<long long>(b, "data_bitrate_bps", 0, path, source, "a CAN FD data bit rate in bit/s");
+  if (data_rate != 0 && (data_rate < bitrate || data_rate > 10'000'000)) {
+    fail(source, path + "data_bitrate_bps", show(b["data_bitrate_bps"]),
+         "0 (classical CAN) or a CAN FD data-phase rate from bitrate_bps up to 10000000 bit/s");
+  }
+  bus.data_bitrate_bps = static_cast<std::uint32_t>(data_rate);
+  const auto host = get_or<long long>(b, "host_id", bus.host_id, path, source, "an 11-bit CAN id");
+  if (host < 0 || host > 0x7FF) fail(source, path + "host_id", show(b["host_id"]), "an 11-bit CAN id 0..2047");
+  bus.host_id = static_cast<std::uint32_t>(host);
+  return bus;
+}
+
+// A key that belongs to another protocol is refused by name, so a config
+// written for one drive family does not silently run another.
+void refuse_keys(const YAML::Node& j, std::initializer_list<const char*> keys, const std::string& path,
+                 const std::string& source, const std::string& expected) {
+  for (const char* key : keys) {
+    if (j[key].IsDefined()) fail(source, path + key, show(j[key]), expected);
+  }
+}
+
+// The keys only one protocol has: a Damiao motor type (which gives the base
+// ranges) and its master id; a CiA 402 drive's encoder and torque scale.
+// Returns the ranges the joint's `ranges:` start from.
+MitRanges parse_protocol_keys(const YAML::Node& j, const std::string& path, const std::string& source, JointConfig& jc) {
+  MitRanges base_ranges;
+  if (jc.protocol == "damiao") {
+    jc.motor = get<std::string>(j, "motor", path, source, std::string("a Damiao motor type (") +
+                                                             std::string(damiao::motor_type_list()) + ")");
+    const auto type = damiao::find_motor_type(jc.motor);
+    if (!type) fail(source, path + "motor", jc.motor, "one of " + std::string(damiao::motor_type_list()));
+    base_ranges = damiao::ranges_of(*type);
+    const auto reply = get<long long>(j, "reply_id", path, source, "the motor's master id (11-bit CAN id)");
+    if (reply < 0 || reply >= 0x7FF) fail(source, path + "reply_id", show(j["reply_id"]), "an 11-bit CAN id 0..2046 (0x7FF is the register id)");
+    jc.reply_id = static_cast<std::uint32_t>(reply);
+    refuse_keys(j, {"reply_len", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"}, path, source,
+                "no such key for protocol damiao (8-byte replies)");
+  } else {
+    refuse_keys(j, {"motor", "reply_id"}, path, source, "no such key for protocol " + jc.protocol + " (damiao only)");
+  }
+  if (jc.protocol == "cia402") {
+    jc.cia402.counts_per_rad = get<double>(j, "counts_per_rad", path, source, "encoder counts per drive radian (> 0)");
+    if (!(jc.cia402.counts_per_rad > 0.0) || !std::isfinite(jc.cia402.counts_per_rad)) {
+      fail(source, path + "counts_per_rad", show(j["counts_per_rad"]), "encoder counts per drive radian (> 0)");
+    }
+    jc.cia402.rated_torque_Nm = get<double>(j, "rated_torque_Nm", path, source, "the rated torque 0x6076 in N m (> 0)");
+    if (!(jc.cia402.rated_torque_Nm > 0.0) || !std::isfinite(jc.cia402.rated_torque_Nm)) {
+      fail(source, path + "rated_torque_Nm", show(j["rated_torque_Nm"]), "the rated torque 0x6076 in N m (> 0)");
+    }
+    const auto pm = get_or<long long>(j, "max_torque_permille", 1000, path, source, "a limit in per mille 1..32767");
+    if (pm < 1 || pm > 32767) fail(source, path + "max_torque_permille", show(j["max_torque_permille"]), "a limit in per mille 1..32767");
+    jc.cia402.max_torque_permille = static_cast<std::int16_t>(pm);
+    refuse_keys(j, {"ranges", "reply_len", "kd_Nm_s_per_rad"}, path, source, "no such key for protocol cia402 (mit only)");
+  } else if (jc.protocol == "mit") {
+    refuse_keys(j, {"counts_per_rad", "rated_torque_Nm", "max_torque_permille"}, path, source,
+                "no such key for protocol mit (cia402 only)");
+  }
+  return base_ranges;
+}
+
+// The motor side every protocol shares: reply length, damping, the joint ↔
+// drive relation (direction, offset, gear) and the temperature check.
+void parse_drive_side(const YAML::Node& j, const std::string& path, const std::string& source, JointConfig& jc) {
+  const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6, 7 or 8");
+  if (!is_mit_reply_length(static_cast<std::size_t>(reply < 0 ? 0 : reply))) {
+    fail(source, path + "reply_len", show(j["reply_len"]),
+         "6 (older bgkatz, SPIne), 7 (current bgkatz: + bus voltage) or 8 (CubeMars: + temperature, error)");
+  }
+  jc.reply_len = static_cast<std::uint8_t>(reply);
+  jc.kd_Nm_s_per_rad = get_double(j, "kd_Nm_s_per_rad", jc.kd_Nm_s_per_rad, path, source);
+  if (jc.kd_Nm_s_per_rad < jc.ranges.kd_min_Nm_s_per_rad || jc.kd_Nm_s_per_rad > jc.ranges.kd_max_Nm_s_per_rad) {
+    fail(source, path + "kd_Nm_s_per_rad", show(j["kd_Nm_s_per_rad"]), "a damping inside ranges.kd_*");
+  }
+  const auto dir = get_or<long long>(j, "direction", jc.direction, path, source, "+1 or -1");
+  if (dir != 1 && dir != -1) fail(source, path + "direction", show(j["direction"]), "+1 or -1");
+  jc.direction = static_cast<int>(dir);
+  jc.zero_offset_rad = get_double(j, "zero_offset_rad", jc.zero_offset_rad, path, source);
+  jc.gear_ratio = get_double(j, "gear_ratio", jc.gear_ratio, path, source);
+  if (!(jc.gear_ratio > 0.0)) fail(source, path + "gear_ratio", show(j["gear_ratio"]), "a ratio > 0");
+  jc.max_temperature_C = get_double(j, "max_temperature_C", jc.max_temperature_C, path, source);
+  if (jc.max_temperature_C < 0.0 || jc.max_temperature_C > 200.0) {
+    fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+         "a temperature in [0, 200] °C (0: not checked)");
+  }
+  if (jc.protocol == "damiao") jc.reply_len = 8;
+  if (jc.max_temperature_C > 0.0 && jc.reply_len != 8) {
+    fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
+         "reply_len: 8 (only 8-byte MIT replies carry a temperature)");
+  }
+}
+
+// joints[i]: which drive on which bus, its protocol's keys, then the drive side.
+JointConfig parse_joint(const YAML::Node& j, std::size_t i, const std::string& source) {
+  const std::string path = "joints[" + std::to_string(i) + "].";
+  if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
+  check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
+                 "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille",
+                 "max_temperature_C", "fault_on_drive_error", "motor", "reply_id"},
+             path, source);
+  JointConfig jc;
+  jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
+  jc.bus = get<std::string>(j, "bus", path, source, "the name of a bus in buses");
+  const auto id = get<long long>(j, "drive_id", path, source, "a drive id 1..127");
+  if (id < 1 || id > 127) fail(source, path + "drive_id", show(j["drive_id"]), "a drive id 1..127");
+  jc.drive_id = static_cast<std::uint8_t>(id);
+  jc.protocol = get_or<std::string>(j, "protocol", jc.protocol, path, source, "a protocol name");
+  if (jc.protocol != "mit" && jc.protocol != "cia402" && jc.protocol != "damiao") {
+    fail(source, path + "protocol", jc.protocol, "one of: mit, cia402, damiao");
+  }
+  const MitRanges base_ranges = parse_protocol_keys(j, path, source, jc);
+  jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source, base_ranges);
+  parse_drive_side(j, path, source, jc);
+  jc.fault_on_drive_error = get_or<bool>(j, "fault_on_drive_error", jc.fault_on_drive_error, path, source, "true or false");
+  return jc;
+}
+
 }  // namespace
 
 JointMapConfig parse_joint_map(const std::string& text, const std::string& source) {
@@ -156,118 +285,11 @@ JointMapConfig parse_joint_map(const std::string& text, const std::string& sourc
 
   const YAML::Node buses = root["buses"];
   if (!buses.IsSequence() || buses.size() == 0) fail(source, "buses", show(buses), "a non-empty list of buses");
-  for (std::size_t i = 0; i < buses.size(); ++i) {
-    const std::string path = "buses[" + std::to_string(i) + "].";
-    const YAML::Node b = buses[i];
-    if (!b.IsMap()) fail(source, path.substr(0, path.size() - 1), show(b), "a map with name, uri, bitrate_bps");
-    check_keys(b, {"name", "uri", "bitrate_bps", "data_bitrate_bps", "host_id"}, path, source);
-    BusConfig bus;
-    bus.name = get<std::string>(b, "name", path, source, "a bus name");
-    bus.uri = get<std::string>(b, "uri", path, source, "a bus URI such as socketcan:can0 or loopback:sim");
-    const auto bitrate = get_or<long long>(b, "bitrate_bps", bus.bitrate_bps, path, source, "a bitrate in bit/s");
-    if (bitrate < 10'000 || bitrate > 8'000'000) fail(source, path + "bitrate_bps", show(b["bitrate_bps"]),
-                                                      "a bitrate in 10000..8000000 bit/s");
-    bus.bitrate_bps = static_cast<std::uint32_t>(bitrate);
-    const auto data_rate = get_or<long long>(b, "data_bitrate_bps", 0, path, source, "a CAN FD data bit rate in bit/s");
-    if (data_rate != 0 && (data_rate < bitrate || data_rate > 10'000'000)) {
-      fail(source, path + "data_bitrate_bps", show(b["data_bitrate_bps"]),
-           "0 (classical CAN) or a CAN FD data-phase rate from bitrate_bps up to 10000000 bit/s");
-    }
-    bus.data_bitrate_bps = static_cast<std::uint32_t>(data_rate);
-    const auto host = get_or<long long>(b, "host_id", bus.host_id, path, source, "an 11-bit CAN id");
-    if (host < 0 || host > 0x7FF) fail(source, path + "host_id", show(b["host_id"]), "an 11-bit CAN id 0..2047");
-    bus.host_id = static_cast<std::uint32_t>(host);
-    c.buses.push_back(bus);
-  }
+  for (std::size_t i = 0; i < buses.size(); ++i) c.buses.push_back(parse_bus(buses[i], i, source));
 
   const YAML::Node joints = root["joints"];
   if (!joints.IsSequence() || joints.size() == 0) fail(source, "joints", show(joints), "a non-empty list of joints");
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    const std::string path = "joints[" + std::to_string(i) + "].";
-    const YAML::Node j = joints[i];
-    if (!j.IsMap()) fail(source, path.substr(0, path.size() - 1), show(j), "a map with name, bus, drive_id");
-    check_keys(j, {"name", "bus", "drive_id", "protocol", "ranges", "reply_len", "kd_Nm_s_per_rad", "direction",
-                   "zero_offset_rad", "gear_ratio", "counts_per_rad", "rated_torque_Nm", "max_torque_permille",
-                   "max_temperature_C", "fault_on_drive_error", "motor", "reply_id"},
-               path, source);
-    JointConfig jc;
-    jc.name = get_or<std::string>(j, "name", "joint" + std::to_string(i + 1), path, source, "a joint name");
-    jc.bus = get<std::string>(j, "bus", path, source, "the name of a bus in buses");
-    const auto id = get<long long>(j, "drive_id", path, source, "a drive id 1..127");
-    if (id < 1 || id > 127) fail(source, path + "drive_id", show(j["drive_id"]), "a drive id 1..127");
-    jc.drive_id = static_cast<std::uint8_t>(id);
-    jc.protocol = get_or<std::string>(j, "protocol", jc.protocol, path, source, "a protocol name");
-    if (jc.protocol != "mit" && jc.protocol != "cia402" && jc.protocol != "damiao") {
-      fail(source, path + "protocol", jc.protocol, "one of: mit, cia402, damiao");
-    }
-    MitRanges base_ranges;
-    if (jc.protocol == "damiao") {
-      jc.motor = get<std::string>(j, "motor", path, source, std::string("a Damiao motor type (") +
-                                                               std::string(damiao::motor_type_list()) + ")");
-      const auto type = damiao::find_motor_type(jc.motor);
-      if (!type) fail(source, path + "motor", jc.motor, "one of " + std::string(damiao::motor_type_list()));
-      base_ranges = damiao::ranges_of(*type);
-      const auto reply = get<long long>(j, "reply_id", path, source, "the motor's master id (11-bit CAN id)");
-      if (reply < 0 || reply >= 0x7FF) fail(source, path + "reply_id", show(j["reply_id"]), "an 11-bit CAN id 0..2046 (0x7FF is the register id)");
-      jc.reply_id = static_cast<std::uint32_t>(reply);
-      for (const char* key : {"reply_len", "counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
-        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol damiao (8-byte replies)");
-      }
-    } else {
-      for (const char* key : {"motor", "reply_id"}) {
-        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol " + jc.protocol + " (damiao only)");
-      }
-    }
-    if (jc.protocol == "cia402") {
-      jc.cia402.counts_per_rad = get<double>(j, "counts_per_rad", path, source, "encoder counts per drive radian (> 0)");
-      if (!(jc.cia402.counts_per_rad > 0.0) || !std::isfinite(jc.cia402.counts_per_rad)) {
-        fail(source, path + "counts_per_rad", show(j["counts_per_rad"]), "encoder counts per drive radian (> 0)");
-      }
-      jc.cia402.rated_torque_Nm = get<double>(j, "rated_torque_Nm", path, source, "the rated torque 0x6076 in N m (> 0)");
-      if (!(jc.cia402.rated_torque_Nm > 0.0) || !std::isfinite(jc.cia402.rated_torque_Nm)) {
-        fail(source, path + "rated_torque_Nm", show(j["rated_torque_Nm"]), "the rated torque 0x6076 in N m (> 0)");
-      }
-      const auto pm = get_or<long long>(j, "max_torque_permille", 1000, path, source, "a limit in per mille 1..32767");
-      if (pm < 1 || pm > 32767) fail(source, path + "max_torque_permille", show(j["max_torque_permille"]), "a limit in per mille 1..32767");
-      jc.cia402.max_torque_permille = static_cast<std::int16_t>(pm);
-      for (const char* key : {"ranges", "reply_len", "kd_Nm_s_per_rad"}) {
-        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol cia402 (mit only)");
-      }
-    } else if (jc.protocol == "mit") {
-      for (const char* key : {"counts_per_rad", "rated_torque_Nm", "max_torque_permille"}) {
-        if (j[key].IsDefined()) fail(source, path + key, show(j[key]), "no such key for protocol mit (cia402 only)");
-      }
-    }
-    jc.ranges = parse_ranges(j["ranges"], path + "ranges.", source, base_ranges);
-    const auto reply = get_or<long long>(j, "reply_len", jc.reply_len, path, source, "6, 7 or 8");
-    if (!is_mit_reply_length(static_cast<std::size_t>(reply < 0 ? 0 : reply))) {
-      fail(source, path + "reply_len", show(j["reply_len"]),
-           "6 (older bgkatz, SPIne), 7 (current bgkatz: + bus voltage) or 8 (CubeMars: + temperature, error)");
-    }
-    jc.reply_len = static_cast<std::uint8_t>(reply);
-    jc.kd_Nm_s_per_rad = get_double(j, "kd_Nm_s_per_rad", jc.kd_Nm_s_per_rad, path, source);
-    if (jc.kd_Nm_s_per_rad < jc.ranges.kd_min_Nm_s_per_rad || jc.kd_Nm_s_per_rad > jc.ranges.kd_max_Nm_s_per_rad) {
-      fail(source, path + "kd_Nm_s_per_rad", show(j["kd_Nm_s_per_rad"]), "a damping inside ranges.kd_*");
-    }
-    const auto dir = get_or<long long>(j, "direction", jc.direction, path, source, "+1 or -1");
-    if (dir != 1 && dir != -1) fail(source, path + "direction", show(j["direction"]), "+1 or -1");
-    jc.direction = static_cast<int>(dir);
-    jc.zero_offset_rad = get_double(j, "zero_offset_rad", jc.zero_offset_rad, path, source);
-    jc.gear_ratio = get_double(j, "gear_ratio", jc.gear_ratio, path, source);
-    if (!(jc.gear_ratio > 0.0)) fail(source, path + "gear_ratio", show(j["gear_ratio"]), "a ratio > 0");
-    jc.max_temperature_C = get_double(j, "max_temperature_C", jc.max_temperature_C, path, source);
-    if (jc.max_temperature_C < 0.0 || jc.max_temperature_C > 200.0) {
-      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
-           "a temperature in [0, 200] °C (0: not checked)");
-    }
-    if (jc.protocol == "damiao") jc.reply_len = 8;
-    if (jc.max_temperature_C > 0.0 && jc.reply_len != 8) {
-      fail(source, path + "max_temperature_C", show(j["max_temperature_C"]),
-           "reply_len: 8 (only 8-byte MIT replies carry a temperature)");
-    }
-    jc.fault_on_drive_error = get_or<bool>(j, "fault_on_drive_error", jc.fault_on_drive_error, path, source, "true or false");
-    c.joints.push_back(jc);
-  }
+  for (std::size_t i = 0; i < joints.size(); ++i) c.joints.push_back(parse_joint(joints[i], i, source));
   validate(c);
   return c;
 }
