@@ -53,6 +53,124 @@ std::string_view parse_data(std::string_view s, std::size_t max_len, CanFrame& f
   return {};
 }
 
+// Each step below reads one field of the line from position i on, moves i
+// past it, and returns the reason the field is malformed (empty: it is fine).
+// Static text only: the line parser never allocates.
+
+// "(seconds.microseconds)": exactly 6 digits of microseconds, as candump -l writes.
+std::string_view parse_timestamp(std::string_view line, std::size_t& i, CanFrame& f) noexcept {
+  i = 1;
+  std::uint64_t sec = 0;
+  std::size_t digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    if (++digits > 10) return "timestamp seconds have more than 10 digits";
+    sec = sec * 10 + static_cast<std::uint64_t>(line[i] - '0');
+    ++i;
+  }
+  if (digits == 0) return "timestamp must start with the seconds, e.g. (1436509053.850870)";
+  // Nanoseconds are kept in an int64: that reaches the year 2262.
+  if (sec > 9'223'372'035ull) return "timestamp seconds beyond 9223372035 (year 2262)";
+  if (i >= line.size() || line[i] != '.') return "timestamp needs '.' and 6 digits of microseconds";
+  ++i;
+  std::uint64_t usec = 0;
+  digits = 0;
+  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
+    if (++digits > 6) return "timestamp has more than 6 digits of microseconds";
+    usec = usec * 10 + static_cast<std::uint64_t>(line[i] - '0');
+    ++i;
+  }
+  if (digits != 6) return "timestamp needs exactly 6 digits of microseconds";
+  if (i >= line.size() || line[i] != ')') return "timestamp must end with ')'";
+  ++i;
+  f.timestamp_ns = static_cast<std::int64_t>(sec * 1'000'000'000ull + usec * 1000ull);
+  return {};
+}
+
+// " IFACE FRAME [T|R]": the interface name, the frame text (parsed by the
+// steps below) and the optional direction mark of candump -x.
+std::string_view split_fields(std::string_view line, std::size_t& i, ParsedLine& p, std::string_view& frame) noexcept {
+  if (i >= line.size() || !is_space(line[i])) return "expected a space after the timestamp";
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t if_start = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  if (i == if_start) return "missing interface name";
+  if (i - if_start > kMaxInterfaceName) return "interface name longer than 15 characters";
+  p.interface = line.substr(if_start, i - if_start);
+  if (i >= line.size()) return "missing frame after the interface name";
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::size_t frame_start = i;
+  while (i < line.size() && !is_space(line[i])) ++i;
+  frame = line.substr(frame_start, i - frame_start);
+  while (i < line.size() && is_space(line[i])) ++i;
+  const std::string_view rest = line.substr(i);
+  if (rest == "T") {
+    p.direction = Direction::kTx;
+  } else if (rest == "R") {
+    p.direction = Direction::kRx;
+  } else if (!rest.empty()) {
+    return "unexpected text after the frame (only ' T' or ' R' may follow)";
+  }
+  return {};
+}
+
+// The id before '#': 3 hex digits standard, 8 extended (or an error frame's
+// class bits with CAN_ERR_FLAG).
+std::string_view parse_id(std::string_view frame, std::size_t hash, CanFrame& f) noexcept {
+  if (hash != 3 && hash != 8) return "id must have 3 (standard) or 8 (extended) hex digits";
+  std::uint32_t id = 0;
+  for (std::size_t k = 0; k < hash; ++k) {
+    const int v = hex_value(frame[k]);
+    if (v < 0) return "id is not hex";
+    id = id * 16 + static_cast<std::uint32_t>(v);
+  }
+  if (hash == 3) {
+    if (id > kStandardIdMask) return "standard id above 0x7FF";
+    f.id = id;
+  } else if (id & kErrFlag) {
+    if (id & 0xC0000000u) return "error frame id has EFF/RTR bits set";
+    f.error = true;
+    f.id = id & kExtendedIdMask;
+  } else {
+    if (id & 0xC0000000u) return "extended id above 0x1FFFFFFF";
+    f.extended = true;
+    f.id = id;
+  }
+  return {};
+}
+
+// After '#': "#F<data>" CAN FD with its flags nibble, "R[len]" a remote
+// request, else classical data bytes.
+std::string_view parse_payload(std::string_view data, CanFrame& f) noexcept {
+  if (!data.empty() && data[0] == '#') {
+    if (f.error) return "an error frame cannot be CAN FD";
+    data.remove_prefix(1);
+    if (data.empty()) return "CAN FD frame needs a flags nibble after '##'";
+    const int flags = hex_value(data[0]);
+    if (flags < 0) return "CAN FD flags nibble is not hex";
+    // Bit 4 is CANFD_FDF, which kernels since 6.0 set and candump prints
+    // (Debian 12: "124##5112233" for FD with BRS); older logs leave it out.
+    if (flags & 0x8) return "CAN FD flags nibble has bit 8 set: only BRS (1), ESI (2) and FDF (4) exist";
+    f.fd = true;
+    f.fd_flags = static_cast<std::uint8_t>(flags & (kFdFlagBrs | kFdFlagEsi));
+    if (const auto why = parse_data(data.substr(1), kFdMaxLen, f); !why.empty()) return why;
+    if (!is_valid_fd_length(f.len)) return "CAN FD length must be 0..8, 12, 16, 20, 24, 32, 48 or 64";
+  } else if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
+    if (f.error) return "an error frame cannot be RTR";
+    f.rtr = true;
+    if (data.size() == 1) {
+      f.len = 0;
+    } else if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
+      f.len = static_cast<std::uint8_t>(data[1] - '0');
+    } else {
+      return "RTR must be 'R' or 'R' and one length digit 0..8";
+    }
+  } else {
+    if (data.find('_') != std::string_view::npos) return "len8_dlc suffix '_' is not supported";
+    if (const auto why = parse_data(data, kClassicalMaxLen, f); !why.empty()) return why;
+  }
+  return {};
+}
+
 }  // namespace
 
 ParsedLine parse_candump_line(std::string_view line) noexcept {
@@ -64,55 +182,10 @@ ParsedLine parse_candump_line(std::string_view line) noexcept {
   }
   ParsedLine p;
   CanFrame& f = p.frame;
-  // (seconds.microseconds)
-  std::size_t i = 1;
-  std::uint64_t sec = 0;
-  std::size_t digits = 0;
-  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
-    if (++digits > 10) return error("timestamp seconds have more than 10 digits");
-    sec = sec * 10 + static_cast<std::uint64_t>(line[i] - '0');
-    ++i;
-  }
-  if (digits == 0) return error("timestamp must start with the seconds, e.g. (1436509053.850870)");
-  // Nanoseconds are kept in an int64: that reaches the year 2262.
-  if (sec > 9'223'372'035ull) return error("timestamp seconds beyond 9223372035 (year 2262)");
-  if (i >= line.size() || line[i] != '.') return error("timestamp needs '.' and 6 digits of microseconds");
-  ++i;
-  std::uint64_t usec = 0;
-  digits = 0;
-  while (i < line.size() && line[i] >= '0' && line[i] <= '9') {
-    if (++digits > 6) return error("timestamp has more than 6 digits of microseconds");
-    usec = usec * 10 + static_cast<std::uint64_t>(line[i] - '0');
-    ++i;
-  }
-  if (digits != 6) return error("timestamp needs exactly 6 digits of microseconds");
-  if (i >= line.size() || line[i] != ')') return error("timestamp must end with ')'");
-  ++i;
-  f.timestamp_ns = static_cast<std::int64_t>(sec * 1'000'000'000ull + usec * 1000ull);
-  // interface
-  if (i >= line.size() || !is_space(line[i])) return error("expected a space after the timestamp");
-  while (i < line.size() && is_space(line[i])) ++i;
-  const std::size_t if_start = i;
-  while (i < line.size() && !is_space(line[i])) ++i;
-  if (i == if_start) return error("missing interface name");
-  if (i - if_start > kMaxInterfaceName) return error("interface name longer than 15 characters");
-  p.interface = line.substr(if_start, i - if_start);
-  if (i >= line.size()) return error("missing frame after the interface name");
-  while (i < line.size() && is_space(line[i])) ++i;
-  const std::size_t frame_start = i;
-  while (i < line.size() && !is_space(line[i])) ++i;
-  std::string_view frame = line.substr(frame_start, i - frame_start);
-  // optional direction
-  while (i < line.size() && is_space(line[i])) ++i;
-  std::string_view rest = line.substr(i);
-  if (rest == "T") {
-    p.direction = Direction::kTx;
-  } else if (rest == "R") {
-    p.direction = Direction::kRx;
-  } else if (!rest.empty()) {
-    return error("unexpected text after the frame (only ' T' or ' R' may follow)");
-  }
-  // id
+  std::size_t i = 0;
+  if (const auto why = parse_timestamp(line, i, f); !why.empty()) return error(why);
+  std::string_view frame;
+  if (const auto why = split_fields(line, i, p, frame); !why.empty()) return error(why);
   const std::size_t hash = frame.find('#');
   if (hash == std::string_view::npos) return error("frame has no '#' between id and data");
   // CAN XL: can-utils writes "<5-digit VCID/prio>#<flags>:<SDT>:<AF>#<data>"
@@ -120,53 +193,8 @@ ParsedLine parse_candump_line(std::string_view line) noexcept {
   if (hash == 5 || frame.substr(hash).starts_with("###")) {
     return error("CAN XL frame: stiffrt reads CAN CC and CAN FD frames only");
   }
-  if (hash != 3 && hash != 8) return error("id must have 3 (standard) or 8 (extended) hex digits");
-  std::uint32_t id = 0;
-  for (std::size_t k = 0; k < hash; ++k) {
-    const int v = hex_value(frame[k]);
-    if (v < 0) return error("id is not hex");
-    id = id * 16 + static_cast<std::uint32_t>(v);
-  }
-  if (hash == 3) {
-    if (id > kStandardIdMask) return error("standard id above 0x7FF");
-    f.id = id;
-  } else if (id & kErrFlag) {
-    if (id & 0xC0000000u) return error("error frame id has EFF/RTR bits set");
-    f.error = true;
-    f.id = id & kExtendedIdMask;
-  } else {
-    if (id & 0xC0000000u) return error("extended id above 0x1FFFFFFF");
-    f.extended = true;
-    f.id = id;
-  }
-  std::string_view data = frame.substr(hash + 1);
-  if (!data.empty() && data[0] == '#') {
-    if (f.error) return error("an error frame cannot be CAN FD");
-    data.remove_prefix(1);
-    if (data.empty()) return error("CAN FD frame needs a flags nibble after '##'");
-    const int flags = hex_value(data[0]);
-    if (flags < 0) return error("CAN FD flags nibble is not hex");
-    // Bit 4 is CANFD_FDF, which kernels since 6.0 set and candump prints
-    // (Debian 12: "124##5112233" for FD with BRS); older logs leave it out.
-    if (flags & 0x8) return error("CAN FD flags nibble has bit 8 set: only BRS (1), ESI (2) and FDF (4) exist");
-    f.fd = true;
-    f.fd_flags = static_cast<std::uint8_t>(flags & (kFdFlagBrs | kFdFlagEsi));
-    if (const auto why = parse_data(data.substr(1), kFdMaxLen, f); !why.empty()) return error(why);
-    if (!is_valid_fd_length(f.len)) return error("CAN FD length must be 0..8, 12, 16, 20, 24, 32, 48 or 64");
-  } else if (!data.empty() && (data[0] == 'R' || data[0] == 'r')) {
-    if (f.error) return error("an error frame cannot be RTR");
-    f.rtr = true;
-    if (data.size() == 1) {
-      f.len = 0;
-    } else if (data.size() == 2 && data[1] >= '0' && data[1] <= '8') {
-      f.len = static_cast<std::uint8_t>(data[1] - '0');
-    } else {
-      return error("RTR must be 'R' or 'R' and one length digit 0..8");
-    }
-  } else {
-    if (data.find('_') != std::string_view::npos) return error("len8_dlc suffix '_' is not supported");
-    if (const auto why = parse_data(data, kClassicalMaxLen, f); !why.empty()) return error(why);
-  }
+  if (const auto why = parse_id(frame, hash, f); !why.empty()) return error(why);
+  if (const auto why = parse_payload(frame.substr(hash + 1), f); !why.empty()) return error(why);
   p.kind = LineKind::kFrame;
   return p;
 }
