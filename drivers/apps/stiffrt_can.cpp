@@ -135,6 +135,118 @@ std::optional<RegisterLine> damiao_register(const JointMapConfig& c, std::size_t
   return std::nullopt;
 }
 
+// Lines a decode did not print as joint values, by reason (the stderr tally).
+struct DecodeCounts {
+  std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
+};
+
+const char* fd_text(const CanFrame& f) { return f.fd ? "fd" : "classical"; }
+
+// A drive→host reply as one CSV row of joint values. False: the claimed
+// drive is not in the map or the reply does not decode.
+bool print_feedback_row(const JointBusMap& map, const LogRecord& r, const CanFrame& f, std::size_t bus,
+                        const FeedbackClaim& claim, double t) {
+  const JointMapConfig& c = map.config();
+  const auto j = claim.drive_id ? joint_of(c, bus, *claim.drive_id) : std::nullopt;
+  DriveFeedback d;
+  if (!j || map.protocol(*j).decode_feedback(f, d) != FeedbackStatus::kOk) return false;
+  const JointFeedback q = map.to_joint(*j, d);
+  stiffrt::common::print("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
+              q.position_rad);
+  if (q.has_velocity) stiffrt::common::print("%.6g", q.velocity_rad_s);
+  stiffrt::common::print(",%.6g,,,", q.torque_Nm);
+  if (q.has_status) {
+    stiffrt::common::print("%.1f,%u,", q.temperature_C, q.error_code);
+  } else {
+    stiffrt::common::print(",%u,", q.error_code);
+  }
+  if (q.has_bus_voltage) stiffrt::common::print("%.4f", q.bus_voltage_V);
+  if (q.has_rotor_temperature) {
+    stiffrt::common::print(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
+                std::string(map.protocol(*j).status_name(q.error_code, q.status_word)).c_str(), fd_text(f));
+  } else {
+    stiffrt::common::print(",,,%s,,\n", fd_text(f));
+  }
+  return true;
+}
+
+// A host→drive MIT (or Damiao, same layout) command to joint j as one CSV
+// row. False: the command does not decode.
+bool print_command_row(const JointMapConfig& c, const LogRecord& r, std::size_t j, double t) {
+  // Damiao commands may come as FD frames; the MIT layout is the same.
+  CanFrame f = r.frame;
+  if (c.joints[j].protocol == "damiao") {
+    f.fd = false;
+    f.fd_flags = 0;
+  }
+  if (const auto special = MitCodec::special_kind(f)) {
+    const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
+                       : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
+                                                                 : "set_zero";
+    stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), j + 1, c.joints[j].name.c_str(), kind,
+                fd_text(r.frame));
+    return true;
+  }
+  MitCommand cmd;
+  if (MitCodec::decode_command(f, c.joints[j].ranges, cmd) != DecodeStatus::kOk) return false;
+  const JointConfig& jc = c.joints[j];
+  const double sign = jc.direction;
+  // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
+  stiffrt::common::print("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), j + 1,
+              jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
+              sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
+              cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio,
+              fd_text(r.frame));
+  return true;
+}
+
+// One log record: feedback, a Damiao register frame or a command as a CSV
+// row, else counted by why it is not one.
+void decode_record(const JointBusMap& map, const LogRecord& r, DecodeCounts& n) {
+  const JointMapConfig& c = map.config();
+  const CanFrame& f = r.frame;
+  const double t = static_cast<double>(f.timestamp_ns) * 1e-9;
+  const auto bus = bus_of(c, r.interface);
+  if (!bus) {
+    ++n.unmapped_interface;
+    return;
+  }
+  if (f.error) {
+    ++n.error_frames;
+    return;
+  }
+  // Feedback: whichever protocol on this bus recognises the frame names the drive.
+  FeedbackClaim claim;
+  bool bus_has_joints = false;
+  for (std::size_t j = 0; j < c.joints.size() && !claim.is_feedback; ++j) {
+    if (c.joints[j].bus_index != *bus) continue;
+    bus_has_joints = true;
+    claim = map.protocol(j).claim(f);
+  }
+  if (!bus_has_joints) {
+    ++n.unknown;
+    return;
+  }
+  if (claim.is_feedback && r.direction != Direction::kTx) {
+    if (!print_feedback_row(map, r, f, *bus, claim, t)) ++n.malformed;
+    return;
+  }
+  if (const auto reg = damiao_register(c, *bus, f)) {
+    stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
+                c.joints[reg->joint].name.c_str(), reg->kind, fd_text(f),
+                std::string(damiao::rid_name(reg->frame.rid)).c_str(), reg->frame.value());
+    return;
+  }
+  // Command: standard id = drive id.
+  // (MIT commands only; CiA 402 RPDOs are counted as not decoded.)
+  const auto j = f.extended ? std::nullopt : joint_of(c, *bus, static_cast<std::uint8_t>(f.id & 0x7F));
+  if (!j || f.id > 0x7F || (c.joints[*j].protocol != "mit" && c.joints[*j].protocol != "damiao")) {
+    ++n.unknown;
+    return;
+  }
+  if (!print_command_row(c, r, *j, t)) ++n.malformed;
+}
+
 int decode(const std::string& log_path, const std::string& config_path) {
   const JointBusMap map(joint_map_of(config_path), BudgetPolicy::kWarnOnly);
   const JointMapConfig& c = map.config();
@@ -148,7 +260,6 @@ int decode(const std::string& log_path, const std::string& config_path) {
   stiffrt::common::print("time_s,interface,joint,name,kind,position_rad,velocity_rad_s,torque_Nm,kp_Nm_per_rad,"
               "kd_Nm_s_per_rad,temperature_C,error_code,bus_voltage_V,rotor_temperature_C,status,frame,"
               "register,register_value\n");
-  std::size_t unmapped_interface = 0, unknown = 0, malformed = 0, error_frames = 0;
   // Commands marked R among commands marked T: a second sender on the
   // drives' ids (command_senders.hpp). They are decoded like the others and
   // reported below.
@@ -156,98 +267,10 @@ int decode(const std::string& log_path, const std::string& config_path) {
   record_bus.reserve(records.size());
   for (const LogRecord& r : records) record_bus.push_back(bus_of(c, r.interface));
   const auto second = second_sender_commands(records, record_bus, map, CommandIds(map));
-  for (const LogRecord& r : records) {
-    CanFrame f = r.frame;
-    const double t = static_cast<double>(f.timestamp_ns) * 1e-9;
-    const auto bus = bus_of(c, r.interface);
-    if (!bus) {
-      ++unmapped_interface;
-      continue;
-    }
-    if (f.error) {
-      ++error_frames;
-      continue;
-    }
-    // Feedback: whichever protocol on this bus recognises the frame names the drive.
-    FeedbackClaim claim;
-    bool bus_has_joints = false;
-    for (std::size_t j = 0; j < c.joints.size() && !claim.is_feedback; ++j) {
-      if (c.joints[j].bus_index != *bus) continue;
-      bus_has_joints = true;
-      claim = map.protocol(j).claim(f);
-    }
-    if (!bus_has_joints) {
-      ++unknown;
-      continue;
-    }
-    if (claim.is_feedback && r.direction != Direction::kTx) {
-      const auto j = claim.drive_id ? joint_of(c, *bus, *claim.drive_id) : std::nullopt;
-      DriveFeedback d;
-      if (!j || map.protocol(*j).decode_feedback(f, d) != FeedbackStatus::kOk) {
-        ++malformed;
-        continue;
-      }
-      const JointFeedback q = map.to_joint(*j, d);
-      stiffrt::common::print("%.6f,%s,%zu,%s,feedback,%.6g,", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(),
-                  q.position_rad);
-      if (q.has_velocity) stiffrt::common::print("%.6g", q.velocity_rad_s);
-      stiffrt::common::print(",%.6g,,,", q.torque_Nm);
-      if (q.has_status) {
-        stiffrt::common::print("%.1f,%u,", q.temperature_C, q.error_code);
-      } else {
-        stiffrt::common::print(",%u,", q.error_code);
-      }
-      if (q.has_bus_voltage) stiffrt::common::print("%.4f", q.bus_voltage_V);
-      if (q.has_rotor_temperature) {
-        stiffrt::common::print(",%.1f,%s,%s,,\n", q.rotor_temperature_C,
-                    std::string(map.protocol(*j).status_name(q.error_code, q.status_word)).c_str(), f.fd ? "fd" : "classical");
-      } else {
-        stiffrt::common::print(",,,%s,,\n", f.fd ? "fd" : "classical");
-      }
-      continue;
-    }
-    if (const auto reg = damiao_register(c, *bus, f)) {
-      stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,%s,%.9g\n", t, r.interface.c_str(), reg->joint + 1,
-                  c.joints[reg->joint].name.c_str(), reg->kind, f.fd ? "fd" : "classical",
-                  std::string(damiao::rid_name(reg->frame.rid)).c_str(), reg->frame.value());
-      continue;
-    }
-    // Command: standard id = drive id.
-    // (MIT commands only; CiA 402 RPDOs are counted as not decoded.)
-    const auto j = f.extended ? std::nullopt : joint_of(c, *bus, static_cast<std::uint8_t>(f.id & 0x7F));
-    if (!j || f.id > 0x7F || (c.joints[*j].protocol != "mit" && c.joints[*j].protocol != "damiao")) {
-      ++unknown;
-      continue;
-    }
-    // Damiao commands may come as FD frames; the MIT layout is the same.
-    CanFrame classical = f;
-    classical.fd = false;
-    classical.fd_flags = 0;
-    if (c.joints[*j].protocol == "damiao") f = classical;
-    if (const auto special = MitCodec::special_kind(f)) {
-      const char* kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
-                         : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
-                                                                   : "set_zero";
-      stiffrt::common::print("%.6f,%s,%zu,%s,%s,,,,,,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1, c.joints[*j].name.c_str(), kind,
-                  r.frame.fd ? "fd" : "classical");
-      continue;
-    }
-    MitCommand cmd;
-    if (MitCodec::decode_command(f, c.joints[*j].ranges, cmd) != DecodeStatus::kOk) {
-      ++malformed;
-      continue;
-    }
-    const JointConfig& jc = c.joints[*j];
-    const double sign = jc.direction;
-    // Same joint <-> drive relation as JointBusMap (position, velocity, torque, gains).
-    stiffrt::common::print("%.6f,%s,%zu,%s,command,%.6g,%.6g,%.6g,%.6g,%.6g,,,,,,%s,,\n", t, r.interface.c_str(), *j + 1,
-                jc.name.c_str(), sign * (cmd.position_rad - jc.zero_offset_rad) / jc.gear_ratio,
-                sign * cmd.velocity_rad_s / jc.gear_ratio, sign * cmd.torque_Nm * jc.gear_ratio,
-                cmd.kp_Nm_per_rad * jc.gear_ratio * jc.gear_ratio, cmd.kd_Nm_s_per_rad * jc.gear_ratio * jc.gear_ratio,
-                r.frame.fd ? "fd" : "classical");
-  }
+  DecodeCounts n;
+  for (const LogRecord& r : records) decode_record(map, r, n);
   std::fprintf(stderr, "stiffrt-can: %zu frames; %zu on interfaces not in %s, %zu not for any joint, %zu malformed, %zu error frames\n",
-               records.size(), unmapped_interface, config_path.c_str(), unknown, malformed, error_frames);
+               records.size(), n.unmapped_interface, config_path.c_str(), n.unknown, n.malformed, n.error_frames);
   if (!second.empty()) {
     const LogRecord& first = records[second.front().record];
     std::fprintf(stderr,
