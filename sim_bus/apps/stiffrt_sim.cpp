@@ -17,6 +17,7 @@
 #include <cstring>
 #include <exception>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,13 +90,16 @@ void print_status(const stiffrt::sim_bus::Simulator& sim, std::uint64_t missed) 
   std::fflush(stdout);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The command line, checked.
+struct SimArgs {
   std::string config_path;
   std::vector<std::string> bus_uris;
   double seconds = 0.0;  // 0: until a signal
   double rate_hz = 0.0;  // 0: the config's
+};
+
+// nullopt to go on, or the exit code (--help printed, or a bad flag reported).
+std::optional<int> parse_args(int argc, char** argv, SimArgs& args) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&](std::string& out) {
@@ -108,38 +112,42 @@ int main(int argc, char** argv) {
       std::printf("%s\n%s", kUsage, kHelp);
       return 0;
     } else if (a == "--config") {
-      if (!value(config_path)) return bad("--config needs a FILE");
+      if (!value(args.config_path)) return bad("--config needs a FILE");
     } else if (a == "--bus") {
       if (!value(v)) return bad("--bus needs a URI");
-      bus_uris.push_back(v);
+      args.bus_uris.push_back(v);
     } else if (a == "--seconds") {
-      if (!value(v) || !parse_double(v, seconds) || seconds <= 0.0) {
+      if (!value(v) || !parse_double(v, args.seconds) || args.seconds <= 0.0) {
         return bad("--seconds: value '" + v + "': expected a number of seconds > 0");
       }
     } else if (a == "--rate-hz") {
-      if (!value(v) || !parse_double(v, rate_hz) || rate_hz < 1.0 || rate_hz > 100000.0) {
+      if (!value(v) || !parse_double(v, args.rate_hz) || args.rate_hz < 1.0 || args.rate_hz > 100000.0) {
         return bad("--rate-hz: value '" + v + "': expected a rate in [1, 100000] Hz");
       }
     } else {
       return bad("unknown argument '" + a + "'");
     }
   }
-  if (config_path.empty()) return bad("missing --config FILE");
-  if (bus_uris.empty()) return bad("missing --bus URI");
+  if (args.config_path.empty()) return bad("missing --config FILE");
+  if (args.bus_uris.empty()) return bad("missing --bus URI");
+  return std::nullopt;
+}
 
-  std::unique_ptr<stiffrt::sim_bus::Simulator> sim;
-  std::vector<std::unique_ptr<stiffrt::drivers::CanBus>> buses;
+// The simulator of the config on its opened buses (one --bus per bus of the
+// joint map, in its order). nullopt when it runs, or the exit code.
+std::optional<int> start_simulator(const SimArgs& args, std::unique_ptr<stiffrt::sim_bus::Simulator>& sim,
+                                   std::vector<std::unique_ptr<stiffrt::drivers::CanBus>>& buses) {
   try {
-    stiffrt::sim_bus::SimConfig config = stiffrt::sim_bus::load_sim_config(config_path);
-    if (rate_hz > 0.0) config.rate_hz = rate_hz;
+    stiffrt::sim_bus::SimConfig config = stiffrt::sim_bus::load_sim_config(args.config_path);
+    if (args.rate_hz > 0.0) config.rate_hz = args.rate_hz;
     sim = stiffrt::sim_bus::make_simulator(config);
-    if (bus_uris.size() != sim->joint_map().buses.size()) {
-      return bad("--bus given " + std::to_string(bus_uris.size()) + " time(s): expected " +
+    if (args.bus_uris.size() != sim->joint_map().buses.size()) {
+      return bad("--bus given " + std::to_string(args.bus_uris.size()) + " time(s): expected " +
                  std::to_string(sim->joint_map().buses.size()) + " (one per bus of " + sim->joint_map().source + ")");
     }
     std::vector<stiffrt::drivers::CanBus*> raw;
-    for (std::size_t b = 0; b < bus_uris.size(); ++b) {
-      buses.push_back(stiffrt::drivers::open_bus(bus_uris[b]));
+    for (std::size_t b = 0; b < args.bus_uris.size(); ++b) {
+      buses.push_back(stiffrt::drivers::open_bus(args.bus_uris[b]));
       buses.back()->set_bus_index(static_cast<std::uint8_t>(b));
       raw.push_back(buses.back().get());
     }
@@ -148,7 +156,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "stiffrt-sim: error: %s\n", e.what());
     return 2;
   }
+  return std::nullopt;
+}
 
+// Ticks on absolute deadlines until --seconds or a stop signal, a status
+// line about twice a second.
+void run_ticks(stiffrt::sim_bus::Simulator& sim, const SimArgs& args) {
   // Blocked and taken with sigtimedwait between ticks, never by a handler: a
   // handler on SEGV or BUS would return into the fault. The kernel still
   // delivers a fault of this process itself whatever the mask.
@@ -163,27 +176,38 @@ int main(int argc, char** argv) {
     return true;
   };
 
-  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * sim->period_s()));
+  const auto period_ns = static_cast<std::int64_t>(std::llround(1e9 * sim.period_s()));
   const auto status_every = static_cast<std::uint64_t>(std::max<std::int64_t>(1, 500'000'000 / period_ns));
   const std::uint64_t max_ticks =
-      seconds > 0.0 ? static_cast<std::uint64_t>(std::llround(seconds / sim->period_s())) : 0;
+      args.seconds > 0.0 ? static_cast<std::uint64_t>(std::llround(args.seconds / sim.period_s())) : 0;
   std::printf("stiffrt-sim: %s, %zu joint(s), %.0f Hz, %d substeps, seed %llu, bus %s\n",
-              sim->plant().model().name.c_str(), sim->joint_count(), 1.0 / sim->period_s(), sim->config().substeps,
-              static_cast<unsigned long long>(sim->config().seed), bus_uris[0].c_str());
+              sim.plant().model().name.c_str(), sim.joint_count(), 1.0 / sim.period_s(), sim.config().substeps,
+              static_cast<unsigned long long>(sim.config().seed), args.bus_uris[0].c_str());
   std::fflush(stdout);
   std::uint64_t missed = 0;
   std::int64_t deadline = now_ns();
-  while (max_ticks == 0 || sim->tick() < max_ticks) {
+  while (max_ticks == 0 || sim.tick() < max_ticks) {
     deadline += period_ns;
     sleep_until(deadline);
     if (stop_asked()) break;
-    sim->on_tick();
+    sim.on_tick();
     // Count every overrun; never skip ticks silently: the next deadline stays
     // on the grid, so a late tick is followed by catch-up ticks.
     if (now_ns() > deadline + period_ns) ++missed;
-    if (sim->tick() % status_every == 0) print_status(*sim, missed);
+    if (sim.tick() % status_every == 0) print_status(sim, missed);
   }
-  if (sim->tick() % status_every != 0) print_status(*sim, missed);
-  std::printf("stiffrt-sim: stopped after %llu ticks\n", static_cast<unsigned long long>(sim->tick()));
+  if (sim.tick() % status_every != 0) print_status(sim, missed);
+  std::printf("stiffrt-sim: stopped after %llu ticks\n", static_cast<unsigned long long>(sim.tick()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  SimArgs args;
+  if (const std::optional<int> rc = parse_args(argc, argv, args)) return *rc;
+  std::unique_ptr<stiffrt::sim_bus::Simulator> sim;
+  std::vector<std::unique_ptr<stiffrt::drivers::CanBus>> buses;
+  if (const std::optional<int> rc = start_simulator(args, sim, buses)) return *rc;
+  run_ticks(*sim, args);
   return 0;
 }
