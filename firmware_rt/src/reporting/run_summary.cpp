@@ -125,9 +125,13 @@ void write_summary_json(const RunSummary& s, const std::string& path) {
   common::write_output_file(path, summary_json(s), "--summary-json");
 }
 
-std::string format_summary_text(const RunSummary& s) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(1);
+namespace {
+
+// The text summary's parts, in the order they are printed. They share the
+// caller's stream and its fixed, one-decimal format.
+
+// The run as a whole: how long, how it ended, timing, the stiffness law's figures.
+void write_run_lines(std::ostream& os, const RunSummary& s) {
   os << "== stiffrt summary (" << s.config << (s.lockstep ? ", lockstep" : ", real time")
      << (s.simulated ? ", simulated robot" : "") << ")\n";
   os << "ticks " << s.ticks << " at " << s.rate_hz << " Hz (" << s.active_ticks << " active), deadline misses "
@@ -148,6 +152,11 @@ std::string format_summary_text(const RunSummary& s) {
      << std::setprecision(4) << s.incremental_difference_max_Nm << " N·m, bound " << s.reanchor_bound_Nm
      << " N·m)\n" << std::setprecision(1);
   os << "telemetry: " << s.telemetry_published << " published, " << s.telemetry_dropped << " dropped\n";
+}
+
+// The CAN record, telemetry and command channel, and what was refused; each
+// line only when it has something to say.
+void write_io_lines(std::ostream& os, const RunSummary& s) {
   if (s.can_recording || s.can_frames_recorded > 0 || s.can_frames_dropped > 0) {
     os << "CAN record: " << s.can_frames_recorded << " frames written, " << s.can_frames_dropped << " dropped, "
        << s.can_record_write_errors << " write errors"
@@ -167,6 +176,11 @@ std::string format_summary_text(const RunSummary& s) {
        << " (set_stiffness or entering active; see the events)\n";
   }
   if (!s.start_refusal.empty()) os << "start refused: " << s.start_refusal << "\n";
+}
+
+// The buses and drives: foreign or malformed traffic, drive errors and
+// temperatures, implausible feedback, saturated joints.
+void write_drive_lines(std::ostream& os, const RunSummary& s) {
   if (s.bus_rx_foreign > 0 || s.bus_rx_malformed > 0) {
     os << "buses: " << s.bus_rx_foreign << " datagrams from senders other than the configured peer (dropped), "
        << s.bus_rx_malformed << " malformed\n";
@@ -194,7 +208,11 @@ std::string format_summary_text(const RunSummary& s) {
     os << "joint " << j.joint << " saturated " << j.ticks << " ticks (first at tick " << j.first_tick
        << ", predicted SFR margin " << mm(j.predicted_margin_m) << ", joint " << j.predicted_joint << " first)\n";
   }
-  // One line each, comma separated, so scripts (scripts/demo) can hand them to stiffrt-analyze --q-deg.
+}
+
+// The arm's joint angles at activation and at the stop. One line each, comma
+// separated, so scripts (scripts/demo) can hand them to stiffrt-analyze --q-deg.
+void write_joint_lines(std::ostream& os, const RunSummary& s) {
   const auto degrees = [](const std::vector<double>& q) {
     std::ostringstream d;
     d << std::setprecision(6);
@@ -208,6 +226,17 @@ std::string format_summary_text(const RunSummary& s) {
     for (std::size_t i = 0; i < s.continuous_joints.size(); ++i) os << (i ? ", " : " ") << s.continuous_joints[i];
     os << "\n";
   }
+}
+
+}  // namespace
+
+std::string format_summary_text(const RunSummary& s) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(1);
+  write_run_lines(os, s);
+  write_io_lines(os, s);
+  write_drive_lines(os, s);
+  write_joint_lines(os, s);
   os << "faults: " << s.faults.size() + s.faults_not_listed << "\n";
   for (const auto& f : s.faults) os << "  tick " << f.tick << ": " << f.reason << "\n";
   return os.str();
