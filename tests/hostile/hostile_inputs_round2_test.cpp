@@ -20,6 +20,8 @@
 
 #include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
+#include "demo_config.hpp"
+#include "process_table.hpp"
 #include "scratch_files.hpp"
 #include "subprocess.hpp"
 
@@ -39,32 +41,13 @@ std::string write(const std::string& name, const std::string& text) {
   return stiffrt::test_support::write_file(dir(), name, text);
 }
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at == std::string::npos) throw std::runtime_error("test setup: '" + from + "' not in the text");
-  return text.replace(at, from.size(), to);
-}
-
-std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  for (std::size_t at = 0; (at = text.find(from, at)) != std::string::npos; at += to.size()) text.replace(at, from.size(), to);
-  return text;
-}
+using stiffrt::test_support::decode_args;
+using stiffrt::test_support::replace;
+using stiffrt::test_support::replace_all;
+using stiffrt::test_support::run_args;
 
 // The 4-link demo with absolute paths, so that copies can live anywhere.
-std::string demo_text() {
-  std::string t = slurp(kConfigDir + "/demo_4link_sim.yaml");
-  t = replace_all(t, "model: robots/", "model: " + kConfigDir + "/robots/");
-  t = replace_all(t, "joint_bus_map: sim/", "joint_bus_map: " + kConfigDir + "/sim/");
-  t = replace_all(t, "joint_map: sim/", "joint_map: " + kConfigDir + "/sim/");
-  return t;
-}
-
-std::vector<std::string> run_args(const std::string& config, std::vector<std::string> extra = {"--lockstep", "--seconds",
-                                                                                               "0.01"}) {
-  std::vector<std::string> a = {"/usr/bin/timeout", "20", STIFFRT_BIN, "--config", config};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
+std::string demo_text() { return stiffrt::test_support::demo_config_text(kConfigDir); }
 
 std::vector<std::string> analyze_model(const std::string& model, const std::string& q_deg,
                                        const std::string& tip = "") {
@@ -120,14 +103,7 @@ std::string urdf(const std::string& name, const std::string& text) { return writ
 // ---- logs: a short recorded run of the demo --------------------------------
 
 std::string recorded_log() {
-  static const std::string path = [] {
-    const std::string log = dir() + "/recorded.log";
-    const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml", "--lockstep",
-                                       "--seconds", "0.6", "--record-can", log},
-                                      "record");
-    if (r.exit_code != 0) throw std::runtime_error("test setup: recording failed: " + r.err);
-    return log;
-  }();
+  static const std::string path = stiffrt::test_support::record_demo_run(dir() + "/recorded.log", "0.6");
   return path;
 }
 
@@ -151,21 +127,12 @@ std::vector<std::string> replay_args(const std::string& log) {
   return {"/usr/bin/timeout", "60", STIFFRT_BIN, "replay", "--config", kConfigDir + "/demo_4link_sim.yaml", "--log",
           log, "--compare"};
 }
-std::vector<std::string> decode_args(const std::string& log) {
-  return {"/usr/bin/timeout", "20", STIFFRT_CAN_BIN, "decode", log, "--config",
-          kConfigDir + "/sim/paper_4link_joints.yaml"};
-}
 
 // 001#7FFF7FF000000FFB: MIT torque code 0xFFB on drive 1 of bus a (joint 1,
 // limited to 5 N·m): 17.96 N·m on the ±18 N·m torque range (the frame).
 const std::string kOverLimitCommand = "001#7FFF7FF000000FFB";
 
-struct Row {
-  std::string name;
-  std::function<std::vector<std::string>()> command;  // builds its files, returns argv
-  int exit_code;
-  std::string words;  // must appear in stderr or stdout
-};
+using Row = stiffrt::test_support::ProcessRow;
 
 std::vector<Row> table() {
   return {
@@ -346,20 +313,9 @@ std::vector<Row> table() {
 
 class Hostile2 : public ::testing::TestWithParam<Row> {};
 
-TEST_P(Hostile2, GivesItsExitCodeAndItsWords) {
-  const Row& row = GetParam();
-  const auto r = stiffrt::test::run(row.command(), row.name);
-  EXPECT_EQ(r.exit_code, row.exit_code) << "stderr: " << r.err << "\nstdout (tail): "
-                                        << r.out.substr(r.out.size() > 800 ? r.out.size() - 800 : 0);
-  EXPECT_NE((r.err + r.out).find(row.words), std::string::npos)
-      << "expected the words '" << row.words << "'; stderr: " << r.err;
-  if (row.exit_code == 2) {
-    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
-  }
-}
+TEST_P(Hostile2, GivesItsExitCodeAndItsWords) { stiffrt::test_support::expect_exit_code_and_words(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Table, Hostile2, ::testing::ValuesIn(table()),
-                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Table, Hostile2, ::testing::ValuesIn(table()), stiffrt::test_support::row_name);
 
 // Property: "0 1e300 0" and "0 1 0" are the same axis: the model terms agree.
 TEST(Hostile2Model, HugeAxisIsTheUnitAxis) {

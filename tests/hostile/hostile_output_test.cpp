@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "demo_config.hpp"
+#include "process_table.hpp"
 #include "scratch_files.hpp"
 #include "subprocess.hpp"
 
@@ -67,12 +69,7 @@ int closed_pipe() {
   return p[1];
 }
 
-std::string fifo(const std::string& name) {
-  const std::string path = dir() + "/" + name;
-  fs::remove(path);
-  if (::mkfifo(path.c_str(), 0600) != 0) throw std::runtime_error("mkfifo " + path);
-  return path;
-}
+std::string fifo(const std::string& name) { return stiffrt::test_support::make_fifo(dir(), name); }
 
 // Reads a FIFO opened before the writer started to its end (the writer's
 // close), without a clock: poll blocks until the writer writes or goes.
@@ -101,14 +98,7 @@ int temporaries_left() {
 }
 
 std::string recorded_log() {
-  static const std::string path = [] {
-    const std::string log = dir() + "/recorded.log";
-    const auto r = run({STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml", "--lockstep", "--seconds", "0.2",
-                        "--record-can", log},
-                       "out_record");
-    if (r.exit_code != 0) throw std::runtime_error("test setup: recording failed: " + r.err);
-    return log;
-  }();
+  static const std::string path = stiffrt::test_support::record_demo_run(dir() + "/recorded.log", "0.2", "out_record");
   return path;
 }
 

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "demo_config.hpp"
+#include "process_table.hpp"
 #include "scratch_files.hpp"
 #include "subprocess.hpp"
 
@@ -42,26 +44,12 @@ std::string write(const std::string& name, const std::string& text) {
   return stiffrt::test_support::write_file(dir(), name, text);
 }
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at == std::string::npos) throw std::runtime_error("test setup: '" + from + "' not in the text");
-  return text.replace(at, from.size(), to);
-}
+using stiffrt::test_support::decode_args;
+using stiffrt::test_support::replace;
+using stiffrt::test_support::run_args;
 
 // The 4-link demo with absolute paths, so that copies can live anywhere.
-std::string demo_text() {
-  std::string t = slurp(kConfigDir + "/demo_4link_sim.yaml");
-  for (const std::string k : {"model: robots/", "joint_bus_map: sim/", "joint_map: sim/"}) {
-    const std::string prefix = k.substr(0, k.find(' ') + 1);
-    const std::string rel = k.substr(k.find(' ') + 1);
-    std::size_t at = 0;
-    while ((at = t.find(k, at)) != std::string::npos) {
-      t.replace(at, k.size(), prefix + kConfigDir + "/" + rel);
-      at += k.size();
-    }
-  }
-  return t;
-}
+std::string demo_text() { return stiffrt::test_support::demo_config_text(kConfigDir); }
 
 // A config whose model (or joint map) is a modified copy of the shipped one.
 std::string demo_with_model(const std::string& name, const std::string& model_text) {
@@ -79,24 +67,9 @@ std::string demo_with_joint_map(const std::string& name, const std::string& map_
 std::string model_text() { return slurp(kConfigDir + "/robots/paper_4link.yaml"); }
 std::string joint_map_text() { return slurp(kConfigDir + "/sim/paper_4link_joints.yaml"); }
 
-std::vector<std::string> run_args(const std::string& config, std::vector<std::string> extra = {"--lockstep",
-                                                                                               "--seconds", "0.01"}) {
-  std::vector<std::string> a = {"/usr/bin/timeout", "20", STIFFRT_BIN, "--config", config};
-  a.insert(a.end(), extra.begin(), extra.end());
-  return a;
-}
-
 // A short recorded run of the demo, the base of the log rows.
 std::string recorded_log() {
-  static const std::string path = [] {
-    const std::string log = dir() + "/recorded.log";
-    const auto r = stiffrt::test::run(
-        {STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml", "--lockstep", "--seconds", "0.2",
-         "--record-can", log},
-        "record");
-    if (r.exit_code != 0) throw std::runtime_error("test setup: recording failed: " + r.err);
-    return log;
-  }();
+  static const std::string path = stiffrt::test_support::record_demo_run(dir() + "/recorded.log", "0.2");
   return path;
 }
 std::vector<std::string> lines_of(const std::string& path) {
@@ -122,10 +95,6 @@ std::vector<std::string> replay_args(const std::string& log) {
   return {"/usr/bin/timeout", "20", STIFFRT_BIN, "replay", "--config", kConfigDir + "/demo_4link_sim.yaml",
           "--log", log};
 }
-std::vector<std::string> decode_args(const std::string& log) {
-  return {"/usr/bin/timeout", "20", STIFFRT_CAN_BIN, "decode", log, "--config",
-          kConfigDir + "/sim/paper_4link_joints.yaml"};
-}
 
 // A lockstep run of the demo with one `faults:` kind, recorded; the row
 // then replays the record, whose safety checks (torque limits and rate) must
@@ -141,12 +110,7 @@ std::vector<std::string> record_fault_then_replay(const std::string& name, const
   return {"/usr/bin/timeout", "120", STIFFRT_BIN, "replay", "--config", config, "--log", log};
 }
 
-struct Row {
-  std::string name;
-  std::function<std::vector<std::string>()> command;  // builds its files, returns argv
-  int exit_code;
-  std::string words;  // must appear in stderr (or stdout)
-};
+using Row = stiffrt::test_support::ProcessRow;
 
 std::vector<Row> table() {
   return {
@@ -373,20 +337,8 @@ std::vector<Row> table() {
 
 class Hostile : public ::testing::TestWithParam<Row> {};
 
-TEST_P(Hostile, GivesItsExitCodeAndItsWords) {
-  const Row& row = GetParam();
-  const auto r = stiffrt::test::run(row.command(), row.name);
-  EXPECT_EQ(r.exit_code, row.exit_code) << "stderr: " << r.err << "\nstdout (tail): "
-                                        << r.out.substr(r.out.size() > 600 ? r.out.size() - 600 : 0);
-  EXPECT_NE((r.err + r.out).find(row.words), std::string::npos)
-      << "expected the words '" << row.words << "'; stderr: " << r.err;
-  // One clear line, not a flood (a run's summary goes to stdout).
-  if (row.exit_code == 2) {
-    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
-  }
-}
+TEST_P(Hostile, GivesItsExitCodeAndItsWords) { stiffrt::test_support::expect_exit_code_and_words(GetParam()); }
 
-INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(table()),
-                         [](const ::testing::TestParamInfo<Row>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Table, Hostile, ::testing::ValuesIn(table()), stiffrt::test_support::row_name);
 
 }  // namespace

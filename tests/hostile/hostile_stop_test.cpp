@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "demo_config.hpp"
 #include "scratch_files.hpp"
 #include "subprocess.hpp"
 
@@ -181,12 +182,7 @@ TEST(HostileStop, SimulatorStopsCleanlyOnSighup) {
 
 // ---- bug 9: a --record-can reader that never reads
 
-std::string fifo(const std::string& name) {
-  const std::string path = dir() + "/" + name;
-  fs::remove(path);
-  if (::mkfifo(path.c_str(), 0600) != 0) throw std::runtime_error("mkfifo " + path);
-  return path;
-}
+std::string fifo(const std::string& name) { return stiffrt::test_support::make_fifo(dir(), name); }
 
 // 2 s of lockstep loop time is about 16 000 lines, far more than the pipe's
 // 64 KiB: the writer stalls on the first 1 500. The run must still end, with
