@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "loopback_udp_socket.hpp"
 #include "one_joint_map.hpp"
 #include "stiffrt/drivers/buses/cannelloni.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
@@ -138,29 +139,7 @@ TEST(HostileCommand, CommandThreadEventsReportTheLoopsMode) {
 }
 
 // ---- datagrams: only the configured peer's reach the loop
-struct Socket {
-  int fd;
-  std::uint16_t port;
-  explicit Socket(std::uint16_t want = 0) {
-    fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(want);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) throw std::runtime_error("bind");
-    socklen_t len = sizeof a;
-    ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    port = ntohs(a.sin_port);
-  }
-  ~Socket() { ::close(fd); }
-  void send_to(std::uint16_t to, std::span<const std::uint8_t> bytes) const {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(to);
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  }
-};
+using Socket = stiffrt::test_support::LoopbackUdpSocket;
 
 std::vector<std::uint8_t> mit_reply_packet() {
   drivers::MitReply r;
@@ -190,7 +169,7 @@ std::size_t drain(drivers::UdpBus& bus) {
 TEST(HostileDatagram, ForgedRepliesFromAThirdProcessAreCountedNotDecoded) {
   Socket peer, intruder;
   drivers::UdpBusOptions o;
-  o.remote_port = peer.port;
+  o.remote_port = peer.port();
   drivers::UdpBus bus(o);
   const auto packet = mit_reply_packet();
   // The 600 forged replies, in batches the socket buffer holds.
@@ -216,7 +195,7 @@ TEST(HostileDatagram, ForgedRepliesFromAThirdProcessAreCountedNotDecoded) {
 TEST(HostileDatagram, AFloodFromAForeignPortCannotCrowdOutThePeer) {
   Socket peer, intruder;
   drivers::UdpBusOptions o;
-  o.remote_port = peer.port;
+  o.remote_port = peer.port();
   drivers::UdpBus bus(o);
   const std::vector<std::uint8_t> big(60'000, 0x5a);
   constexpr int kFlood = 3000;
@@ -233,7 +212,7 @@ TEST(HostileDatagram, AFloodFromAForeignPortCannotCrowdOutThePeer) {
 TEST(HostileDatagram, OneReceiveReadsABoundedNumberOfDatagrams) {
   Socket peer;
   drivers::UdpBusOptions o;
-  o.remote_port = peer.port;
+  o.remote_port = peer.port();
   drivers::UdpBus bus(o);
   const auto packet = mit_reply_packet();
   constexpr std::size_t kSent = 3 * drivers::kMaxDatagramsPerReceive;
@@ -246,7 +225,7 @@ TEST(HostileDatagram, OneReceiveReadsABoundedNumberOfDatagrams) {
 TEST(HostileDatagram, TheRightAddressFromTheWrongPortIsForeign) {
   Socket peer, same_host_other_port;
   drivers::UdpBusOptions o;
-  o.remote_port = peer.port;
+  o.remote_port = peer.port();
   drivers::UdpBus bus(o);
   same_host_other_port.send_to(bus.local_port(), mit_reply_packet());
   EXPECT_EQ(drain(bus), 0u);
@@ -256,7 +235,7 @@ TEST(HostileDatagram, TheRightAddressFromTheWrongPortIsForeign) {
 TEST(HostileDatagram, GarbageFromThePeerIsMalformedNotForeign) {
   Socket peer;
   drivers::UdpBusOptions o;
-  o.remote_port = peer.port;
+  o.remote_port = peer.port();
   drivers::UdpBus bus(o);
   const std::array<std::uint8_t, 5> junk{0xde, 0xad, 0xbe, 0xef, 0x00};
   peer.send_to(bus.local_port(), junk);

@@ -18,12 +18,14 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "loopback_udp_socket.hpp"
 #include "stiffrt/drivers/buses/bus_uri.hpp"
 #include "stiffrt/drivers/buses/loopback_bus.hpp"
 #include "stiffrt/drivers/buses/socketcan_bus.hpp"
 #include "stiffrt/drivers/buses/udp_bus.hpp"
 
 using namespace stiffrt::drivers;
+using stiffrt::test_support::LoopbackUdpSocket;
 
 namespace {
 BusOpenFailure failure_of(const std::string& uri, std::string* message = nullptr) {
@@ -156,23 +158,13 @@ TEST(UdpBus, MalformedDatagramsAreCountedNotDelivered) {
   auto& udp_b = dynamic_cast<UdpBus&>(*b);
   // A raw socket on the configured remote port stands in for a broken peer
   // (datagrams from any other port are dropped as foreign before decoding).
-  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in from{};
-  from.sin_family = AF_INET;
-  from.sin_port = htons(pa);
-  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(pb);
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  LoopbackUdpSocket raw(pa);
   const std::uint8_t junk[] = {0x01, 0x00, 0x00, 0x00, 0x00};
-  ASSERT_EQ(::sendto(raw, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&to), sizeof to), 5);
+  ASSERT_EQ(raw.send_to(pb, junk), 5);
   ASSERT_TRUE(wait_readable(udp_b.native_handle()));
   std::array<CanFrame, 4> rx{};
   EXPECT_EQ(b->receive(rx), 0u);
   EXPECT_EQ(b->stats().rx_malformed, 1u);
-  ::close(raw);
 }
 
 // A datagram flood into a tiny socket buffer: the kernel drops, SO_RXQ_OVFL
@@ -183,21 +175,12 @@ TEST(UdpBus, KernelDropsAreCountedAsRxOverflow) {
   o.remote_port = test_port(7);
   o.socket_rx_buffer_bytes = 1;  // the kernel rounds up to its minimum
   UdpBus b(o);
-  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in from{};  // from the configured peer: others are dropped as foreign
-  from.sin_family = AF_INET;
-  from.sin_port = htons(o.remote_port);
-  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(o.local_port);
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  LoopbackUdpSocket raw(o.remote_port);  // from the configured peer: others are dropped as foreign
   // One frame (id 0x001, no data) per packet.
   const std::uint8_t packet[] = {0x02, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00, 0x01, 0x00};
   constexpr std::uint64_t kSent = 500;
   for (std::uint64_t k = 0; k < kSent; ++k) {
-    ::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+    raw.send_to(o.local_port, packet);
   }
   ASSERT_TRUE(wait_readable(b.native_handle()));
   std::array<CanFrame, 16> rx{};
@@ -206,8 +189,8 @@ TEST(UdpBus, KernelDropsAreCountedAsRxOverflow) {
   // The kernel reports the drop count (SO_RXQ_OVFL) on the datagrams queued
   // after the drops; the flooded ones were queued before them. So one more
   // datagram, sent once the queue is drained, carries the count.
-  ::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
-  ::close(raw);
+  raw.send_to(o.local_port, packet);
+  raw.close();
   ASSERT_TRUE(wait_readable(b.native_handle()));
   while (const std::size_t n = b.receive(rx)) received += n;
   EXPECT_EQ(b.stats().rx_malformed, 0u);
@@ -221,21 +204,11 @@ TEST(UdpBus, APacketLargerThanTheReceiveBufferCountsAsOverflow) {
   o.remote_port = test_port(9);
   o.rx_capacity = 2;
   UdpBus b(o);
-  const int raw = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in from{};  // from the configured peer: others are dropped as foreign
-  from.sin_family = AF_INET;
-  from.sin_port = htons(o.remote_port);
-  from.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(raw, reinterpret_cast<sockaddr*>(&from), sizeof from), 0);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(o.local_port);
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  LoopbackUdpSocket raw(o.remote_port);  // from the configured peer: others are dropped as foreign
   // Three empty frames with ids 1, 2, 3.
   const std::uint8_t packet[] = {0x02, 0x00, 0x00, 0x00, 0x03, 0, 0, 0, 1, 0, 0, 0, 0, 2, 0, 0, 0, 0, 3, 0};
-  ASSERT_EQ(::sendto(raw, packet, sizeof packet, 0, reinterpret_cast<sockaddr*>(&to), sizeof to),
-            static_cast<ssize_t>(sizeof packet));
-  ::close(raw);
+  ASSERT_EQ(raw.send_to(o.local_port, packet), static_cast<ssize_t>(sizeof packet));
+  raw.close();
   ASSERT_TRUE(wait_readable(b.native_handle()));
   std::array<CanFrame, 4> rx{};
   EXPECT_EQ(b.receive(rx), 0u);
