@@ -20,6 +20,8 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "lockstep_runtime.hpp"
+#include "loopback_udp_socket.hpp"
 #include "one_joint_map.hpp"
 #include "stiffrt/drivers/joint_map/joint_bus_map.hpp"
 #include "stiffrt/drivers/buses/loopback_bus.hpp"
@@ -179,19 +181,8 @@ TEST(HostileFeedbackBound, IsVelocityTimesElapsedPlusQuantisationPlusTolerance) 
 // on bus a; 3, 4 on bus b).
 const std::string kDemo4Link = std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_sim.yaml";
 
-RuntimeOptions lockstep() {
-  RuntimeOptions o;
-  o.lockstep = true;
-  o.make_link = sim_link::robot_link_factory();
-  return o;
-}
-
-bool run_until_active(Runtime& rt) {
-  for (int i = 0; i < 2000 && rt.mode() != Mode::kActive; ++i) {
-    if (!rt.tick()) return false;
-  }
-  return rt.mode() == Mode::kActive;
-}
+RuntimeOptions lockstep() { return test_support::lockstep_options(); }
+bool run_until_active(Runtime& rt) { return test_support::run_until(rt, Mode::kActive, 2000); }
 
 sim_link::SimulatedLink& sim_link_of(Runtime& rt) {
   auto* link = dynamic_cast<sim_link::SimulatedLink*>(&rt.link());
@@ -345,30 +336,19 @@ TEST(HostileFeedbackLcm, TimingStatsCarryThePlausibilityCountersOfTheLoop) {
 // not only the summary: a forged datagram from a third socket, summed by
 // feedback_integrity, published through memq://.
 TEST(HostileFeedbackLcm, ForeignDatagramsReachTimingStats) {
-  int peer = ::socket(AF_INET, SOCK_DGRAM, 0), intruder = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(peer, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  ASSERT_EQ(::bind(intruder, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ::getsockname(peer, reinterpret_cast<sockaddr*>(&a), &len);
+  test_support::LoopbackUdpSocket peer, intruder;
   drivers::UdpBusOptions o;
-  o.remote_port = ntohs(a.sin_port);
+  o.remote_port = peer.port();
   std::vector<std::unique_ptr<drivers::CanBus>> buses;
   buses.push_back(std::make_unique<drivers::UdpBus>(o));
   auto* udp = static_cast<drivers::UdpBus*>(buses.back().get());
   drivers::BusSet set(std::move(buses));
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(udp->local_port());
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const unsigned char junk[4] = {1, 2, 3, 4};
-  for (int i = 0; i < 3; ++i) ::sendto(intruder, junk, sizeof junk, 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  const std::uint8_t junk[4] = {1, 2, 3, 4};
+  for (int i = 0; i < 3; ++i) intruder.send_to(udp->local_port(), junk);
   std::array<drivers::CanFrame, 8> frames{};
   for (int empty = 0; empty < 2;) empty = set.receive(frames) == 0 ? empty + 1 : 0;
-  ::close(peer);
-  ::close(intruder);
+  peer.close();
+  intruder.close();
   drivers::JointBusMap map = one_joint_map();
 
   auto rings = std::make_unique<TelemetryRings>();

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "lockstep_runtime.hpp"
 #include "stiffrt/core/model/kinematics.hpp"
 #include "stiffrt/core/model/workspace.hpp"
 #include "stiffrt/firmware_rt/tick/robot_link.hpp"
@@ -22,20 +23,8 @@ namespace {
 
 const std::string kDemo4Link = std::string(STIFFRT_CONFIG_DIR) + "/demo_4link_sim.yaml";
 
-RuntimeOptions lockstep() {
-  RuntimeOptions o;
-  o.lockstep = true;
-  o.make_link = sim_link::robot_link_factory();
-  return o;
-}
-
-// Ticks until the mode is `target` (bounded); returns whether it got there.
-bool run_until(Runtime& rt, Mode target, int max_ticks) {
-  for (int i = 0; i < max_ticks && rt.mode() != target; ++i) {
-    if (!rt.tick()) return false;
-  }
-  return rt.mode() == target;
-}
+using test_support::run_until;
+RuntimeOptions lockstep() { return test_support::lockstep_options(); }
 
 TEST(RuntimeLoop, ReachesActiveThroughConnectAndHold) {
   Runtime rt(load_runtime_config(kDemo4Link), lockstep());
