@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <memory>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -25,12 +28,25 @@ std::vector<CanFrame> drain(CanBus& bus) {
   while (const std::size_t n = bus.receive(buf)) all.insert(all.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
   return all;
 }
+
+// A network of two nodes, a sending and b receiving, with `faults`
+// injected when given (a network without set_faults is the fault-free one).
+struct TwoNodes {
+  std::shared_ptr<LoopbackNetwork> net;
+  std::unique_ptr<LoopbackBus> a, b;
+};
+TwoNodes two_nodes(const std::string& name, std::optional<LoopbackFaults> faults = std::nullopt,
+                   LoopbackOptions options = {}) {
+  TwoNodes n{LoopbackNetwork::create(name, options), nullptr, nullptr};
+  n.a = n.net->open_node();
+  n.b = n.net->open_node();
+  if (faults) n.net->set_faults(*faults);
+  return n;
+}
 }  // namespace
 
 TEST(LoopbackBus, EveryOtherNodeReceivesASentFrameButNotTheSender) {
-  auto net = LoopbackNetwork::create("t1");
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("t1");
   auto c = net->open_node();
   c->set_bus_index(2);
   ASSERT_EQ(a->send(frame(0x10, 1)), SendStatus::kOk);
@@ -46,9 +62,7 @@ TEST(LoopbackBus, EveryOtherNodeReceivesASentFrameButNotTheSender) {
 }
 
 TEST(LoopbackBus, FramesArriveInOrderAndBatchReceiveRespectsTheSpan) {
-  auto net = LoopbackNetwork::create("t2");
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("t2");
   for (std::uint32_t k = 0; k < 10; ++k) a->send(frame(k));
   std::array<CanFrame, 4> buf;
   EXPECT_EQ(b->receive(buf), 4u);
@@ -62,11 +76,7 @@ TEST(LoopbackBus, FramesArriveInOrderAndBatchReceiveRespectsTheSpan) {
 }
 
 TEST(LoopbackBus, AFullReceiveRingCountsOverflowAndKeepsTheOldestFrames) {
-  LoopbackOptions o;
-  o.rx_capacity = 4;
-  auto net = LoopbackNetwork::create("t3", o);
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("t3", std::nullopt, LoopbackOptions{.rx_capacity = 4});
   for (std::uint32_t k = 0; k < 6; ++k) a->send(frame(k));
   EXPECT_EQ(b->stats().rx_overflow, 2u);
   const auto got = drain(*b);
@@ -75,9 +85,7 @@ TEST(LoopbackBus, AFullReceiveRingCountsOverflowAndKeepsTheOldestFrames) {
 }
 
 TEST(LoopbackBus, InvalidFramesAreRefusedAndCounted) {
-  auto net = LoopbackNetwork::create("t4");
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("t4");
   CanFrame f = frame(0x800);  // 12-bit id on a standard frame
   EXPECT_EQ(a->send(f), SendStatus::kInvalid);
   f = frame(1);
@@ -88,11 +96,7 @@ TEST(LoopbackBus, InvalidFramesAreRefusedAndCounted) {
 }
 
 TEST(LoopbackBus, TooManyNodesIsAStartUpError) {
-  LoopbackOptions o;
-  o.max_nodes = 2;
-  auto net = LoopbackNetwork::create("t5", o);
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("t5", std::nullopt, LoopbackOptions{.max_nodes = 2});
   EXPECT_THROW(net->open_node(), std::runtime_error);
   b.reset();  // a slot frees when a node closes
   EXPECT_NO_THROW(net->open_node());
@@ -106,25 +110,14 @@ TEST(LoopbackBus, SameNameGivesTheSameNetwork) {
 }
 
 TEST(LoopbackFaults, DropEverythingDeliversNothing) {
-  auto net = LoopbackNetwork::create("f1");
-  auto a = net->open_node();
-  auto b = net->open_node();
-  LoopbackFaults f;
-  f.drop_probability = 1.0;
-  net->set_faults(f);
+  auto [net, a, b] = two_nodes("f1", LoopbackFaults{.drop_probability = 1.0});
   for (int k = 0; k < 5; ++k) a->send(frame(1));
   EXPECT_TRUE(drain(*b).empty());
   EXPECT_EQ(net->fault_stats().dropped, 5u);
 }
 
 TEST(LoopbackFaults, DelayHoldsAFrameExactlyNTicks) {
-  auto net = LoopbackNetwork::create("f2");
-  auto a = net->open_node();
-  auto b = net->open_node();
-  LoopbackFaults f;
-  f.delay_probability = 1.0;
-  f.delay_ticks = 3;
-  net->set_faults(f);
+  auto [net, a, b] = two_nodes("f2", LoopbackFaults{.delay_probability = 1.0, .delay_ticks = 3});
   a->send(frame(7));
   for (int t = 0; t < 2; ++t) {
     EXPECT_TRUE(drain(*b).empty()) << "tick " << net->tick();
@@ -139,13 +132,7 @@ TEST(LoopbackFaults, DelayHoldsAFrameExactlyNTicks) {
 }
 
 TEST(LoopbackFaults, CorruptChangesExactlyOneByte) {
-  auto net = LoopbackNetwork::create("f3");
-  auto a = net->open_node();
-  auto b = net->open_node();
-  LoopbackFaults f;
-  f.corrupt_probability = 1.0;
-  f.seed = 99;
-  net->set_faults(f);
+  auto [net, a, b] = two_nodes("f3", LoopbackFaults{.corrupt_probability = 1.0, .seed = 99});
   for (int k = 0; k < 50; ++k) {
     a->send(frame(1, static_cast<std::uint8_t>(k)));
     const auto got = drain(*b);
@@ -157,12 +144,7 @@ TEST(LoopbackFaults, CorruptChangesExactlyOneByte) {
 }
 
 TEST(LoopbackFaults, DuplicateDeliversTwice) {
-  auto net = LoopbackNetwork::create("f4");
-  auto a = net->open_node();
-  auto b = net->open_node();
-  LoopbackFaults f;
-  f.duplicate_probability = 1.0;
-  net->set_faults(f);
+  auto [net, a, b] = two_nodes("f4", LoopbackFaults{.duplicate_probability = 1.0});
   a->send(frame(3));
   EXPECT_EQ(drain(*b).size(), 2u);
 }
@@ -171,14 +153,7 @@ TEST(LoopbackFaults, DuplicateDeliversTwice) {
 // observed drop rate is near the configured probability.
 TEST(LoopbackFaults, SeededFaultsAreDeterministic) {
   auto run = [](std::uint64_t seed) {
-    auto net = LoopbackNetwork::create("det");
-    auto a = net->open_node();
-    auto b = net->open_node();
-    LoopbackFaults f;
-    f.drop_probability = 0.3;
-    f.duplicate_probability = 0.1;
-    f.seed = seed;
-    net->set_faults(f);
+    auto [net, a, b] = two_nodes("det", LoopbackFaults{.drop_probability = 0.3, .duplicate_probability = 0.1, .seed = seed});
     std::vector<std::uint32_t> ids;
     for (std::uint32_t k = 0; k < 1000; ++k) {
       a->send(frame(k & 0x7FF));
@@ -193,15 +168,8 @@ TEST(LoopbackFaults, SeededFaultsAreDeterministic) {
 }
 
 TEST(LoopbackBus, SendReceiveAndTicksDoNotAllocate) {
-  auto net = LoopbackNetwork::create("alloc");
-  auto a = net->open_node();
-  auto b = net->open_node();
-  LoopbackFaults f;
-  f.delay_probability = 0.5;
-  f.delay_ticks = 2;
-  f.duplicate_probability = 0.1;
-  f.corrupt_probability = 0.1;
-  net->set_faults(f);
+  auto [net, a, b] = two_nodes("alloc", LoopbackFaults{.duplicate_probability = 0.1, .corrupt_probability = 0.1,
+                                                        .delay_probability = 0.5, .delay_ticks = 2});
   std::array<CanFrame, 32> buf;
   stiffrt::test::AllocationCounter counter;
   for (int t = 0; t < 200; ++t) {
@@ -213,9 +181,7 @@ TEST(LoopbackBus, SendReceiveAndTicksDoNotAllocate) {
 }
 
 TEST(LoopbackBus, InjectedErrorFramesReachEveryNodeAndSetTheBusState) {
-  auto net = LoopbackNetwork::create("inject");
-  auto a = net->open_node();
-  auto b = net->open_node();
+  auto [net, a, b] = two_nodes("inject");
   CanFrame bus_off;
   bus_off.error = true;
   bus_off.id = 0x040;  // CAN_ERR_BUSOFF
