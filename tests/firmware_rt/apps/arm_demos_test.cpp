@@ -12,9 +12,12 @@
 #include <string>
 #include <vector>
 
+#include "demo_config.hpp"
 #include "subprocess.hpp"
 
 namespace {
+
+using stiffrt::test_support::replace_all;
 
 struct ArmDemo {
   const char* arm;                     // the test's name
@@ -24,13 +27,37 @@ struct ArmDemo {
 
 void PrintTo(const ArmDemo& d, std::ostream* os) { *os << d.arm; }
 
+// `stiffrt --config CONFIG --lockstep --seconds S` with in-process LCM, and
+// the summary JSON to json_path when one is given.
+stiffrt::test::Finished run_lockstep(const std::string& config, const char* seconds, const std::string& tag,
+                                     const std::string& json_path = "") {
+  std::vector<std::string> argv = {STIFFRT_BIN, "--config", config, "--lockstep", "--seconds", seconds,
+                                   "--lcm-url", "memq://"};
+  if (!json_path.empty()) argv.insert(argv.end(), {"--summary-json", json_path});
+  return stiffrt::test::run(argv, tag);
+}
+
 nlohmann::json run_demo(const std::string& arm, const std::string& config, const char* seconds) {
   const std::string json_path = ::testing::TempDir() + "stiffrt_demo_" + arm + ".json";
-  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", std::string(STIFFRT_CONFIG_DIR) + "/" + config,
-                                     "--lockstep", "--seconds", seconds, "--lcm-url", "memq://", "--summary-json", json_path},
-                                    "stiffrt_demo_" + arm);
+  const auto r = run_lockstep(std::string(STIFFRT_CONFIG_DIR) + "/" + config, seconds, "stiffrt_demo_" + arm, json_path);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return nlohmann::json::parse(stiffrt::test::read_file(json_path));
+}
+
+// config/NAME as text with its model and joint map paths made absolute, so
+// that a modified copy can live in the test's temp dir.
+std::string shipped_config_text(const std::string& name) {
+  const std::string dir = std::string(STIFFRT_CONFIG_DIR) + "/";
+  std::string text = stiffrt::test::read_file(dir + name);
+  text = replace_all(text, " robots/", " " + dir + "robots/");
+  return replace_all(text, " sim/", " " + dir + "sim/");
+}
+
+// Writes text to <TempDir>/name and returns the path.
+std::string temp_config(const std::string& name, const std::string& text) {
+  const std::string config = ::testing::TempDir() + name;
+  std::ofstream(config) << text;
+  return config;
 }
 
 class ArmDemoRun : public ::testing::TestWithParam<ArmDemo> {};
@@ -68,25 +95,15 @@ INSTANTIATE_TEST_SUITE_P(Arms, ArmDemoRun,
 // range) runs 4 s without a fault: no position-limit check on them, and the
 // summary lists them as continuous.
 TEST(ArmDemos, Gen3ContinuousJointsBeyondOneTurnRunWithoutPositionFault) {
-  std::string text = stiffrt::test::read_file(std::string(STIFFRT_CONFIG_DIR) + "/demo_kinova_gen3_sim.yaml");
-  const auto replace = [&text](const std::string& from, const std::string& to) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
-      text.replace(at, from.size(), to);
-    }
-  };
-  const std::string dir = std::string(STIFFRT_CONFIG_DIR) + "/";
-  replace(" robots/", " " + dir + "robots/");
-  replace(" sim/", " " + dir + "sim/");
+  const std::string text = shipped_config_text("demo_kinova_gen3_sim.yaml");
   const std::string q0 = "initial_q: [-1.7523, 0.8639, 2.0089, 1.8867, -1.3718, 1.4085, -1.0455]";
   ASSERT_NE(text.find(q0), std::string::npos) << "the demo's initial_q changed; update this test";
   // The demo's pose with joints 1 and 3 one turn up and joint 7 one turn down.
-  replace(q0, "initial_q: [4.5309, 0.8639, 8.2921, 1.8867, -1.3718, 1.4085, -7.3287]");
-  const std::string config = ::testing::TempDir() + "stiffrt_gen3_turns.yaml";
-  std::ofstream(config) << text;
+  const std::string config = temp_config(
+      "stiffrt_gen3_turns.yaml",
+      replace_all(text, q0, "initial_q: [4.5309, 0.8639, 8.2921, 1.8867, -1.3718, 1.4085, -7.3287]"));
   const std::string json_path = ::testing::TempDir() + "stiffrt_gen3_turns.json";
-  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", config, "--lockstep", "--seconds", "4", "--lcm-url",
-                                     "memq://", "--summary-json", json_path},
-                                    "stiffrt_gen3_turns");
+  const auto r = run_lockstep(config, "4", "stiffrt_gen3_turns", json_path);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(stiffrt::test::read_file(json_path));
   EXPECT_TRUE(j["faults"].empty()) << j["faults"].dump();
@@ -104,23 +121,13 @@ TEST(ArmDemos, Gen3ContinuousJointsBeyondOneTurnRunWithoutPositionFault) {
 // start-up verification refuses (exit 2) naming the joint, the register, the
 // motor's value, the config's and the likely motor type, and the silent one.
 TEST(ArmDemos, OpenArmStartupVerificationRefusesAMisconfiguredArm) {
-  std::string text = stiffrt::test::read_file(std::string(STIFFRT_CONFIG_DIR) + "/demo_openarm_sim.yaml");
-  const auto replace = [&text](const std::string& from, const std::string& to) {
-    for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
-      text.replace(at, from.size(), to);
-    }
-  };
-  const std::string dir = std::string(STIFFRT_CONFIG_DIR) + "/";
-  replace(" robots/", " " + dir + "robots/");
-  replace(" sim/", " " + dir + "sim/");
+  const std::string text = shipped_config_text("demo_openarm_sim.yaml");
   const std::string drive = "drive: {watchdog_ticks: 20}";
   ASSERT_NE(text.find(drive), std::string::npos) << "the demo's drive section changed; update this test";
-  replace(drive, "drive: {watchdog_ticks: 20, damiao: [{joint: 3, motor: DM4310}, {joint: 7, silent: true}]}");
-  const std::string config = ::testing::TempDir() + "stiffrt_openarm_wrong.yaml";
-  std::ofstream(config) << text;
-  const auto r = stiffrt::test::run({STIFFRT_BIN, "--config", config, "--lockstep", "--seconds", "2", "--lcm-url",
-                                     "memq://"},
-                                    "stiffrt_openarm_wrong");
+  const std::string config = temp_config(
+      "stiffrt_openarm_wrong.yaml",
+      replace_all(text, drive, "drive: {watchdog_ticks: 20, damiao: [{joint: 3, motor: DM4310}, {joint: 7, silent: true}]}"));
+  const auto r = run_lockstep(config, "2", "stiffrt_openarm_wrong");
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("refusing to start"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("joint 3 joint3 (DM4340): VMAX 30 rad/s on the motor, 10 rad/s in the config; TMAX 10 N·m "
