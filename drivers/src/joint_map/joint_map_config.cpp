@@ -94,29 +94,36 @@ void check_keys(const YAML::Node& map, const std::set<std::string>& allowed, con
   }
 }
 
+// The keys of `ranges:`, each with the field it sets, in the order they are read.
+struct RangeKey {
+  const char* key;
+  double MitRanges::*field;
+};
+constexpr RangeKey kRangeKeys[] = {
+    {"position_min_rad", &MitRanges::position_min_rad},
+    {"position_max_rad", &MitRanges::position_max_rad},
+    {"velocity_min_rad_s", &MitRanges::velocity_min_rad_s},
+    {"velocity_max_rad_s", &MitRanges::velocity_max_rad_s},
+    {"kp_min_Nm_per_rad", &MitRanges::kp_min_Nm_per_rad},
+    {"kp_max_Nm_per_rad", &MitRanges::kp_max_Nm_per_rad},
+    {"kd_min_Nm_s_per_rad", &MitRanges::kd_min_Nm_s_per_rad},
+    {"kd_max_Nm_s_per_rad", &MitRanges::kd_max_Nm_s_per_rad},
+    {"torque_min_Nm", &MitRanges::torque_min_Nm},
+    {"torque_max_Nm", &MitRanges::torque_max_Nm},
+    {"temperature_offset_C", &MitRanges::temperature_offset_C},
+    {"bus_voltage_min_V", &MitRanges::bus_voltage_min_V},
+    {"bus_voltage_max_V", &MitRanges::bus_voltage_max_V},
+};
+
 MitRanges parse_ranges(const YAML::Node& n, const std::string& path, const std::string& source,
                        const MitRanges& base = MitRanges{}) {
   MitRanges r = base;
   if (!n.IsDefined()) return r;
   if (!n.IsMap()) fail(source, path.substr(0, path.size() - 1), show(n), "a map of motor ranges");
-  check_keys(n,
-             {"position_min_rad", "position_max_rad", "velocity_min_rad_s", "velocity_max_rad_s",
-              "kp_min_Nm_per_rad", "kp_max_Nm_per_rad", "kd_min_Nm_s_per_rad", "kd_max_Nm_s_per_rad",
-              "torque_min_Nm", "torque_max_Nm", "temperature_offset_C", "bus_voltage_min_V", "bus_voltage_max_V"},
-             path, source);
-  r.position_min_rad = get_double(n, "position_min_rad", r.position_min_rad, path, source);
-  r.position_max_rad = get_double(n, "position_max_rad", r.position_max_rad, path, source);
-  r.velocity_min_rad_s = get_double(n, "velocity_min_rad_s", r.velocity_min_rad_s, path, source);
-  r.velocity_max_rad_s = get_double(n, "velocity_max_rad_s", r.velocity_max_rad_s, path, source);
-  r.kp_min_Nm_per_rad = get_double(n, "kp_min_Nm_per_rad", r.kp_min_Nm_per_rad, path, source);
-  r.kp_max_Nm_per_rad = get_double(n, "kp_max_Nm_per_rad", r.kp_max_Nm_per_rad, path, source);
-  r.kd_min_Nm_s_per_rad = get_double(n, "kd_min_Nm_s_per_rad", r.kd_min_Nm_s_per_rad, path, source);
-  r.kd_max_Nm_s_per_rad = get_double(n, "kd_max_Nm_s_per_rad", r.kd_max_Nm_s_per_rad, path, source);
-  r.torque_min_Nm = get_double(n, "torque_min_Nm", r.torque_min_Nm, path, source);
-  r.torque_max_Nm = get_double(n, "torque_max_Nm", r.torque_max_Nm, path, source);
-  r.temperature_offset_C = get_double(n, "temperature_offset_C", r.temperature_offset_C, path, source);
-  r.bus_voltage_min_V = get_double(n, "bus_voltage_min_V", r.bus_voltage_min_V, path, source);
-  r.bus_voltage_max_V = get_double(n, "bus_voltage_max_V", r.bus_voltage_max_V, path, source);
+  std::set<std::string> allowed;
+  for (const RangeKey& k : kRangeKeys) allowed.insert(k.key);
+  check_keys(n, allowed, path, source);
+  for (const RangeKey& k : kRangeKeys) r.*k.field = get_double(n, k.key, r.*k.field, path, source);
   const auto pair = [&](const char* lo, const char* hi, double a, double b) {
     if (!(a < b)) {
       std::ostringstream v;
