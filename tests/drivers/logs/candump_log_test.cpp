@@ -12,6 +12,7 @@
 #include <sstream>
 #include <string>
 
+#include "alloc_counter.hpp"
 #include "stiffrt/drivers/logs/candump_log.hpp"
 
 using namespace stiffrt::drivers;
@@ -82,6 +83,31 @@ TEST(CandumpParse, LinesNotStartingWithAParenthesisAreComments) {
   for (const char* line : {"", "# recorded on the bench", "   (1.000000) can0 123#00", "hello"}) {
     EXPECT_EQ(parse_candump_line(line).kind, LineKind::kComment) << line;
   }
+}
+
+// Property: the line parser never allocates, whatever the line (its header
+// says so; every field step works on views of the line). Each kind of line
+// and each step's refusal once, under the allocation counter.
+TEST(CandumpParse, ParsingAnyLineDoesNotAllocate) {
+  static constexpr std::string_view kLines[] = {
+      "(1436509053.850870) can0 123#DEADBEEF",     "(1436509053.850870) can0 12345678#01.02 T",
+      "(1436509053.850870) can0 124##5112233 R",    "(1436509053.850870) can0 123#R4",
+      "(1436509053.850870) can0 20000040#0000000000000000", "# a comment",
+      "(1436509053.85087) can0 123#00",             "(1436509053.850870) can0 12#00",
+      "(1436509053.850870) can0 123##9",            "(1436509053.850870) can0 123#0",
+      "(1436509053.850870) averyverylonginterfacename 123#00", "(1436509053.850870) can0 123#00 X",
+      "(1436509053.850870) can0 12345#00",          "(1436509053.850870) can0 123#00_1",
+  };
+  std::size_t frames = 0, errors = 0;
+  stiffrt::test::AllocationCounter counter;
+  for (const std::string_view line : kLines) {
+    const ParsedLine p = parse_candump_line(line);
+    frames += p.kind == LineKind::kFrame;
+    errors += p.kind == LineKind::kError;
+  }
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_EQ(frames, 5u);
+  EXPECT_EQ(errors, 8u);
 }
 
 TEST(CandumpParse, MalformedLinesAreRejectedWithAReason) {
