@@ -63,10 +63,8 @@ double sigma_along(const RobotModel& model, const JointVector& q, const TaskMatr
   return s;
 }
 
-}  // namespace
-
-NullspaceOptimizerResult optimize_nullspace(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc,
-                                            const SigmaCost& cost, const NullspaceOptimizerOptions& o) {
+void check_inputs(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc, const SigmaCost& cost,
+                  const NullspaceOptimizerOptions& o) {
   const int n = model.dof();
   const int m = model.task_dim();
   if (q0.size() != n) bad("pose has " + std::to_string(q0.size()) + " joint angles; the model has " + std::to_string(n));
@@ -82,41 +80,43 @@ NullspaceOptimizerResult optimize_nullspace(const RobotModel& model, const Joint
     }
   }
   if (!(o.max_step_rad > 0.0) || o.max_iterations < 0) bad("max_step must be > 0 and max_iterations >= 0");
+}
 
-  const JointVector w = torque_scaling(model.torque_limits());
-  Workspace ws(model);
-  NullspaceWorkspace nws(n, m);
-  forward_kinematics(model, q0, ws);
-  const TaskVector x0 = ws.x;
-  const Eigen::Matrix3d R0 = ws.X_W_tool.linear();
-
-  NullspaceOptimizerResult r;
-  r.q_initial = q0;
-  JointVector q = q0;
+// The climb: what stays fixed over it and the point reached so far.
+struct Climb {
+  const RobotModel& model;
+  const TaskMatrix& Kc;
+  const SigmaCost& cost;
+  const NullspaceOptimizerOptions& o;
+  JointVector w;         // torque scaling of the SFE
+  Workspace ws;          // ws.J is at q after every step (sigma_cost_gradient ran last)
+  NullspaceWorkspace nws;
+  TaskVector x0;         // the held pose
+  Eigen::Matrix3d R0;
+  JointVector q;
   double V = 0.0;
   JointVector grad;
-  if (sigma_cost_gradient(model, q, Kc, w, cost, ws, V, grad) != FeasibilityStatus::kOk) {
-    bad("the cost is undefined at the start pose (singular or unbounded σ)");
-  }
-  r.V_initial_m2 = V;
-  for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
-    // ws.J is at q (sigma_cost_gradient ran last).
-    JointVector dir(n);
+
+  // The ascent direction at q, projected on the nullspace; false when the
+  // dynamically consistent projector is undefined there.
+  bool ascent_direction(JointVector& dir) {
     if (o.metric == RedundancyResolution::kMoorePenrose) {
       const TaskMatrix JJt = ws.J * ws.J.transpose();
       dir = grad - ws.J.transpose() * Eigen::LLT<TaskMatrix>(JJt).solve(ws.J * grad);  // (I − J⁺J) ∂V/∂q
-    } else {
-      const TaskJacobian J = ws.J;
-      mass_matrix(model, q, ws);
-      JointMatrix N;
-      if (nullspace_projector(J, ws.M, nws, N) != FeasibilityStatus::kOk) break;
-      dir = nws.M_llt.solve(N * grad);  // M⁻¹ (I − Jᵀ J̃ᵀ) ∂V/∂q, eq. (10)
+      return true;
     }
-    const double dmax = dir.cwiseAbs().maxCoeff();
-    if (!(dmax > 0.0) || dmax * o.max_step_rad < o.gradient_tolerance * V) {
-      r.converged = true;
-      break;
-    }
+    const TaskJacobian J = ws.J;
+    mass_matrix(model, q, ws);
+    JointMatrix N;
+    if (nullspace_projector(J, ws.M, nws, N) != FeasibilityStatus::kOk) return false;
+    dir = nws.M_llt.solve(N * grad);  // M⁻¹ (I − Jᵀ J̃ᵀ) ∂V/∂q, eq. (10)
+    return true;
+  }
+
+  // Backtracking line search along dir from the largest step: the first
+  // step, held on the pose, that raises V is taken. Sets converged when V
+  // grew by less than the tolerance; false when no step raised V.
+  bool line_search(const JointVector& dir, double dmax, bool& converged) {
     double alpha = o.max_step_rad / dmax;
     bool accepted = false;
     for (int tries = 0; tries < 30 && !accepted; ++tries, alpha *= 0.5) {
@@ -132,23 +132,53 @@ NullspaceOptimizerResult optimize_nullspace(const RobotModel& model, const Joint
         q = q_try;
         V = V_try;
         grad = g_try;
-        if (gain < o.relative_improvement_tolerance) r.converged = true;
+        if (gain < o.relative_improvement_tolerance) converged = true;
       }
     }
-    if (!accepted) {
+    return accepted;
+  }
+};
+
+}  // namespace
+
+NullspaceOptimizerResult optimize_nullspace(const RobotModel& model, const JointVector& q0, const TaskMatrix& Kc,
+                                            const SigmaCost& cost, const NullspaceOptimizerOptions& o) {
+  check_inputs(model, q0, Kc, cost, o);
+  const int n = model.dof();
+  Climb c{model, Kc, cost, o, torque_scaling(model.torque_limits()), Workspace(model), NullspaceWorkspace(n, model.task_dim()),
+          TaskVector(), Eigen::Matrix3d(), q0, 0.0, JointVector()};
+  forward_kinematics(model, q0, c.ws);
+  c.x0 = c.ws.x;
+  c.R0 = c.ws.X_W_tool.linear();
+
+  NullspaceOptimizerResult r;
+  r.q_initial = q0;
+  if (sigma_cost_gradient(model, c.q, Kc, c.w, cost, c.ws, c.V, c.grad) != FeasibilityStatus::kOk) {
+    bad("the cost is undefined at the start pose (singular or unbounded σ)");
+  }
+  r.V_initial_m2 = c.V;
+  for (r.iterations = 0; r.iterations < o.max_iterations; ++r.iterations) {
+    JointVector dir(n);
+    if (!c.ascent_direction(dir)) break;
+    const double dmax = dir.cwiseAbs().maxCoeff();
+    if (!(dmax > 0.0) || dmax * o.max_step_rad < o.gradient_tolerance * c.V) {
+      r.converged = true;
+      break;
+    }
+    if (!c.line_search(dir, dmax, r.converged)) {
       r.converged = true;
       // restore ws.J at q for consistency
-      sigma_cost_gradient(model, q, Kc, w, cost, ws, V, grad);
+      sigma_cost_gradient(model, c.q, Kc, c.w, cost, c.ws, c.V, c.grad);
       break;
     }
     if (r.converged) break;
   }
-  r.q_final = q;
-  r.V_final_m2 = V;
-  r.sigma_initial_m = sigma_along(model, q0, Kc, w, cost.directions[0], ws);
-  r.sigma_final_m = sigma_along(model, q, Kc, w, cost.directions[0], ws);
-  forward_kinematics(model, q, ws);
-  r.ee_drift_m = hold_error(model, ws, x0, R0).norm();
+  r.q_final = c.q;
+  r.V_final_m2 = c.V;
+  r.sigma_initial_m = sigma_along(model, q0, Kc, c.w, cost.directions[0], c.ws);
+  r.sigma_final_m = sigma_along(model, c.q, Kc, c.w, cost.directions[0], c.ws);
+  forward_kinematics(model, c.q, c.ws);
+  r.ee_drift_m = hold_error(model, c.ws, c.x0, c.R0).norm();
   return r;
 }
 
