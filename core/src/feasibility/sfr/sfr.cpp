@@ -42,129 +42,179 @@ using sfr_detail::bad;
 using sfr_detail::kTrackTolerance;
 using sfr_detail::MarchContext;
 
-// The fixed-step (eq. 3 as written, or direct) and the adaptive march.
-SfrRay stepped_march(MarchContext& c, const TaskVector& unit_direction) {
-  const int m = c.model.task_dim();
-  const int n = c.model.dof();
-  const SfrOptions& o = c.options;
-  const bool adaptive = o.mode == SfrMarchMode::kAdaptive;
-  SfrRay ray;
-  ray.direction = unit_direction;
-  const TaskVector& d = ray.direction;
-  const TaskVector Kd = c.Kc * d;
-
-  // q, tau, f, s: the last accepted point of the march. q_ws: the
-  // configuration c.ws and c.resolution describe (q, except while a direct-torque
-  // crossing is refined from the far end of the bracket).
-  JointVector q = c.q0, q_ws = c.q0, tau = c.tau0, tau_next(n), dq(n);
-  TaskVector f = c.f0, e(m);
-  double s = 0.0;
-  auto record = [&](double at, const JointVector& qq, const JointVector& tt) {
-    if (o.record_trace) ray.trace.push_back({at, qq, tt});
-  };
-  auto finish = [&](double at, const JointVector& qq, const JointVector& tt, int joint, FeasibilityStatus st) {
-    ray.extent_m = at;
-    ray.q_end = qq;
-    ray.tau_end_Nm = tt;
-    ray.saturating_joint = joint;
-    ray.status = st;
-    record(at, qq, tt);
-    return ray;
-  };
-  for (int i = 0; i < n; ++i) {
-    if (std::abs(tau[i]) >= c.limits[i]) return finish(0.0, q, tau, i, FeasibilityStatus::kOk);
+// The fixed-step (eq. 3 as written, or direct) and the adaptive march of one
+// ray: the last accepted point and the steps from it.
+class SteppedMarch {
+ public:
+  SteppedMarch(MarchContext& c, const TaskVector& unit_direction)
+      : c_(c), o_(c.options), adaptive_(o_.mode == SfrMarchMode::kAdaptive), n_(c.model.dof()), q_(c.q0),
+        q_ws_(c.q0), tau_(c.tau0), tau_next_(n_), dq_(n_), f_(c.f0), e_(c.model.task_dim()) {
+    ray_.direction = unit_direction;
+    Kd_ = c.Kc * ray_.direction;
   }
-  if (!c.update(q)) return finish(0.0, q, tau, -1, FeasibilityStatus::kSingular);
-  record(0.0, q, tau);
-  const bool need_dJtf = o.load_term && o.torque_update == SfrTorqueUpdate::kIncremental;
-  double forced_h = 0.0;  // > 0: the next step's length (crossing refinement)
-  int refinements = 0;
-  while (true) {
-    if (need_dJtf || (adaptive && forced_h == 0.0)) jacobian_transpose_force_derivative(c.model, f, c.ws);
-    double h = o.step_m;
-    if (forced_h > 0.0) {
-      h = forced_h;
-      forced_h = 0.0;
-    } else if (adaptive) {
+
+  SfrRay run() {
+    for (int i = 0; i < n_; ++i) {
+      if (std::abs(tau_[i]) >= c_.limits[i]) return finish(0.0, q_, tau_, i, FeasibilityStatus::kOk);
+    }
+    if (!c_.update(q_)) return finish(0.0, q_, tau_, -1, FeasibilityStatus::kSingular);
+    record(0.0, q_, tau_);
+    while (true) {
+      double h = step_length();
+      if (s_ >= o_.max_extent_m) return finish(s_, q_, tau_, -1, FeasibilityStatus::kUnbounded);
+      if (ray_.steps >= o_.max_steps) return finish(s_, q_, tau_, -1, FeasibilityStatus::kStepLimit);
+      h = std::min(h, o_.max_extent_m - s_);
+      const double s_next = s_ + h;
+      JointVector q_next;
+      TaskVector f_next;
+      if (!step(h, s_next, q_next, f_next)) return finish(s_, q_, tau_, -1, FeasibilityStatus::kSingular);
+      ++ray_.steps;
+      double t_best = 2.0;
+      const int j_best = first_crossing(t_best);
+      const Refinement refinement = refine_crossing(j_best, t_best, h, q_next);
+      if (refinement == Refinement::kSingular) return finish(s_, q_, tau_, -1, FeasibilityStatus::kSingular);
+      if (refinement == Refinement::kRedo) continue;
+      if (j_best >= 0) {
+        const double t = std::clamp(t_best, 0.0, 1.0);
+        return finish(s_ + t * h, q_ + t * (q_next - q_), tau_ + t * (tau_next_ - tau_), j_best, FeasibilityStatus::kOk);
+      }
+      tau_ = tau_next_;
+      q_ = q_next;
+      q_ws_ = q_next;
+      f_ = f_next;
+      s_ = s_next;
+      record(s_, q_, tau_);
+    }
+  }
+
+ private:
+  enum class Refinement { kNone, kRedo, kSingular };
+
+  void record(double at, const JointVector& qq, const JointVector& tt) {
+    if (o_.record_trace) ray_.trace.push_back({at, qq, tt});
+  }
+
+  SfrRay finish(double at, const JointVector& qq, const JointVector& tt, int joint, FeasibilityStatus st) {
+    ray_.extent_m = at;
+    ray_.q_end = qq;
+    ray_.tau_end_Nm = tt;
+    ray_.saturating_joint = joint;
+    ray_.status = st;
+    record(at, qq, tt);
+    return ray_;
+  }
+
+  // The next step's length: the refinement's forced length, the fixed step,
+  // or (adaptive) a fraction of the predicted margin to the first limit.
+  double step_length() {
+    const bool need_dJtf = o_.load_term && o_.torque_update == SfrTorqueUpdate::kIncremental;
+    if (need_dJtf || (adaptive_ && forced_h_ == 0.0)) jacobian_transpose_force_derivative(c_.model, f_, c_.ws);
+    double h = o_.step_m;
+    if (forced_h_ > 0.0) {
+      h = forced_h_;
+      forced_h_ = 0.0;
+    } else if (adaptive_) {
       SfrMargin mg;
-      c.resolve(d, dq);  // joint motion per unit s along d
-      const FeasibilityStatus st = predicted_sfr_margin_for_motion(c.ws.J, c.Kc, c.limits, tau, d, &c.ws.dJtf_dq, &dq, mg);
-      h = st == FeasibilityStatus::kOk ? std::clamp(o.adaptive_fraction * mg.margin_m, o.step_m, o.max_step_m)
-                                       : o.max_step_m;
+      c_.resolve(ray_.direction, dq_);  // joint motion per unit s along d
+      const FeasibilityStatus st =
+          predicted_sfr_margin_for_motion(c_.ws.J, c_.Kc, c_.limits, tau_, ray_.direction, &c_.ws.dJtf_dq, &dq_, mg);
+      h = st == FeasibilityStatus::kOk ? std::clamp(o_.adaptive_fraction * mg.margin_m, o_.step_m, o_.max_step_m)
+                                       : o_.max_step_m;
     }
-    if (s >= o.max_extent_m) return finish(s, q, tau, -1, FeasibilityStatus::kUnbounded);
-    if (ray.steps >= o.max_steps) return finish(s, q, tau, -1, FeasibilityStatus::kStepLimit);
-    h = std::min(h, o.max_extent_m - s);
-    const double s_next = s + h;
-    c.task_error(d, s_next, e);  // h·d plus the drift from the ray so far
-    c.resolve(e, dq);
-    if (o.torque_update == SfrTorqueUpdate::kIncremental) {
-      tau_next = tau;
-      tau_next.noalias() += c.ws.J.transpose() * (h * Kd);  // eq. (3), first term
-      if (o.load_term) tau_next.noalias() += c.ws.dJtf_dq * dq;  // eq. (3), load term
+    return h;
+  }
+
+  // One step of length h to s_next along the ray: q_next, f_next and the
+  // torques tau_next_ there. False where the ray leaves the reachable
+  // workspace (J loses rank, or the resolved step stops tracking the ray).
+  bool step(double h, double s_next, JointVector& q_next, TaskVector& f_next) {
+    const TaskVector& d = ray_.direction;
+    c_.task_error(d, s_next, e_);  // h·d plus the drift from the ray so far
+    c_.resolve(e_, dq_);
+    if (o_.torque_update == SfrTorqueUpdate::kIncremental) {
+      tau_next_ = tau_;
+      tau_next_.noalias() += c_.ws.J.transpose() * (h * Kd_);  // eq. (3), first term
+      if (o_.load_term) tau_next_.noalias() += c_.ws.dJtf_dq * dq_;  // eq. (3), load term
     }
-    JointVector q_next = q_ws + dq;
-    const TaskVector f_next = f + h * Kd;
-    if (!c.update(q_next)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
+    q_next = q_ws_ + dq_;
+    f_next = f_ + h * Kd_;
+    if (!c_.update(q_next)) return false;
     // Near a singularity (the ray leaving the reachable workspace) the
     // resolved step stops tracking the ray: stop there and say so.
-    c.task_error(d, s_next, e);
-    if (!(e.norm() <= 0.5 * h + 1e-9)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
-    if (o.torque_update == SfrTorqueUpdate::kDirect) {
+    c_.task_error(d, s_next, e_);
+    if (!(e_.norm() <= 0.5 * h + 1e-9)) return false;
+    if (o_.torque_update == SfrTorqueUpdate::kDirect) {
       // The direct torque is only as good as the equilibrium it is evaluated
       // at: a few Newton corrections put a long step's end back on the ray.
-      for (int k = 0; k < 4 && e.norm() > kTrackTolerance; ++k) {
-        c.resolve(e, dq);
-        q_next += dq;
-        if (!c.update(q_next)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
-        c.task_error(d, s_next, e);
+      for (int k = 0; k < 4 && e_.norm() > kTrackTolerance; ++k) {
+        c_.resolve(e_, dq_);
+        q_next += dq_;
+        if (!c_.update(q_next)) return false;
+        c_.task_error(d, s_next, e_);
       }
-      tau_next.noalias() = c.ws.J.transpose() * f_next;
+      tau_next_.noalias() = c_.ws.J.transpose() * f_next;
     }
-    ++ray.steps;
-    // First joint to cross its limit within this step (linear in the step).
-    double t_best = 2.0;
+    return true;
+  }
+
+  // First joint to cross its limit within this step (linear in the step):
+  // its index and step fraction t_best, or -1.
+  int first_crossing(double& t_best) const {
     int j_best = -1;
-    for (int i = 0; i < n; ++i) {
-      if (std::abs(tau_next[i]) < c.limits[i]) continue;
-      const double target = tau_next[i] > 0.0 ? c.limits[i] : -c.limits[i];
-      const double t = (target - tau[i]) / (tau_next[i] - tau[i]);
+    for (int i = 0; i < n_; ++i) {
+      if (std::abs(tau_next_[i]) < c_.limits[i]) continue;
+      const double target = tau_next_[i] > 0.0 ? c_.limits[i] : -c_.limits[i];
+      const double t = (target - tau_[i]) / (tau_next_[i] - tau_[i]);
       if (t < t_best) {
         t_best = t;
         j_best = i;
       }
     }
-    // A long adaptive step that crosses a limit is not trusted to linear
-    // interpolation: redo it as a short step to the interpolated crossing
-    // (secant refinement, quadratic in the step), then interpolate.
-    // Done refining once the crossing lies within the last step_m of the
-    // step: the interpolation error is then of the order of that span.
-    const bool crossing_at_end = (1.0 - std::clamp(t_best, 0.0, 1.0)) * h <= o.step_m;
-    if (j_best >= 0 && adaptive && h > 2.0 * o.step_m && refinements < 4 && !crossing_at_end) {
-      ++refinements;
-      forced_h = std::max(o.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
-      if (o.torque_update == SfrTorqueUpdate::kDirect) {
-        // The direct torque depends only on the equilibrium on the ray, not
-        // on the path to it: track back from the step's end (already close)
-        // instead of re-evaluating the kinematics at q.
-        q_ws = q_next;
-      } else {
-        if (!c.update(q)) return finish(s, q, tau, -1, FeasibilityStatus::kSingular);
-        q_ws = q;
-      }
-      continue;
-    }
-    if (j_best >= 0) {
-      const double t = std::clamp(t_best, 0.0, 1.0);
-      return finish(s + t * h, q + t * (q_next - q), tau + t * (tau_next - tau), j_best, FeasibilityStatus::kOk);
-    }
-    tau = tau_next;
-    q = q_next;
-    q_ws = q_next;
-    f = f_next;
-    s = s_next;
-    record(s, q, tau);
+    return j_best;
   }
+
+  // A long adaptive step that crosses a limit is not trusted to linear
+  // interpolation: redo it as a short step to the interpolated crossing
+  // (secant refinement, quadratic in the step), then interpolate.
+  // Done refining once the crossing lies within the last step_m of the
+  // step: the interpolation error is then of the order of that span.
+  Refinement refine_crossing(int j_best, double t_best, double h, const JointVector& q_next) {
+    const bool crossing_at_end = (1.0 - std::clamp(t_best, 0.0, 1.0)) * h <= o_.step_m;
+    if (!(j_best >= 0 && adaptive_ && h > 2.0 * o_.step_m && refinements_ < 4 && !crossing_at_end)) {
+      return Refinement::kNone;
+    }
+    ++refinements_;
+    forced_h_ = std::max(o_.step_m, std::clamp(t_best, 0.0, 1.0) * h * (1.0 + 1e-6));
+    if (o_.torque_update == SfrTorqueUpdate::kDirect) {
+      // The direct torque depends only on the equilibrium on the ray, not
+      // on the path to it: track back from the step's end (already close)
+      // instead of re-evaluating the kinematics at q.
+      q_ws_ = q_next;
+    } else {
+      if (!c_.update(q_)) return Refinement::kSingular;
+      q_ws_ = q_;
+    }
+    return Refinement::kRedo;
+  }
+
+  MarchContext& c_;
+  const SfrOptions& o_;
+  const bool adaptive_;
+  const int n_;
+  SfrRay ray_;
+  TaskVector Kd_;
+  // q_, tau_, f_, s_: the last accepted point of the march. q_ws_: the
+  // configuration c_.ws and c_.resolution describe (q_, except while a
+  // direct-torque crossing is refined from the far end of the bracket).
+  JointVector q_, q_ws_, tau_, tau_next_, dq_;
+  TaskVector f_, e_;
+  double s_ = 0.0;
+  double forced_h_ = 0.0;  // > 0: the next step's length (crossing refinement)
+  int refinements_ = 0;
+};
+
+SfrRay stepped_march(MarchContext& c, const TaskVector& unit_direction) {
+  return SteppedMarch(c, unit_direction).run();
 }
 
 SfrRay march(MarchContext& c, const TaskVector& direction) {
