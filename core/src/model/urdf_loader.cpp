@@ -162,7 +162,6 @@ void reject_loops(const std::string& source, const urdf::ModelInterface& urdf) {
   }
 }
 
-
 std::vector<std::string> leaves_below(const urdf::Link& base) {
   std::vector<std::string> leaves;
   std::vector<const urdf::Link*> stack{&base};
@@ -273,49 +272,85 @@ void apply_override(const std::string& source, const char* key, const std::optio
   }
 }
 
-RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt,
-                       const std::set<std::string>& no_effort) {
-  reject_loops(source, urdf);
-  const urdf::LinkConstSharedPtr root = urdf.getRoot();
-  const std::string base = opt.base_link.empty() ? root->name : opt.base_link;
-  const urdf::LinkConstSharedPtr base_link = urdf.getLink(base);
-  if (!base_link) model_fail(source, link_name(base), "base link does not exist in the URDF");
-
-  std::string tip = opt.tip_link;
-  if (tip.empty()) {
-    const std::vector<std::string> leaves = leaves_below(*base_link);
+// The tip link: the one given, else the only leaf below the base.
+std::string chosen_tip(const std::string& source, const urdf::ModelInterface& urdf, const urdf::Link& base_link,
+                       const UrdfChainOptions& opt) {
+  const std::string& base = base_link.name;
+  if (opt.tip_link.empty()) {
+    const std::vector<std::string> leaves = leaves_below(base_link);
     if (leaves.size() != 1) {
       model_fail(source, link_name(base),
                  "the tree branches below it into leaves " + join(leaves) +
                      "; choose the tip link: --tip LINK (stiffrt-analyze), load_model(path, tip=LINK) (Python), "
                      "robot.tip_link (runtime config) or tip_link: (a model YAML that names this URDF)");
     }
-    tip = leaves.front();
-  } else if (!urdf.getLink(tip)) {
-    model_fail(source, link_name(tip), "tip link does not exist in the URDF; leaves below '" + base + "': " +
-                                           join(leaves_below(*base_link)));
+    return leaves.front();
   }
+  if (!urdf.getLink(opt.tip_link)) {
+    model_fail(source, link_name(opt.tip_link), "tip link does not exist in the URDF; leaves below '" + base +
+                                                     "': " + join(leaves_below(base_link)));
+  }
+  return opt.tip_link;
+}
 
-  RobotModel model;
-  model.name = urdf.getName();
-  model.source = source;
-  model.task = opt.task;
-  model.gravity_W = opt.gravity_W;
-  model.X_W_base = opt.X_W_base;
+// The model joint of a moving URDF joint uj (revolute, continuous or
+// prismatic) whose origin, folded with the fixed joints before it, is X_acc.
+Joint model_joint(const std::string& source, const urdf::Joint& uj, const urdf::Link& child,
+                  const Eigen::Isometry3d& X_acc, const UrdfChainOptions& opt, const std::set<std::string>& no_effort) {
+  Joint j;
+  j.name = uj.name;
+  j.type = uj.type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
+  j.X_parent_joint = X_acc;
+  // A direction: normalised on the scaled vector (stableNormalized), so
+  // that "0 1e300 0" is the y axis, not 1e300 / inf = 0. urdfdom may have
+  // normalised already; a zero, subnormal or non-finite axis is refused
+  // with what it read.
+  const Eigen::Vector3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+  const double largest = axis.cwiseAbs().maxCoeff();
+  if (!axis.allFinite() || !(largest >= std::numeric_limits<double>::min())) {
+    model_fail(source, joint_name(uj.name), "<axis xyz=\"" + num(axis.x()) + " " + num(axis.y()) + " " +
+                                                num(axis.z()) + "\">: expected a finite non-zero direction");
+  }
+  j.axis = axis.stableNormalized();
+  if (uj.mimic) {
+    model_fail(source, joint_name(uj.name), "is a <mimic> joint (it follows joint '" + uj.mimic->joint_name +
+                                                "'); a controlled chain cannot pass through it: choose a tip "
+                                                "link before it or on another branch");
+  }
+  if (no_effort.count(uj.name) && !opt.torque_limits_Nm) {
+    model_fail(source, joint_name(uj.name), "<limit> has no effort (torque limit); add effort=\"N·m\" to it, or "
+                                            "give every chain joint's limit in a model YAML that names this URDF: "
+                                            "overrides: {torque_limits_Nm: [one value per moving joint of the chain]}");
+  }
+  j.limits = joint_limits(source, uj, opt.torque_limits_Nm.has_value());
+  if (uj.dynamics) {
+    j.viscous_friction = uj.dynamics->damping;
+    j.coulomb_friction_Nm = uj.dynamics->friction;
+  }
+  if (!child.inertial) {
+    model_fail(source, link_name(child.name), "moved by " + joint_name(uj.name) +
+                                                  " but has no <inertial>; expected mass, origin and inertia");
+  }
+  return j;
+}
 
+// A chain link that rides on a moving link, with its pose in that link's frame.
+struct Rider {
+  const urdf::Link* link;
+  int owner;
+  Eigen::Isometry3d X_owner_link;
+};
+
+// Walks the chain from base to tip: moving joints become model joints and
+// links, fixed joints fold into the next origin (their child rides on the
+// last moving link). Returns the frame reached after the last moving link.
+Eigen::Isometry3d add_chain_joints(const std::string& source, const urdf::ModelInterface& urdf,
+                                   const std::vector<urdf::JointConstSharedPtr>& chain, const UrdfChainOptions& opt,
+                                   const std::set<std::string>& no_effort, RobotModel& model,
+                                   std::vector<Rider>& riders) {
   // X_acc: the frame reached so far, in the frame of the last moving link
   // (the base before the first moving joint).
   Eigen::Isometry3d X_acc = Eigen::Isometry3d::Identity();
-  const std::vector<urdf::JointConstSharedPtr> chain = chain_joints(source, urdf, base, tip);
-  std::set<std::string> chain_links{base};
-  for (const auto& uj : chain) chain_links.insert(uj->child_link_name);
-  // Chain links that ride on a moving link, with their pose in its frame.
-  struct Rider {
-    const urdf::Link* link;
-    int owner;
-    Eigen::Isometry3d X_owner_link;
-  };
-  std::vector<Rider> riders;
   for (const urdf::JointConstSharedPtr& uj : chain) {
     const urdf::Link& child = *urdf.getLink(uj->child_link_name);
     const LinkInertia child_inertia = link_inertia(source, child);
@@ -339,45 +374,34 @@ RobotModel build_chain(const std::string& source, const urdf::ModelInterface& ur
                                                      "' is not supported; expected revolute, continuous, prismatic or fixed");
       }
     }
-    Joint j;
-    j.name = uj->name;
-    j.type = uj->type == urdf::Joint::PRISMATIC ? JointType::kPrismatic : JointType::kRevolute;
-    j.X_parent_joint = X_acc;
-    // A direction: normalised on the scaled vector (stableNormalized), so
-    // that "0 1e300 0" is the y axis, not 1e300 / inf = 0. urdfdom may have
-    // normalised already; a zero, subnormal or non-finite axis is refused
-    // with what it read.
-    const Eigen::Vector3d axis(uj->axis.x, uj->axis.y, uj->axis.z);
-    const double largest = axis.cwiseAbs().maxCoeff();
-    if (!axis.allFinite() || !(largest >= std::numeric_limits<double>::min())) {
-      model_fail(source, joint_name(uj->name), "<axis xyz=\"" + num(axis.x()) + " " + num(axis.y()) + " " +
-                                                   num(axis.z()) + "\">: expected a finite non-zero direction");
-    }
-    j.axis = axis.stableNormalized();
-    if (uj->mimic) {
-      model_fail(source, joint_name(uj->name), "is a <mimic> joint (it follows joint '" + uj->mimic->joint_name +
-                                                   "'); a controlled chain cannot pass through it: choose a tip "
-                                                   "link before it or on another branch");
-    }
-    if (no_effort.count(uj->name) && !opt.torque_limits_Nm) {
-      model_fail(source, joint_name(uj->name), "<limit> has no effort (torque limit); add effort=\"N·m\" to it, or "
-                                               "give every chain joint's limit in a model YAML that names this URDF: "
-                                               "overrides: {torque_limits_Nm: [one value per moving joint of the chain]}");
-    }
-    j.limits = joint_limits(source, *uj, opt.torque_limits_Nm.has_value());
-    if (uj->dynamics) {
-      j.viscous_friction = uj->dynamics->damping;
-      j.coulomb_friction_Nm = uj->dynamics->friction;
-    }
-    if (!child.inertial) {
-      model_fail(source, link_name(child.name), "moved by " + joint_name(uj->name) +
-                                                    " but has no <inertial>; expected mass, origin and inertia");
-    }
-    model.joints.push_back(j);
+    model.joints.push_back(model_joint(source, *uj, child, X_acc, opt, no_effort));
     model.links.push_back(child_inertia);
     riders.push_back({&child, model.dof() - 1, Eigen::Isometry3d::Identity()});
     X_acc.setIdentity();
   }
+  return X_acc;
+}
+
+RobotModel build_chain(const std::string& source, const urdf::ModelInterface& urdf, const UrdfChainOptions& opt,
+                       const std::set<std::string>& no_effort) {
+  reject_loops(source, urdf);
+  const urdf::LinkConstSharedPtr root = urdf.getRoot();
+  const std::string base = opt.base_link.empty() ? root->name : opt.base_link;
+  const urdf::LinkConstSharedPtr base_link = urdf.getLink(base);
+  if (!base_link) model_fail(source, link_name(base), "base link does not exist in the URDF");
+  const std::string tip = chosen_tip(source, urdf, *base_link, opt);
+
+  RobotModel model;
+  model.name = urdf.getName();
+  model.source = source;
+  model.task = opt.task;
+  model.gravity_W = opt.gravity_W;
+  model.X_W_base = opt.X_W_base;
+  const std::vector<urdf::JointConstSharedPtr> chain = chain_joints(source, urdf, base, tip);
+  std::set<std::string> chain_links{base};
+  for (const auto& uj : chain) chain_links.insert(uj->child_link_name);
+  std::vector<Rider> riders;
+  const Eigen::Isometry3d X_acc = add_chain_joints(source, urdf, chain, opt, no_effort, model, riders);
   for (const Rider& r : riders) {
     lump_fixed_subtree(source, urdf, *r.link, r.X_owner_link, chain_links, model.links[r.owner]);
   }
