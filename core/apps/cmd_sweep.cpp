@@ -44,27 +44,22 @@ std::vector<std::string> split_names(const std::string& text) {
   return out;
 }
 
-int run_sweep(const std::vector<std::string>& args) {
-  const std::vector<FlagSpec> spec = sweep_flags();
-  const Flags flags = parse_flags(args, spec);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
-  double step = 1e-4;
-  if (flags.has("--step")) {
-    const auto v = parse_number_list(flags.value("--step"), "--step");
-    check_step(v.size() == 1 ? v[0] : 0.0, "--step", flags.value("--step"));
-    step = v[0];
-  }
-  // One resolved input set per pose: re-parse the shared flags with --pose NAME.
-  std::vector<std::string> names;
-  if (flags.has("--poses")) {
-    if (flags.has("--pose") || flags.has("--q-deg")) throw UsageError("--poses: give it alone, not with --pose/--q-deg");
-    names = split_names(flags.value("--poses"));
-  } else {
-    names.push_back("");
-  }
+double march_step(const Flags& flags) {
+  if (!flags.has("--step")) return 1e-4;
+  const auto v = parse_number_list(flags.value("--step"), "--step");
+  check_step(v.size() == 1 ? v[0] : 0.0, "--step", flags.value("--step"));
+  return v[0];
+}
+
+// The names of --poses, or one empty name (the pose of --pose / --q-deg).
+std::vector<std::string> pose_names(const Flags& flags) {
+  if (!flags.has("--poses")) return {""};
+  if (flags.has("--pose") || flags.has("--q-deg")) throw UsageError("--poses: give it alone, not with --pose/--q-deg");
+  return split_names(flags.value("--poses"));
+}
+
+// One resolved input set per pose: re-parse the shared flags with --pose NAME.
+std::vector<AnalysisInputs> inputs_per_pose(const Flags& flags, const std::vector<std::string>& names) {
   const std::vector<FlagSpec> shared = analysis_flags();
   std::vector<AnalysisInputs> inputs;
   for (const auto& name : names) {
@@ -75,11 +70,17 @@ int run_sweep(const std::vector<std::string>& args) {
     if (!name.empty()) a.push_back("--pose=" + name);
     inputs.push_back(resolve_analysis_inputs(parse_flags(a, shared)));
   }
-  const RobotModel& model = inputs[0].config.model;
+  return inputs;
+}
+
+// The fixed-step march from each pose, its trace kept (the plot is the
+// march's trace: one point a step).
+std::vector<SweepCurve> sweep_curves(const RobotModel& model, const std::vector<AnalysisInputs>& inputs,
+                                     const std::vector<std::string>& names, double step) {
   std::vector<SweepCurve> curves;
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     SfrOptions opt;
-    opt.mode = SfrMarchMode::kFixedStep;  // the plot is the march's trace: one point a step
+    opt.mode = SfrMarchMode::kFixedStep;
     opt.step_m = step;
     opt.resolution = inputs[i].resolution;
     opt.record_trace = true;
@@ -88,49 +89,57 @@ int run_sweep(const std::vector<std::string>& args) {
     c.ray = sfr_march(model, inputs[i].q0, inputs[i].Kc, inputs[i].direction, opt);
     curves.push_back(std::move(c));
   }
+  return curves;
+}
+
+void write_figure(const std::string& path, const RobotModel& model, const TaskMatrix& Kc, const TaskVector& d,
+                  const std::vector<SweepCurve>& curves) {
+  std::ostringstream title;
+  title << model.name << ": push along [";
+  for (int r = 0; r < d.size(); ++r) title << (r ? ", " : "") << d[r];
+  title << "], Kc = [";  // rows in kN/m, as the paper writes it
+  for (int r = 0; r < Kc.rows(); ++r) {
+    title << (r ? ", [" : "[");
+    for (int c = 0; c < Kc.cols(); ++c) title << (c ? ", " : "") << Kc(r, c) / 1000.0;
+    title << "]";
+  }
+  title << "] kN/m; saturation at ";
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    title << (i ? ", " : "") << curves[i].name << " " << std::setprecision(4) << curves[i].ray.extent_m * 1000 << " mm";
+  write_sweep_svg(path, title.str(), model, Kc, d, curves);
+}
+
+void print_json(const RobotModel& model, const std::vector<AnalysisInputs>& inputs,
+                const std::vector<SweepCurve>& curves, double step) {
   const TaskMatrix& Kc = inputs[0].Kc;
   const TaskVector& d = inputs[0].direction;
-  if (flags.has("--svg")) {
-    std::ostringstream title;
-    title << model.name << ": push along [";
-    for (int r = 0; r < d.size(); ++r) title << (r ? ", " : "") << d[r];
-    title << "], Kc = [";  // rows in kN/m, as the paper writes it
-    for (int r = 0; r < Kc.rows(); ++r) {
-      title << (r ? ", [" : "[");
-      for (int c = 0; c < Kc.cols(); ++c) title << (c ? ", " : "") << Kc(r, c) / 1000.0;
-      title << "]";
-    }
-    title << "] kN/m; saturation at ";
-    for (std::size_t i = 0; i < curves.size(); ++i)
-      title << (i ? ", " : "") << curves[i].name << " " << std::setprecision(4) << curves[i].ray.extent_m * 1000 << " mm";
-    write_sweep_svg(flags.value("--svg"), title.str(), model, Kc, d, curves);
+  nlohmann::json out;
+  out["command"] = "sweep";
+  out["config"] = inputs[0].config.source;
+  out["model"] = model.name;
+  out["direction"] = to_json(d);
+  out["step_m"] = step;
+  out["curves"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < curves.size(); ++i) {
+    const SfrRay& r = curves[i].ray;
+    nlohmann::json c;
+    c["name"] = curves[i].name;
+    c["q_rad"] = to_json(inputs[i].q0);
+    c["extent_m"] = r.extent_m;
+    c["saturating_joint"] = r.saturating_joint + 1;
+    c["force_at_saturation_N"] = to_json(TaskVector(Kc * (r.extent_m * d)));
+    c["tau_end_Nm"] = to_json(r.tau_end_Nm);
+    c["q_end_rad"] = to_json(r.q_end);
+    nlohmann::json tr = nlohmann::json::array();
+    for (const auto& p : r.trace) tr.push_back({{"s_m", p.s_m}, {"q_rad", to_json(p.q)}, {"tau_Nm", to_json(p.tau_Nm)}});
+    c["trace"] = tr;
+    out["curves"].push_back(c);
   }
-  if (flags.has("--json")) {
-    nlohmann::json out;
-    out["command"] = "sweep";
-    out["config"] = inputs[0].config.source;
-    out["model"] = model.name;
-    out["direction"] = to_json(d);
-    out["step_m"] = step;
-    out["curves"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < curves.size(); ++i) {
-      const SfrRay& r = curves[i].ray;
-      nlohmann::json c;
-      c["name"] = curves[i].name;
-      c["q_rad"] = to_json(inputs[i].q0);
-      c["extent_m"] = r.extent_m;
-      c["saturating_joint"] = r.saturating_joint + 1;
-      c["force_at_saturation_N"] = to_json(TaskVector(Kc * (r.extent_m * d)));
-      c["tau_end_Nm"] = to_json(r.tau_end_Nm);
-      c["q_end_rad"] = to_json(r.q_end);
-      nlohmann::json tr = nlohmann::json::array();
-      for (const auto& p : r.trace) tr.push_back({{"s_m", p.s_m}, {"q_rad", to_json(p.q)}, {"tau_Nm", to_json(p.tau_Nm)}});
-      c["trace"] = tr;
-      out["curves"].push_back(c);
-    }
-    std::cout << out.dump(2) << "\n";
-    return kExitOk;
-  }
+  std::cout << out.dump(2) << "\n";
+}
+
+void print_text(const RobotModel& model, const TaskMatrix& Kc, const TaskVector& d,
+                const std::vector<SweepCurve>& curves) {
   std::ostringstream os;
   os << std::setprecision(6) << "sweep: " << model.name << " pushed along [";
   for (int r = 0; r < d.size(); ++r) os << (r ? ", " : "") << d[r];
@@ -146,6 +155,28 @@ int run_sweep(const std::vector<std::string>& args) {
        << curves[0].name << "\n";
   }
   std::cout << os.str();
+}
+
+int run_sweep(const std::vector<std::string>& args) {
+  const std::vector<FlagSpec> spec = sweep_flags();
+  const Flags flags = parse_flags(args, spec);
+  if (flags.has("--help")) {
+    std::cout << usage();
+    return kExitOk;
+  }
+  const double step = march_step(flags);
+  const std::vector<std::string> names = pose_names(flags);
+  const std::vector<AnalysisInputs> inputs = inputs_per_pose(flags, names);
+  const RobotModel& model = inputs[0].config.model;
+  const std::vector<SweepCurve> curves = sweep_curves(model, inputs, names, step);
+  const TaskMatrix& Kc = inputs[0].Kc;
+  const TaskVector& d = inputs[0].direction;
+  if (flags.has("--svg")) write_figure(flags.value("--svg"), model, Kc, d, curves);
+  if (flags.has("--json")) {
+    print_json(model, inputs, curves, step);
+  } else {
+    print_text(model, Kc, d, curves);
+  }
   return kExitOk;
 }
 
