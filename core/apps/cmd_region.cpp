@@ -63,6 +63,61 @@ std::string fmt_vec(const Eigen::MatrixBase<Derived>& v) {
   return os.str() + "]";
 }
 
+void write_figure(const std::string& path, const RobotModel& model, const AnalysisInputs& in, const RegionRequest& req,
+                  const RegionReport& rep) {
+  const bool planar_region = model.task_dim() == 2;
+  std::vector<PlaneSection> sections;
+  for (const auto& pl : section_planes(model.task)) {
+    sections.push_back(
+        compute_plane_section(model, in.q0, in.Kc, pl[0], pl[1], planar_region ? req.directions : 180, rep.options));
+  }
+  std::ostringstream title;
+  title << model.name << (in.pose_name.empty() ? "" : " configuration " + in.pose_name) << ", q0 = [";
+  for (int i = 0; i < model.dof(); ++i) title << (i ? ", " : "") << std::setprecision(4) << in.q0[i] * 180 / M_PI;
+  title << "] deg, SFR along the direction " << std::setprecision(4) << rep.ray.extent_m * 1000 << " mm (joint "
+        << rep.ray.saturating_joint + 1 << ")";
+  write_region_svg(path, title.str(), model, in.q0, in.direction, sections);
+}
+
+void print_text(const RobotModel& model, const AnalysisInputs& in, const RegionReport& rep) {
+  const int m = model.task_dim();
+  const bool planar_region = m == 2;
+  const SfrOptions& opt = rep.options;
+  const SfrRay& ray = rep.ray;
+  const int sat = ray.saturating_joint >= 0 ? ray.saturating_joint + 1 : 0;
+  std::ostringstream os;
+  os << std::setprecision(6);
+  os << "region: " << model.name << " (" << task_name(model.task) << ", " << model.dof() << " joints)"
+     << (in.pose_name.empty() ? "" : ", configuration " + in.pose_name) << "\n";
+  os << "  q0 [rad]            " << fmt_vec(in.q0) << "\n";
+  os << "  x0 [m]              " << fmt_vec(rep.x0_m) << "\n";
+  os << "  direction (unit)    " << fmt_vec(in.direction) << "\n";
+  os << "  redundancy resolution " << to_string(in.resolution) << ", " << to_string(opt.mode) << " march";
+  if (opt.mode == SfrMarchMode::kFixedStep) os << ", step " << opt.step_m << " m";
+  os << "\n";
+  os << "extent along the direction [m]:\n";
+  os << "  SFR (eq. 3 march)   " << ray.extent_m << "   saturating joint " << (sat ? std::to_string(sat) : "none")
+     << (ray.status != FeasibilityStatus::kOk ? std::string(" (") + to_string(ray.status) + ")" : "") << "\n";
+  os << "  SFP (linearised)    " << rep.sfp_extent_m << "   limiting joint " << rep.sfp_joint + 1 << "\n";
+  os << "  SFE (eq. 8, sigma)  " << rep.sigma_m << "\n";
+  // A 6-D task's axes mix translation (m) and rotation (rad): rows x y z, rx ry rz.
+  os << (m == 6 ? "SFE semi-axes [m along x y z, rad along rx ry rz] and axes (columns, major first):\n  "
+                : "SFE semi-axes [m] and axes (columns, major first):\n  ")
+     << fmt_vec(rep.axes.semi_axes_m) << "\n";
+  for (int r = 0; r < m; ++r) {
+    os << "   ";
+    for (int c = 0; c < m; ++c) os << std::fixed << std::setprecision(6) << std::setw(11) << rep.axes.axes(r, c) << " ";
+    os << std::defaultfloat << std::setprecision(6);
+    os << "\n";
+  }
+  const char* unit = planar_region ? " m^2" : " m^3";
+  const char* what = planar_region ? "area" : (m == 3 ? "volume" : "volume (translational section)");
+  os << "SFR " << what << "  " << rep.region.measure << unit << "   (" << rep.region.rays.size() << " directions)\n";
+  os << "SFR min/max extent  " << rep.region.min_extent_m << " / " << rep.region.max_extent_m << " m\n";
+  os << "SFP " << what << "  " << rep.sfp.measure << unit << "\n";
+  std::cout << os.str();
+}
+
 int run_region(const std::vector<std::string>& args) {
   const std::vector<FlagSpec> spec = region_flags();
   const Flags flags = parse_flags(args, spec);
@@ -72,77 +127,21 @@ int run_region(const std::vector<std::string>& args) {
   }
   const AnalysisInputs in = resolve_analysis_inputs(flags);
   const RobotModel& model = in.config.model;
-  const int m = model.task_dim();
-  const bool planar_region = m == 2;
   RegionRequest req;
   req.q0 = in.q0;
   req.Kc = in.Kc;
   req.direction = in.direction;
   req.resolution = in.resolution;
-  req.directions = parse_direction_count(flags, "--directions", planar_region ? 360 : 400);
+  req.directions = parse_direction_count(flags, "--directions", model.task_dim() == 2 ? 360 : 400);
   req.step_m = parse_step(flags);
   if (req.step_m > 0.0) check_march_work(req.step_m, req.directions, "--step");
   const RegionReport rep = compute_region(model, req);
-  const SfrOptions& opt = rep.options;
-  const SfrRay& ray = rep.ray;
-  const double sfp_ext = rep.sfp_extent_m;
-  const int sfp_joint = rep.sfp_joint;
-  const SfeAxes& axes = rep.axes;
-  const double sigma = rep.sigma_m;
-  const SfrRegion& region = rep.region;
-  const Polytope& sfp_poly = rep.sfp;
-  const TaskVector& x0 = rep.x0_m;
-  const int directions = req.directions;
-
-  if (flags.has("--svg")) {
-    std::vector<PlaneSection> sections;
-    for (const auto& pl : section_planes(model.task)) {
-      sections.push_back(compute_plane_section(model, in.q0, in.Kc, pl[0], pl[1], planar_region ? directions : 180, opt));
-    }
-    std::ostringstream title;
-    title << model.name << (in.pose_name.empty() ? "" : " configuration " + in.pose_name) << ", q0 = [";
-    for (int i = 0; i < model.dof(); ++i) title << (i ? ", " : "") << std::setprecision(4) << in.q0[i] * 180 / M_PI;
-    title << "] deg, SFR along the direction " << std::setprecision(4) << ray.extent_m * 1000 << " mm (joint "
-          << ray.saturating_joint + 1 << ")";
-    write_region_svg(flags.value("--svg"), title.str(), model, in.q0, in.direction, sections);
-  }
-
-  const int sat = ray.saturating_joint >= 0 ? ray.saturating_joint + 1 : 0;
+  if (flags.has("--svg")) write_figure(flags.value("--svg"), model, in, req, rep);
   if (flags.has("--json")) {
     std::cout << region_json(model, req, rep, in.config.source, in.pose_name).dump(2) << "\n";
-    return kExitOk;
+  } else {
+    print_text(model, in, rep);
   }
-  std::ostringstream os;
-  os << std::setprecision(6);
-  os << "region: " << model.name << " (" << task_name(model.task) << ", " << model.dof() << " joints)"
-     << (in.pose_name.empty() ? "" : ", configuration " + in.pose_name) << "\n";
-  os << "  q0 [rad]            " << fmt_vec(in.q0) << "\n";
-  os << "  x0 [m]              " << fmt_vec(x0) << "\n";
-  os << "  direction (unit)    " << fmt_vec(in.direction) << "\n";
-  os << "  redundancy resolution " << to_string(in.resolution) << ", " << to_string(opt.mode) << " march";
-  if (opt.mode == SfrMarchMode::kFixedStep) os << ", step " << opt.step_m << " m";
-  os << "\n";
-  os << "extent along the direction [m]:\n";
-  os << "  SFR (eq. 3 march)   " << ray.extent_m << "   saturating joint " << (sat ? std::to_string(sat) : "none")
-     << (ray.status != FeasibilityStatus::kOk ? std::string(" (") + to_string(ray.status) + ")" : "") << "\n";
-  os << "  SFP (linearised)    " << sfp_ext << "   limiting joint " << sfp_joint + 1 << "\n";
-  os << "  SFE (eq. 8, sigma)  " << sigma << "\n";
-  // A 6-D task's axes mix translation (m) and rotation (rad): rows x y z, rx ry rz.
-  os << (m == 6 ? "SFE semi-axes [m along x y z, rad along rx ry rz] and axes (columns, major first):\n  "
-                : "SFE semi-axes [m] and axes (columns, major first):\n  ")
-     << fmt_vec(axes.semi_axes_m) << "\n";
-  for (int r = 0; r < m; ++r) {
-    os << "   ";
-    for (int c = 0; c < m; ++c) os << std::fixed << std::setprecision(6) << std::setw(11) << axes.axes(r, c) << " ";
-    os << std::defaultfloat << std::setprecision(6);
-    os << "\n";
-  }
-  const char* unit = planar_region ? " m^2" : " m^3";
-  const char* what = planar_region ? "area" : (m == 3 ? "volume" : "volume (translational section)");
-  os << "SFR " << what << "  " << region.measure << unit << "   (" << region.rays.size() << " directions)\n";
-  os << "SFR min/max extent  " << region.min_extent_m << " / " << region.max_extent_m << " m\n";
-  os << "SFP " << what << "  " << sfp_poly.measure << unit << "\n";
-  std::cout << os.str();
   return kExitOk;
 }
 
