@@ -6,7 +6,9 @@ if(NOT TARGET stiffrt_analysis)
   return()
 endif()
 
-pybind11_add_module(stiffrt_python MODULE src/bindings/module.cpp src/capacity.cpp src/capacity_detail.cpp src/force_capacity.cpp src/polytope_ops.cpp)
+pybind11_add_module(stiffrt_python MODULE src/bindings/module.cpp src/bindings/analysis_bindings.cpp
+                    src/bindings/polytope_class.cpp src/bindings/capacity_bindings.cpp src/bindings/py_convert.cpp
+                    src/capacity.cpp src/capacity_detail.cpp src/force_capacity.cpp src/polytope_ops.cpp)
 set_target_properties(stiffrt_python PROPERTIES OUTPUT_NAME stiffrt LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 target_include_directories(stiffrt_python PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(stiffrt_python PRIVATE stiffrt_analysis stiffrt::common)
