@@ -101,24 +101,16 @@ CapacityPolytope from_halfspaces(const Eigen::MatrixXd& H, const Eigen::VectorXd
   return finish(H, d, tol, verts);
 }
 
-// From the vertex list: the facet rows of H that hold, the faces.
-CapacityPolytope finish(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, const RowTolerance& tol,
-                        const std::vector<SmallVector>& verts) {
+namespace {
+
+// Facets: rows of H whose active vertices span an (m−1)-plane, one row per
+// plane; with the vertices on each.
+std::vector<int> facet_rows_of(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, const RowTolerance& tol,
+                               const std::vector<SmallVector>& verts, std::vector<std::vector<int>>& facet_vertices) {
   const int R = static_cast<int>(H.rows());
   const int m = static_cast<int>(H.cols());
-  if (static_cast<int>(verts.size()) < m + 1) {
-    bad("the polytope is empty or flat (" + std::to_string(verts.size()) + " vertices in " + std::to_string(m) +
-        " dimensions): the limits admit no full-dimensional set");
-  }
-
-  CapacityPolytope out;
   const int k = static_cast<int>(verts.size());
-  out.vertices.resize(m, k);
-  for (int i = 0; i < k; ++i) out.vertices.col(i) = verts[i];
-
-  // Facets: rows whose active vertices span an (m−1)-plane; one row per plane.
   std::vector<int> facet_rows;
-  std::vector<std::vector<int>> facet_vertices;
   for (int r = 0; r < R; ++r) {
     std::vector<int> on;
     for (int i = 0; i < k; ++i) {
@@ -143,49 +135,77 @@ CapacityPolytope finish(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, cons
     facet_rows.push_back(r);
     facet_vertices.push_back(std::move(on));
   }
+  return facet_rows;
+}
+
+// m = 2: pycapacity's order_index, increasing atan2 about the vertex mean
+// (counter-clockwise), and the polygon's edges.
+void order_polygon(CapacityPolytope& out) {
+  const int k = static_cast<int>(out.vertices.cols());
+  const Eigen::Vector2d mean = out.vertices.rowwise().mean();
+  std::vector<double> angle(k);
+  for (int i = 0; i < k; ++i) angle[i] = std::atan2(out.vertices(1, i) - mean.y(), out.vertices(0, i) - mean.x());
+  out.polygon_order.resize(k);
+  std::iota(out.polygon_order.begin(), out.polygon_order.end(), 0);
+  std::sort(out.polygon_order.begin(), out.polygon_order.end(), [&](int a, int c) { return angle[a] < angle[c]; });
+  out.face_indices.resize(k, 2);
+  for (int i = 0; i < k; ++i) {
+    out.face_indices(i, 0) = out.polygon_order[i];
+    out.face_indices(i, 1) = out.polygon_order[(i + 1) % k];
+  }
+}
+
+// m = 3: each facet polygon, ordered counter-clockwise about its outward
+// normal, as a fan of triangles.
+void triangulate_facets(CapacityPolytope& out, const std::vector<std::vector<int>>& facet_vertices) {
+  std::vector<Eigen::Vector3i> tris;
+  for (std::size_t f = 0; f < facet_vertices.size(); ++f) {
+    const std::vector<int>& on = facet_vertices[f];
+    const Eigen::Vector3d n = out.H.row(f).transpose();
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int i : on) c += out.vertices.col(i);
+    c /= static_cast<double>(on.size());
+    Eigen::Vector3d u = out.vertices.col(on[0]) - c;
+    u = (u - u.dot(n) * n).normalized();
+    const Eigen::Vector3d w = n.cross(u);
+    std::vector<std::pair<double, int>> ring;
+    for (int i : on) {
+      const Eigen::Vector3d p = out.vertices.col(i) - c;
+      ring.emplace_back(std::atan2(w.dot(p), u.dot(p)), i);
+    }
+    std::sort(ring.begin(), ring.end());
+    for (std::size_t j = 1; j + 1 < ring.size(); ++j) tris.emplace_back(ring[0].second, ring[j].second, ring[j + 1].second);
+  }
+  out.face_indices.resize(static_cast<int>(tris.size()), 3);
+  for (std::size_t t = 0; t < tris.size(); ++t) out.face_indices.row(t) = tris[t].transpose();
+}
+
+}  // namespace
+
+// From the vertex list: the facet rows of H that hold, the faces.
+CapacityPolytope finish(const Eigen::MatrixXd& H, const Eigen::VectorXd& d, const RowTolerance& tol,
+                        const std::vector<SmallVector>& verts) {
+  const int m = static_cast<int>(H.cols());
+  if (static_cast<int>(verts.size()) < m + 1) {
+    bad("the polytope is empty or flat (" + std::to_string(verts.size()) + " vertices in " + std::to_string(m) +
+        " dimensions): the limits admit no full-dimensional set");
+  }
+  CapacityPolytope out;
+  const int k = static_cast<int>(verts.size());
+  out.vertices.resize(m, k);
+  for (int i = 0; i < k; ++i) out.vertices.col(i) = verts[i];
+  std::vector<std::vector<int>> facet_vertices;
+  const std::vector<int> facet_rows = facet_rows_of(H, d, tol, verts, facet_vertices);
   out.H.resize(static_cast<int>(facet_rows.size()), m);
   out.d.resize(static_cast<int>(facet_rows.size()));
   for (std::size_t f = 0; f < facet_rows.size(); ++f) {
     out.H.row(f) = H.row(facet_rows[f]);
     out.d[f] = d[facet_rows[f]];
   }
-
   if (m == 2) {
-    // pycapacity's order_index: increasing atan2 about the vertex mean (counter-clockwise).
-    const Eigen::Vector2d mean = out.vertices.rowwise().mean();
-    std::vector<double> angle(k);
-    for (int i = 0; i < k; ++i) angle[i] = std::atan2(out.vertices(1, i) - mean.y(), out.vertices(0, i) - mean.x());
-    out.polygon_order.resize(k);
-    std::iota(out.polygon_order.begin(), out.polygon_order.end(), 0);
-    std::sort(out.polygon_order.begin(), out.polygon_order.end(), [&](int a, int c) { return angle[a] < angle[c]; });
-    out.face_indices.resize(k, 2);
-    for (int i = 0; i < k; ++i) {
-      out.face_indices(i, 0) = out.polygon_order[i];
-      out.face_indices(i, 1) = out.polygon_order[(i + 1) % k];
-    }
+    order_polygon(out);
   } else if (m == 3) {
-    // Each facet polygon, ordered counter-clockwise about its outward normal,
-    // as a fan of triangles.
-    std::vector<Eigen::Vector3i> tris;
-    for (std::size_t f = 0; f < facet_rows.size(); ++f) {
-      const std::vector<int>& on = facet_vertices[f];
-      const Eigen::Vector3d n = out.H.row(f).transpose();
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (int i : on) c += out.vertices.col(i);
-      c /= static_cast<double>(on.size());
-      Eigen::Vector3d u = out.vertices.col(on[0]) - c;
-      u = (u - u.dot(n) * n).normalized();
-      const Eigen::Vector3d w = n.cross(u);
-      std::vector<std::pair<double, int>> ring;
-      for (int i : on) {
-        const Eigen::Vector3d p = out.vertices.col(i) - c;
-        ring.emplace_back(std::atan2(w.dot(p), u.dot(p)), i);
-      }
-      std::sort(ring.begin(), ring.end());
-      for (std::size_t j = 1; j + 1 < ring.size(); ++j) tris.emplace_back(ring[0].second, ring[j].second, ring[j + 1].second);
-    }
-    out.face_indices.resize(static_cast<int>(tris.size()), 3);
-    for (std::size_t t = 0; t < tris.size(); ++t) out.face_indices.row(t) = tris[t].transpose();
+    triangulate_facets(out, facet_vertices);
   }
   return out;
 }
