@@ -58,72 +58,19 @@ Fixture& fixture() {
   return fx;
 }
 
-// --- ours -------------------------------------------------------------------
-
-void BM_Ours_FkJacobian(benchmark::State& state) {
-  Fixture& fx = fixture();
-  int p = 0;
-  for (auto _ : state) {
-    forward_kinematics(fx.model, fx.q[p], fx.ws);
-    task_jacobian(fx.model, fx.ws);
-    benchmark::DoNotOptimize(fx.ws.J.data());
-    p = (p + 1) % kPoses;
-  }
+// Registers the benchmark `name`: body(fx, q) once an iteration, the poses in
+// turn. The per-tick work is in body; this loop is the same for every row.
+template <typename Body>
+void register_ours(const char* name, Body body) {
+  benchmark::RegisterBenchmark(name, [body](benchmark::State& state) {
+    Fixture& fx = fixture();
+    int p = 0;
+    for (auto _ : state) {
+      body(fx, fx.q[p]);
+      p = (p + 1) % kPoses;
+    }
+  });
 }
-BENCHMARK(BM_Ours_FkJacobian);
-
-// FK included: the derivative needs it, so this is what a tick pays for it alone.
-void BM_Ours_JtfDerivative(benchmark::State& state) {
-  Fixture& fx = fixture();
-  int p = 0;
-  for (auto _ : state) {
-    forward_kinematics(fx.model, fx.q[p], fx.ws);
-    jacobian_transpose_force_derivative(fx.model, fx.f, fx.ws);
-    benchmark::DoNotOptimize(fx.ws.dJtf_dq.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Ours_JtfDerivative);
-
-void BM_Ours_MassMatrix(benchmark::State& state) {
-  Fixture& fx = fixture();
-  int p = 0;
-  for (auto _ : state) {
-    mass_matrix(fx.model, fx.q[p], fx.ws);
-    benchmark::DoNotOptimize(fx.ws.M.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Ours_MassMatrix);
-
-void BM_Ours_Gravity(benchmark::State& state) {
-  Fixture& fx = fixture();
-  int p = 0;
-  for (auto _ : state) {
-    gravity_torque(fx.model, fx.q[p], fx.ws);
-    benchmark::DoNotOptimize(fx.ws.g.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Ours_Gravity);
-
-void BM_Ours_All(benchmark::State& state) {
-  Fixture& fx = fixture();
-  int p = 0;
-  for (auto _ : state) {
-    forward_kinematics(fx.model, fx.q[p], fx.ws);
-    task_jacobian(fx.model, fx.ws);
-    jacobian_transpose_force_derivative(fx.model, fx.f, fx.ws);
-    mass_matrix(fx.model, fx.q[p], fx.ws);
-    gravity_torque(fx.model, fx.q[p], fx.ws);
-    benchmark::DoNotOptimize(fx.ws.J.data());
-    benchmark::DoNotOptimize(fx.ws.dJtf_dq.data());
-    benchmark::DoNotOptimize(fx.ws.M.data());
-    benchmark::DoNotOptimize(fx.ws.g.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Ours_All);
 
 // --- KDL --------------------------------------------------------------------
 
@@ -155,73 +102,84 @@ struct KdlSolvers {
   }
 };
 
-void BM_Kdl_FkJacobian(benchmark::State& state) {
-  Fixture& fx = fixture();
-  KdlSolvers s(fx);
-  int p = 0;
-  for (auto _ : state) {
-    s.fk.JntToCart(fx.kq[p], s.F);
-    s.jac.JntToJac(fx.kq[p], s.J);
+// As register_ours, for KDL: body(solvers, q) with KDL's joint arrays.
+template <typename Body>
+void register_kdl(const char* name, Body body) {
+  benchmark::RegisterBenchmark(name, [body](benchmark::State& state) {
+    Fixture& fx = fixture();
+    KdlSolvers s(fx);
+    int p = 0;
+    for (auto _ : state) {
+      body(s, fx.kq[p]);
+      p = (p + 1) % kPoses;
+    }
+  });
+}
+
+// The rows, in this order (KDL below ours).
+const bool kRegistered = [] {
+  using Q = const JointVector&;
+  register_ours("BM_Ours_FkJacobian", [](Fixture& fx, Q q) {
+    forward_kinematics(fx.model, q, fx.ws);
+    task_jacobian(fx.model, fx.ws);
+    benchmark::DoNotOptimize(fx.ws.J.data());
+  });
+  // FK included: the derivative needs it, so this is what a tick pays for it alone.
+  register_ours("BM_Ours_JtfDerivative", [](Fixture& fx, Q q) {
+    forward_kinematics(fx.model, q, fx.ws);
+    jacobian_transpose_force_derivative(fx.model, fx.f, fx.ws);
+    benchmark::DoNotOptimize(fx.ws.dJtf_dq.data());
+  });
+  register_ours("BM_Ours_MassMatrix", [](Fixture& fx, Q q) {
+    mass_matrix(fx.model, q, fx.ws);
+    benchmark::DoNotOptimize(fx.ws.M.data());
+  });
+  register_ours("BM_Ours_Gravity", [](Fixture& fx, Q q) {
+    gravity_torque(fx.model, q, fx.ws);
+    benchmark::DoNotOptimize(fx.ws.g.data());
+  });
+  register_ours("BM_Ours_All", [](Fixture& fx, Q q) {
+    forward_kinematics(fx.model, q, fx.ws);
+    task_jacobian(fx.model, fx.ws);
+    jacobian_transpose_force_derivative(fx.model, fx.f, fx.ws);
+    mass_matrix(fx.model, q, fx.ws);
+    gravity_torque(fx.model, q, fx.ws);
+    benchmark::DoNotOptimize(fx.ws.J.data());
+    benchmark::DoNotOptimize(fx.ws.dJtf_dq.data());
+    benchmark::DoNotOptimize(fx.ws.M.data());
+    benchmark::DoNotOptimize(fx.ws.g.data());
+  });
+  using K = const KDL::JntArray&;
+  register_kdl("BM_Kdl_FkJacobian", [](KdlSolvers& s, K q) {
+    s.fk.JntToCart(q, s.F);
+    s.jac.JntToJac(q, s.J);
     benchmark::DoNotOptimize(s.J.data.data());
     benchmark::DoNotOptimize(&s.F);
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Kdl_FkJacobian);
-
-void BM_Kdl_JtfDerivativeFiniteDiff(benchmark::State& state) {
-  Fixture& fx = fixture();
-  KdlSolvers s(fx);
-  int p = 0;
-  for (auto _ : state) {
-    s.jtf_derivative(fx.kq[p]);
+  });
+  register_kdl("BM_Kdl_JtfDerivativeFiniteDiff", [](KdlSolvers& s, K q) {
+    s.jtf_derivative(q);
     benchmark::DoNotOptimize(s.dJtf.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Kdl_JtfDerivativeFiniteDiff);
-
-void BM_Kdl_MassMatrix(benchmark::State& state) {
-  Fixture& fx = fixture();
-  KdlSolvers s(fx);
-  int p = 0;
-  for (auto _ : state) {
-    s.dyn.JntToMass(fx.kq[p], s.M);
+  });
+  register_kdl("BM_Kdl_MassMatrix", [](KdlSolvers& s, K q) {
+    s.dyn.JntToMass(q, s.M);
     benchmark::DoNotOptimize(s.M.data.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Kdl_MassMatrix);
-
-void BM_Kdl_Gravity(benchmark::State& state) {
-  Fixture& fx = fixture();
-  KdlSolvers s(fx);
-  int p = 0;
-  for (auto _ : state) {
-    s.dyn.JntToGravity(fx.kq[p], s.g);
+  });
+  register_kdl("BM_Kdl_Gravity", [](KdlSolvers& s, K q) {
+    s.dyn.JntToGravity(q, s.g);
     benchmark::DoNotOptimize(s.g.data.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Kdl_Gravity);
-
-void BM_Kdl_All(benchmark::State& state) {
-  Fixture& fx = fixture();
-  KdlSolvers s(fx);
-  int p = 0;
-  for (auto _ : state) {
-    s.fk.JntToCart(fx.kq[p], s.F);
-    s.jtf_derivative(fx.kq[p]);  // includes J at q
-    s.dyn.JntToMass(fx.kq[p], s.M);
-    s.dyn.JntToGravity(fx.kq[p], s.g);
+  });
+  register_kdl("BM_Kdl_All", [](KdlSolvers& s, K q) {
+    s.fk.JntToCart(q, s.F);
+    s.jtf_derivative(q);  // includes J at q
+    s.dyn.JntToMass(q, s.M);
+    s.dyn.JntToGravity(q, s.g);
     benchmark::DoNotOptimize(&s.F);
     benchmark::DoNotOptimize(s.J.data.data());
     benchmark::DoNotOptimize(s.dJtf.data());
     benchmark::DoNotOptimize(s.M.data.data());
     benchmark::DoNotOptimize(s.g.data.data());
-    p = (p + 1) % kPoses;
-  }
-}
-BENCHMARK(BM_Kdl_All);
+  });
+  return true;
+}();
 
 }  // namespace
