@@ -14,17 +14,14 @@
 #include "stiffrt/core/model/workspace.hpp"
 // The in-code test models (paper arms, LWR-like arm) are compiled in here so
 // the benchmarks use exactly the arms the tests use.
+#include "../core/feasibility_planar_arm.hpp"
 #include "../core/test_models.cpp"  // NOLINT(bugprone-suspicious-include)
 
 using namespace stiffrt::core;
 
 namespace {
 
-TaskMatrix paper_kc() {
-  TaskMatrix K(2, 2);
-  K << 1000.0, 200.0, 200.0, 2000.0;
-  return K;
-}
+using stiffrt::test::paper_kc;
 
 JointVector lwr_q() {
   JointVector q(7);

@@ -32,6 +32,23 @@ JointVector pose_4link() {
   return q;
 }
 
+// The 4-link arm's config with Kc = 1000 N/m I, a pure nullspace climb (gain
+// 1, no damping) and no joint-limit zone.
+ControllerConfig climbing_config(const RobotModel& model) {
+  ControllerConfig cfg = default_controller_config(model);
+  cfg.stiffness = TaskMatrix::Identity(2, 2) * 1000.0;
+  cfg.nullspace_gain = 1.0;
+  cfg.nullspace_damping = JointVector::Zero(4);
+  cfg.joint_limit_zone_rad = 0.0;
+  return cfg;
+}
+
+TaskVector along_y() {
+  TaskVector d = TaskVector::Zero(2);
+  d(1) = 1.0;
+  return d;
+}
+
 // Closed-form property of eq. (8)/(9) that makes the normalisation
 // necessary: σ² = 1 / (dᵀ Kc J W² Jᵀ Kc d), so Kc → c Kc scales σ² and its
 // gradient by 1/c². Computed with sigma_cost_gradient, independent of the
@@ -60,14 +77,9 @@ TEST(ControllerStiffnessChange, RawSigmaGradientGrowsAsKcToTheMinusTwo) {
 // projector N depends on J and M only).
 TEST(ControllerStiffnessChange, NullspaceStepIsTheSameForAUniformlySofterCommandedKc) {
   const RobotModel model = test::make_paper_4link();
-  ControllerConfig cfg = default_controller_config(model);
-  cfg.stiffness = TaskMatrix::Identity(2, 2) * 1000.0;
-  cfg.nullspace_gain = 1.0;
-  cfg.nullspace_damping = JointVector::Zero(4);
-  cfg.joint_limit_zone_rad = 0.0;
+  ControllerConfig cfg = climbing_config(model);
   cfg.stiffness_ramp_s = 0.0;
-  TaskVector d = TaskVector::Zero(2);
-  d(1) = 1.0;
+  const TaskVector d = along_y();
   const JointVector q = pose_4link();
   Controller configured(model, cfg), softer(model, cfg);
   configured.capture_equilibrium(q);
@@ -83,16 +95,11 @@ TEST(ControllerStiffnessChange, NullspaceStepIsTheSameForAUniformlySofterCommand
 // torques and no nullspace climb, not inf/NaN.
 TEST(ControllerStiffnessChange, OverflowingGradientGivesNoNullspaceClimb) {
   const RobotModel model = test::make_paper_4link();
-  ControllerConfig cfg = default_controller_config(model);
-  cfg.stiffness = TaskMatrix::Identity(2, 2) * 1000.0;
-  cfg.nullspace_gain = 1.0;
-  cfg.nullspace_damping = JointVector::Zero(4);
-  cfg.joint_limit_zone_rad = 0.0;
+  const ControllerConfig cfg = climbing_config(model);
   Controller ctl(model, cfg);
   const JointVector q = pose_4link();
   ctl.capture_equilibrium(q);
-  TaskVector d = TaskVector::Zero(2);
-  d(1) = 1.0;
+  const TaskVector d = along_y();
   const ControllerOutput& out = ctl.step(at(q, TaskMatrix::Identity(2, 2) * 1e-300, d));
   EXPECT_TRUE(out.tau_command_Nm.allFinite());
   EXPECT_TRUE(out.tau_nullspace_Nm.allFinite());

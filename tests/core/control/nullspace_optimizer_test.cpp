@@ -13,6 +13,7 @@
 #include "stiffrt/core/feasibility/sfe.hpp"
 #include "stiffrt/core/feasibility/sfr.hpp"
 #include "stiffrt/core/model/workspace.hpp"
+#include "feasibility_planar_arm.hpp"
 #include "test_models.hpp"
 
 using namespace stiffrt::core;
@@ -53,9 +54,7 @@ TEST(NullspaceCost, GradientMatchesFiniteDifferences) {
   {
     JointVector q(4);
     q << 0.3, 0.6, 0.5, 0.7;
-    TaskMatrix K(2, 2);
-    K << 1000, 200, 200, 2000;
-    cases.push_back({stiffrt::test::make_paper_4link(), K, q});
+    cases.push_back({stiffrt::test::make_paper_4link(), stiffrt::test::paper_kc(), q});
   }
   {
     JointVector q(7);
@@ -114,8 +113,7 @@ TEST(NullspaceOptimizer, RaisesSigmaAndHoldsTheEndEffector) {
   const RobotModel model = stiffrt::test::make_paper_4link();
   JointVector q0(4);
   q0 << 0.3, 0.6, 0.5, 0.7;
-  TaskMatrix Kc(2, 2);
-  Kc << 1000, 200, 200, 2000;
+  const TaskMatrix Kc = stiffrt::test::paper_kc();
   SigmaCost cost;
   cost.count = 1;
   cost.directions[0] = TaskVector::Zero(2);

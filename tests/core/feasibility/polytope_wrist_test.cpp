@@ -131,20 +131,28 @@ template <class V>
   return ::testing::AssertionSuccess();
 }
 
-// Property: the force polytope of J[0:3] is the brute-force vertex set, inside every limit.
-TEST(PolytopeWrist, ForcePolytopeOfTheArmsMatchesTheBruteForce) {
+// Calls check(a, J) for every arm, pose and nudge: J the translational rows
+// of the arm's Jacobian with the wrist nudged.
+template <class Check>
+void for_each_arm_pose_and_nudge(Check&& check) {
   for (const char* arm : kArms)
     for (const auto& q : kPosesDeg)
       for (const auto& nudge : kNudges) {
         SCOPED_TRACE(label(arm, nudge));
         const ArmAtPose a = arm_at(arm, q);
-        const TaskJacobian J = nudged_translation(a.J6, nudge);
-        const Polytope p = force_polytope(J, a.limits);
-        const Eigen::MatrixXd B = scaled_transpose(J, a.limits);
-        EXPECT_TRUE(keeps_limits(B, p.vertices));
-        EXPECT_TRUE(same_points(p.vertices, brute_force(B), 3, 1e-9));
-        EXPECT_GT(p.measure, 0.0);
+        check(a, nudged_translation(a.J6, nudge));
       }
+}
+
+// Property: the force polytope of J[0:3] is the brute-force vertex set, inside every limit.
+TEST(PolytopeWrist, ForcePolytopeOfTheArmsMatchesTheBruteForce) {
+  for_each_arm_pose_and_nudge([](const ArmAtPose& a, const TaskJacobian& J) {
+    const Polytope p = force_polytope(J, a.limits);
+    const Eigen::MatrixXd B = scaled_transpose(J, a.limits);
+    EXPECT_TRUE(keeps_limits(B, p.vertices));
+    EXPECT_TRUE(same_points(p.vertices, brute_force(B), 3, 1e-9));
+    EXPECT_GT(p.measure, 0.0);
+  });
 }
 
 // Property: with a diagonal Kc the SFP is Kc⁻¹ times the force polytope, as
@@ -152,30 +160,25 @@ TEST(PolytopeWrist, ForcePolytopeOfTheArmsMatchesTheBruteForce) {
 // full SFP of Fig. 11) give it.
 TEST(PolytopeWrist, SfpIsTheScaledForcePolytope) {
   const double kc = 2500.0;
-  for (const char* arm : kArms)
-    for (const auto& q : kPosesDeg)
-      for (const auto& nudge : kNudges) {
-        SCOPED_TRACE(label(arm, nudge));
-        const ArmAtPose a = arm_at(arm, q);
-        const TaskJacobian J = nudged_translation(a.J6, nudge);
-        std::vector<Eigen::VectorXd> expected = brute_force(scaled_transpose(J, a.limits));
-        for (auto& v : expected) v /= kc;
-        const TaskMatrix Kc = kc * TaskMatrix::Identity(3, 3);
-        const Eigen::MatrixXd BK = scaled_transpose(J, a.limits) * kc;
-        const Polytope section = sfp_polytope(J, Kc, a.limits);
-        EXPECT_TRUE(keeps_limits(BK, section.vertices));
-        EXPECT_TRUE(same_points(section.vertices, expected, 3, 1e-9));
-        const HPolytopeVertices full = sfp_vertices(J, Kc, a.limits);
-        ASSERT_EQ(full.status, HPolytopeStatus::kOk);
-        EXPECT_TRUE(keeps_limits(BK, full.vertices));
-        EXPECT_TRUE(same_points(full.vertices, expected, 3, 1e-9));
-        // The 6-D model's translational section ({0, 1, 2}) is the same set.
-        TaskJacobian J6 = a.J6;
-        J6.topRows(3) = J;
-        TaskMatrix Kc6 = TaskMatrix::Identity(6, 6);
-        Kc6.diagonal() << kc, kc, kc, 250.0, 250.0, 250.0;
-        EXPECT_TRUE(same_points(sfp_polytope(J6, Kc6, a.limits, {0, 1, 2}).vertices, expected, 3, 1e-9));
-      }
+  for_each_arm_pose_and_nudge([&](const ArmAtPose& a, const TaskJacobian& J) {
+    std::vector<Eigen::VectorXd> expected = brute_force(scaled_transpose(J, a.limits));
+    for (auto& v : expected) v /= kc;
+    const TaskMatrix Kc = kc * TaskMatrix::Identity(3, 3);
+    const Eigen::MatrixXd BK = scaled_transpose(J, a.limits) * kc;
+    const Polytope section = sfp_polytope(J, Kc, a.limits);
+    EXPECT_TRUE(keeps_limits(BK, section.vertices));
+    EXPECT_TRUE(same_points(section.vertices, expected, 3, 1e-9));
+    const HPolytopeVertices full = sfp_vertices(J, Kc, a.limits);
+    ASSERT_EQ(full.status, HPolytopeStatus::kOk);
+    EXPECT_TRUE(keeps_limits(BK, full.vertices));
+    EXPECT_TRUE(same_points(full.vertices, expected, 3, 1e-9));
+    // The 6-D model's translational section ({0, 1, 2}) is the same set.
+    TaskJacobian J6 = a.J6;
+    J6.topRows(3) = J;
+    TaskMatrix Kc6 = TaskMatrix::Identity(6, 6);
+    Kc6.diagonal() << kc, kc, kc, 250.0, 250.0, 250.0;
+    EXPECT_TRUE(same_points(sfp_polytope(J6, Kc6, a.limits, {0, 1, 2}).vertices, expected, 3, 1e-9));
+  });
 }
 
 // Property: the full 6-D SFP of each arm (7 joints, 6 coordinates) is its

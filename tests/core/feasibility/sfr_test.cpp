@@ -283,16 +283,31 @@ TEST(Sfr, PlaneRegionAreaApproachesTheSfpArea) {
   EXPECT_DOUBLE_EQ(r.rays[r.min_ray].extent_m, r.min_extent_m);
 }
 
+namespace {
+
+// A bent pose of the LWR-like arm and a stiff 6-D Kc (3e6 N/m, 3e5 N·m/rad)
+// for which the SFR hugs the SFP (the march barely moves the arm).
+JointVector lwr_pose() {
+  JointVector q0(7);
+  q0 << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
+  return q0;
+}
+
+TaskMatrix stiff_6d_kc() {
+  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
+  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
+  return Kc * 1000.0;
+}
+
+}  // namespace
+
 // 3-D translational section of the 7-DOF arm's 6-D task: each ray agrees with
 // the SFP extent for a stiff Kc; the volume matches the SFP's radial
 // quadrature over the same directions.
 TEST(Sfr, SevenDofTranslationalRegionMatchesTheSfp) {
   const RobotModel model = stiffrt::test::make_lwr4_like();
-  JointVector q0(7);
-  q0 << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
-  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
-  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
-  Kc *= 1000.0;
+  const JointVector q0 = lwr_pose();
+  const TaskMatrix Kc = stiff_6d_kc();
   SfrOptions o;
   o.mode = SfrMarchMode::kAdaptive;
   o.step_m = 1e-10;
@@ -347,11 +362,8 @@ TEST(Sfr, BadInputThrowsWithAMessage) {
 // rotational plane (ωx–ωy) works the same way.
 TEST(Sfr, SixDimensionalPlaneSectionsMatchTheSfp) {
   const RobotModel model = stiffrt::test::make_lwr4_like();
-  JointVector q0(7);
-  q0 << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
-  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
-  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
-  Kc *= 1000.0;
+  const JointVector q0 = lwr_pose();
+  const TaskMatrix Kc = stiff_6d_kc();
   Workspace ws(model);
   forward_kinematics(model, q0, ws);
   task_jacobian(model, ws);

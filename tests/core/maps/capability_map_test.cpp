@@ -12,17 +12,14 @@
 #include "stiffrt/core/maps/capability_map.hpp"
 #include "stiffrt/core/feasibility/sfe.hpp"
 #include "stiffrt/core/model/workspace.hpp"
+#include "feasibility_planar_arm.hpp"
 #include "test_models.hpp"
 
 using namespace stiffrt::core;
 
 namespace {
 
-TaskMatrix paper_kc() {
-  TaskMatrix K(2, 2);
-  K << 1000.0, 200.0, 200.0, 2000.0;
-  return K;
-}
+using stiffrt::test::paper_kc;
 
 CapabilitySettings four_link_settings(const RobotModel& model) {
   CapabilitySettings s;
