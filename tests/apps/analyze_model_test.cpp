@@ -7,6 +7,8 @@
 namespace {
 
 using stiffrt::test_cli::expect_bad_input;
+using stiffrt::test_cli::expect_bad_inputs;
+using stiffrt::test_cli::run_json;
 using stiffrt::test_cli::RunResult;
 const auto& run = stiffrt::test_cli::run_cli;
 const std::string kConfig = STIFFRT_CONFIG_DIR "/robots/";
@@ -14,15 +16,16 @@ const std::string kData = STIFFRT_TEST_DATA_DIR "/";
 
 const std::string k2Link = "--config '" + kConfig + "paper_2link.yaml'";
 
+const std::string kModel2Link = "model " + k2Link;
+
 TEST(AnalyzeModel, WrongNumberOfAnglesIsExit2) {
-  expect_bad_input("model " + k2Link + " --q-deg 10", "got 1 angles, the model has 2 joints");
-  expect_bad_input("model " + k2Link + " --q-deg 10,20,30", "got 3 angles");
+  expect_bad_inputs(kModel2Link, {{"--q-deg 10", "got 1 angles, the model has 2 joints"}, {"--q-deg 10,20,30", "got 3 angles"}});
 }
 
 TEST(AnalyzeModel, NonNumberAngleIsExit2) {
-  expect_bad_input("model " + k2Link + " --q-deg 10,abc", "item 2 'abc' is not a finite decimal number");
-  expect_bad_input("model " + k2Link + " --q-deg 10,", "item 2 '' is not a finite decimal number");
-  expect_bad_input("model " + k2Link + " --q-deg 10,inf", "'inf'");
+  expect_bad_inputs(kModel2Link, {{"--q-deg 10,abc", "item 2 'abc' is not a finite decimal number"},
+                                  {"--q-deg 10,", "item 2 '' is not a finite decimal number"},
+                                  {"--q-deg 10,inf", "'inf'"}});
 }
 
 TEST(AnalyzeModel, UnreadableFileIsExit2) {
@@ -35,14 +38,14 @@ TEST(AnalyzeModel, BadModelIsExit2NamingElementAndValue) {
 }
 
 TEST(AnalyzeModel, UnknownFlagIsExit2) {
-  expect_bad_input("model " + k2Link + " --q-deg 10,110 --frobnicate", "unknown flag --frobnicate");
-  expect_bad_input("model " + k2Link + " 10,110", "unexpected argument '10,110'");
+  expect_bad_inputs(kModel2Link, {{"--q-deg 10,110 --frobnicate", "unknown flag --frobnicate"},
+                                  {"10,110", "unexpected argument '10,110'"}});
 }
 
 TEST(AnalyzeModel, MissingFlagIsExit2) {
-  expect_bad_input("model " + k2Link, "missing required flag --q-deg");
+  expect_bad_input(kModel2Link, "missing required flag --q-deg");
   expect_bad_input("model --q-deg 1,2", "missing required flag --config");
-  expect_bad_input("model " + k2Link + " --q-deg", "--q-deg needs a value");
+  expect_bad_input(kModel2Link + " --q-deg", "--q-deg needs a value");
 }
 
 TEST(AnalyzeModel, UnknownOrNoCommandIsExit2) {
@@ -65,9 +68,8 @@ TEST(AnalyzeModel, HelpPrintsUsageAndExits0) {
 // the two-link mass matrix of uniform rods (masses and inertias as in the
 // YAML), zero gravity torque (horizontal arm) and the paper's torque limits.
 TEST(AnalyzeModel, JsonOfPaper2LinkMatchesClosedForms) {
-  const RunResult r = run("model " + k2Link + " --q-deg 10,110 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("model " + k2Link + " --q-deg 10,110 --json", j));
   const double L1 = 0.14, L2 = 0.12;
   const double q1 = 10.0 * M_PI / 180.0, q2 = 110.0 * M_PI / 180.0;
   const double c1 = std::cos(q1), s1 = std::sin(q1), c12 = std::cos(q1 + q2), s12 = std::sin(q1 + q2);
@@ -105,9 +107,8 @@ TEST(AnalyzeModel, JsonOfPaper2LinkMatchesClosedForms) {
 // 0.19 + 0.078 m, identity rotation, a 6 x 7 Jacobian whose z joints give
 // ω = e_z, and no gravity torque on the vertical (z) joints.
 TEST(AnalyzeModel, JsonOfLwr4AtZeroIsUpright) {
-  const RunResult r = run("model --config '" + kConfig + "kuka_lwr4.yaml' --q-deg 0,0,0,0,0,0,0 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("model --config '" + kConfig + "kuka_lwr4.yaml' --q-deg 0,0,0,0,0,0,0 --json", j));
   EXPECT_NEAR(j["pose"]["p_m"][2].get<double>(), 0.11 + 0.8 + 0.19 + 0.078, 1e-12);
   for (int a = 0; a < 3; ++a) {
     for (int b = 0; b < 3; ++b) EXPECT_NEAR(j["pose"]["R"][a][b].get<double>(), a == b ? 1.0 : 0.0, 1e-12);

@@ -1,6 +1,8 @@
 #pragma once
 // Shared by the CLI tests: run the built stiffrt-analyze, capture stdout,
-// stderr and the exit code; closed-form kinematics of the paper's planar arms.
+// stderr and the exit code (its JSON parsed, or a table of bad inputs each
+// checked for exit 2 and one line); closed-form kinematics of the paper's
+// planar arms.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +17,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <nlohmann/json.hpp>
 #include <tinyxml2.h>
 
 namespace stiffrt::test_cli {
@@ -63,7 +66,37 @@ inline void expect_bad_input(const std::string& args, const std::string& expecte
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+// One bad input of a table: the arguments after the table's prefix and the
+// text its one-line error must contain.
+struct BadInput {
+  std::string args;
+  std::string expected;
+};
+
+// expect_bad_input(prefix + " " + row.args, row.expected) for every row.
+inline void expect_bad_inputs(const std::string& prefix, const std::vector<BadInput>& rows) {
+  for (const BadInput& row : rows) expect_bad_input(prefix + " " + row.args, row.expected);
+}
+
+// Runs stiffrt-analyze `args` (with --json): success and its parsed output
+// when it exits 0, else a failure naming the arguments and stderr.
+inline ::testing::AssertionResult run_json(const std::string& args, nlohmann::json& out) {
+  const RunResult r = run_cli(args);
+  if (r.exit_code != 0) {
+    return ::testing::AssertionFailure() << args << ": exit " << r.exit_code << "\nstderr: " << r.err;
+  }
+  out = nlohmann::json::parse(r.out);
+  return ::testing::AssertionSuccess();
+}
+
 inline void write_file(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+// A scratch file (temp_path(name)) holding text; its path.
+inline std::string scratch_file(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  write_file(path, text);
+  return path;
+}
 
 // Planar serial arm with link lengths L (all joints about z, base at origin):
 // closed-form tool position and 2 x n Jacobian.
@@ -93,6 +126,23 @@ inline Eigen::MatrixXd planar_jacobian(const std::vector<double>& L, const Eigen
   return J;
 }
 
+// The paper's Kc of its 2- and 4-link examples: [[1, 0.2], [0.2, 2]] kN/m.
+inline Eigen::Matrix2d paper_kc() {
+  Eigen::Matrix2d K;
+  K << 1000, 200, 200, 2000;
+  return K;
+}
+
+// σ of eq. (8) along d (made unit) for a planar task: 1 / sqrt(uᵀ A u) with
+// A = Kc J Wτ² Jᵀ Kc (eq. 5), Wτ = diag(1 / tau_limit).
+inline double planar_sigma_eq8(const Eigen::MatrixXd& J, const Eigen::Matrix2d& K, const Eigen::VectorXd& tau_limit,
+                               const Eigen::Vector2d& d) {
+  const Eigen::MatrixXd W = tau_limit.cwiseInverse().asDiagonal();
+  const Eigen::Matrix2d A = K * J * W * W * J.transpose() * K;
+  const Eigen::Vector2d u = d.normalized();
+  return 1.0 / std::sqrt(u.dot(A * u));
+}
+
 // Well-formed XML whose root is <svg>; the ids of every <g>.
 inline std::vector<std::string> svg_group_ids(const std::string& path, bool& well_formed) {
   tinyxml2::XMLDocument doc;
@@ -117,8 +167,9 @@ inline bool contains(const std::vector<std::string>& v, const std::string& s) {
 }
 
 // Runs stiffrt-analyze `args` --svg <temp file>: exit 0, well-formed SVG,
-// and a <g> with each of the ids in `groups`.
-inline void expect_svg_groups(const std::string& args, const std::vector<std::string>& groups) {
+// a <g> with each of the ids in `groups` and none with an id in `absent`.
+inline void expect_svg_groups(const std::string& args, const std::vector<std::string>& groups,
+                              const std::vector<std::string>& absent = {}) {
   const std::string svg = temp_path("figure.svg");
   const RunResult r = run_cli(args + " --svg '" + svg + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -126,6 +177,7 @@ inline void expect_svg_groups(const std::string& args, const std::vector<std::st
   const auto ids = svg_group_ids(svg, ok);
   EXPECT_TRUE(ok) << svg << " is not well-formed SVG";
   for (const auto& id : groups) EXPECT_TRUE(contains(ids, id)) << id;
+  for (const auto& id : absent) EXPECT_FALSE(contains(ids, id)) << id;
   std::filesystem::remove(svg);
 }
 

@@ -14,14 +14,7 @@ const std::vector<double> kL = {0.2, 0.2, 0.2, 0.2};  // Sec. V-A
 const std::string k4Link = "--config '" + kConfigDir + "paper_4link.yaml'";
 
 double sigma_eq8(const Eigen::VectorXd& q, const Eigen::Vector2d& d) {
-  Eigen::Matrix2d K;
-  K << 1000, 200, 200, 2000;
-  const Eigen::Vector4d lim(5, 4, 3, 2);
-  const Eigen::MatrixXd J = planar_jacobian(kL, q);
-  const Eigen::MatrixXd W = lim.cwiseInverse().asDiagonal();
-  const Eigen::Matrix2d A = K * J * W * W * J.transpose() * K;  // eq. (5)
-  const Eigen::Vector2d u = d.normalized();
-  return 1.0 / std::sqrt(u.dot(A * u));
+  return planar_sigma_eq8(planar_jacobian(kL, q), paper_kc(), Eigen::Vector4d(5, 4, 3, 2), d);
 }
 
 Eigen::VectorXd vec(const nlohmann::json& a) {
@@ -34,10 +27,9 @@ Eigen::VectorXd vec(const nlohmann::json& a) {
 TEST(OptimizeCli, RaisesSigmaAndKeepsTheEndEffector) {
   for (const char* pose : {"A", "D"}) {
     for (const Eigen::Vector2d& d : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, 1)}) {
-      const RunResult r = run_cli("optimize " + k4Link + " --pose " + pose + " --direction " + std::to_string(d.x()) +
-                                  "," + std::to_string(d.y()) + " --json");
-      ASSERT_EQ(r.exit_code, 0) << r.err;
-      const auto j = nlohmann::json::parse(r.out);
+      nlohmann::json j;
+      ASSERT_TRUE(run_json("optimize " + k4Link + " --pose " + pose + " --direction " + std::to_string(d.x()) +
+                                  "," + std::to_string(d.y()) + " --json", j));
       const Eigen::VectorXd qi = vec(j["q_initial_rad"]), qf = vec(j["q_final_rad"]);
       ASSERT_EQ(qi.size(), 4);
       ASSERT_EQ(qf.size(), 4);
@@ -55,9 +47,8 @@ TEST(OptimizeCli, RaisesSigmaAndKeepsTheEndEffector) {
 
 // The initial configuration is the one asked for.
 TEST(OptimizeCli, InitialConfigurationIsTheGivenPose) {
-  const RunResult r = run_cli("optimize " + k4Link + " --q-deg 60,-30,-40,-50 --direction 1,0 --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("optimize " + k4Link + " --q-deg 60,-30,-40,-50 --direction 1,0 --json", j));
   const Eigen::VectorXd qi = vec(j["q_initial_rad"]);
   const double deg[] = {60, -30, -40, -50};
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(qi[i], deg[i] * M_PI / 180.0, 1e-12);
@@ -80,15 +71,9 @@ TEST(OptimizeCli, PlanesPicksTheDrawnPlanes) {
                    std::vector<std::string>{"regions-xz", "regions-yz"}},
         std::tuple{std::string(" --planes yz,xz"), std::vector<std::string>{"regions-yz", "regions-xz"},
                    std::vector<std::string>{"regions-xy"}}}) {
-    const RunResult r = run_cli(coman + planes + " --svg '" + svg + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    bool ok = false;
-    const auto ids = svg_group_ids(svg, ok);
-    EXPECT_TRUE(ok);
-    for (const auto& id : present) EXPECT_TRUE(contains(ids, id)) << planes << ": " << id;
-    for (const auto& id : absent) EXPECT_FALSE(contains(ids, id)) << planes << ": " << id;
+    SCOPED_TRACE(planes);
+    expect_svg_groups(coman + planes, present, absent);
   }
-  std::filesystem::remove(svg);
   expect_bad_input(coman + " --planes xw --svg '" + svg + "'", "'xw' in 'xw' is not a plane of this task; expected a comma list of xy, xz, yz");
   expect_bad_input(coman + " --planes xy,xy --svg '" + svg + "'", "'xy' given twice");
   expect_bad_input(coman + " --planes xy", "only with --svg");
@@ -99,23 +84,24 @@ TEST(OptimizeCliErrors, NonRedundantArm) {
   expect_bad_input("optimize --config '" + kConfigDir + "paper_2link.yaml' --pose A", "needs a redundant arm");
 }
 
+const std::string kOptimize4Link = "optimize " + k4Link;
+
 TEST(OptimizeCliErrors, WrongNumberOfJointAngles) {
-  expect_bad_input("optimize " + k4Link + " --q-deg 10,20", "got 2 angles, the model has 4 joints");
+  expect_bad_inputs(kOptimize4Link, {{"--q-deg 10,20", "got 2 angles, the model has 4 joints"}});
 }
 
 TEST(OptimizeCliErrors, UnknownFlagAndBadIterations) {
-  expect_bad_input("optimize " + k4Link + " --pose A --fast", "--fast");
-  expect_bad_input("optimize " + k4Link + " --pose A --iterations 0", "--iterations");
+  expect_bad_inputs(kOptimize4Link, {{"--pose A --fast", "--fast"}, {"--pose A --iterations 0", "--iterations"}});
 }
 
 TEST(OptimizeCliErrors, ZeroLengthDirection) {
-  expect_bad_input("optimize " + k4Link + " --pose A --direction 0,0", "zero length");
+  expect_bad_inputs(kOptimize4Link, {{"--pose A --direction 0,0", "zero length"}});
 }
 
 TEST(OptimizeCliErrors, SingularPoseAndBadKc) {
-  expect_bad_input("optimize " + k4Link + " --q-deg 0,0,0,0", "singular");
-  expect_bad_input("optimize " + k4Link + " --pose A --kc 1000,2000,3000", "got 3 values");
-  expect_bad_input("optimize " + k4Link + " --pose A --kc -1000,-2000", "symmetric positive definite");
+  expect_bad_inputs(kOptimize4Link, {{"--q-deg 0,0,0,0", "singular"},
+                                     {"--pose A --kc 1000,2000,3000", "got 3 values"},
+                                     {"--pose A --kc -1000,-2000", "symmetric positive definite"}});
 }
 
 }  // namespace

@@ -14,12 +14,6 @@ const Eigen::Vector2d kTauLim(3.0, 2.0);      // |τ1| ≤ 3, |τ2| ≤ 2 N·m
 const std::string k2Link = "--config '" + kConfigDir + "paper_2link.yaml'";
 const std::string kBare2Link = "--config '" + kConfigDir + "robots/paper_2link.yaml'";
 
-Eigen::Matrix2d paper_kc() {
-  Eigen::Matrix2d K;
-  K << 1000, 200, 200, 2000;  // [[1, 0.2], [0.2, 2]] kN/m
-  return K;
-}
-
 Eigen::Vector2d deg2rad(double a, double b) { return {a * M_PI / 180.0, b * M_PI / 180.0}; }
 
 nlohmann::json region_json(const std::string& args) {
@@ -96,8 +90,7 @@ TEST(RegionCli, SfpAndSfeExtentsMatchClosedForms) {
       const double sfp = (1.0 / t.array()).minCoeff(&joint);
       EXPECT_NEAR(j["extent_m"]["sfp"].get<double>(), sfp, 1e-9 * sfp) << c.pose << " d=" << d.transpose();
       EXPECT_EQ(j["sfp_limiting_joint"].get<int>(), joint + 1);
-      const Eigen::Matrix2d A = K * J * W * W * J.transpose() * K;  // eq. (5)
-      const double sigma = 1.0 / std::sqrt(d.dot(A * d));           // eq. (8)
+      const double sigma = planar_sigma_eq8(J, K, kTauLim, d);  // eq. (5), (8)
       EXPECT_NEAR(j["extent_m"]["sfe"].get<double>(), sigma, 1e-9 * sigma);
       // The ellipse is inscribed in the polytope: σ ≤ SFP extent in every direction.
       EXPECT_LE(sigma, sfp * (1 + 1e-12));
@@ -179,9 +172,8 @@ TEST(RegionCli, SvgIsWellFormedWithExpectedGroups) {
 // Sweep (Fig. 2): each trace point lies on the ray (FK(q) = x0 + s d) and its
 // eq. (3) torque agrees with the direct form Jᵀ(q) Kc s d to first order.
 TEST(SweepCli, TracePointsAreOnTheRayAndTorquesMatchDirectForm) {
-  const RunResult r = run_cli("sweep " + k2Link + " --poses A,B --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("sweep " + k2Link + " --poses A,B --json", j));
   ASSERT_EQ(j["curves"].size(), 2u);
   const Eigen::Vector2d d(0, -1);
   for (std::size_t c = 0; c < 2; ++c) {
@@ -214,9 +206,8 @@ TEST(RegionCli, SixDimensionalTaskReportsTranslationalVolumes) {
   ASSERT_TRUE(j["sfr"].contains("volume_m3")) << j.dump();
   ASSERT_TRUE(j["sfp"].contains("volume_m3")) << j.dump();
   EXPECT_FALSE(j["sfr"].contains("area_m2"));
-  const RunResult mr = run_cli("model " + lwr + q + " --json");
-  ASSERT_EQ(mr.exit_code, 0) << mr.err;
-  const auto mj = nlohmann::json::parse(mr.out);
+  nlohmann::json mj;
+  ASSERT_TRUE(run_json("model " + lwr + q + " --json", mj));
   Eigen::MatrixXd J(6, 7);
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 7; ++c) J(r, c) = mj["jacobian"][r][c].get<double>();
@@ -252,37 +243,36 @@ TEST(RegionCli, SixDimensionalSvgHasThreePlaneSections) {
 }
 
 TEST(SweepCliErrors, BadInputIsOneLineAndExit2) {
-  expect_bad_input("sweep " + k2Link + " --poses A,Q", "no configuration 'Q'");
-  expect_bad_input("sweep " + k2Link + " --pose A --direction 0,0", "zero length");
-  expect_bad_input("sweep " + k2Link + " --pose A --bogus", "unknown flag --bogus");
-  expect_bad_input("sweep " + k2Link + " --q-deg 1,2,3", "got 3 angles, the model has 2 joints");
-  expect_bad_input("sweep " + k2Link + " --pose A --kc 1000,0,0,-1", "symmetric positive definite");
+  expect_bad_inputs("sweep " + k2Link, {{"--poses A,Q", "no configuration 'Q'"},
+                                        {"--pose A --direction 0,0", "zero length"},
+                                        {"--pose A --bogus", "unknown flag --bogus"},
+                                        {"--q-deg 1,2,3", "got 3 angles, the model has 2 joints"},
+                                        {"--pose A --kc 1000,0,0,-1", "symmetric positive definite"}});
 }
 
-TEST(RegionCliErrors, UnknownFlag) { expect_bad_input("region " + k2Link + " --pose A --bogus 1", "--bogus"); }
+const std::string kRegion2Link = "region " + k2Link;
+
+TEST(RegionCliErrors, UnknownFlag) { expect_bad_inputs(kRegion2Link, {{"--pose A --bogus 1", "--bogus"}}); }
 
 TEST(RegionCliErrors, WrongNumberOfJointAngles) {
-  expect_bad_input("region " + k2Link + " --q-deg 10,20,30", "got 3 angles, the model has 2 joints");
+  expect_bad_inputs(kRegion2Link, {{"--q-deg 10,20,30", "got 3 angles, the model has 2 joints"}});
 }
 
-TEST(RegionCliErrors, ZeroLengthDirection) {
-  expect_bad_input("region " + k2Link + " --pose A --direction 0,0", "zero length");
-}
+TEST(RegionCliErrors, ZeroLengthDirection) { expect_bad_inputs(kRegion2Link, {{"--pose A --direction 0,0", "zero length"}}); }
 
 TEST(RegionCliErrors, WrongDimensionDirection) {
-  expect_bad_input("region " + k2Link + " --pose A --direction 1,0,0", "got 3 components");
+  expect_bad_inputs(kRegion2Link, {{"--pose A --direction 1,0,0", "got 3 components"}});
 }
 
 TEST(RegionCliErrors, SingularPose) {
-  expect_bad_input("region " + k2Link + " --q-deg 30,0", "singular");
-  expect_bad_input("region " + k2Link + " --q-deg 30,180", "singular");
+  expect_bad_inputs(kRegion2Link, {{"--q-deg 30,0", "singular"}, {"--q-deg 30,180", "singular"}});
 }
 
 TEST(RegionCliErrors, KcNotSpdOrWrongSize) {
-  expect_bad_input("region " + k2Link + " --pose A --kc 1000,0,0,-5", "symmetric positive definite");
-  expect_bad_input("region " + k2Link + " --pose A --kc 1000,200,300,2000", "symmetric positive definite");
-  expect_bad_input("region " + k2Link + " --pose A --kc 1,2,3", "got 3 values");
-  expect_bad_input("region " + k2Link + " --pose A --q-deg 1,2", "exactly one of");
+  expect_bad_inputs(kRegion2Link, {{"--pose A --kc 1000,0,0,-5", "symmetric positive definite"},
+                                   {"--pose A --kc 1000,200,300,2000", "symmetric positive definite"},
+                                   {"--pose A --kc 1,2,3", "got 3 values"},
+                                   {"--pose A --q-deg 1,2", "exactly one of"}});
   expect_bad_input("region " + kBare2Link + " --q-deg 10,110 --direction 0,-1", "--kc: required");
 }
 
@@ -304,13 +294,10 @@ TEST(RegionCliErrors, AnalysisConfigIsStrict) {
   std::filesystem::remove(path);
 }
 
-TEST(RegionCliErrors, UnknownPoseName) {
-  expect_bad_input("region " + k2Link + " --pose C", "no configuration 'C'");
-}
+TEST(RegionCliErrors, UnknownPoseName) { expect_bad_inputs(kRegion2Link, {{"--pose C", "no configuration 'C'"}}); }
 
 TEST(RegionCliErrors, BadStepOrDirections) {
-  expect_bad_input("region " + k2Link + " --pose A --step 0", "--step");
-  expect_bad_input("region " + k2Link + " --pose A --directions 2.5", "--directions");
+  expect_bad_inputs(kRegion2Link, {{"--pose A --step 0", "--step"}, {"--pose A --directions 2.5", "--directions"}});
 }
 
 // Bug 6 of issue 21: a step that would never end is refused at once, with
@@ -318,9 +305,9 @@ TEST(RegionCliErrors, BadStepOrDirections) {
 // than the per-call budget, and sweep takes the same bound.
 TEST(RegionCliErrors, StepTooSmallToEndIsRefused) {
   for (const char* step : {"1e-300", "1e-8", "1e-6"}) {
-    expect_bad_input("region " + k2Link + " --pose A --step " + step, "2e-06 <= step <= 0.1");
+    expect_bad_input(kRegion2Link + " --pose A --step " + step, "2e-06 <= step <= 0.1");
   }
-  expect_bad_input("region " + k2Link + " --pose A --step 2e-6 --directions 100000", "at most 2.5e+08 a call");
+  expect_bad_input(kRegion2Link + " --pose A --step 2e-6 --directions 100000", "at most 2.5e+08 a call");
   expect_bad_input("sweep " + k2Link + " --pose A --step 1e-300", "2e-06 <= step <= 0.1");
 }
 

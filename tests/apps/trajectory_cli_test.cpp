@@ -44,25 +44,22 @@ void closed_form(double q1, double q2, double& sigma, double& sfp) {
 }
 
 std::string write_csv() {
-  const std::string path = temp_path("trajectory.csv");
-  write_file(path,
-             "t_s,mode,q1_rad,q2_rad\n"
-             "0.01,hold,0.3,0.4\n"
-             "0.02,active,0.3,0.4\n"
-             "0.03,active,0.4,0.5\n"
-             "0.04,active,0.5,0.55\n"
-             "0.05,active,0.6,0.6\n"
-             "0.06,shutdown,0.9,0.9\n");
-  return path;
+  return scratch_file("trajectory.csv",
+                      "t_s,mode,q1_rad,q2_rad\n"
+                      "0.01,hold,0.3,0.4\n"
+                      "0.02,active,0.3,0.4\n"
+                      "0.03,active,0.4,0.5\n"
+                      "0.04,active,0.5,0.55\n"
+                      "0.05,active,0.6,0.6\n"
+                      "0.06,shutdown,0.9,0.9\n");
 }
 
 // Property: the first and last active rows (not the hold or shutdown rows)
 // are the initial and final poses, and their σ and SFP extent are the closed form.
 TEST(TrajectoryCli, SigmaAndSfpAtBothEndsAreTheClosedForm) {
   const std::string csv = write_csv();
-  const RunResult r = run_cli("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --csv '" + csv + "' --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --csv '" + csv + "' --json", j));
   EXPECT_EQ(j["active_rows"].get<int>(), 4);
   ASSERT_EQ(j["poses"].size(), 4u);
   EXPECT_DOUBLE_EQ(j["poses"][0]["t_s"].get<double>(), 0.02);
@@ -78,9 +75,8 @@ TEST(TrajectoryCli, SigmaAndSfpAtBothEndsAreTheClosedForm) {
   // projected extent is unbounded (null in JSON).
   EXPECT_TRUE(j["sfp_projected_extent_initial_m"].is_null()) << j.dump();
   // --until 0.04 drops the last active row: the final pose is t = 0.04.
-  const RunResult u = run_cli("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --until 0.04 --csv '" + csv + "' --json");
-  ASSERT_EQ(u.exit_code, 0) << u.err;
-  const auto k = nlohmann::json::parse(u.out);
+  nlohmann::json k;
+  ASSERT_TRUE(run_json("trajectory " + kFrames + " " + kKc + " --direction 0,1,0 --until 0.04 --csv '" + csv + "' --json", k));
   EXPECT_EQ(k["active_rows"].get<int>(), 3);
   double s2, e2;
   closed_form(0.5, 0.55, s2, e2);
@@ -93,13 +89,11 @@ const std::string kLwrKc = "--kc 3000,3000,3000,300,300,300";
 
 // Three active poses of the LWR 4 (7 joints, 6-D task: one degree of redundancy).
 std::string write_lwr_csv() {
-  const std::string path = temp_path("lwr_trajectory.csv");
-  write_file(path,
-             "t_s,mode,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad\n"
-             "0.50,active,-1.0769,-0.2321,0.3927,-0.7487,-1.6284,0.9250,-0.6632\n"
-             "0.60,active,-0.8,-0.2,0.3,-0.75,-1.7,0.95,-0.68\n"
-             "0.70,active,0.05,-0.2,-0.08,-0.75,-2.2,1.16,-0.8\n");
-  return path;
+  return scratch_file("lwr_trajectory.csv",
+                      "t_s,mode,q1_rad,q2_rad,q3_rad,q4_rad,q5_rad,q6_rad,q7_rad\n"
+                      "0.50,active,-1.0769,-0.2321,0.3927,-0.7487,-1.6284,0.9250,-0.6632\n"
+                      "0.60,active,-0.8,-0.2,0.3,-0.75,-1.7,0.95,-0.68\n"
+                      "0.70,active,0.05,-0.2,-0.08,-0.75,-2.2,1.16,-0.8\n");
 }
 
 // The SFP's support along y, max δy over {|W Jᵀ Kc δx|∞ ≤ 1}, for a 7 x 6
@@ -123,9 +117,8 @@ double support_y(const Eigen::MatrixXd& J, const Eigen::VectorXd& kc, const Eige
 // ctest); it is at least the extent along the ray (the ray lies in the SFP).
 TEST(TrajectoryCli, ProjectedSfpExtentIsTheClosedFormSupport) {
   const std::string csv = write_lwr_csv();
-  const RunResult r = run_cli("trajectory " + kLwr + " " + kLwrKc + " --direction 0,1,0 --csv '" + csv + "' --json");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  nlohmann::json j;
+  ASSERT_TRUE(run_json("trajectory " + kLwr + " " + kLwrKc + " --direction 0,1,0 --csv '" + csv + "' --json", j));
   Eigen::VectorXd kc(6);
   kc << 3000, 3000, 3000, 300, 300, 300;
   // The CSV's first and last rows in degrees (12 digits).
@@ -133,9 +126,8 @@ TEST(TrajectoryCli, ProjectedSfpExtentIsTheClosedFormSupport) {
                                                "sfp_projected_extent_initial_m", "sfp_extent_initial_m"},
                                     std::tuple{"2.86478897565,-11.4591559026,-4.58366236105,-42.9718346348,-126.050714929,66.4631042352,-45.8366236105",
                                                "sfp_projected_extent_final_m", "sfp_extent_final_m"}}) {
-    const RunResult m = run_cli("model " + kLwr + " --q-deg " + q + " --json");
-    ASSERT_EQ(m.exit_code, 0) << m.err;
-    const auto mj = nlohmann::json::parse(m.out);
+    nlohmann::json mj;
+    ASSERT_TRUE(run_json("model " + kLwr + " --q-deg " + q + " --json", mj));
     Eigen::MatrixXd J(6, 7);
     for (int r6 = 0; r6 < 6; ++r6) {
       for (int c = 0; c < 7; ++c) J(r6, c) = mj["jacobian"][r6][c].get<double>();
