@@ -13,7 +13,7 @@
 #include <set>
 
 #include "model/model_loader_detail.hpp"
-#include "model/urdf_prepass.hpp"
+#include "model/urdf/urdf_prepass.hpp"
 #include "stiffrt/core/model/model_loader.hpp"
 
 namespace stiffrt::core {
