@@ -101,6 +101,12 @@ JointVector parse_q_deg(const std::string& text, const RobotModel& model, const 
   return q;
 }
 
+bool printed_help(const Flags& flags, std::string (*usage)()) {
+  if (!flags.has("--help")) return false;
+  std::cout << usage();
+  return true;
+}
+
 std::string task_name(TaskSpace task) {
   switch (task) {
     case TaskSpace::kPlanarXY:

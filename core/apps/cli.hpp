@@ -48,6 +48,10 @@ class Flags {
 // accepted (check flags.has("--help") before anything else).
 Flags parse_flags(const std::vector<std::string>& args, const std::vector<FlagSpec>& spec);
 
+// True when the flags ask for --help: usage() is then printed on stdout and
+// the subcommand returns kExitOk without doing anything else.
+bool printed_help(const Flags& flags, std::string (*usage)());
+
 // The flag table as usage text, one flag a line.
 std::string flags_usage(const std::vector<FlagSpec>& spec);
 

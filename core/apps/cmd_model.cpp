@@ -51,10 +51,7 @@ void print_row(std::ostream& os, const Eigen::MatrixBase<Derived>& v) {
 
 int run_model(const std::vector<std::string>& args) {
   const Flags flags = parse_flags(args, kFlags);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
+  if (printed_help(flags, usage)) return kExitOk;
   const std::string config = flags.value("--config");
   const RobotModel model = load_robot_model(config, chain_choice(flags));
   const JointVector q_si = parse_q_deg(flags.value("--q-deg"), model);

@@ -85,12 +85,8 @@ std::string fmt_deg(const RobotModel& model, const Eigen::MatrixBase<Derived>& q
 }
 
 int run_optimize(const std::vector<std::string>& args) {
-  const std::vector<FlagSpec> spec = optimize_flags();
-  const Flags flags = parse_flags(args, spec);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
+  const Flags flags = parse_flags(args, optimize_flags());
+  if (printed_help(flags, usage)) return kExitOk;
   const AnalysisInputs in = resolve_analysis_inputs(flags);
   const RobotModel& model = in.config.model;
   check_redundant(model);

@@ -119,12 +119,8 @@ void print_text(const RobotModel& model, const AnalysisInputs& in, const RegionR
 }
 
 int run_region(const std::vector<std::string>& args) {
-  const std::vector<FlagSpec> spec = region_flags();
-  const Flags flags = parse_flags(args, spec);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
+  const Flags flags = parse_flags(args, region_flags());
+  if (printed_help(flags, usage)) return kExitOk;
   const AnalysisInputs in = resolve_analysis_inputs(flags);
   const RobotModel& model = in.config.model;
   RegionRequest req;

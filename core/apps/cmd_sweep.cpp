@@ -158,12 +158,8 @@ void print_text(const RobotModel& model, const TaskMatrix& Kc, const TaskVector&
 }
 
 int run_sweep(const std::vector<std::string>& args) {
-  const std::vector<FlagSpec> spec = sweep_flags();
-  const Flags flags = parse_flags(args, spec);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
+  const Flags flags = parse_flags(args, sweep_flags());
+  if (printed_help(flags, usage)) return kExitOk;
   const double step = march_step(flags);
   const std::vector<std::string> names = pose_names(flags);
   const std::vector<AnalysisInputs> inputs = inputs_per_pose(flags, names);

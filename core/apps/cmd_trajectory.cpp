@@ -228,12 +228,8 @@ void print_text(const RobotModel& model, const TrajectoryRun& run) {
 }
 
 int run_trajectory(const std::vector<std::string>& args) {
-  const std::vector<FlagSpec> spec = trajectory_flags();
-  const Flags flags = parse_flags(args, spec);
-  if (flags.has("--help")) {
-    std::cout << usage();
-    return kExitOk;
-  }
+  const Flags flags = parse_flags(args, trajectory_flags());
+  if (printed_help(flags, usage)) return kExitOk;
   const AnalysisConfig cfg = load_analysis_config(flags.value("--config"), chain_choice(flags));
   const RobotModel& model = cfg.model;
   if (model.task == TaskSpace::kPlanarXY) throw UsageError("trajectory: " + model.name + " is planar; it draws 3-D sections");
