@@ -23,23 +23,14 @@ namespace {
 
 using stiffrt::test::paper_kc;
 
-JointVector lwr_q() {
-  JointVector q(7);
-  q << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
-  return q;
-}
-
-TaskMatrix lwr_kc6() {
-  TaskMatrix K = TaskMatrix::Zero(6, 6);
-  K.diagonal() << 3000, 3000, 3000, 300, 300, 300;
-  return K;
-}
+using stiffrt::test::lwr4_like_bent_pose;
+using stiffrt::test::lwr4_like_kc6;
 
 struct Lwr {
   RobotModel model = stiffrt::test::make_lwr4_like();
   Workspace ws{model};
   Lwr() {
-    forward_kinematics(model, lwr_q(), ws);
+    forward_kinematics(model, lwr4_like_bent_pose(), ws);
     task_jacobian(model, ws);
   }
 };
@@ -54,7 +45,7 @@ SfrOptions incremental_options(double step) {
 void BM_Sfe7Dof6D(benchmark::State& state) {
   Lwr a;
   const JointVector w = torque_scaling(a.model.torque_limits());
-  const TaskMatrix Kc = lwr_kc6();
+  const TaskMatrix Kc = lwr4_like_kc6();
   SfeWorkspace sws(7, 6);
   SfeAxes ax;
   for (auto _ : state) {
@@ -68,11 +59,11 @@ void BM_SfeSigma7Dof6D(benchmark::State& state) {
   Lwr a;
   const JointVector w = torque_scaling(a.model.torque_limits());
   TaskMatrix A;
-  sfe_matrix(a.ws.J, lwr_kc6(), w, A);
+  sfe_matrix(a.ws.J, lwr4_like_kc6(), w, A);
   const TaskVector d = TaskVector::Ones(6);
   double s = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(sfe_matrix(a.ws.J, lwr_kc6(), w, A));
+    benchmark::DoNotOptimize(sfe_matrix(a.ws.J, lwr4_like_kc6(), w, A));
     benchmark::DoNotOptimize(sfe_sigma(A, d, s));
   }
 }
@@ -88,14 +79,14 @@ void BM_SigmaCostGradient7Dof6D(benchmark::State& state) {
   cost.weights[0] = 1.0;
   double V = 0.0;
   JointVector g(7);
-  const TaskMatrix Kc = lwr_kc6();
-  for (auto _ : state) benchmark::DoNotOptimize(sigma_cost_gradient(a.model, lwr_q(), Kc, w, cost, a.ws, V, g));
+  const TaskMatrix Kc = lwr4_like_kc6();
+  for (auto _ : state) benchmark::DoNotOptimize(sigma_cost_gradient(a.model, lwr4_like_bent_pose(), Kc, w, cost, a.ws, V, g));
 }
 BENCHMARK(BM_SigmaCostGradient7Dof6D);
 
 void BM_NullspaceProjector7Dof6D(benchmark::State& state) {
   Lwr a;
-  mass_matrix(a.model, lwr_q(), a.ws);
+  mass_matrix(a.model, lwr4_like_bent_pose(), a.ws);
   NullspaceWorkspace nws(7, 6);
   JointMatrix N(7, 7);
   for (auto _ : state) benchmark::DoNotOptimize(nullspace_projector(a.ws.J, a.ws.M, nws, N));
@@ -108,14 +99,14 @@ void BM_PredictedSfrMargin7Dof6D(benchmark::State& state) {
   const JointVector tau = JointVector::Zero(7);
   const TaskVector d = TaskVector::Ones(6);
   SfrMargin mg;
-  for (auto _ : state) benchmark::DoNotOptimize(predicted_sfr_margin(a.ws.J, lwr_kc6(), lim, tau, d, nullptr, nullptr, mg));
+  for (auto _ : state) benchmark::DoNotOptimize(predicted_sfr_margin(a.ws.J, lwr4_like_kc6(), lim, tau, d, nullptr, nullptr, mg));
 }
 BENCHMARK(BM_PredictedSfrMargin7Dof6D);
 
 // As the controller calls it: with the load term (∂(Jᵀ f)/∂q and J̃).
 void BM_PredictedSfrMarginLoad7Dof6D(benchmark::State& state) {
   Lwr a;
-  mass_matrix(a.model, lwr_q(), a.ws);
+  mass_matrix(a.model, lwr4_like_bent_pose(), a.ws);
   NullspaceWorkspace nws(7, 6);
   dynamically_consistent_inverse(a.ws.J, a.ws.M, nws);
   TaskVector f = TaskVector::Zero(6);
@@ -124,7 +115,7 @@ void BM_PredictedSfrMarginLoad7Dof6D(benchmark::State& state) {
   const JointVector lim = a.model.torque_limits();
   const JointVector tau = a.ws.J.transpose() * f;
   const TaskVector d = TaskVector::Ones(6);
-  const TaskMatrix Kc = lwr_kc6();
+  const TaskMatrix Kc = lwr4_like_kc6();
   SfrMargin mg;
   for (auto _ : state) {
     benchmark::DoNotOptimize(predicted_sfr_margin(a.ws.J, Kc, lim, tau, d, &a.ws.dJtf_dq, &nws.J_tilde, mg));
@@ -176,13 +167,13 @@ BENCHMARK(BM_SfrPlane4Link720)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // the 6-D task (orientation held).
 void BM_Sfr3d7Dof1000(benchmark::State& state) {
   RobotModel model = stiffrt::test::make_lwr4_like();
-  TaskMatrix Kc = lwr_kc6();
+  TaskMatrix Kc = lwr4_like_kc6();
   if (state.range(0) == 0) {
     model.task = TaskSpace::kPosition3D;
     Kc = TaskMatrix::Identity(3, 3) * 3000.0;
   }
   const SfrOptions o;  // the default (bracketed) march
-  for (auto _ : state) benchmark::DoNotOptimize(sfr_region_3d(model, lwr_q(), Kc, 1000, {0, 1, 2}, o).measure);
+  for (auto _ : state) benchmark::DoNotOptimize(sfr_region_3d(model, lwr4_like_bent_pose(), Kc, 1000, {0, 1, 2}, o).measure);
 }
 BENCHMARK(BM_Sfr3d7Dof1000)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

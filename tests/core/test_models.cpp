@@ -236,6 +236,18 @@ core::JointVector random_q(const RobotModel& model, std::mt19937& rng) {
   return q;
 }
 
+core::JointVector lwr4_like_bent_pose() {
+  core::JointVector q(7);
+  q << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
+  return q;
+}
+
+core::TaskMatrix lwr4_like_kc6() {
+  core::TaskMatrix K = core::TaskMatrix::Zero(6, 6);
+  K.diagonal() << 3000, 3000, 3000, 300, 300, 300;
+  return K;
+}
+
 core::JointVector random_joint_vector(int n, double scale, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-scale, scale);
   core::JointVector v(n);

@@ -23,6 +23,10 @@ core::RobotModel make_paper_4link();
 // 0.40 / 0.39 / 0.078 m; about 2 kg per segment; torque limits 176, 176, 100,
 // 100, 100, 38, 38 N·m; task kPose6D at the flange.
 core::RobotModel make_lwr4_like();
+// A bent, non-singular pose of make_lwr4_like and its diagonal 6-D Kc
+// (3000 N/m along x y z, 300 N·m/rad about them).
+core::JointVector lwr4_like_bent_pose();
+core::TaskMatrix lwr4_like_kc6();
 
 // A random serial chain with `dof` joints drawn from `seed`: random unit axes,
 // joint origins (rotation and up to 0.3 m offset), masses, COMs and valid

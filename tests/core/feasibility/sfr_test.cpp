@@ -285,19 +285,10 @@ TEST(Sfr, PlaneRegionAreaApproachesTheSfpArea) {
 
 namespace {
 
-// A bent pose of the LWR-like arm and a stiff 6-D Kc (3e6 N/m, 3e5 N·m/rad)
-// for which the SFR hugs the SFP (the march barely moves the arm).
-JointVector lwr_pose() {
-  JointVector q0(7);
-  q0 << 0.2, 0.6, -0.3, -1.2, 0.4, 0.8, 0.1;
-  return q0;
-}
-
-TaskMatrix stiff_6d_kc() {
-  TaskMatrix Kc = TaskMatrix::Zero(6, 6);
-  Kc.diagonal() << 3000, 3000, 3000, 300, 300, 300;
-  return Kc * 1000.0;
-}
+// The LWR-like arm's bent pose and a stiff 6-D Kc (3e6 N/m, 3e5 N·m/rad) for
+// which the SFR hugs the SFP (the march barely moves the arm).
+JointVector lwr_pose() { return stiffrt::test::lwr4_like_bent_pose(); }
+TaskMatrix stiff_6d_kc() { return stiffrt::test::lwr4_like_kc6() * 1000.0; }
 
 }  // namespace
 
