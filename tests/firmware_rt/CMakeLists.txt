@@ -42,4 +42,11 @@ if(TARGET stiffrt_lcm_jar)
             ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stiffrt> ${CMAKE_BINARY_DIR}/stiffrt_lcm.jar ${_lcm_type_count}
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy_window)
   set_tests_properties(LcmSpy.WindowDecodesARunningLoop PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120 LABELS lcm)
+  # Its "Undecodable" column when a channel's viewer is opened by a double click
+  # (issue 24 item 7): what the count is, measured in lcm-spy's own JVM.
+  add_test(NAME LcmSpy.ViewerUndecodableIsTheOpeningRace
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/netns-run ${CMAKE_CURRENT_SOURCE_DIR}/telemetry/lcm_spy_viewers.sh
+            ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stiffrt> ${CMAKE_BINARY_DIR}/stiffrt_lcm.jar
+            ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy_viewers)
+  set_tests_properties(LcmSpy.ViewerUndecodableIsTheOpeningRace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS lcm)
 endif()

@@ -21,18 +21,7 @@ pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2> /dev/null || true; done; wait 2> /dev/null || true; }
 trap cleanup EXIT
 
-# A display number of our own: Xvfb writes the one it took to fd 3.
-: > "$out/display"
-Xvfb -displayfd 3 -screen 0 1024x768x24 -nolisten tcp 3> "$out/display" > "$out/xvfb.log" 2>&1 &
-pids+=($!)
-display=""
-for _ in $(seq 1 100); do  # at most 10 s for Xvfb to say its display
-  display=$(tr -dc '0-9' < "$out/display")
-  [ -n "$display" ] && break
-  sleep 0.1
-done
-[ -n "$display" ] || { echo "lcm_spy_window: Xvfb did not start"; cat "$out/xvfb.log"; exit 1; }
-export DISPLAY=":$display"
+. "$(dirname "$0")/xvfb_display.sh"
 
 STIFFRT_LCM_JAR=$jar "$src/scripts/lcm-spy" > "$out/spy.log" 2>&1 &
 spy=$!
