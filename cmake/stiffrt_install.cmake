@@ -286,9 +286,40 @@ function(stiffrt_pkg_config name description lib requires requires_private libs_
   " COMPONENT stiffrt)
 endfunction()
 
+# urdfdom: Debian's urdfdom.pc derives its prefix from ${pcfiledir}, so a
+# Requires on it made every stiffrt .pc print -I and -L paths through
+# .../pkgconfig/../../..; stiffrt's headers do not include urdfdom's, so its
+# libraries are all a consumer needs: its --libs, normalised, system
+# directories left out.
+set(STIFFRT_PC_URDFDOM_LIBS "")
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  execute_process(COMMAND ${PKG_CONFIG_EXECUTABLE} --libs urdfdom OUTPUT_VARIABLE _urdfdom_libs
+                  RESULT_VARIABLE _urdfdom_rc OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(_urdfdom_rc EQUAL 0)
+    separate_arguments(_urdfdom_libs UNIX_COMMAND "${_urdfdom_libs}")
+    foreach(flag IN LISTS _urdfdom_libs)
+      if(flag MATCHES "^-L(.*)")
+        cmake_path(SET dir NORMALIZE "${CMAKE_MATCH_1}")
+        string(REGEX REPLACE "/$" "" dir "${dir}")
+        if(dir IN_LIST CMAKE_CXX_IMPLICIT_LINK_DIRECTORIES)
+          continue()
+        endif()
+        set(flag "-L${dir}")
+      endif()
+      string(APPEND STIFFRT_PC_URDFDOM_LIBS " ${flag}")
+    endforeach()
+  endif()
+endif()
+if(STIFFRT_PC_URDFDOM_LIBS)
+  set(_core_requires_private "yaml-cpp, tinyxml2")
+else()
+  set(_core_requires_private "yaml-cpp, urdfdom, tinyxml2")  # no pkg-config here: as urdfdom.pc says
+endif()
+
 if(TARGET stiffrt_core)
   stiffrt_pkg_config(stiffrt-core "stiffrt core: robot model, dynamics, stiffness feasibility, controller"
-    "-lstiffrt_core" "eigen3" "yaml-cpp, urdfdom, tinyxml2" "-lstiffrt_common")
+    "-lstiffrt_core" "eigen3" "${_core_requires_private}" "-lstiffrt_common${STIFFRT_PC_URDFDOM_LIBS}")
 endif()
 if(TARGET stiffrt_drivers)
   stiffrt_pkg_config(stiffrt-drivers "stiffrt drivers: CAN buses, candump logs, MIT and CiA 402 codecs"

@@ -1,6 +1,6 @@
 #!/bin/sh
 # cpack makes stiffrt_<version>-<revision>_amd64.deb from this build tree; its control
-# data says what the issue asks: Depends from the shared libraries
+# data says what the issue asks, and cpack does not warn: Depends from the shared libraries
 # (dpkg-shlibdeps), the site config as a conffile, a postinst.
 set -eu
 build=$1 out=$2 deb=$3
@@ -9,6 +9,9 @@ rm -rf "$out"
   { cat "$out.log"; exit 1; }
 [ -f "$deb" ] || { echo "no $deb:"; ls "$out"; cat "$out.log"; exit 1; }
 fail=0
+# cpack warns of nothing (a shlibs scan once warned that the Python module,
+# like every CPython extension, has no soname).
+if grep -i -B1 -A2 'warning' "$out.log"; then echo "cpack warned (above)"; fail=1; fi
 depends=$(dpkg-deb -f "$deb" Depends)
 echo "Depends: $depends"
 for lib in libc6 libstdc++6 libyaml-cpp0.7 liblcm1; do

@@ -21,6 +21,11 @@ check usr/share/doc/stiffrt/changelog.Debian.gz
 check usr/share/doc/stiffrt/docs/deployment.md
 check usr/share/stiffrt/config/robots/kuka_lwr4.urdf
 check usr/share/java/stiffrt-lcm.jar
+# Exactly the pkg-config files docs/deployment.md lists.
+listed=$("$(dirname "$0")/documented_pc_files.sh" "$(dirname "$0")/../../docs/deployment.md")
+shipped=$(ls "$root"/usr/lib/*/pkgconfig 2>/dev/null | sed -n 's/\.pc$//p' | sort)
+[ -n "$listed" ] && [ "$listed" = "$shipped" ] ||
+  { echo "docs/deployment.md lists the .pc files:"; echo "${listed:-(none)}"; echo "the .deb ships:"; echo "$shipped"; fail=1; }
 # Not enabled: nothing in the package links the unit into a target.
 if find "$root/etc" "$root/lib" -path '*wants*' | grep -q .; then echo "the unit is enabled"; fail=1; fi
 # Every path the unit names exists in the package, or is made by systemd.

@@ -56,12 +56,24 @@ set -e
 if [ $rc -ne 2 ] || ! grep -q "can0" "$prefix.site.txt" || grep -q "robot.model" "$prefix.site.txt"; then
   echo "installed site config: rc=$rc, expected 2 with a can0 error:"; cat "$prefix.site.txt"; fail=1
 fi
-# pkg-config files: a clean prefix (no pkgconfig/../../..), each one named in docs/deployment.md.
+# pkg-config files: a clean prefix, no path through .. in their flags (Debian's
+# urdfdom.pc gives .../pkgconfig/../../..: not required, cmake/stiffrt_install.cmake), and exactly the ones
+# docs/deployment.md lists in its package table.
 docs=$(dirname "$0")/../../docs/deployment.md
-for pc in $(ls "$prefix"/lib*/pkgconfig/*.pc "$prefix"/lib/*/pkgconfig/*.pc 2>/dev/null); do
+pcdir=$(dirname "$(ls "$prefix"/lib/pkgconfig/*.pc "$prefix"/lib/*/pkgconfig/*.pc 2>/dev/null | head -n1)")
+for pc in "$pcdir"/*.pc; do
   grep -qx "prefix=$prefix" "$pc" || { echo "$pc: prefix is not $prefix:"; grep '^prefix=' "$pc"; fail=1; }
-  name=$(basename "$pc" .pc)
-  grep -q "\`$name\`" "$docs" || { echo "docs/deployment.md does not name the installed $name.pc"; fail=1; }
+  cflags=$(PKG_CONFIG_PATH=$pcdir pkg-config --cflags-only-I "$(basename "$pc" .pc)" 2>&1) || true
+  case " $cflags " in
+    *" -I$prefix/include "*) ;;
+    *) echo "$pc: --cflags-only-I gives '$cflags', not -I$prefix/include"; fail=1 ;;
+  esac
+  flags=$(PKG_CONFIG_PATH=$pcdir pkg-config --cflags --libs "$(basename "$pc" .pc)" 2>&1) || true
+  case "$flags" in *..*) echo "$pc: an unclean path in '$flags'"; fail=1 ;; esac
 done
+listed=$("$(dirname "$0")/documented_pc_files.sh" "$docs")
+installed=$(ls "$pcdir" | sed -n 's/\.pc$//p' | sort)
+[ -n "$listed" ] && [ "$listed" = "$installed" ] ||
+  { echo "docs/deployment.md lists the .pc files:"; echo "${listed:-(none)}"; echo "the install tree has:"; echo "$installed"; fail=1; }
 [ $fail -eq 0 ] && echo "ok: install tree $prefix"
 exit $fail
