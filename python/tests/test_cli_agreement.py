@@ -209,3 +209,13 @@ def test_runtime_config_gives_the_analysis_inputs(analyze_json, name):
     # so; the SFE's axes of a near-double eigenvalue turn with such bits).
     mod = stiffrt.region(model, np.array(cli["q_rad"]), directions=24)
     assert_same(cli, mod, skip=("pose",))
+
+
+def test_region_text_labels_rotational_semi_axes_rad(analyze):
+    # Issue 24 item 11: a 6-D task's text output does not call every semi-axis [m].
+    rc, out, err = analyze("region", "--config", str(CONFIG_DIR / "demo_lwr4_sim.yaml"), "--pose", "initial")
+    assert rc == 0, err
+    assert "SFE semi-axes [m along x y z, rad along rx ry rz]" in out
+    rc, out, err = analyze("region", "--config", str(CONFIG_DIR / "paper_2link.yaml"), "--pose", "A")
+    assert rc == 0, err
+    assert "SFE semi-axes [m] and axes" in out

@@ -157,3 +157,19 @@ def test_oversized_arrays_are_refused():
         stiffrt.force_polytope(np.eye(7), np.ones(7), -np.ones(7))
     with pytest.raises(ValueError, match="the model has 2 joints"):
         stiffrt.model_terms(stiffrt.load_model(TWO), np.zeros(100))
+
+
+def test_branching_urdf_names_the_python_argument(tmp_path):
+    # Issue 24 item 11: a URDF whose tree branches below the base leaves the tip
+    # to choose; the error names how to choose it from Python, not only --tip.
+    links = "".join(f'<link name="{n}"/>' for n in ("base", "left", "right"))
+    joints = "".join(
+        f'<joint name="j_{c}" type="revolute"><parent link="base"/><child link="{c}"/>'
+        f'<axis xyz="0 0 1"/><limit effort="10" velocity="1" lower="-1" upper="1"/></joint>'
+        for c in ("left", "right"))
+    urdf = tmp_path / "branching.urdf"
+    urdf.write_text(f'<robot name="branching">{links}{joints}</robot>')
+    with pytest.raises(ValueError) as e:
+        stiffrt.load_model(str(urdf))
+    assert "left" in str(e.value) and "right" in str(e.value)
+    assert "load_model(path, tip=LINK)" in str(e.value)
