@@ -81,6 +81,7 @@ set(_stiffrt_export_libs
   "firmware_rt/sim_link:stiffrt_sim_link:sim_link"
   "replay:stiffrt_replay:replay")
 set(STIFFRT_EXPORTED_TARGETS "")
+set(STIFFRT_INSTALLED_LIBRARY_TARGETS "")  # the package's shlibs file (cmake/stiffrt_package.cmake)
 foreach(entry IN LISTS _stiffrt_export_libs)
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 folder)
@@ -90,6 +91,7 @@ foreach(entry IN LISTS _stiffrt_export_libs)
     continue()
   endif()
   stiffrt_make_exportable(${target} ${name})
+  list(APPEND STIFFRT_INSTALLED_LIBRARY_TARGETS ${target})
   install(TARGETS ${target} EXPORT stiffrtTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT stiffrt
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT stiffrt

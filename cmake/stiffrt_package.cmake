@@ -41,11 +41,25 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # DEBIAN/shlibs lists the public shared libraries, only built with
-# BUILD_SHARED_LIBS. The Python extension module is not one (no soname, as
-# every CPython extension): Debian's dh_makeshlibs leaves dist-packages out,
-# and without shared libraries there is nothing to list, nor a warning.
+# BUILD_SHARED_LIBS. It is written here from the library targets, as Debian's
+# dh_makeshlibs writes it: CPack's own list (GENERATE_SHLIBS) scans every
+# shared object in the package and warns that the Python extension module has
+# no soname, which no CPython extension has (dh_makeshlibs leaves
+# dist-packages out).
 if(BUILD_SHARED_LIBS)
-  set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS ON)
+  set(_shlibs "")
+  foreach(target IN LISTS STIFFRT_INSTALLED_LIBRARY_TARGETS)
+    get_target_property(type ${target} TYPE)
+    get_target_property(soversion ${target} SOVERSION)
+    if(type STREQUAL "SHARED_LIBRARY" AND soversion)
+      string(APPEND _shlibs "lib${target} ${soversion} stiffrt (= ${PROJECT_VERSION}-${STIFFRT_DEB_REVISION})\n")
+    endif()
+  endforeach()
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/debian)
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/debian/shlibs "${_shlibs}")
+  # The libraries in /usr/lib/<multiarch>: dpkg runs ldconfig once after the
+  # transaction (lintian's lacks-ldconfig-trigger).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/debian/triggers "activate-noawait ldconfig\n")
 endif()
 # Beyond the shared libraries: adduser for the postinst, Python for the module. Recommended: the
 # Java side of stiffrt-lcm-spy (with jchart2d for its plots), and the -dev
@@ -71,6 +85,10 @@ set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils, liblcm-bin, linux-image-rt-amd64")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles
   ${CMAKE_CURRENT_BINARY_DIR}/debian/postinst)
+if(BUILD_SHARED_LIBS)
+  list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/debian/shlibs
+       ${CMAKE_CURRENT_BINARY_DIR}/debian/triggers)
+endif()
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 
 # Control files: the conffile list and the postinst (creates the system user
