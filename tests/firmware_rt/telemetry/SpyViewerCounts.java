@@ -130,7 +130,8 @@ public class SpyViewerCounts {
     Set<String> names = new HashSet<>();
     if (channel.equals(JOINT)) {
       int n = lastJoint.get().n;
-      for (String f : new String[] {"q_rad", "qd_rad_s", "tau_meas_Nm", "tau_cmd_Nm", "saturated", "stale"})
+      for (String f : new String[] {"q_rad", "qd_rad_s", "tau_meas_Nm", "tau_cmd_Nm", "saturated", "stale",
+                                    "drive_temperature_C", "rotor_temperature_C"})  // rotor: NaN on MIT drives
         for (int i = 0; i < n; i++) names.add(f + "[" + i + "]");
     } else {
       int m = lastCartesian.get().m;
