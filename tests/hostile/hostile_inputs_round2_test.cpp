@@ -56,6 +56,14 @@ std::vector<std::string> analyze_model(const std::string& model, const std::stri
   return a;
 }
 
+// `stiffrt-analyze region` on the paper's 2-link arm at pose A, plus `extra`.
+std::vector<std::string> region_args(std::vector<std::string> extra) {
+  std::vector<std::string> a = {"/usr/bin/timeout", "60", STIFFRT_ANALYZE_BIN, "region", "--config",
+                                std::string(kConfigDir) + "/paper_2link.yaml", "--pose", "A"};
+  a.insert(a.end(), extra.begin(), extra.end());
+  return a;
+}
+
 // ---- URDFs: a two-joint arm, and what a row adds to it ------------------
 
 std::string inertial(double mass) {
@@ -266,6 +274,13 @@ std::vector<Row> table() {
       {"UnexpandedXacroExpression",
        [] { return analyze_model(urdf("xacro_expr", arm_urdf("", "0 0 1", "${length} 0 0")), "0,0"); }, 2,
        "unexpanded xacro expression"},
+      // ---- a region step that never ends (bug 6), and its neighbours
+      {"RegionStep1e300IsRefusedAtOnce",
+       [] { return region_args({"--step", "1e-300"}); }, 2, "2e-06 <= step <= 0.1"},
+      {"RegionStep1e8IsRefusedAtOnce", [] { return region_args({"--step", "1e-8"}); }, 2, "2e-06 <= step <= 0.1"},
+      {"RegionWorkBeyondTheCallBudgetIsRefused",
+       [] { return region_args({"--step", "2e-6", "--directions", "100000"}); }, 2, "at most 2.5e+08 a call"},
+      {"RegionSmallestStepRuns", [] { return region_args({"--step", "2e-6", "--directions", "8"}); }, 0, "SFR (eq. 3 march)"},
       // ---- the loop's stability bound on Kc (issue 21, bug 5)
       {"DemoStiffness5000IsRefusedAtStart",
        [] {
