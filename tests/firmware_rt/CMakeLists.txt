@@ -50,3 +50,13 @@ if(TARGET stiffrt_lcm_jar)
             ${CMAKE_CURRENT_BINARY_DIR}/lcm_spy_viewers)
   set_tests_properties(LcmSpy.ViewerUndecodableIsTheOpeningRace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS lcm)
 endif()
+
+# scripts/demo's pictures (scripts/demo-pictures) for every ready demo: the
+# runtime config alone gives the analysis its model, Kc and push.
+file(GLOB _demo_configs ${PROJECT_SOURCE_DIR}/config/demo_*.yaml)
+foreach(_config ${_demo_configs})
+  get_filename_component(_demo ${_config} NAME_WE)
+  add_test(NAME DemoPictures.${_demo}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/apps/demo_pictures.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:stiffrt>
+                   $<TARGET_FILE:stiffrt-analyze> ${_config})
+endforeach()
