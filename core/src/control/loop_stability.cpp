@@ -34,7 +34,11 @@ StiffnessStability::StiffnessStability(const RobotModel& model, const Controller
       damping_ratio_(config.damping_ratio),
       timing_(timing),
       armature_kgm2_(armature_kgm2.size() == model.dof() ? armature_kgm2 : JointVector::Zero(model.dof())),
-      ws_(model_) {
+      ws_(model_),
+      step_(Eigen::MatrixXd::Zero(step_size(model.dof(), timing), step_size(model.dof(), timing))),
+      // Sized here, so that compute() stays off the heap; constructed, not
+      // assigned (a copy would read the solver's still unset status).
+      eigen_(step_size(model.dof(), timing)) {
   const int n = model_.dof(), m = model_.task_dim();
   gains_.M = JointMatrix::Zero(n, n);
   gains_.K_q = JointMatrix::Zero(n, n);
@@ -47,9 +51,6 @@ StiffnessStability::StiffnessStability(const RobotModel& model, const Controller
   MinvJt_ = JointTaskMatrix::Zero(n, m);
   K_ticks_ = JointMatrix::Zero(n, n);
   D_ticks_ = JointMatrix::Zero(n, n);
-  const int size = step_size(n, timing_);
-  step_ = Eigen::MatrixXd::Zero(size, size);
-  eigen_ = Eigen::EigenSolver<Eigen::MatrixXd>(size);  // sized here: compute() then stays off the heap
 }
 
 void StiffnessStability::law_gains(const JointVector& q, const EquilibriumPose* x0, const TaskMatrix& Kc,
