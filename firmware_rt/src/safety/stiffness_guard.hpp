@@ -28,8 +28,6 @@ class StiffnessGuard {
   // why. Two eigenvalue problems of the sampled loop; no heap, no throw.
   bool holds(const core::JointVector& q, const core::EquilibriumPose* x0, const core::TaskMatrix& Kc,
              ReasonText& why) noexcept;
-  double margin() const noexcept { return margin_; }
-  const core::LoopTiming& timing() const noexcept { return check_.timing(); }
 
  private:
   core::StiffnessStability check_;

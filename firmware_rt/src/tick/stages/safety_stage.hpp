@@ -97,7 +97,6 @@ class SafetyStage {
   bool start_refused() const noexcept { return start_refused_; }
   const core::JointVector& start_refusal_pose() const noexcept { return start_refusal_q_; }
   const core::TaskMatrix& stiffness_in_force() const noexcept { return kc_in_force_; }
-  const StiffnessGuard& stiffness_guard() const noexcept { return guard_; }
 
  private:
   enum class StopPhase : std::uint8_t { kNone, kRamp, kDisable, kDone };
