@@ -5,11 +5,13 @@
 // one-line errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
 #include "stiffrt/core/model/kinematics.hpp"
 #include "stiffrt/core/maps/capability_map.hpp"
+#include "stiffrt/core/maps/capability_table.hpp"
 #include "stiffrt/core/feasibility/sfe.hpp"
 #include "stiffrt/core/model/workspace.hpp"
 #include "feasibility_planar_arm.hpp"
@@ -196,3 +198,47 @@ TEST(CapabilityMap, BadSettingsAreOneLineErrors) {
 }
 
 }  // namespace
+
+// The table every map writer uses: one value per column, in order; an
+// unreachable point keeps its coordinates and NaN where nothing was computed.
+TEST(CapabilityTable, RowMatchesColumnsAndResult) {
+  const RobotModel model = stiffrt::test::make_paper_4link();
+  const CapabilitySettings s = four_link_settings(model);
+  const std::vector<std::string> names = capability_columns(model);
+  ASSERT_EQ(names.size(), 3u + 16u + 2u * 4u);
+  EXPECT_EQ(names[static_cast<std::size_t>(capability_status_column(model))], "status");
+  const auto column = [&](const std::string& n) {
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i] == n) return i;
+    }
+    ADD_FAILURE() << "no column " << n;
+    return std::size_t{0};
+  };
+  const TaskTarget reached = at(0.4, 0.3);
+  const CapabilityResult r = capability_at(model, s, reached);
+  ASSERT_EQ(r.status, CapabilityStatus::kOk);
+  std::vector<double> row;
+  capability_row(model, reached, 0, r, row);
+  ASSERT_EQ(row.size(), names.size());
+  EXPECT_EQ(row[column("x_m")], 0.4);
+  EXPECT_EQ(row[column("z_m")], 0.0);
+  EXPECT_EQ(row[column("reachable")], 1.0);
+  EXPECT_EQ(row[column("status")], 0.0);
+  EXPECT_EQ(row[column("seed")], r.seed + 1);
+  EXPECT_EQ(row[column("force_max_final_N")], r.force_max_final_N);
+  EXPECT_DOUBLE_EQ(row[column("force_gain")], r.force_max_final_N / r.force_max_initial_N);
+  EXPECT_EQ(row[column("saturating_joint_initial")], r.saturating_joint_initial + 1);
+  EXPECT_EQ(row[column("q_final_4")], r.q_final[3]);
+
+  const TaskTarget far = at(0.9, 0.1);
+  const CapabilityResult u = capability_at(model, s, far);
+  ASSERT_EQ(u.status, CapabilityStatus::kUnreachable);
+  capability_row(model, far, 0, u, row);
+  EXPECT_EQ(row[column("x_m")], 0.9);
+  EXPECT_EQ(row[column("reachable")], 0.0);
+  EXPECT_EQ(row[column("status")], 1.0);
+  EXPECT_EQ(row[column("seed")], 0.0);
+  EXPECT_TRUE(std::isnan(row[column("sigma_initial_m")]));
+  EXPECT_TRUE(std::isnan(row[column("force_gain")]));
+  EXPECT_TRUE(std::isnan(row[column("q_initial_1")]));
+}
