@@ -131,4 +131,12 @@ void Plant::step(TorqueSource& source, double dt_s, int substeps) noexcept {
   evaluate(time_s_);
 }
 
+void Plant::rest() noexcept {
+  qd_.setZero();
+  qdd_.setZero();
+  tau_cmd_.setZero();
+  tau_act_.setZero();
+  evaluate(time_s_);
+}
+
 }  // namespace stiffrt::sim_bus

@@ -264,7 +264,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
   } catch (const common::StrictYamlError& e) {
     throw std::runtime_error(e.what());
   }
-  r.check_map(root, "", {"model", "joint_map", "rate_hz", "substeps", "seed", "initial_q", "initial_qd", "actuator",
+  r.check_map(root, "", {"model", "joint_map", "rate_hz", "substeps", "seed", "initial_q", "initial_qd", "supported_until_enabled", "actuator",
                          "sensors", "end_stops", "friction", "drive", "environment", "faults"});
   SimConfig c;
   c.source = source_name;
@@ -275,6 +275,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
   c.seed = r.integer(root, "", "seed", 1, 0, std::numeric_limits<std::uint64_t>::max());
   c.initial_q = r.list(root, "", "initial_q");
   c.initial_qd = r.list(root, "", "initial_qd");
+  c.supported_until_enabled = r.boolean(root, "", "supported_until_enabled", false);
   if (const YAML::Node n = root["actuator"]; n.IsDefined()) {
     r.check_map(n, "actuator", {"time_constant_s", "armature_kgm2"});
     c.actuator.time_constant_s = r.number(n, "actuator", "time_constant_s", 0.0, 0.0, 10.0);

@@ -131,6 +131,7 @@ void Simulator::reset() {
   fault_rng_ = Rng(derive_seed(config_.seed, 1));
   noise_rng_ = Rng(derive_seed(config_.seed, 2));
   drop_remaining_ = 0;
+  supported_ = config_.supported_until_enabled;
   late_.clear();
   stuck_latched_.assign(stuck_latched_.size(), false);
   tick_ = 0;
@@ -316,7 +317,12 @@ void Simulator::on_tick() noexcept {
     }
   }
   for (auto& d : drives_) d->end_tick();  // 4
-  plant_.step(*this, period_s_, config_.substeps);  // 5
+  for (const auto& d : drives_) supported_ = supported_ && !d->motor_mode();
+  if (supported_) {
+    plant_.rest();  // 5: on its support until the first drive is enabled
+  } else {
+    plant_.step(*this, period_s_, config_.substeps);  // 5
+  }
   ++tick_;  // 6
   ++counters_.ticks;
   update_truth();

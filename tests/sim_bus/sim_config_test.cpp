@@ -33,6 +33,9 @@ TEST(SimConfig, MinimalConfigGetsTheDefaultsAndResolvesPaths) {
   EXPECT_EQ(c.substeps, 10);
   EXPECT_EQ(c.environment.kind, EnvironmentKind::kNone);
   EXPECT_FALSE(c.faults.silent.window.enabled);
+  EXPECT_FALSE(c.supported_until_enabled);
+  EXPECT_TRUE(parse_sim_config(std::string(kMinimal) + "supported_until_enabled: true\n", "ok.yaml", "/cfg")
+                  .supported_until_enabled);
 }
 
 TEST(SimConfig, FullConfigIsRead) {
@@ -102,6 +105,7 @@ TEST(SimConfig, BadInputNamesFileKeyAndValue) {
       {"model: m\njoint_map: j\nactuator: {armature_kgm2: [0.1, x]}\n", "actuator.armature_kgm2[1]", "'x'"},
       {"model: m\njoint_map: j\nactuator: {armature_kgm2: 0.1}\n", "actuator.armature_kgm2", "'0.1'"},
       {"model: m\njoint_map: j\nfriction: {enabled: maybe}\n", "friction.enabled", "'maybe'"},
+      {"model: m\njoint_map: j\nsupported_until_enabled: 2\n", "supported_until_enabled", "'2'"},
       {"model: m\njoint_map: j\nenvironment: {type: wall}\n", "environment.type", "'wall'"},
       {"model: m\njoint_map: j\nenvironment: {type: force, direction: [0, 0, 0], profile: constant}\n",
        "environment.direction", "[0, 0, 0]"},

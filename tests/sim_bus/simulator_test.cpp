@@ -418,6 +418,39 @@ TEST(Simulator, OnTickDoesNotAllocate) {
   EXPECT_GT(h.sim.counters().late, 0u);
 }
 
+// supported_until_enabled: the arm rests at initial_q, whatever its initial
+// velocity or the torque asked of disabled drives, and the simulated clock
+// (the environment's profile) waits; the first drive enabled takes the
+// support away, the arm moves and the clock runs.
+TEST(Simulator, SupportedArmRestsUntilTheFirstDriveIsEnabled) {
+  SimConfig cfg = base_config();
+  cfg.initial_qd = {2.0, 0.0, 0.0, 0.0};
+  cfg.supported_until_enabled = true;
+  Harness h(cfg);
+  const JointVector q0 = Eigen::Vector4d(0.1, 0.4, 0.3, 0.2);
+  for (int t = 0; t < 30; ++t) {
+    h.command(0, 5.0);  // ignored: the drive is disabled
+    h.tick();
+  }
+  EXPECT_EQ(h.sim.truth().q, q0);  // bit for bit: nothing integrated
+  EXPECT_EQ(h.sim.truth().qd, JointVector::Zero(4));
+  EXPECT_EQ(h.sim.truth().time_s, 0.0);
+  h.enable_all();
+  h.tick();
+  EXPECT_NEAR(h.sim.truth().time_s, 1e-3, 1e-12);
+  for (int t = 0; t < 20; ++t) {
+    h.command(0, 2.0);
+    h.tick();
+  }
+  EXPECT_GT(h.sim.truth().q[0] - q0[0], 1e-3);  // free once enabled
+
+  // Without the support the same initial velocity moves the arm at once.
+  cfg.supported_until_enabled = false;
+  Harness free_arm(cfg);
+  free_arm.tick();
+  EXPECT_GT(free_arm.sim.truth().q[0] - q0[0], 1e-3);
+}
+
 TEST(Simulator, RejectsAMismatchedJointMapAndBadInitialState) {
   SimConfig c = base_config();
   EXPECT_THROW(Simulator(test::make_paper_4link(), test::one_bus_map(3), c), std::runtime_error);

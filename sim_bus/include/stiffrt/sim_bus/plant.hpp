@@ -58,6 +58,13 @@ class Plant {
   // Advance by dt in `substeps` equal substeps. noexcept, no heap.
   void step(TorqueSource& source, double dt_s, int substeps) noexcept;
 
+  // A tick with the arm resting on a support (a stand, a hand): nothing
+  // moves and the motors produce nothing. The plant's clock, and with it the
+  // environment's profile, stays at its start: the scene begins when the arm
+  // leaves the support, however long a runtime in another process took to
+  // start. noexcept, no heap.
+  void rest() noexcept;
+
   // Run time: a new environment; with anchor_from_pose the anchor is the tool
   // position now. The profile's start_s is simulated time.
   void set_environment(const EnvironmentConfig& env) noexcept;

@@ -122,6 +122,13 @@ struct SimConfig {
   std::uint64_t seed = 1;
   std::vector<double> initial_q;   // rad; empty = zeros
   std::vector<double> initial_qd;  // rad/s; empty = zeros
+  // The arm rests at initial_q on a support (a stand, an operator's hand)
+  // until the first drive enters motor mode, as a real arm is started: an
+  // unpowered arm otherwise falls onto its end stops while the runtime
+  // starts and verifies its drives, and a joint on its stop reads past its
+  // limit. The simulated clock (the environment's profile) starts when the
+  // support goes. false: the arm is free from the first tick.
+  bool supported_until_enabled = false;
   ActuatorConfig actuator;
   SensorConfig sensors;
   EndStopConfig end_stops;

@@ -135,6 +135,7 @@ class Simulator final : private TorqueSource {
   std::array<drivers::CanFrame, 64> rx_{};
   Rng fault_rng_, noise_rng_;
   std::uint32_t drop_remaining_ = 0;
+  bool supported_ = false;  // SimConfig::supported_until_enabled, until a drive is enabled
   double period_s_ = 1e-3;
   std::uint64_t tick_ = 0;
   GroundTruth truth_;
