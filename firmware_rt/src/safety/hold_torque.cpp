@@ -5,10 +5,12 @@
 
 namespace stiffrt::firmware_rt {
 
-HoldTorque::HoldTorque(const core::RobotModel& model, double damping_per_s, bool gravity_compensation)
+HoldTorque::HoldTorque(const core::RobotModel& model, double damping_per_s, bool gravity_compensation,
+                       const core::JointVector& armature_kgm2)
     : model_(model),
       rate_per_s_(damping_per_s),
       gravity_compensation_(gravity_compensation),
+      armature_kgm2_(armature_kgm2.size() == model.dof() ? armature_kgm2 : core::JointVector::Zero(model.dof())),
       ws_(model),
       ldlt_(model.dof()),
       l_inverse_(core::JointMatrix::Identity(model.dof(), model.dof())),
@@ -21,6 +23,7 @@ void HoldTorque::compute(const core::JointVector& q_rad, const core::JointVector
                          std::span<double> tau_Nm) noexcept {
   core::forward_kinematics(model_, q_rad, ws_);
   core::mass_matrix_and_gravity(model_, ws_);
+  ws_.M.diagonal() += armature_kgm2_;
   ldlt_.compute(ws_.M);
   inverse_diagonal_from_factors();
   for (int i = 0; i < model_.dof(); ++i) {

@@ -80,6 +80,35 @@ TEST_P(HoldTorqueOnRobot, TorqueIsGravityMinusInertiaScaledDamping) {
   }
 }
 
+// The drives' armature joins the inertia each joint sees: the damping is
+// rate · q̇_i / ((M + diag(a))⁻¹)_ii, with the inverse taken here in full.
+TEST_P(HoldTorqueOnRobot, ArmatureJoinsTheInertiaEachJointSees) {
+  const core::RobotModel model = robot(GetParam());
+  const int n = model.dof();
+  const double rate = 50.0;
+  core::JointVector q(n), qd(n), armature(n);
+  for (int i = 0; i < n; ++i) {
+    q[i] = 0.2 * (i + 1) - 0.5;
+    qd[i] = 0.3 + 0.1 * i;
+    armature[i] = 0.01 * (n - i);
+  }
+  core::Workspace ws(model);
+  core::forward_kinematics(model, q, ws);
+  core::mass_matrix_and_gravity(model, ws);
+  core::JointMatrix M = ws.M;
+  M.diagonal() += armature;
+  const core::JointMatrix minv = M.inverse();
+  std::array<double, kMaxJoints> tau{}, bare{};
+  HoldTorque(model, rate, true, armature).compute(q, qd, std::span<double>(tau.data(), static_cast<std::size_t>(n)));
+  HoldTorque(model, rate, true).compute(q, qd, std::span<double>(bare.data(), static_cast<std::size_t>(n)));
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double expected = ws.g[i] - rate * qd[i] / minv(i, i);
+    EXPECT_NEAR(tau[k], expected, 1e-9 * (1.0 + std::abs(expected))) << "joint " << i + 1;
+    EXPECT_LT(tau[k] - ws.g[i], bare[k] - ws.g[i]) << "joint " << i + 1 << ": armature adds damping";
+  }
+}
+
 // compute() is on the 1 kHz path: no heap.
 TEST_P(HoldTorqueOnRobot, ComputeNeverAllocates) {
   const core::RobotModel model = robot(GetParam());

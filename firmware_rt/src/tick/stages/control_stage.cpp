@@ -10,7 +10,7 @@ namespace stiffrt::firmware_rt {
 ControlStage::ControlStage(const RuntimeConfig& config, const core::RobotModel& model, core::Controller& controller,
                            std::span<const double> last_sent_Nm)
     : controller_(controller),
-      hold_(model, config.safety.hold_damping_per_s, config.controller.gravity_compensation),
+      hold_(model, config.safety.hold_damping_per_s, config.controller.gravity_compensation, drive_armature(config, model)),
       last_sent_Nm_(last_sent_Nm),
       configured_direction_(configured_disturbance_direction(config)),
       stiffness_override_(core::TaskMatrix::Zero(model.task_dim(), model.task_dim())),
