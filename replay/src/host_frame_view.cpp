@@ -42,12 +42,20 @@ HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
   using namespace drivers;
   HostFrameView v;
   v.kind = "unknown";
-  if (f.error || f.rtr || f.fd) return v;
+  if (f.error || f.rtr) return v;
   const JointMapConfig& c = map.config();
   if (!f.extended && f.id >= 1 && f.id <= 0x7F) {
-    if (const auto j = joint_on_bus(c, f.bus, f.id, "mit")) {
+    // A Damiao motor takes the MIT layout (and the same enable, disable and
+    // set-zero frames) with its motor type's ranges, as a classical or a CAN
+    // FD frame; an MIT drive only as a classical one.
+    std::optional<std::size_t> j = f.fd ? std::nullopt : joint_on_bus(c, f.bus, f.id, "mit");
+    if (!j) j = joint_on_bus(c, f.bus, f.id, "damiao");
+    if (j) {
       v.joint = j;
-      if (const auto special = MitCodec::special_kind(f)) {
+      CanFrame layout = f;  // the MIT codec reads classical frames; the bytes are the same
+      layout.fd = false;
+      layout.fd_flags = 0;
+      if (const auto special = MitCodec::special_kind(layout)) {
         v.kind = *special == MitSpecial::kEnterMotorMode ? "enter_motor_mode"
                  : *special == MitSpecial::kExitMotorMode ? "exit_motor_mode"
                                                            : "set_zero";
@@ -55,7 +63,7 @@ HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
       }
       MitCommand cmd;
       const JointConfig& jc = c.joints[*j];
-      if (MitCodec::decode_command(f, jc.ranges, cmd) != DecodeStatus::kOk) return v;
+      if (MitCodec::decode_command(layout, jc.ranges, cmd) != DecodeStatus::kOk) return v;
       // The map's own drive -> joint conversion (direction, offset, gear).
       DriveFeedback as_drive;
       as_drive.position_rad = cmd.position_rad;
@@ -74,6 +82,7 @@ HostFrameView describe_host_frame(const CanFrame& f, const JointBusMap& map) {
       return v;
     }
   }
+  if (f.fd) return v;  // CANopen is classical CAN
   if (!f.extended && f.id == kCanopenSyncId) {
     v.kind = "sync";
     return v;

@@ -15,11 +15,11 @@ set_tests_properties(systemd_unit_verifies PROPERTIES SKIP_RETURN_CODE 77)
 
 # --- Needs the runtime (stiffrt) and its library.
 if(TARGET stiffrt)
-  add_executable(test_replay replay_check_test.cpp replay_run_test.cpp replay_ticks_test.cpp)
+  add_executable(test_replay replay_check_test.cpp replay_run_test.cpp replay_ticks_test.cpp replay_damiao_test.cpp)
   target_link_libraries(test_replay PRIVATE stiffrt::replay GTest::gtest_main)
   add_dependencies(test_replay stiffrt)
   target_compile_definitions(test_replay PRIVATE STIFFRT_SHARED_TEST_DATA="${STIFFRT_SHARED_TEST_DATA}"
-                             STIFFRT_TOOL="$<TARGET_FILE:stiffrt>")
+                             STIFFRT_TOOL="$<TARGET_FILE:stiffrt>" STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   gtest_discover_tests(test_replay DISCOVERY_TIMEOUT 60)
 
   find_package(nlohmann_json 3 REQUIRED)
