@@ -22,6 +22,10 @@ controller:
     damping_Nms_rad: 0.01
 limits:
   torque_rate_Nm_s: 200
+  # The motors' rotor inertia at the joint (the simulator's estimates,
+  # config/sim/openarm_v1_vcan.yaml): the hold damping and the stability
+  # check of Kc both see it.
+  drive_armature_kgm2: [0.02, 0.02, 0.01, 0.01, 0.005, 0.005, 0.005]
 loop:
   rate_hz: 100
   activate_after_s: 0.5

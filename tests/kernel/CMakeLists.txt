@@ -15,14 +15,10 @@ set_tests_properties(kernel_guest_image PROPERTIES LABELS kernel FIXTURES_SETUP 
 # TIMEOUT is 60 s more). vCPUs: 1, the two-process scenario 2. RUN_SERIAL: an
 # emulated guest wants the whole machine; beside other tests the 100 Hz
 # two-process loop missed enough deadlines to fail its tick count.
-# guest/scenarios/openarm_fd.sh (OpenArm over an FD vcan, two processes, a
-# candump capture replayed, the probe) is not registered yet: its first run
-# in the guest faulted the loop at tick 4: joint 6 at 0.802 rad, outside its
-# ±0.785 rad limit, lying on the simulator's soft end stop (100 N·m/rad)
-# where gravity took the unpowered wrist during the start-up verification
-# (issue 22 open). Run it by hand with
-# run_guest.sh IMAGE_DIR openarm_fd 240 2.
-set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process)
+# openarm_fd: OpenArm over an FD vcan, simulator and loop as two
+# processes, a candump capture decoded and replayed, the probe healthy and
+# on a broken set-up.
+set(STIFFRT_GUEST_SCENARIOS live bus_faults canplayer two_process openarm_fd)
 foreach(scenario ${STIFFRT_GUEST_SCENARIOS})
   set(smp 1)
   set(limit_s 240)
