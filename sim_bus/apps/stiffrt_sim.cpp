@@ -190,10 +190,20 @@ void run_ticks(stiffrt::sim_bus::Simulator& sim, const SimArgs& args) {
     deadline += period_ns;
     sleep_until(deadline);
     if (stop_asked()) break;
+    // Behind by whole periods (this process was stalled): the arm moved on
+    // meanwhile, so the physics catches up first and only the last period
+    // reads and answers the bus, with the state of now. Answering the
+    // queued commands first, with the state from before the stall, and
+    // then jumping the physics ahead showed the loop a position jump of the
+    // whole stall between two replies one tick apart. The deadlines stay on
+    // the grid and every overrun is counted.
+    while (now_ns() > deadline + period_ns && (max_ticks == 0 || sim.tick() + 1 < max_ticks)) {
+      sim.on_unattended_tick();
+      deadline += period_ns;
+      ++missed;
+      if (sim.tick() % status_every == 0) print_status(sim, missed);
+    }
     sim.on_tick();
-    // Count every overrun; never skip ticks silently: the next deadline stays
-    // on the grid, so a late tick is followed by catch-up ticks.
-    if (now_ns() > deadline + period_ns) ++missed;
     if (sim.tick() % status_every == 0) print_status(sim, missed);
   }
   if (sim.tick() % status_every != 0) print_status(sim, missed);

@@ -317,13 +317,23 @@ void Simulator::on_tick() noexcept {
     }
   }
   for (auto& d : drives_) d->end_tick();  // 4
+  advance_physics();  // 5, 6
+}
+
+void Simulator::on_unattended_tick() noexcept {
+  sample_sensors();
+  advance_physics();
+  ++counters_.unattended_ticks;
+}
+
+void Simulator::advance_physics() noexcept {
   for (const auto& d : drives_) supported_ = supported_ && !d->motor_mode();
   if (supported_) {
-    plant_.rest();  // 5: on its support until the first drive is enabled
+    plant_.rest();  // on its support until the first drive is enabled
   } else {
-    plant_.step(*this, period_s_, config_.substeps);  // 5
+    plant_.step(*this, period_s_, config_.substeps);
   }
-  ++tick_;  // 6
+  ++tick_;
   ++counters_.ticks;
   update_truth();
 }

@@ -451,6 +451,28 @@ TEST(Simulator, SupportedArmRestsUntilTheFirstDriveIsEnabled) {
   EXPECT_GT(free_arm.sim.truth().q[0] - q0[0], 1e-3);
 }
 
+// A catch-up period after a stall: the arm moves on, nothing is answered;
+// the commands that waited are answered by the next tick with the state of
+// then (the reply reports the position after the unattended periods).
+TEST(Simulator, UnattendedTicksMoveTheArmAndLateCommandsGetTheStateOfNow) {
+  SimConfig cfg = base_config();
+  cfg.initial_qd = {1.0, 0.0, 0.0, 0.0};
+  Harness h(cfg);
+  h.enable_all();
+  h.tick();
+  h.command(0, 0.0);
+  const double q_before = h.sim.truth().q[0];
+  for (int k = 0; k < 5; ++k) h.sim.on_unattended_tick();
+  EXPECT_EQ(h.sim.counters().unattended_ticks, 5u);
+  EXPECT_EQ(h.sim.tick(), 6u);
+  EXPECT_GT(h.sim.truth().q[0] - q_before, 4e-3);  // about 5 ms at 1 rad/s
+  const double q_now = h.sim.truth().q[0];
+  const std::vector<drivers::MitReply> replies = decode(h.tick());
+  ASSERT_EQ(replies.size(), 1u);  // the waiting command, answered once
+  EXPECT_NEAR(replies[0].position_rad, q_now, 2e-3);  // 16-bit position quantisation
+  EXPECT_GT(std::abs(replies[0].position_rad - q_before), 3e-3);
+}
+
 TEST(Simulator, RejectsAMismatchedJointMapAndBadInitialState) {
   SimConfig c = base_config();
   EXPECT_THROW(Simulator(test::make_paper_4link(), test::one_bus_map(3), c), std::runtime_error);

@@ -67,6 +67,7 @@ struct SimCounters {
   std::uint64_t duplicated = 0;       // replies sent twice (faults.duplicate)
   std::uint64_t silenced = 0;         // frames the silent joint did not hear
   std::uint64_t bus_down_lost = 0;    // frames lost while the bus was away
+  std::uint64_t unattended_ticks = 0; // periods caught up without reading the bus (on_unattended_tick)
   std::uint64_t send_failures = 0;    // CanBus::send did not return kOk
 };
 
@@ -85,6 +86,13 @@ class Simulator final : private TorqueSource {
 
   // One control period (see the order above). noexcept, no heap.
   void on_tick() noexcept;
+  // One period in which the drives were not listening (the simulator's
+  // process was stalled and is catching up): the arm moves on under the
+  // torques last commanded, nothing is read or answered. Frames that
+  // arrived meanwhile are answered by the next on_tick() with the state of
+  // then, as a drive that was late answers with its state when it answers,
+  // not with the state of when it fell behind. noexcept, no heap.
+  void on_unattended_tick() noexcept;
 
   // Back to the configured initial state (start-up: not for the tick path).
   void reset();
@@ -114,6 +122,7 @@ class Simulator final : private TorqueSource {
   void send_due_late() noexcept;
   bool draw_drop() noexcept;
   void update_truth() noexcept;
+  void advance_physics() noexcept;  // the plant's period (or the support's rest), the tick count
 
   struct Late {
     drivers::CanFrame frame;
