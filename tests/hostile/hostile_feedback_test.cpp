@@ -146,6 +146,24 @@ TEST_P(HostileFeedback, IsCountedPerJointAndFlagsItsTick) {
 INSTANTIATE_TEST_SUITE_P(Table, HostileFeedback, ::testing::ValuesIn(feedback_table()),
                          [](const ::testing::TestParamInfo<FeedbackRow>& i) { return i.param.name; });
 
+// A loop that tolerates 500 silent ticks (safety.stale_feedback_ticks)
+// credits the whole backlog of a robot process that stalled 100 ticks: one
+// late reply per command is no excess; one more than the commands is.
+TEST(HostileFeedbackBacklog, TheToleratedSilenceIsCreditedInFull) {
+  for (const int extra : {0, 1}) {
+    drivers::JointBusMap map = one_joint_map();
+    map.set_reply_backlog_ticks(500);
+    std::uint64_t tick = 1;
+    map.decode(reply(0.0, 0.0), tick);
+    map.update_freshness(tick);
+    for (int k = 0; k < 100; ++k) map.update_freshness(++tick);
+    ++tick;
+    for (int k = 0; k < 101 + extra; ++k) map.decode(reply(0.0, 0.0), tick);
+    map.update_freshness(tick);
+    EXPECT_EQ(map.counters(0).excess_replies, static_cast<std::uint64_t>(extra)) << "extra " << extra;
+  }
+}
+
 // The bound, written out by hand from the documented formula over the
 // decoded values (the encoder quantises what the test sends): a step just
 // inside it passes, one just outside is a jump, for several gaps and speeds.

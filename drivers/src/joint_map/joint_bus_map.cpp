@@ -139,6 +139,7 @@ void JointBusMap::decode(const CanFrame& frame, std::uint64_t tick) noexcept {
     joint.feedback = next;
     joint.feedback.received = true;
     joint.feedback.rx_tick = tick;
+    joint.plausibility.rx_period = tick + skipped_deadlines_;
     joint.feedback.timestamp_ns = frame.timestamp_ns;
     ++joint.counters.replies;
     if (drive.error_code != 0) ++joint.counters.drive_faults;
@@ -219,7 +220,8 @@ void JointBusMap::check_plausibility(std::size_t j, const JointFeedback& next, s
     const JointConfig& c = config_.joints[j];
     const FeedbackResolution res = joint.protocol->feedback_resolution();
     const double gear = std::abs(c.gear_ratio);
-    const double dt_s = static_cast<double>(tick - last.rx_tick + 1) / config_.tick_rate_hz;
+    const std::uint64_t periods = tick + skipped_deadlines_ - joint.plausibility.rx_period;
+    const double dt_s = static_cast<double>(periods + 1) / config_.tick_rate_hz;
     const double allowed = std::max(std::abs(last.velocity_rad_s), std::abs(next.velocity_rad_s)) * dt_s +
                            (2.0 * res.position_rad + res.velocity_rad_s * dt_s) / gear +
                            position_jump_tolerance_rad_;

@@ -7,6 +7,7 @@
 namespace stiffrt::firmware_rt {
 
 void ReadStage::run(TickRecord& r) noexcept {
+  map_.note_skipped_deadlines(r.wake.skipped_deadlines);
   for (;;) {
     const std::size_t count = link_.buses().receive(rx_);
     if (count == 0) break;

@@ -116,11 +116,22 @@ class JointBusMap {
   // The silence (ticks beyond stale_after_ticks) the loop tolerates before it
   // faults (safety.stale_feedback_ticks): the replies of that many more ticks
   // may arrive as one backlog without counting as excess replies.
+  // The whole tolerated silence is credited: a cap of 64 made a robot
+  // process that stalled for 100 ms, within a loop's stale budget of 500
+  // ticks, deliver its late replies (one per command) as "excess replies".
   void set_reply_backlog_ticks(std::uint32_t ticks) noexcept {
-    reply_credit_cap_ = static_cast<int>(std::min<std::uint64_t>(2ull + config_.stale_after_ticks + ticks, 64)) - 1;
+    reply_credit_cap_ =
+        static_cast<int>(std::min<std::uint64_t>(2ull + config_.stale_after_ticks + ticks, kMaxReplyCredit + 1)) - 1;
     if (reply_credit_cap_ < 2) reply_credit_cap_ = 2;
   }
+  static constexpr int kMaxReplyCredit = 1 << 20;
   double position_jump_tolerance() const noexcept { return position_jump_tolerance_rad_; }
+  // Deadlines the loop's schedule skipped (a stall of the loop itself): the
+  // position-jump bound counts the time they took, so that a reply after
+  // the stall is judged over the time that passed, not over one tick
+  // (a loop stalled 20 ms under load saw the arm move 20 ms worth in
+  // "one tick" and faulted on implausible feedback).
+  void note_skipped_deadlines(std::uint64_t count) noexcept { skipped_deadlines_ += count; }
   // A reply decoded at `tick` was an excess reply or a position jump.
   bool implausible_at(std::size_t joint, std::uint64_t tick) const noexcept {
     return joints_[joint].plausibility.flagged_tick == tick;
@@ -162,6 +173,7 @@ class JointBusMap {
     struct Plausibility {
       int reply_credit = 1;            // replies this tick may still bring (up to reply_credit_cap_)
       std::uint64_t flagged_tick = kNeverReceived;  // last tick with an implausible reply
+      std::uint64_t rx_period = 0;     // tick + skipped deadlines at the last valid reply
     } plausibility;
   };
   void check_plausibility(std::size_t j, const JointFeedback& next, std::uint64_t tick) noexcept;
@@ -180,6 +192,7 @@ class JointBusMap {
   std::vector<std::size_t> bus_frame_owners_;  // first joint of each protocol on each bus
   std::size_t frames_per_tick_ = 0;
   double position_jump_tolerance_rad_ = 0.005;
+  std::uint64_t skipped_deadlines_ = 0;  // over the run (note_skipped_deadlines)
   int reply_credit_cap_ = 2;  // 1 + stale_after_ticks (+ the backlog ticks), at least 2
 };
 
