@@ -55,6 +55,11 @@ loop:
   rate_hz: 1000
   activate_after_s: 1.0
 safety:
+  # The description's limits are the arm's mechanical stops (the vendor's
+  # zero calibration drives joints into them at the same angles): a joint
+  # resting on its stop, joint 4 at 0 with the elbow straight, reads a hair
+  # past the limit. 0.03 rad (1.7 deg) of it is the stop, not a fault.
+  position_limit_margin_rad: 0.03
   stale_feedback_ticks: 5
   missed_deadline_burst: 10
   fault_action: damping_only

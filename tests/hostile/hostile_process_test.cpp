@@ -176,6 +176,12 @@ std::vector<Row> table() {
       {"PositionJumpToleranceNegative",
        [] { return run_args(write("pl_tol.yaml", replace(demo_text(), "safety:\n", "safety:\n  position_jump_tolerance_rad: -0.1\n"))); },
        2, "position_jump_tolerance_rad"},
+      {"PositionLimitMarginTooLarge",
+       [] { return run_args(write("pl_margin.yaml", replace(demo_text(), "safety:\n", "safety:\n  position_limit_margin_rad: 0.5\n"))); },
+       2, "position_limit_margin_rad"},
+      {"PositionLimitMarginNegative",
+       [] { return run_args(write("pl_margin2.yaml", replace(demo_text(), "safety:\n", "safety:\n  position_limit_margin_rad: -0.01\n"))); },
+       2, "position_limit_margin_rad"},
       // ---- strict numbers
       {"QuotedNumberInLimits",
        [] { return run_args(write("quoted.yaml", replace(demo_text(), "torque_rate_Nm_s: 200", "torque_rate_Nm_s: \"200\""))); },

@@ -169,7 +169,7 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   r.only_keys(node, p, {"stale_feedback_ticks", "missed_deadline_burst", "fault_action", "fault_damping_Nms_rad",
                         "fault_torque_fraction", "fault_action_s", "connect_timeout_s", "hold_damping_per_s",
                         "shutdown_ramp_s", "plausibility_window_ticks", "plausibility_fault_ticks",
-                        "position_jump_tolerance_rad"});
+                        "position_jump_tolerance_rad", "position_limit_margin_rad"});
   c.safety.stale_feedback_ticks = static_cast<int>(r.integer(node, p, "stale_feedback_ticks", 5, 1, 1000));
   c.safety.missed_deadline_burst = static_cast<int>(r.integer(node, p, "missed_deadline_burst", 10, 1, 100000));
   c.safety.fault.action = r.choice(node, p, "fault_action", "damping_only", {"damping_only", "zero_torque"}) ==
@@ -186,6 +186,7 @@ void read_safety(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c
   c.safety.plausibility_fault_ticks = static_cast<int>(
       r.integer(node, p, "plausibility_fault_ticks", 5, 0, c.safety.plausibility_window_ticks));
   c.safety.position_jump_tolerance_rad = r.number(node, p, "position_jump_tolerance_rad", 0.005, {0.0, 1.0});
+  c.safety.position_limit_margin_rad = r.number(node, p, "position_limit_margin_rad", 0.0, {0.0, 0.2});
 }
 
 void read_rt(const ConfigReader& r, const YAML::Node& root, RuntimeConfig& c) {

@@ -68,8 +68,8 @@ WatchdogLimits watchdog_limits(const RuntimeConfig& c, const core::RobotModel& m
   w.missed_deadline_burst = c.safety.missed_deadline_burst;
   for (int i = 0; i < w.n; ++i) {
     const auto& l = model.joints[static_cast<std::size_t>(i)].limits;
-    w.q_min_rad[static_cast<std::size_t>(i)] = l.position_min;
-    w.q_max_rad[static_cast<std::size_t>(i)] = l.position_max;
+    w.q_min_rad[static_cast<std::size_t>(i)] = l.position_min - c.safety.position_limit_margin_rad;
+    w.q_max_rad[static_cast<std::size_t>(i)] = l.position_max + c.safety.position_limit_margin_rad;
     w.qd_max_rad_s[static_cast<std::size_t>(i)] = l.velocity_max;
   }
   return w;

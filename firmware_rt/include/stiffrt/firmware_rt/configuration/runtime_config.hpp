@@ -83,6 +83,10 @@ struct SafetyConfig {
   // the joint sees keeps the damping below the discrete-time stability limit
   // (rate * period << 1) on light wrist joints and still firm on heavy ones.
   double hold_damping_per_s = 20.0;
+  // The watchdog faults on a joint beyond its model limits by more than
+  // this (rad or m): an arm whose limits are its mechanical stops (OpenArm)
+  // rests on a stop a little beyond the limit when unpowered.
+  double position_limit_margin_rad = 0.0;
   double shutdown_ramp_s = 0.2;       // stop: torque ramps to zero over this, then drives disabled
   // Feedback plausibility (JointBusMap, plausibility_window.hpp): a joint
   // faults when plausibility_fault_ticks of its last plausibility_window_ticks
