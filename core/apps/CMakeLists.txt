@@ -14,7 +14,7 @@ target_link_libraries(stiffrt_cli PUBLIC stiffrt::common stiffrt::core nlohmann_
 set_target_properties(stiffrt_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(stiffrt_analysis STATIC analysis/analysis_report.cpp analysis/analysis_setup.cpp
-            analysis/runtime_config_inputs.cpp)
+            analysis/runtime_config_inputs.cpp analysis/map_box.cpp analysis/map_csv.cpp)
 target_link_libraries(stiffrt_analysis PUBLIC stiffrt_cli PRIVATE stiffrt::common yaml-cpp)
 set_target_properties(stiffrt_analysis PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -22,5 +22,5 @@ file(GLOB STIFFRT_ANALYZE_COMMANDS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 # Helpers of the figures: plane sections of the regions, SVG output.
 file(GLOB STIFFRT_ANALYZE_HELPERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figures/*.cpp)
 add_executable(stiffrt-analyze analyze_main.cpp ${STIFFRT_ANALYZE_COMMANDS} ${STIFFRT_ANALYZE_HELPERS}
-               analysis/trajectory_csv_reader.cpp)
+               analysis/trajectory_csv_reader.cpp map_progress.cpp)
 target_link_libraries(stiffrt-analyze PRIVATE stiffrt_analysis)

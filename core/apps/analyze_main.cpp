@@ -18,7 +18,8 @@ void print_usage(std::ostream& os) {
     os << name << " " << c.summary << "\n";
   }
   os << "\nexit codes: 0 ok, 2 bad input (flags, numbers, unreadable file, bad model), 3 output lost\n"
-        "(stdout or an --svg file could not be written: closed pipe, full disk, FIFO without reader)\n";
+        "(stdout or an --svg file could not be written: closed pipe, full disk, FIFO without reader),\n"
+        "130 map stopped by SIGINT or SIGTERM (the points finished before the stop are written)\n";
 }
 
 }  // namespace

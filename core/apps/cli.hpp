@@ -17,6 +17,9 @@ namespace stiffrt::core::cli {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitBadInput = 2;  // usage, unreadable file, bad model, bad numbers
+// `map` stopped by SIGINT or SIGTERM (128 + SIGINT, as a shell reports it):
+// the rows finished before the stop are written.
+inline constexpr int kExitInterrupted = 130;
 
 // Bad command-line input; run_guarded prints it as one line and exits 2.
 class UsageError : public std::runtime_error {

@@ -94,6 +94,14 @@ void SvgWriter::circle(Eigen::Vector2d c, double r_px, const SvgStyle& s) {
   body_ += "<circle cx=\"" + num(c.x()) + "\" cy=\"" + num(c.y()) + "\" r=\"" + num(r_px) + "\"" + style_attrs(s) + "/>\n";
 }
 
+void SvgWriter::rect(const SvgRect& r, const SvgStyle& s, const std::string& css_class) {
+  std::ostringstream os;  // a stream, not chained + (GCC 12's false -Wrestrict)
+  os << "<rect x=\"" << num(r.x) << "\" y=\"" << num(r.y) << "\" width=\"" << num(r.w) << "\" height=\"" << num(r.h) << "\"";
+  if (!css_class.empty()) os << " class=\"" << escape(css_class) << "\"";
+  os << style_attrs(s) << "/>\n";
+  body_ += os.str();
+}
+
 void SvgWriter::text(Eigen::Vector2d p, const std::string& t, double size_px, const std::string& anchor,
                      double rotate_deg) {
   // Built with a stream: GCC 12 warns falsely (-Wrestrict) on chained string +.

@@ -17,6 +17,10 @@ struct SvgStyle {
   double fill_opacity = 1.0;
 };
 
+struct SvgRect {
+  double x, y, w, h;  // pixels, y down
+};
+
 class SvgWriter {
  public:
   SvgWriter(double width_px, double height_px);
@@ -25,6 +29,8 @@ class SvgWriter {
   void line(Eigen::Vector2d a, Eigen::Vector2d b, const SvgStyle& s);
   void polyline(const std::vector<Eigen::Vector2d>& px, const SvgStyle& s, bool closed);
   void circle(Eigen::Vector2d c, double r_px, const SvgStyle& s);
+  // A rectangle (pixels); css_class names it for tests and CSS (e.g. heat-map cells).
+  void rect(const SvgRect& r, const SvgStyle& s, const std::string& css_class = "");
   // anchor: "start", "middle", "end"
   void text(Eigen::Vector2d p, const std::string& t, double size_px = 12, const std::string& anchor = "start",
             double rotate_deg = 0.0);
@@ -37,10 +43,6 @@ class SvgWriter {
   std::string body_;
   int open_groups_ = 0;
   double w_, h_;
-};
-
-struct SvgRect {
-  double x, y, w, h;  // pixels, y down
 };
 
 // One plot: data bounds mapped into a pixel box (y up in data).

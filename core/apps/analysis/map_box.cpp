@@ -1,0 +1,182 @@
+// The box and orientations of `stiffrt-analyze map` (map_box.hpp).
+#include "analysis/map_box.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include <Eigen/Geometry>
+
+#include "cli.hpp"
+#include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/printable.hpp"
+#include "stiffrt/common/strict_number.hpp"
+
+namespace stiffrt::core::cli {
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t at = text.find(sep, start);
+    out.push_back(text.substr(start, at == std::string::npos ? std::string::npos : at - start));
+    if (at == std::string::npos) return out;
+    start = at + 1;
+  }
+}
+
+std::string shown(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+// One "a:b:d"; `which` names it in messages ("x range 'a:b:d'").
+MapRange parse_range(const std::string& text, const std::string& which, double max_points) {
+  const std::string where = "--box: " + which + " '" + common::printable(text, 80) + "'";
+  const std::vector<std::string> parts = split(text, ':');
+  if (parts.size() != 3) throw UsageError(where + ": expected start:end:step (three numbers)");
+  double v[3];
+  for (int k = 0; k < 3; ++k) {
+    const std::optional<double> x = common::parse_decimal(parts[static_cast<std::size_t>(k)]);
+    if (!x) {
+      throw UsageError(where + ": '" + common::printable(parts[static_cast<std::size_t>(k)], 40) +
+                       "' is not a finite decimal number");
+    }
+    v[k] = *x;
+  }
+  MapRange r{v[0], v[1], v[2], 1};
+  if (!(r.step > 0.0)) throw UsageError(where + ": the step must be > 0, got " + shown(r.step));
+  if (r.end < r.start) throw UsageError(where + ": the end " + shown(r.end) + " is below the start " + shown(r.start));
+  // Positions start + i*step with i*step < span + step/2 (map_box.hpp); the
+  // count as a double first, so that a huge one is refused, not converted.
+  const double count = std::ceil((r.end - r.start) / r.step + 0.5);
+  if (!(count <= max_points)) {
+    throw UsageError(where + ": " + shown(count) + " positions, more than --max-points " + shown(max_points));
+  }
+  r.count = static_cast<std::size_t>(count);
+  return r;
+}
+
+Eigen::Matrix3d orientation_from(const std::vector<double>& v, const std::string& where) {
+  if (v.size() == 4) {
+    const Eigen::Vector4d q(v[0], v[1], v[2], v[3]);
+    const double norm = q.norm();
+    if (!(norm > 1e-9) || !std::isfinite(norm)) throw UsageError(where + ": the quaternion has zero length");
+    return Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm).toRotationMatrix();
+  }
+  if (v.size() == 3) {
+    const double k = M_PI / 180.0;
+    return (Eigen::AngleAxisd(v[2] * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[1] * k, Eigen::Vector3d::UnitY()) *
+            Eigen::AngleAxisd(v[0] * k, Eigen::Vector3d::UnitX()))
+        .toRotationMatrix();
+  }
+  throw UsageError(where + ": " + std::to_string(v.size()) +
+                   " numbers; expected 4 (quaternion qw qx qy qz) or 3 (roll pitch yaw in degrees)");
+}
+
+}  // namespace
+
+std::size_t MapBox::points() const {
+  std::size_t n = orientations.empty() ? 1 : orientations.size();
+  for (const MapRange& r : ranges) n *= r.count;
+  return n;
+}
+
+double parse_max_points(const std::string& text) {
+  const std::optional<double> v = common::parse_decimal(text);
+  if (!v || *v != std::floor(*v) || *v < 1 || *v > kLargestMaxPoints) {
+    throw UsageError("--max-points: expected a whole number from 1 to " + shown(kLargestMaxPoints) + ", got '" +
+                     common::printable(text, 40) + "'");
+  }
+  return *v;
+}
+
+std::vector<MapRange> parse_map_box(const std::string& text, const RobotModel& model, double max_points) {
+  const bool planar = model.task == TaskSpace::kPlanarXY;
+  const std::size_t want = planar ? 2 : 3;
+  if (text.empty()) throw UsageError("--box: empty; expected x0:x1:dx,y0:y1:dy" + std::string(planar ? "" : ",z0:z1:dz"));
+  const std::vector<std::string> items = split(text, ',');
+  if (items.size() != want) {
+    throw UsageError("--box: " + std::to_string(items.size()) + " ranges in '" + common::printable(text, 80) + "'; the " +
+                     task_name(model.task) + " task needs " + std::to_string(want) +
+                     (planar ? " (x0:x1:dx,y0:y1:dy)" : " (x0:x1:dx,y0:y1:dy,z0:z1:dz)"));
+  }
+  std::vector<MapRange> ranges;
+  double total = 1.0;
+  for (std::size_t k = 0; k < want; ++k) {
+    ranges.push_back(parse_range(items[k], std::string(1, "xyz"[k]) + " range", max_points));
+    total *= static_cast<double>(ranges.back().count);
+    if (total > max_points) {
+      throw UsageError("--box: '" + common::printable(text, 80) + "' holds more than " + shown(max_points) +
+                       " points (--max-points); use larger steps or raise --max-points");
+    }
+  }
+  return ranges;
+}
+
+std::vector<Eigen::Matrix3d> read_orientations(const std::string& path) {
+  std::string text;
+  try {
+    text = common::read_bounded_file(path, common::kMaxConfigBytes, "orientations file");
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--orientations: ") + e.what());
+  }
+  std::vector<Eigen::Matrix3d> out;
+  std::istringstream lines(text);
+  std::string line;
+  for (int number = 1; std::getline(lines, line); ++number) {
+    line = line.substr(0, line.find('#'));
+    for (char& c : line) c = (c == ',' || c == '\t' || c == '\r') ? ' ' : c;
+    std::istringstream words(line);
+    std::vector<double> v;
+    const std::string where = "--orientations: " + path + ":" + std::to_string(number);
+    for (std::string w; words >> w;) {
+      const std::optional<double> x = common::parse_decimal(w);
+      if (!x) throw UsageError(where + ": '" + common::printable(w, 40) + "' is not a finite decimal number");
+      v.push_back(*x);
+    }
+    if (v.empty()) continue;
+    if (out.size() >= kMaxOrientations) {
+      throw UsageError(where + ": more than " + std::to_string(kMaxOrientations) + " orientations");
+    }
+    out.push_back(orientation_from(v, where));
+  }
+  if (out.empty()) throw UsageError("--orientations: " + path + ": no orientation (expected one a line)");
+  return out;
+}
+
+void check_map_size(const MapBox& box, double max_points) {
+  double total = static_cast<double>(box.orientations.empty() ? 1 : box.orientations.size());
+  for (const MapRange& r : box.ranges) total *= static_cast<double>(r.count);
+  if (total > max_points) {
+    throw UsageError("--box times --orientations: " + shown(total) + " points, more than --max-points " +
+                     shown(max_points));
+  }
+}
+
+std::vector<TaskTarget> map_points(const MapBox& box) {
+  const std::size_t nx = box.ranges[0].count, ny = box.ranges[1].count;
+  const std::size_t nz = box.ranges.size() > 2 ? box.ranges[2].count : 1;
+  const std::size_t no = box.orientations.empty() ? 1 : box.orientations.size();
+  std::vector<TaskTarget> points;
+  points.reserve(box.points());
+  for (std::size_t o = 0; o < no; ++o)
+    for (std::size_t k = 0; k < nz; ++k)
+      for (std::size_t j = 0; j < ny; ++j)
+        for (std::size_t i = 0; i < nx; ++i) {
+          TaskTarget t;
+          t.position_m = {box.ranges[0].at(i), box.ranges[1].at(j), box.ranges.size() > 2 ? box.ranges[2].at(k) : 0.0};
+          if (!box.orientations.empty()) t.rotation = box.orientations[o];
+          points.push_back(t);
+        }
+  return points;
+}
+
+std::size_t map_orientation_of(const MapBox& box, std::size_t i) {
+  std::size_t per = 1;
+  for (const MapRange& r : box.ranges) per *= r.count;
+  return i / per;
+}
+
+}  // namespace stiffrt::core::cli
