@@ -6,6 +6,7 @@
 // figure; stops cleanly on Ctrl-C. docs/capability-maps.md.
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -161,6 +162,15 @@ std::string summary(const std::vector<CapabilityResult>& results, std::size_t do
   return os.str();
 }
 
+std::string figure_title(const MapJob& job) {
+  const CapabilitySettings& s = job.settings;
+  std::ostringstream os;
+  os << std::setprecision(4) << job.config.model.name << ": largest force resisted along the push p = [";
+  for (int i = 0; i < s.push.size(); ++i) os << (i ? ", " : "") << s.push[i];
+  os << "] before a joint saturates, p'Kc p = " << s.push.dot(s.Kc * s.push) << " N/m";
+  return os.str();
+}
+
 int run_map(const std::vector<std::string>& args) {
   const Flags flags = parse_flags(args, map_flags());
   if (printed_help(flags, usage)) return kExitOk;
@@ -188,12 +198,7 @@ int run_map(const std::vector<std::string>& args) {
   progress.finish();
   const std::size_t per_orientation = points.size() / std::max<std::size_t>(job.box.orientations.size(), 1);
   out.commit(capability_csv(model, points, per_orientation, results, done));
-  if (figure) {
-    std::ostringstream title;
-    title << model.name << ": largest push force resisted at Kc along the push, before / after the nullspace "
-          << "optimisation";
-    figure->commit(map_svg(title.str(), model, job.box, results, done, job.q_start));
-  }
+  if (figure) figure->commit(map_svg(figure_title(job), model, job.box, results, done, job.q_start));
   if (stopped) {
     std::cerr << "stiffrt-analyze map: stopped after " << done << " of " << points.size() << " points; "
               << out.path() << " holds the first " << done << "\n";

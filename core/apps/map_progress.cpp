@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
+#include <string>
 
 #include "stiffrt/common/strict_number.hpp"
 
@@ -46,7 +47,12 @@ MapProgress::MapProgress(std::size_t total, bool force)
     : total_(total), terminal_(::isatty(2) == 1), start_(std::chrono::steady_clock::now()), last_print_(start_) {
   enabled_ = terminal_ || force;
   if (const char* hook = std::getenv("STIFFRT_MAP_TEST_STOP_AFTER")) {
-    const std::optional<std::int64_t> k = common::parse_decimal_integer(hook);
+    std::string text(hook);
+    if (const std::size_t comma = text.find(','); comma != std::string::npos) {
+      if (text.substr(comma + 1) == "TERM") stop_signal_ = SIGTERM;
+      text.resize(comma);
+    }
+    const std::optional<std::int64_t> k = common::parse_decimal_integer(text);
     if (k && *k > 0) stop_after_ = static_cast<std::size_t>(*k);
   }
 }
@@ -58,7 +64,7 @@ double MapProgress::rate() const {
 
 void MapProgress::operator()(std::size_t done) {
   done_ = done;
-  if (stop_after_ != 0 && done == stop_after_) std::raise(SIGINT);
+  if (stop_after_ != 0 && done == stop_after_) std::raise(stop_signal_);
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_print_).count();

@@ -5,9 +5,10 @@
 // SIGINT (Ctrl-C) and SIGTERM: the handler only sets the flag the workers
 // read before each point, so they finish the point they are on and stop.
 //
-// Test hook: with STIFFRT_MAP_TEST_STOP_AFTER=k in the environment, the run
-// raises SIGINT itself once k points are done, so the stop path is tested
-// through the real handler at a known point, without timing.
+// Test hook: with STIFFRT_MAP_TEST_STOP_AFTER=k (or k,TERM) in the
+// environment, the run raises SIGINT (SIGTERM) itself once k points are
+// done, so the stop path is tested through the real handler at a known
+// point, without timing.
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -45,6 +46,7 @@ class MapProgress {
   std::size_t total_;
   bool enabled_, terminal_;
   std::size_t stop_after_ = 0;  // the test hook; 0: none
+  int stop_signal_ = SIGINT;
   std::size_t done_ = 0;
   std::chrono::steady_clock::time_point start_, last_print_;
 };

@@ -22,14 +22,14 @@ TOOLS = {
     "stiffrt": (["firmware_rt/apps/*.cpp", "firmware_rt/apps/*.hpp"], ["run", "replay", "command"],
                 ["firmware_rt/apps/flags.hpp", "firmware_rt/apps/cmd_replay.cpp"]),
     "stiffrt-analyze": (["core/apps/*.cpp", "core/apps/cli.hpp", "core/apps/analysis/analysis_setup.cpp"],
-                        ["model", "region", "optimize", "sweep", "trajectory"],
+                        ["model", "region", "optimize", "sweep", "trajectory", "map"],
                         ["core/apps/cli.hpp", "common/include/stiffrt/common/output_file.hpp"]),
     "stiffrt-can": (["drivers/apps/stiffrt_can.cpp"], ["decode", "budget", "probe"],
                     ["drivers/apps/stiffrt_can.cpp", "common/include/stiffrt/common/output_file.hpp"]),
     "stiffrt-sim": (["sim_bus/apps/stiffrt_sim.cpp"], [], ["sim_bus/apps/stiffrt_sim.cpp"]),
 }
 FLAG = re.compile(r'"(--[a-z][A-Za-z0-9-]*)')
-EXIT_CONST = re.compile(r"kExit\w*\s*=\s*(\d)")
+EXIT_CONST = re.compile(r"kExit\w*\s*=\s*(\d+)")
 RETURN = re.compile(r"return\s+(?:[^;?]*\?\s*)?(\d)\s*(?::\s*(\d)\s*)?;")
 NOT_FLAGS = {"--"}
 
@@ -54,7 +54,7 @@ def code_facts(root, globs, exit_files):
 
 def listed_codes(text):
     """Exit codes named by an 'exit code(s): 0 ..., 2 ...' line or an EXIT STATUS section."""
-    return {int(c) for c in re.findall(r"(?<![\w.-])(\d)(?=\s|\)|;|,)", text)}
+    return {int(c) for c in re.findall(r"(?<![\w.-])(\d{1,3})(?=\s|\)|;|,)", text)}
 
 
 def man_text(root, tool):

@@ -215,6 +215,26 @@ TEST(MapCli, StopWritesTheFinishedRowsAndExits130) {
   EXPECT_LT(k, 99);
   EXPECT_EQ(full.compare(0, part2.size(), part2), 0);
   EXPECT_EQ(static_cast<int>(split(part2, '\n').size()) - 2, k);  // header + k rows + trailing ""
+  // SIGTERM stops the same way.
+  const std::string part3 = stopped_run(k4Link + kBox99 + " --threads 1", "17,TERM", code, err);
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_TRUE(part3 == prefix);
+}
+
+// Progress goes to stderr only when asked (--progress) or on a terminal
+// (here stderr is a file: nothing); with --progress the last line says all
+// points are done, with the rate and the time left.
+TEST(MapCli, ProgressOnlyWhenAskedOrOnATerminal) {
+  int code = 0;
+  std::string err;
+  run_map(k4Link + kBox99, "quiet.csv", code, &err);
+  ASSERT_EQ(code, 0);
+  EXPECT_TRUE(err.empty()) << err;
+  run_map(k4Link + kBox99 + " --progress", "loud.csv", code, &err);
+  ASSERT_EQ(code, 0);
+  EXPECT_NE(err.find("map: 99/99 points (100.0 %), "), std::string::npos) << err;
+  EXPECT_NE(err.find(" points/s, 0:00 left\n"), std::string::npos) << err;
+  EXPECT_EQ(err.find('\r'), std::string::npos);  // lines, not a redrawn terminal line
 }
 
 // The figure: well-formed SVG with the three panels, one cell a point, the
