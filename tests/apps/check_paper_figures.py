@@ -18,7 +18,7 @@ r = subprocess.run([os.path.join(src, "scripts", "paper-figures")], cwd=src, env
 if r.returncode != 0:
     sys.exit("paper-figures exited %d:\n%s" % (r.returncode, r.stderr[-4000:]))
 expected = ["fig2_sweep_AB.svg", "fig34_region_A.svg", "fig34_region_B.svg", "fig67_optimize_A.svg",
-            "fig67_optimize_D.svg", "fig9_coman_like_sfr.svg", "fig11_sfp_trajectory.svg"]
+            "fig67_optimize_D.svg", "fig9_coman_like_sfr.svg", "fig11_sfp_trajectory.svg", "map_iiwa14.svg"]
 bad = []
 for name in expected:
     path = os.path.join(out, name)
@@ -32,7 +32,8 @@ for name in expected:
     except ET.ParseError as e:
         bad.append(name + ": not well-formed XML: %s" % e)
 numbers = open(os.path.join(out, "numbers.txt")).read()
-for section in ("## Fig. 9", "## Fig. 11", "projected SFP extent along d", "run: faults 0, final mode active"):
+for section in ("## Fig. 9", "## Fig. 11", "projected SFP extent along d", "run: faults 0, final mode active",
+                "## Capability map", "most force after the optimisation"):
     if section not in numbers:
         bad.append("numbers.txt: no '%s'" % section)
 if bad:

@@ -98,7 +98,8 @@ void SvgWriter::rect(const SvgRect& r, const SvgStyle& s, const std::string& css
   std::ostringstream os;  // a stream, not chained + (GCC 12's false -Wrestrict)
   os << "<rect x=\"" << num(r.x) << "\" y=\"" << num(r.y) << "\" width=\"" << num(r.w) << "\" height=\"" << num(r.h) << "\"";
   if (!css_class.empty()) os << " class=\"" << escape(css_class) << "\"";
-  os << style_attrs(s) << "/>\n";
+  // A filled cell without an outline: the fill alone (heat maps hold thousands).
+  os << (s.stroke == "none" ? " fill=\"" + escape(s.fill) + "\"" : style_attrs(s)) << "/>\n";
   body_ += os.str();
 }
 
