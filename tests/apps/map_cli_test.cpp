@@ -4,6 +4,9 @@
 // on any thread count; the clean stop (through the real SIGINT handler,
 // raised by the test hook at a known point: no timing); the figure's
 // structure; a 7-DOF map; one-line errors with exit 2; lost output exit 3.
+#include <signal.h>
+#include <sys/wait.h>
+
 #include <cstdlib>
 #include <functional>
 #include <iomanip>
@@ -76,7 +79,7 @@ Eigen::VectorXd joints(const Csv& c, std::size_t row, const std::string& prefix,
 }
 
 // The column contract, written out here (capability_table.hpp) for a planar arm of 4 joints.
-TEST(MapCli, HeaderIsTheColumnContract) {
+TEST(AnalyzeMap, HeaderIsTheColumnContract) {
   int code = 0;
   const Csv c = parse_csv(run_map(k4Link + " --box 0.3:0.3:0.1,0.1:0.1:0.1", "header.csv", code));
   ASSERT_EQ(code, 0);
@@ -98,7 +101,7 @@ TEST(MapCli, HeaderIsTheColumnContract) {
 // `region` at q_initial and at q_final gives the same σ, SFR extent and
 // saturating joint, `optimize` from q_initial the same initial values, and
 // force_max = extent × pᵀ Kc p with pᵀ Kc p = 1000 N/m for p = x.
-TEST(MapCli, FourLinkRowsEqualPointByPointRegionAndOptimize) {
+TEST(AnalyzeMap, FourLinkRowsEqualPointByPointRegionAndOptimize) {
   int code = 0;
   const Csv c = parse_csv(run_map(k4Link + kBox99, "four.csv", code));
   ASSERT_EQ(code, 0);
@@ -155,7 +158,7 @@ TEST(MapCli, FourLinkRowsEqualPointByPointRegionAndOptimize) {
 }
 
 // Determinism: 1, 2 and 3 worker threads write the same bytes.
-TEST(MapCli, ThreadCountDoesNotChangeAByte) {
+TEST(AnalyzeMap, ThreadCountDoesNotChangeAByte) {
   int c1 = 0, c2 = 0, c3 = 0;
   const std::string one = run_map(k4Link + kBox99 + " --threads 1", "t1.csv", c1);
   const std::string two = run_map(k4Link + kBox99 + " --threads 2", "t2.csv", c2);
@@ -170,7 +173,7 @@ TEST(MapCli, ThreadCountDoesNotChangeAByte) {
 
 // a:b:d ends at the last point less than half a step beyond b: 0:0.3:0.1 is
 // 4 points despite 3 × 0.1 rounding above 0.3; 0:1:0.4 ends at 0.8.
-TEST(MapCli, RangesIncludeTheEndWithinHalfAStep) {
+TEST(AnalyzeMap, RangesIncludeTheEndWithinHalfAStep) {
   int code = 0;
   const Csv a = parse_csv(run_map(k4Link + " --no-optimize --box 0.2:0.5:0.1,0.1:0.1:1", "r1.csv", code));
   ASSERT_EQ(code, 0);
@@ -192,7 +195,7 @@ std::string stopped_run(const std::string& args, const char* after, int& code, s
 // The run stops at the next point after SIGINT (raised by the test hook when
 // 17 points are done, through the real handler): exit 130, one line saying
 // how many, and the file holds exactly the first k rows of the full run.
-TEST(MapCli, StopWritesTheFinishedRowsAndExits130) {
+TEST(AnalyzeMap, StopWritesTheFinishedRowsAndExits130) {
   int code = 0;
   const std::string full = run_map(k4Link + kBox99, "full.csv", code);
   ASSERT_EQ(code, 0);
@@ -224,7 +227,7 @@ TEST(MapCli, StopWritesTheFinishedRowsAndExits130) {
 // Progress goes to stderr only when asked (--progress) or on a terminal
 // (here stderr is a file: nothing); with --progress the last line says all
 // points are done, with the rate and the time left.
-TEST(MapCli, ProgressOnlyWhenAskedOrOnATerminal) {
+TEST(AnalyzeMap, ProgressOnlyWhenAskedOrOnATerminal) {
   int code = 0;
   std::string err;
   run_map(k4Link + kBox99, "quiet.csv", code, &err);
@@ -237,9 +240,60 @@ TEST(MapCli, ProgressOnlyWhenAskedOrOnATerminal) {
   EXPECT_EQ(err.find('\r'), std::string::npos);  // lines, not a redrawn terminal line
 }
 
+// Ctrl-C from outside: the map runs with --progress into a pipe; once its
+// first progress line arrives (the run is under way: no sleeping, no
+// timing) the test sends SIGINT. Exit 130, and the file is byte for byte the
+// run stopped by the hook after the same k points on one thread.
+TEST(AnalyzeMap, SigintFromAnotherProcessKeepsTheFinishedRows) {
+  const std::string out = temp_path("sigint.csv");
+  const std::string args = k4Link + " --box 0:0.8:0.004,-0.4:0.4:0.004 --threads 2 --progress --out '" + out + "'";
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::dup2(fds[1], 2);
+    ::close(fds[0]);
+    ::close(fds[1]);
+    ::execl("/bin/sh", "sh", "-c", ("exec '" + kExe + "' " + args + " >/dev/null").c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::string err;
+  bool signalled = false;
+  char buf[512];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) {
+    err.append(buf, static_cast<std::size_t>(n));
+    if (!signalled && err.find("points/s") != std::string::npos) {
+      ASSERT_EQ(err.find("40401/40401"), std::string::npos) << "the map ended before its first progress line";
+      ::kill(pid, SIGINT);
+      signalled = true;
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(signalled) << err;
+  ASSERT_TRUE(WIFEXITED(status)) << err;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << err;
+  const std::size_t at = err.find("stopped after ");
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::string k = std::to_string(std::stoul(err.substr(at + 14)));
+  EXPECT_NE(err.find("stopped after " + k + " of 40401 points; " + out + " holds the first " + k), std::string::npos)
+      << err;
+  const std::string part = read_text(out);
+  std::filesystem::remove(out);
+  int code = 0;
+  std::string err2;
+  const std::string reference =
+      stopped_run(k4Link + " --box 0:0.8:0.004,-0.4:0.4:0.004 --threads 1", k.c_str(), code, err2);
+  EXPECT_EQ(code, 130) << err2;
+  EXPECT_TRUE(part == reference) << "k = " << k;
+}
+
 // The figure: well-formed SVG with the three panels, one cell a point, the
 // blank ones exactly the rows that are not ok; the base drawn.
-TEST(MapCli, FigureHasThreePanelsAndBlanksTheRowsNotOk) {
+TEST(AnalyzeMap, FigureHasThreePanelsAndBlanksTheRowsNotOk) {
   const std::string svg = temp_path("map.svg");
   int code = 0;
   const Csv c = parse_csv(run_map(k4Link + " --box 0:0.8:0.08,-0.4:0.4:0.08 --figure '" + svg + "'", "fig.csv", code));
@@ -288,7 +342,7 @@ nlohmann::json lwr_start_pose() {
 // point. Without --orientations every row holds the start orientation; every
 // point is reached; force_max = extent × 1500 N/m (push along -z); the
 // optimisation does not lower σ; the IK posture puts the tool on the point.
-TEST(MapCli, SevenDofArmMapHasSensibleColumns) {
+TEST(AnalyzeMap, SevenDofArmMapHasSensibleColumns) {
   const nlohmann::json start = lwr_start_pose();
   const double x = start["pose"]["p_m"][0], y = start["pose"]["p_m"][1], z = start["pose"]["p_m"][2];
   std::ostringstream box;
@@ -326,7 +380,7 @@ TEST(MapCli, SevenDofArmMapHasSensibleColumns) {
   }
 }
 
-TEST(MapCli, BadInputsAreOneLineErrors) {
+TEST(AnalyzeMap, BadInputsAreOneLineErrors) {
   const std::string out = " --out '" + temp_path("bad.csv") + "'";
   expect_bad_inputs(k4Link + out, {
       {"--box ''", "--box: empty"},
@@ -356,7 +410,7 @@ TEST(MapCli, BadInputsAreOneLineErrors) {
                    "--direction: required");
 }
 
-TEST(MapCli, BadOrientationsFilesAreOneLineErrors) {
+TEST(AnalyzeMap, BadOrientationsFilesAreOneLineErrors) {
   const std::string lwr = "map --config '" + kConfigDir + "demo_lwr4_sim.yaml' --box 0.4:0.4:1,0:0:1,0.5:0.5:1 --out '" +
                           temp_path("bad6.csv") + "' --orientations ";
   const std::vector<std::pair<std::string, std::string>> files = {
@@ -377,7 +431,7 @@ TEST(MapCli, BadOrientationsFilesAreOneLineErrors) {
 
 // Orientations from a file: quaternion and roll-pitch-yaw lines give the
 // same rotation; the orientation is the slowest index of the rows.
-TEST(MapCli, OrientationsFileGivesOneBlockOfRowsEach) {
+TEST(AnalyzeMap, OrientationsFileGivesOneBlockOfRowsEach) {
   const std::string path = scratch_file("orient.txt", "# qw qx qy qz, or roll pitch yaw (deg)\n0 1 0 0\n180, 0, 0\n");
   int code = 0;
   const Csv c = parse_csv(run_map("map --config '" + kConfigDir + "demo_lwr4_sim.yaml' --no-optimize --orientations '" +
@@ -394,7 +448,7 @@ TEST(MapCli, OrientationsFileGivesOneBlockOfRowsEach) {
 }
 
 // Output that cannot be written is exit 3 naming the file (no rows claimed).
-TEST(MapCli, LostOutputIsExit3) {
+TEST(AnalyzeMap, LostOutputIsExit3) {
   for (const std::string& args : {std::string(" --out /dev/full"),
                                   " --out '" + temp_path("ok.csv") + "' --figure /dev/full"}) {
     const RunResult r = run_cli(k4Link + " --box 0.3:0.4:0.1,0.1:0.1:1" + args);
