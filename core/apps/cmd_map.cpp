@@ -184,17 +184,15 @@ int run_map(const std::vector<std::string>& args) {
   const std::vector<TaskTarget> points = map_points(job.box);
   std::vector<CapabilityResult> results;
   MapProgress progress(points.size(), flags.has("--progress"));
-  std::size_t done = 0;
-  bool stopped = false;
-  {
-    const MapStopSignals signals;
-    CapabilityRun run;
-    run.threads = job.threads;
-    run.stop = signals.flag();
-    run.progress = [&progress](std::size_t k) { progress(k); };
-    done = capability_map(model, job.settings, points, results, run);
-    stopped = signals.stopped() && done < points.size();
-  }
+  // The handlers stay until the files are written: a Ctrl-C while they are
+  // written does not leave a temporary behind.
+  const MapStopSignals signals;
+  CapabilityRun run;
+  run.threads = job.threads;
+  run.stop = signals.flag();
+  run.progress = [&progress](std::size_t k) { progress(k); };
+  const std::size_t done = capability_map(model, job.settings, points, results, run);
+  const bool stopped = done < points.size();
   progress.finish();
   const std::size_t per_orientation = points.size() / std::max<std::size_t>(job.box.orientations.size(), 1);
   out.commit(capability_csv(model, points, per_orientation, results, done));

@@ -30,7 +30,9 @@ MapStopSignals::MapStopSignals() {
   struct sigaction sa{};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
+  // SA_RESETHAND: a second Ctrl-C finds the default action and ends the
+  // process at once (for a user who does not want to wait for the point).
+  sa.sa_flags = SA_RESTART | SA_RESETHAND;
   ::sigaction(SIGINT, &sa, &old_int_);
   ::sigaction(SIGTERM, &sa, &old_term_);
 }

@@ -4,6 +4,8 @@
 // stderr is a terminal or --progress asks for it, and the clean stop on
 // SIGINT (Ctrl-C) and SIGTERM: the handler only sets the flag the workers
 // read before each point, so they finish the point they are on and stop.
+// A second signal of the same kind ends the process at once (the default
+// action is restored by the first).
 //
 // Test hook: with STIFFRT_MAP_TEST_STOP_AFTER=k (or k,TERM) in the
 // environment, the run raises SIGINT (SIGTERM) itself once k points are
