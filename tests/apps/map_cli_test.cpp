@@ -291,6 +291,28 @@ TEST(AnalyzeMap, SigintFromAnotherProcessKeepsTheFinishedRows) {
   EXPECT_TRUE(part == reference) << "k = " << k;
 }
 
+// On a terminal (a pseudo-terminal from script(1), bsdutils) the progress
+// line is drawn without asking, redrawn in place with a carriage return.
+TEST(AnalyzeMap, ProgressLineOnATerminal) {
+  if (std::system("command -v script >/dev/null 2>&1") != 0) GTEST_SKIP() << "script(1) not installed";
+  const std::string out = temp_path("tty.csv");
+  const std::string inner = "'" + kExe + "' " + k4Link + kBox99 + " --out '" + out + "'";
+  std::string quoted;  // the command for script -c, inside double quotes
+  for (char ch : inner) {
+    if (ch == '"' || ch == '\\' || ch == '$' || ch == '`') quoted += '\\';
+    quoted += ch;
+  }
+  FILE* pipe = ::popen(("script -qec \"" + quoted + "\" /dev/null </dev/null").c_str(), "r");
+  ASSERT_NE(pipe, nullptr);
+  std::string text;
+  char buf[512];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) text.append(buf, n);
+  const int status = ::pclose(pipe);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << text;
+  EXPECT_NE(text.find("\rmap: 99/99 points (100.0 %), "), std::string::npos) << text;
+  std::filesystem::remove(out);
+}
+
 // The figure: well-formed SVG with the three panels, one cell a point, the
 // blank ones exactly the rows that are not ok; the base drawn.
 TEST(AnalyzeMap, FigureHasThreePanelsAndBlanksTheRowsNotOk) {
