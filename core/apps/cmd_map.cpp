@@ -154,12 +154,44 @@ MapJob resolve_job(const Flags& flags) {
   return job;
 }
 
-std::string summary(const std::vector<CapabilityResult>& results, std::size_t done) {
+std::string summary(const std::vector<MapCell>& cells) {
   std::size_t count[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < done; ++i) ++count[static_cast<int>(results[i].status)];
+  for (const MapCell& c : cells) ++count[static_cast<int>(c.status)];
   std::ostringstream os;
   os << count[0] << " ok, " << count[1] << " unreachable, " << count[2] << " singular";
   return os.str();
+}
+
+// Points are computed a chunk at a time, its CSV rows appended and its
+// results let go but for what the figure needs: a map holds its CSV text
+// and 24 bytes a point, not every posture (the numbers of a point do not
+// depend on the chunking).
+constexpr std::size_t kChunkPoints = 4096;
+
+struct MapOutput {
+  std::string csv;
+  std::vector<MapCell> cells;  // one per finished point
+};
+
+MapOutput run_in_chunks(const MapJob& job, MapProgress& progress, const std::atomic<bool>* stop) {
+  const RobotModel& model = job.config.model;
+  const std::size_t total = job.box.points(), per_orientation = map_points_per_orientation(job.box);
+  MapOutput out;
+  out.csv = capability_csv_header(model);
+  out.cells.reserve(total);
+  std::vector<CapabilityResult> results;
+  for (std::size_t first = 0; first < total; first += kChunkPoints) {
+    const std::vector<TaskTarget> chunk = map_points(job.box, first, std::min(kChunkPoints, total - first));
+    CapabilityRun run;
+    run.threads = job.threads;
+    run.stop = stop;
+    run.progress = [&progress, first](std::size_t k) { progress(first + k); };
+    const std::size_t k = capability_map(model, job.settings, chunk, results, run);
+    append_capability_rows(out.csv, model, chunk, first, per_orientation, results, k);
+    for (std::size_t i = 0; i < k; ++i) out.cells.push_back(map_cell(results[i]));
+    if (k < chunk.size()) break;  // stopped: the rows so far are the finished prefix
+  }
+  return out;
 }
 
 std::string figure_title(const MapJob& job) {
@@ -181,30 +213,23 @@ int run_map(const std::vector<std::string>& args) {
   std::optional<common::OutputFile> figure;
   if (flags.has("--figure")) figure.emplace(flags.value("--figure"), "--figure");
 
-  const std::vector<TaskTarget> points = map_points(job.box);
-  std::vector<CapabilityResult> results;
-  MapProgress progress(points.size(), flags.has("--progress"));
+  const std::size_t total = job.box.points();
+  MapProgress progress(total, flags.has("--progress"));
   // The handlers stay until the files are written: a Ctrl-C while they are
   // written does not leave a temporary behind.
   const MapStopSignals signals;
-  CapabilityRun run;
-  run.threads = job.threads;
-  run.stop = signals.flag();
-  run.progress = [&progress](std::size_t k) { progress(k); };
-  const std::size_t done = capability_map(model, job.settings, points, results, run);
-  const bool stopped = done < points.size();
+  const MapOutput map = run_in_chunks(job, progress, signals.flag());
+  const std::size_t done = map.cells.size();
   progress.finish();
-  const std::size_t per_orientation = points.size() / std::max<std::size_t>(job.box.orientations.size(), 1);
-  out.commit(capability_csv(model, points, per_orientation, results, done));
-  if (figure) figure->commit(map_svg(figure_title(job), model, job.box, results, done, job.q_start));
-  if (stopped) {
-    std::cerr << "stiffrt-analyze map: stopped after " << done << " of " << points.size() << " points; "
-              << out.path() << " holds the first " << done << "\n";
+  out.commit(map.csv);
+  if (figure) figure->commit(map_svg(figure_title(job), model, job.box, map.cells, done, job.q_start));
+  if (done < total) {
+    std::cerr << "stiffrt-analyze map: stopped after " << done << " of " << total << " points; " << out.path()
+              << " holds the first " << done << "\n";
     return kExitInterrupted;
   }
-  std::cout << "map: " << points.size() << " points (" << summary(results, done) << ") at "
-            << std::llround(progress.rate()) << " points/s on " << job.threads << " thread(s) -> " << out.path()
-            << "\n";
+  std::cout << "map: " << total << " points (" << summary(map.cells) << ") at " << std::llround(progress.rate())
+            << " points/s on " << job.threads << " thread(s) -> " << out.path() << "\n";
   return kExitOk;
 }
 

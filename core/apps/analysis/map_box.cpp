@@ -155,28 +155,28 @@ void check_map_size(const MapBox& box, double max_points) {
   }
 }
 
-std::vector<TaskTarget> map_points(const MapBox& box) {
-  const std::size_t nx = box.ranges[0].count, ny = box.ranges[1].count;
-  const std::size_t nz = box.ranges.size() > 2 ? box.ranges[2].count : 1;
-  const std::size_t no = box.orientations.empty() ? 1 : box.orientations.size();
-  std::vector<TaskTarget> points;
-  points.reserve(box.points());
-  for (std::size_t o = 0; o < no; ++o)
-    for (std::size_t k = 0; k < nz; ++k)
-      for (std::size_t j = 0; j < ny; ++j)
-        for (std::size_t i = 0; i < nx; ++i) {
-          TaskTarget t;
-          t.position_m = {box.ranges[0].at(i), box.ranges[1].at(j), box.ranges.size() > 2 ? box.ranges[2].at(k) : 0.0};
-          if (!box.orientations.empty()) t.rotation = box.orientations[o];
-          points.push_back(t);
-        }
-  return points;
-}
-
-std::size_t map_orientation_of(const MapBox& box, std::size_t i) {
+std::size_t map_points_per_orientation(const MapBox& box) {
   std::size_t per = 1;
   for (const MapRange& r : box.ranges) per *= r.count;
-  return i / per;
+  return per;
+}
+
+TaskTarget map_point(const MapBox& box, std::size_t index) {
+  const std::size_t nx = box.ranges[0].count, ny = box.ranges[1].count;
+  const std::size_t per = map_points_per_orientation(box);
+  const std::size_t in_box = index % per;
+  TaskTarget t;
+  t.position_m = {box.ranges[0].at(in_box % nx), box.ranges[1].at((in_box / nx) % ny),
+                  box.ranges.size() > 2 ? box.ranges[2].at(in_box / (nx * ny)) : 0.0};
+  if (!box.orientations.empty()) t.rotation = box.orientations[index / per];
+  return t;
+}
+
+std::vector<TaskTarget> map_points(const MapBox& box, std::size_t first, std::size_t count) {
+  std::vector<TaskTarget> points;
+  points.reserve(count);
+  for (std::size_t i = first; i < first + count; ++i) points.push_back(map_point(box, i));
+  return points;
 }
 
 }  // namespace stiffrt::core::cli

@@ -58,9 +58,11 @@ double parse_max_points(const std::string& text);
 // Checks the total (positions times orientations) against max_points.
 void check_map_size(const MapBox& box, double max_points);
 
-// The points in CSV order: x fastest, then y, then z, then the orientation.
-std::vector<TaskTarget> map_points(const MapBox& box);
-// Index of the orientation of point i (the slowest index).
-std::size_t map_orientation_of(const MapBox& box, std::size_t i);
+// The points in CSV order: x fastest, then y, then z, then the orientation;
+// map_point(box, i) is the i-th of them, map_points(box, first, count) a run.
+TaskTarget map_point(const MapBox& box, std::size_t i);
+std::vector<TaskTarget> map_points(const MapBox& box, std::size_t first, std::size_t count);
+// Points of one orientation (the product of the range counts).
+std::size_t map_points_per_orientation(const MapBox& box);
 
 }  // namespace stiffrt::core::cli

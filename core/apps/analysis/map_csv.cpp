@@ -19,18 +19,20 @@ void append_csv_number(std::string& out, double v) {
   out.append(buf, res.ptr);
 }
 
-std::string capability_csv(const RobotModel& model, const std::vector<TaskTarget>& points,
-                           std::size_t points_per_orientation, const std::vector<CapabilityResult>& results,
-                           std::size_t rows) {
+std::string capability_csv_header(const RobotModel& model) {
   std::string out;
   const std::vector<std::string> columns = capability_columns(model);
   for (std::size_t c = 0; c < columns.size(); ++c) out += (c ? "," : "") + columns[c];
-  out += "\n";
+  return out + "\n";
+}
+
+void append_capability_rows(std::string& out, const RobotModel& model, const std::vector<TaskTarget>& points,
+                            std::size_t first, std::size_t points_per_orientation,
+                            const std::vector<CapabilityResult>& results, std::size_t count) {
   const std::size_t status_column = static_cast<std::size_t>(capability_status_column(model));
   std::vector<double> row;
-  out.reserve(out.size() + rows * columns.size() * 12);
-  for (std::size_t i = 0; i < rows; ++i) {
-    const int orientation = static_cast<int>(i / std::max<std::size_t>(points_per_orientation, 1));
+  for (std::size_t i = 0; i < count; ++i) {
+    const int orientation = static_cast<int>((first + i) / std::max<std::size_t>(points_per_orientation, 1));
     capability_row(model, points[i], orientation, results[i], row);
     for (std::size_t c = 0; c < row.size(); ++c) {
       if (c) out += ',';
@@ -42,7 +44,6 @@ std::string capability_csv(const RobotModel& model, const std::vector<TaskTarget
     }
     out += '\n';
   }
-  return out;
 }
 
 }  // namespace stiffrt::core::cli

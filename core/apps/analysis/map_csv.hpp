@@ -14,12 +14,16 @@
 
 namespace stiffrt::core::cli {
 
-// Writes the header and the first `rows` points; point i has the
-// orientation i / points_per_orientation (6-D tasks: the orientation is the
-// slowest index of the points).
-std::string capability_csv(const RobotModel& model, const std::vector<TaskTarget>& points,
-                           std::size_t points_per_orientation, const std::vector<CapabilityResult>& results,
-                           std::size_t rows);
+// The header line.
+std::string capability_csv_header(const RobotModel& model);
+
+// Appends the rows of points[i] with results[i], i < count. `first` is the
+// index of points[0] in the whole map: point first + i has the orientation
+// (first + i) / points_per_orientation (the orientation is the slowest
+// index of a map's points).
+void append_capability_rows(std::string& out, const RobotModel& model, const std::vector<TaskTarget>& points,
+                            std::size_t first, std::size_t points_per_orientation,
+                            const std::vector<CapabilityResult>& results, std::size_t count);
 
 // One number as the CSV prints it.
 void append_csv_number(std::string& out, double v);

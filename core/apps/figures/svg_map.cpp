@@ -51,7 +51,7 @@ const char* kQuantityId[] = {"initial", "final", "ratio"};
 const char* kQuantityTitle[] = {"force_max before the optimisation", "force_max after the optimisation",
                                 "ratio after / before"};
 
-double value_of(const CapabilityResult& r, Quantity q) {
+double value_of(const MapCell& r, Quantity q) {
   if (r.status != CapabilityStatus::kOk) return std::numeric_limits<double>::quiet_NaN();
   switch (q) {
     case Quantity::kInitial:
@@ -120,7 +120,7 @@ struct PanelJob {
   SvgRect box;
 };
 
-void draw_panel(SvgWriter& w, const PanelJob& job, const MapBox& box, const std::vector<CapabilityResult>& results,
+void draw_panel(SvgWriter& w, const PanelJob& job, const MapBox& box, const std::vector<MapCell>& results,
                 std::size_t done, const Geometry& g, const Scale& scale, const RobotModel& model,
                 const std::vector<Eigen::Vector2d>& arm, const std::string& slice_name) {
   w.open_group(std::string("panel-") + kQuantityId[static_cast<int>(job.quantity)] + "-" +
@@ -153,6 +153,8 @@ void draw_panel(SvgWriter& w, const PanelJob& job, const MapBox& box, const std:
 
 }  // namespace
 
+MapCell map_cell(const CapabilityResult& r) { return {r.status, r.force_max_initial_N, r.force_max_final_N}; }
+
 std::vector<std::size_t> map_figure_slices(const MapBox& box) {
   const std::size_t nz = box.ranges.size() > 2 ? box.ranges[2].count : 1;
   std::vector<std::size_t> out;
@@ -163,7 +165,7 @@ std::vector<std::size_t> map_figure_slices(const MapBox& box) {
 }
 
 std::string map_svg(const std::string& title, const RobotModel& model, const MapBox& box,
-                    const std::vector<CapabilityResult>& results, std::size_t done, const JointVector& q_start) {
+                    const std::vector<MapCell>& results, std::size_t done, const JointVector& q_start) {
   const std::vector<std::size_t> slices = map_figure_slices(box);
   const std::vector<Eigen::Vector2d> arm = planar_arm_points(model, q_start);
   const Geometry g = panel_bounds(box, model, arm);

@@ -22,8 +22,16 @@ namespace stiffrt::core::cli {
 // The z indices the figure draws (lowest, middle, highest; each once).
 std::vector<std::size_t> map_figure_slices(const MapBox& box);
 
-// results[i] for the points of map_points(box); `done` of them computed.
+// What the figure needs of a point (a map keeps this for every point and
+// lets the rest of its result go once its CSV row is written).
+struct MapCell {
+  CapabilityStatus status = CapabilityStatus::kUnreachable;
+  double force_max_initial_N = 0.0, force_max_final_N = 0.0;
+};
+MapCell map_cell(const CapabilityResult& r);
+
+// cells[i] for the points of map_points(box); the first `done` computed.
 std::string map_svg(const std::string& title, const RobotModel& model, const MapBox& box,
-                    const std::vector<CapabilityResult>& results, std::size_t done, const JointVector& q_start);
+                    const std::vector<MapCell>& cells, std::size_t done, const JointVector& q_start);
 
 }  // namespace stiffrt::core::cli
