@@ -103,11 +103,12 @@ TEST(AnalyzeMap, ThreadCountDoesNotChangeAByte) {
   EXPECT_TRUE(one == three);
 }
 
-// Maps are computed 4096 points at a time: on a 6561-point map, 1 and 2
-// threads give the same bytes, and the rows around the chunk boundary equal
-// maps of that one point alone.
+// Maps are computed 4096 points at a time: on a 4225-point map (without the
+// optimisation, to keep it short under the sanitizers), 1 and 2 threads give
+// the same bytes, and the rows around the chunk boundary equal maps of that
+// one point alone.
 TEST(AnalyzeMap, ChunksDoNotChangeARow) {
-  const std::string box = " --box 0:0.8:0.01,-0.4:0.4:0.01";
+  const std::string box = " --no-optimize --box 0:0.8:0.0125,-0.4:0.4:0.0125";
   int c1 = 0, c2 = 0;
   const std::string one = run_map(k4Link + box + " --threads 1", "c1.csv", c1);
   const std::string two = run_map(k4Link + box + " --threads 2", "c2.csv", c2);
@@ -115,12 +116,12 @@ TEST(AnalyzeMap, ChunksDoNotChangeARow) {
   ASSERT_EQ(c2, 0);
   EXPECT_TRUE(one == two);
   const std::vector<std::string> lines = split(one, '\n');
-  ASSERT_EQ(lines.size(), 6561u + 2u);  // header, rows, the empty piece after the last newline
+  ASSERT_EQ(lines.size(), 4225u + 2u);  // header, rows, the empty piece after the last newline
   for (const std::size_t row : {std::size_t{4095}, std::size_t{4096}, std::size_t{4097}}) {
     const std::vector<std::string> f = split(lines[row + 1], ',');
     int code = 0;
-    const std::string alone =
-        run_map(k4Link + " --box " + f[0] + ":" + f[0] + ":1," + f[1] + ":" + f[1] + ":1", "alone.csv", code);
+    const std::string one_point = " --box " + f[0] + ":" + f[0] + ":1," + f[1] + ":" + f[1] + ":1";
+    const std::string alone = run_map(k4Link + " --no-optimize" + one_point, "alone.csv", code);
     ASSERT_EQ(code, 0);
     EXPECT_EQ(split(alone, '\n')[1], lines[row + 1]) << "row " << row;
   }

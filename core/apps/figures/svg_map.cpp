@@ -178,7 +178,11 @@ std::string map_svg(const std::string& title, const RobotModel& model, const Map
   }
   SvgWriter w(kLeft + 3 * kColW, kTop + kRowH * static_cast<double>(slices.size()) + 10);
   w.text({20, 24}, title, 14);
-  w.text({20, 44}, "blank: unreachable or singular; triangle: the arm's base; grey: the arm at its start pose", 11);
+  std::string legend = "blank: unreachable or singular; triangle: the arm's base; grey: the arm at its start pose";
+  if (box.orientations.size() > 1) {
+    legend += "; orientation 1 of " + std::to_string(box.orientations.size()) + " (the first line of --orientations)";
+  }
+  w.text({20, 44}, legend, 11);
   for (std::size_t s = 0; s < slices.size(); ++s) {
     std::string slice_name;
     if (box.ranges.size() > 2) slice_name = ", z = " + fmt(box.ranges[2].at(slices[s])) + " m";
