@@ -9,6 +9,7 @@
 #include "analysis/analysis_report.hpp"
 #include "analysis/analysis_setup.hpp"
 #include "bindings/bindings.hpp"
+#include "bindings/model_object.hpp"
 #include "bindings/py_convert.hpp"
 #include "cli.hpp"
 #include "stiffrt/common/bounded_file.hpp"
@@ -20,15 +21,6 @@ namespace {
 using namespace pybind11::literals;
 namespace cli = core::cli;
 
-struct Model {
-  core::RobotModel robot;
-  std::string source;  // the path given to load_model
-  py::object analysis = py::none();  // the analysis config's extras (dict) or None
-  // What the CLI's --config reads from the same file (Kc, direction,
-  // resolution: defaults of region/optimize through the same functions).
-  cli::AnalysisConfig config;
-};
-
 core::JointVector joint_vector(const Model& model, const py::handle& q, const std::string& name) {
   const Eigen::VectorXd v = to_vector(q, name, true);
   if (v.size() != model.robot.dof()) {
@@ -39,49 +31,28 @@ core::JointVector joint_vector(const Model& model, const py::handle& q, const st
 }
 
 // Kc as an m x m matrix, or m values (the diagonal) as --kc takes them.
-core::TaskMatrix stiffness(const Model& model, const py::handle& obj) {
+core::TaskMatrix stiffness(const Model& model, const py::handle& obj, const std::string& name) {
   const int m = model.robot.task_dim();
-  const py::array a = as_float_array(obj, "Kc");
+  const py::array a = as_float_array(obj, name);
   Eigen::MatrixXd K;
   if (a.ndim() == 1) {
-    const Eigen::VectorXd v = to_vector(a, "Kc");
+    const Eigen::VectorXd v = to_vector(a, name);
     if (v.size() != m) {
-      throw cli::UsageError("Kc: got " + std::to_string(v.size()) + " values, the task space (m = " +
+      throw cli::UsageError(name + ": got " + std::to_string(v.size()) + " values, the task space (m = " +
                             std::to_string(m) + ") needs an " + std::to_string(m) + " x " + std::to_string(m) +
                             " matrix or " + std::to_string(m) + " values (diagonal)");
     }
     K = v.asDiagonal();
   } else {
-    K = to_matrix(a, "Kc");
+    K = to_matrix(a, name);
   }
   if (K.rows() != m || K.cols() != m) {
-    throw cli::UsageError("Kc: Kc is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
+    throw cli::UsageError(name + ": Kc is " + std::to_string(K.rows()) + "x" + std::to_string(K.cols()) +
                           ", the task space needs " + std::to_string(m) + "x" + std::to_string(m));
   }
   const core::TaskMatrix Kc = K;
-  cli::check_stiffness_input(Kc, m, "Kc");
+  cli::check_stiffness_input(Kc, m, name);
   return Kc;
-}
-
-// None: the analysis config's resolution, else Moore-Penrose (as the CLI).
-core::RedundancyResolution resolution_arg(const Model& model, const std::optional<std::string>& text) {
-  return cli::resolution_or_config(text, model.config, "resolution");
-}
-
-// None: the analysis config's stiffness_N_per_m, else an error (as --kc).
-core::TaskMatrix stiffness_or_config(const Model& model, const py::handle& Kc_obj) {
-  if (Kc_obj.is_none()) return cli::stiffness_or_config(std::nullopt, model.config, "Kc");
-  return stiffness(model, Kc_obj);
-}
-
-// None: the analysis config's direction (or nullopt).
-std::optional<core::TaskVector> direction_or_config(const Model& model, const py::handle& dir_obj) {
-  std::optional<std::vector<double>> given;
-  if (!dir_obj.is_none()) {
-    const Eigen::VectorXd d = to_vector(dir_obj, "direction");
-    given = std::vector<double>(d.data(), d.data() + d.size());
-  }
-  return cli::direction_or_config(given, model.config, "direction");
 }
 
 std::shared_ptr<Model> load_model(const std::string& path, const std::optional<std::string>& base,
@@ -213,6 +184,26 @@ py::dict optimize(const Model& model, const py::handle& q_obj, const py::handle&
 
 }  // namespace
 
+core::RedundancyResolution resolution_arg(const Model& model, const std::optional<std::string>& text,
+                                          const std::string& name) {
+  return cli::resolution_or_config(text, model.config, name);
+}
+
+core::TaskMatrix stiffness_or_config(const Model& model, const py::handle& Kc_obj, const std::string& name) {
+  if (Kc_obj.is_none()) return cli::stiffness_or_config(std::nullopt, model.config, name);
+  return stiffness(model, Kc_obj, name);
+}
+
+std::optional<core::TaskVector> direction_or_config(const Model& model, const py::handle& dir_obj,
+                                                    const std::string& name) {
+  std::optional<std::vector<double>> given;
+  if (!dir_obj.is_none()) {
+    const Eigen::VectorXd d = to_vector(dir_obj, name);
+    given = std::vector<double>(d.data(), d.data() + d.size());
+  }
+  return cli::direction_or_config(given, model.config, name);
+}
+
 void bind_analysis(py::module_& m) {
   py::class_<Model, std::shared_ptr<Model>>(m, "Model", "A robot model loaded by load_model()")
       .def_property_readonly("dof", [](const Model& s) { return s.robot.dof(); })
@@ -231,6 +222,8 @@ void bind_analysis(py::module_& m) {
       .def_property_readonly("analysis", [](const Model& s) { return s.analysis; },
                              "For an analysis config: dict(robot, stiffness_N_per_m, direction, resolution, "
                              "configurations_deg); else None")
+      .def(py::pickle([](const Model& s) { return model_state(s); },
+                      [](const py::tuple& t) { return std::make_shared<Model>(model_from_state(t)); }))
       .def("__repr__", [](const Model& s) {
         return "<stiffrt.Model '" + s.robot.name + "': " + std::to_string(s.robot.dof()) + " joints, task " +
                cli::task_name(s.robot.task) + ">";

@@ -19,5 +19,7 @@ void bind_analysis(pybind11::module_& m);
 void bind_polytope_classes(pybind11::module_& m);
 // capacity_bindings.cpp: the pycapacity-compatible capacity functions.
 void bind_capacity_functions(pybind11::module_& m);
+// capability_map_bindings.cpp: the rows of stiffrt.capability_map (private names).
+void bind_capability_maps(pybind11::module_& m);
 
 }  // namespace stiffrt::python

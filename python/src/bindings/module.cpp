@@ -1,4 +1,5 @@
-// The Python module `stiffrt`: the offline analysis of stiffrt-analyze
+// The extension stiffrt._stiffrt of the Python package `stiffrt` (whose
+// __init__.py re-exports it): the offline analysis of stiffrt-analyze
 // (model terms, SFR/SFP/SFE regions, nullspace optimisation) through the same
 // functions the CLI calls (core/apps/analysis_report.hpp), and
 // pycapacity-compatible force/velocity polytopes and ellipsoids (capacity.hpp).
@@ -7,7 +8,9 @@
 //
 // The parts: analysis_bindings.cpp (Model, load_model, model_terms, region,
 // optimize), polytope_class.cpp (Polytope, Ellipsoid), capacity_bindings.cpp
-// (force/velocity polytopes and ellipsoids); py_convert.hpp converts values.
+// (force/velocity polytopes and ellipsoids), model_pickle.cpp (Model's
+// pickle state), capability_map_bindings.cpp (the rows of the capability
+// maps; python/stiffrt/maps.py makes the DataFrame); py_convert.hpp converts values.
 #include <pybind11/pybind11.h>
 
 #include <stdexcept>
@@ -17,7 +20,7 @@
 #include "stiffrt/core/model/model_loader.hpp"
 #include "stiffrt/error.hpp"
 
-PYBIND11_MODULE(stiffrt, m) {
+PYBIND11_MODULE(_stiffrt, m) {
   namespace py = pybind11;
   using namespace stiffrt::python;
   namespace core = stiffrt::core;
@@ -44,4 +47,5 @@ PYBIND11_MODULE(stiffrt, m) {
   bind_analysis(m);
   bind_polytope_classes(m);
   bind_capacity_functions(m);
+  bind_capability_maps(m);
 }
