@@ -189,12 +189,13 @@ def capability_map(model, points, stiffness=None, push=None, *, orientations=Non
     seeds: None (the middle of the joint ranges and 8 spread postures), a count
     of spread postures, or an (S, n) array of postures tried in order.
     optimize: run the nullspace optimisation (redundant arms). iterations: its
-    limit. resolution: the SFR march's ('moore_penrose' / 'dyn'; None: the config's).
+    limit. resolution: the SFR march's ('pinv' / 'dyn'; None: the config's, else pinv).
     threads: local C++ threads (None: every core). client: a dask.distributed
     Client; the points run in chunks of chunk_size on its workers, each chunk
     retried `retries` times if it raises (a chunk whose worker dies is rerun by
     the scheduler); progress=True shows Dask's progress bar (local runs: a line
-    on stderr). Bad inputs raise ValueError; Ctrl-C stops a local run
+    on stderr; or a callable(done, total), local runs only, called about every
+    0.1 s). Bad inputs raise ValueError; Ctrl-C stops a local run
     (KeyboardInterrupt) and cancels a Dask one.
     """
     if not isinstance(model, _stiffrt.Model):
@@ -206,13 +207,16 @@ def capability_map(model, points, stiffness=None, push=None, *, orientations=Non
         local_threads = 0 if threads is None else _count(threads, "threads", 1)
         if chunk_size is not None:
             _count(chunk_size, "chunk_size", 1)
-        rows = _rows(model, *tasks, settings, local_threads, _ProgressLine() if progress else None)
-        if progress:
+        line = progress if callable(progress) else _ProgressLine() if progress else None
+        rows = _rows(model, *tasks, settings, local_threads, line)
+        if isinstance(line, _ProgressLine):
             sys.stderr.write("\n")
         return _frame(model, rows)
     if threads is not None:
         raise ValueError("threads: not used with a client (each chunk runs on one worker thread; "
                          "give the workers threads instead)")
+    if callable(progress):
+        raise ValueError("progress: a callable is for local runs; with a client give True (Dask's progress bar)")
     _count(retries, "retries", 0)
     d = tasks[0].shape[1]
     # The settings are checked here, once, not on every worker.
