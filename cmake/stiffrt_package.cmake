@@ -82,6 +82,13 @@ endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
   "liblcm-java, default-jre | java-runtime, libjchart2d-java, libeigen3-dev (>= 3.4), libyaml-cpp-dev, liburdfdom-dev, liblcm-dev, nlohmann-json3-dev")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "can-utils, liblcm-bin, linux-image-rt-amd64")
+# stiffrt.capability_map returns a pandas DataFrame (imported when called,
+# so `import stiffrt` needs only numpy) and runs on a Dask cluster when given
+# a dask.distributed Client.
+if(TARGET stiffrt_python)
+  string(APPEND CPACK_DEBIAN_PACKAGE_RECOMMENDS ", python3-pandas")
+  string(APPEND CPACK_DEBIAN_PACKAGE_SUGGESTS ", python3-distributed")
+endif()
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${CMAKE_CURRENT_BINARY_DIR}/debian/conffiles
   ${CMAKE_CURRENT_BINARY_DIR}/debian/postinst)

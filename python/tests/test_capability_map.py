@@ -11,10 +11,11 @@ import pickle
 import signal
 
 import numpy as np
-import pandas as pd
-import pandas.testing as pdt
 import pytest
 import yaml
+
+pd = pytest.importorskip("pandas")
+import pandas.testing as pdt  # noqa: E402
 
 import stiffrt
 from conftest import CONFIG_DIR

@@ -87,9 +87,15 @@ cp=$("$bin/stiffrt-lcm-spy" --classpath) || { echo "stiffrt-lcm-spy --classpath 
 echo "$cp" | grep -q "^/usr/share/java/lcm.jar:$root/usr/share/java/stiffrt-lcm.jar:/usr/share/java/jchart2d.jar$" ||
   { echo "class path: $cp"; fail=1; }
 java -Djava.awt.headless=true -cp "$cp" "$(dirname "$0")/LoadSpyClasses.java" || { echo "lcm-spy classes"; fail=1; }
-# The Python module, when the build made one, imports from the unpacked tree.
-if ls "$root"/usr/lib/python3/dist-packages/stiffrt*.so > /dev/null 2>&1; then
-  PYTHONPATH=$root/usr/lib/python3/dist-packages python3 -c "import stiffrt" || { echo "import stiffrt failed"; fail=1; }
+# The Python package, when the build made one, imports from the unpacked tree
+# with Debian's interpreter (the one it is built for): the extension and the
+# Python files (capability_map) are both there.
+if [ -f "$root"/usr/lib/python3/dist-packages/stiffrt/__init__.py ]; then
+  PYTHONPATH=$root/usr/lib/python3/dist-packages /usr/bin/python3 -c \
+    "import stiffrt, stiffrt.maps; assert callable(stiffrt.capability_map) and callable(stiffrt.load_model)" ||
+    { echo "import stiffrt failed"; fail=1; }
+elif ls "$root"/usr/lib/python3/dist-packages/stiffrt* > /dev/null 2>&1; then
+  echo "a stiffrt Python file outside the package directory stiffrt/"; fail=1
 fi
 [ $fail -eq 0 ] && echo "ok: unpacked $deb runs"
 exit $fail
