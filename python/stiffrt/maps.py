@@ -65,13 +65,13 @@ def _positions(model, points):
 
 
 def _orientations(model, orientations):
+    """The (K, 4) quaternions, or None: planar/3-D tasks, or a 6-D task's default orientation."""
     if model.task != "pose_6d":
         if orientations is not None:
             raise ValueError(f"orientations: the {model.task} task of {model.name} has none (expected None)")
         return None
     if orientations is None:
-        raise ValueError(f"orientations: required for the pose_6d task of {model.name} "
-                         "(a (K, 4) array of unit quaternions w, x, y, z)")
+        return None
     q = _real_array(orientations, "orientations")
     if q.ndim == 1 and q.shape == (4,):
         q = q[np.newaxis, :]
@@ -85,13 +85,14 @@ def _orientations(model, orientations):
 
 
 def _tasks(model, points, orientations):
-    """Every (point, orientation) pair, point-major: positions, quaternions, index."""
+    """Every (orientation, point) pair, orientation-major as stiffrt-analyze map's
+    rows: positions, quaternions (None: the default orientation), orientation index."""
     p = _positions(model, points)
     q = _orientations(model, orientations)
     if q is None:
         return p, None, np.zeros(len(p), dtype=np.int64)
     k = len(q)
-    return np.repeat(p, k, axis=0), np.tile(q, (len(p), 1)), np.tile(np.arange(k, dtype=np.int64), len(p))
+    return np.tile(p, (k, 1)), np.repeat(q, len(p), axis=0), np.repeat(np.arange(k, dtype=np.int64), len(p))
 
 
 def _count(value, name, low):
@@ -181,13 +182,17 @@ def capability_map(model, points, stiffness=None, push=None, *, orientations=Non
     """The stiffness capability of `model` at every task point, as a pandas DataFrame.
 
     points: (N, 2) x, y (planar task) or (N, 3) x, y, z (m). For a pose_6d
-    task also orientations: (K, 4) unit quaternions w, x, y, z; the map holds
-    every point with every orientation, point-major (row i*K + k is point i,
-    orientation k; column `orientation` is k). stiffness: m x m SPD Kc or m
+    task, orientations: (K, 4) quaternions w, x, y, z (normalised); the map
+    holds every orientation with every point, orientation-major as
+    stiffrt-analyze map (row k*N + i is orientation k, point i; column
+    `orientation` is k); None: the tool orientation at the start pose (the
+    config's configuration "initial", else its first one; else the middle of
+    the joint ranges). stiffness: m x m SPD Kc or m
     values (its diagonal); push: m entries (normalised); None takes the
     analysis config's stiffness_N_per_m / direction, as region() does.
-    seeds: None (the middle of the joint ranges and 8 spread postures), a count
-    of spread postures, or an (S, n) array of postures tried in order.
+    seeds: None or a count c (default 8): the start pose (as above, when the
+    config has one), then the middle of the joint ranges and c spread postures,
+    as stiffrt-analyze map --seeds; or an (S, n) array of postures tried in order.
     optimize: run the nullspace optimisation (redundant arms). iterations: its
     limit. resolution: the SFR march's ('pinv' / 'dyn'; None: the config's, else pinv).
     threads: local C++ threads (None: every core). client: a dask.distributed

@@ -78,7 +78,8 @@ def test_reached_posture_reaches_the_point_within_limits(four, four_map):
         np.testing.assert_allclose(xy, [row["x_m"], row["y_m"]], atol=1e-9)
         margin = min(np.min(q - limits[:, 0]), np.min(limits[:, 1] - q))
         assert margin >= 0.0 and row["joint_margin_initial"] == pytest.approx(margin, abs=1e-15)
-        assert 1 <= row["seed"] <= 1 + stiffrt._stiffrt._capability_default_seed_count
+        # the config's start pose, the middle of the ranges, 8 spread postures
+        assert 1 <= row["seed"] <= 2 + stiffrt._stiffrt._capability_default_seed_count
 
 
 def test_map_equals_region_and_optimize_point_by_point(four, four_map):
@@ -171,13 +172,40 @@ LWR_KC = np.diag([2000.0, 2000.0, 1000.0, 100.0, 100.0, 100.0])
 LWR_PUSH = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
 
 
-def test_six_d_rows_are_point_major_with_the_orientation_index(lwr):
+def test_six_d_rows_are_orientation_major_with_the_orientation_index(lwr):
     frame = stiffrt.capability_map(lwr, LWR_POINTS, LWR_KC, LWR_PUSH, orientations=down_orientations(), threads=2)
     assert len(frame) == 8
-    assert list(frame["orientation"]) == [0, 1] * 4
-    np.testing.assert_array_equal(frame[["x_m", "y_m", "z_m"]].to_numpy(), np.repeat(LWR_POINTS, 2, axis=0))
-    assert not frame["reachable"].iloc[6:].any()  # 3 m away
-    assert frame["reachable"].iloc[:2].all()
+    assert list(frame["orientation"]) == [0] * 4 + [1] * 4  # as stiffrt-analyze map: orientation outermost
+    np.testing.assert_array_equal(frame[["x_m", "y_m", "z_m"]].to_numpy(), np.tile(LWR_POINTS, (2, 1)))
+    assert not frame["reachable"].iloc[[3, 7]].any()  # 3 m away
+    assert frame["reachable"].iloc[[0, 4]].all()
+    for _, row in frame[frame["status"] == "ok"].iterrows():  # the IK reached position and orientation
+        pose = stiffrt.model_terms(lwr, q_of(row, "initial", 7))["pose"]
+        np.testing.assert_allclose(pose["p_m"], [row["x_m"], row["y_m"], row["z_m"]], atol=1e-9)
+        np.testing.assert_allclose(pose["R"], rotation(down_orientations()[row["orientation"]]), atol=1e-9)
+
+
+def rotation(q):
+    """The rotation matrix of a quaternion (w, x, y, z), written out."""
+    w, x, y, z = np.asarray(q) / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def test_six_d_without_orientations_holds_the_tool_orientation_of_the_start_pose(lwr):
+    # kuka_lwr4.yaml names no configuration: the start pose is the middle of
+    # the (symmetric) joint ranges, q = 0, the arm straight up.
+    R0 = stiffrt.model_terms(lwr, np.zeros(7))["pose"]["R"]
+    points = np.array([[0.1, 0.0, 1.0], [0.0, 0.15, 0.95], [0.2, 0.1, 0.9]])
+    frame = stiffrt.capability_map(lwr, points, LWR_KC, LWR_PUSH, threads=2)
+    assert (frame["orientation"] == 0).all()
+    for _, row in frame.iterrows():
+        np.testing.assert_allclose(rotation(row[["qw", "qx", "qy", "qz"]].to_numpy(float)), R0, atol=1e-12)
+    ok = frame[frame["status"] == "ok"]
+    assert len(ok) >= 1
+    for _, row in ok.iterrows():
+        np.testing.assert_allclose(stiffrt.model_terms(lwr, q_of(row, "initial", 7))["pose"]["R"], R0, atol=1e-9)
 
 
 @pytest.fixture(scope="module")
@@ -238,6 +266,7 @@ BAD = [
     (dict(threads=0), "threads: 0 is not an integer >= 1"),
     (dict(seeds=np.zeros((2, 3))), r"seeds: got a 2 x 3 array"),
     (dict(seeds=-1), "seeds: -1 is not a seed count"),
+    (dict(seeds=1001), "seeds: 1001 is not a seed count in 0..1000"),
     (dict(iterations=0), "iterations: 0 is not an integer >= 1"),
     (dict(resolution="sideways"), "resolution: expected 'pinv'"),
     (dict(orientations=[[1.0, 0.0, 0.0, 0.0]]), "orientations: the planar_xy task"),
@@ -254,9 +283,58 @@ def test_bad_input_is_a_one_line_value_error(four, change, message):
 
 
 def test_bad_six_d_orientations_and_model(lwr):
-    for orientations, message in ((None, "orientations: required"), ([[0.0, 0.0, 0.0, 0.0]], "zero length"),
+    for orientations, message in (([[0.0, 0.0, 0.0, 0.0]], "zero length"),
                                   ([[1.0, 0.0, 0.0]], r"\(K, 4\)")):
         with pytest.raises(ValueError, match=message):
             stiffrt.capability_map(lwr, LWR_POINTS, LWR_KC, LWR_PUSH, orientations=orientations)
     with pytest.raises(ValueError, match="model: expected a stiffrt.Model"):
         stiffrt.capability_map("config/paper_4link.yaml", [[0.3, 0.2]], KC, PUSH)
+
+
+def cli_has_map(analyze):
+    rc, out, err = analyze("map", "--help")
+    return rc == 0 and "--box" in out + err
+
+
+def read_cli_map(path):
+    # shortest round-trip numbers: parsed back to the same doubles
+    return pd.read_csv(path, float_precision="round_trip", keep_default_na=False, na_values=["nan"])
+
+
+def same_as_cli(frame, cli):
+    assert list(cli.columns) == list(frame.columns)
+    assert list(cli["status"]) == list(frame["status"])
+    for name in frame.columns:
+        if name == "status":
+            continue
+        np.testing.assert_array_equal(cli[name].to_numpy(float), frame[name].to_numpy(float, na_value=np.nan),
+                                      err_msg=name)
+
+
+def test_same_numbers_as_the_cli(analyze, four, tmp_path):
+    if not cli_has_map(analyze):
+        pytest.skip("stiffrt-analyze has no map subcommand in this build")
+    out = tmp_path / "map.csv"
+    rc, _, err = analyze("map", "--config", FOUR, "--box", "-0.6:0.6:0.15,-0.6:0.6:0.15", "--kc",
+                         "1000,200,200,2000", "--direction", "1,0.5", "--resolution", RESOLUTION, "--threads", "2",
+                         "--out", str(out))
+    assert rc == 0, err
+    cli = read_cli_map(out)
+    frame = stiffrt.capability_map(four, cli[["x_m", "y_m"]].to_numpy(), KC, PUSH, resolution=RESOLUTION)
+    same_as_cli(frame, cli)
+
+
+def test_same_numbers_as_the_cli_six_d(analyze, lwr, tmp_path):
+    if not cli_has_map(analyze):
+        pytest.skip("stiffrt-analyze has no map subcommand in this build")
+    orientations = tmp_path / "orientations.txt"
+    orientations.write_text("".join(" ".join(repr(float(v)) for v in q) + "\n" for q in down_orientations()))
+    out = tmp_path / "map.csv"
+    rc, _, err = analyze("map", "--config", LWR, "--box", "0.3:0.5:0.2,-0.2:0.2:0.2,0.3:0.5:0.2", "--orientations",
+                         str(orientations), "--kc", ",".join(str(v) for v in np.diag(LWR_KC)), "--direction",
+                         "0,0,-1,0,0,0", "--out", str(out))
+    assert rc == 0, err
+    cli = read_cli_map(out)
+    points = cli[cli["orientation"] == 0][["x_m", "y_m", "z_m"]].to_numpy()
+    frame = stiffrt.capability_map(lwr, points, LWR_KC, LWR_PUSH, orientations=down_orientations())
+    same_as_cli(frame, cli)

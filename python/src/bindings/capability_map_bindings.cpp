@@ -20,6 +20,8 @@
 #include "bindings/model_object.hpp"
 #include "stiffrt/core/maps/capability_map.hpp"
 #include "stiffrt/core/maps/capability_table.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::python {
 namespace {
@@ -27,28 +29,61 @@ namespace {
 using namespace pybind11::literals;
 namespace cli = core::cli;
 
-// Seeds when none are given: the middle of the ranges and this many Halton
-// postures (spread_seeds), fixed per model.
+// The seeds and defaults follow stiffrt-analyze map, so that the same
+// points give the same rows: the start pose (the analysis config's
+// configuration "initial", else its first one by name; none: no start pose)
+// is the first seed, then this many Halton postures (spread_seeds).
 constexpr int kDefaultSeedCount = 8;
 
-std::vector<core::JointVector> seeds_arg(const Model& model, const py::handle& obj) {
-  if (obj.is_none()) return core::spread_seeds(model.robot, kDefaultSeedCount);
-  if (py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj)) {
-    const long count = obj.cast<long>();
-    if (count < 0 || count > 10000) {
-      throw std::invalid_argument("seeds: " + std::to_string(count) + " is not a seed count in 0..10000");
-    }
-    return core::spread_seeds(model.robot, static_cast<int>(count));
+std::optional<core::JointVector> start_pose(const Model& model) {
+  const auto& poses = model.config.configurations_deg;
+  const auto it = poses.count("initial") ? poses.find("initial") : poses.begin();
+  if (it == poses.end() || it->second.size() != static_cast<std::size_t>(model.robot.dof())) return std::nullopt;
+  core::JointVector q(model.robot.dof());
+  for (int i = 0; i < q.size(); ++i) {
+    const double v = it->second[static_cast<std::size_t>(i)];
+    q[i] = model.robot.joints[i].type == core::JointType::kPrismatic ? v : v * M_PI / 180.0;
   }
-  const Eigen::MatrixXd S = to_matrix(obj, "seeds");
-  if (S.rows() == 0 || S.cols() != model.robot.dof()) {
-    throw std::invalid_argument("seeds: got a " + std::to_string(S.rows()) + " x " + std::to_string(S.cols()) +
-                                " array; expected a seed count or an (S, " + std::to_string(model.robot.dof()) +
-                                ") array of postures (rad), S >= 1");
+  return q;
+}
+
+std::vector<core::JointVector> seeds_arg(const Model& model, const py::handle& obj) {
+  long count = kDefaultSeedCount;
+  if (!obj.is_none() && !(py::isinstance<py::int_>(obj) && !py::isinstance<py::bool_>(obj))) {
+    const Eigen::MatrixXd S = to_matrix(obj, "seeds");
+    if (S.rows() == 0 || S.cols() != model.robot.dof()) {
+      throw std::invalid_argument("seeds: got a " + std::to_string(S.rows()) + " x " + std::to_string(S.cols()) +
+                                  " array; expected a seed count or an (S, " + std::to_string(model.robot.dof()) +
+                                  ") array of postures (rad), S >= 1");
+    }
+    std::vector<core::JointVector> seeds;
+    for (Eigen::Index r = 0; r < S.rows(); ++r) seeds.emplace_back(S.row(r).transpose());
+    return seeds;
+  }
+  if (!obj.is_none()) count = obj.cast<long>();
+  if (count < 0 || count > 1000) {
+    throw std::invalid_argument("seeds: " + std::to_string(count) + " is not a seed count in 0..1000");
   }
   std::vector<core::JointVector> seeds;
-  for (Eigen::Index r = 0; r < S.rows(); ++r) seeds.emplace_back(S.row(r).transpose());
+  if (const std::optional<core::JointVector> start = start_pose(model)) seeds.push_back(*start);
+  for (const core::JointVector& q : core::spread_seeds(model.robot, static_cast<int>(count))) seeds.push_back(q);
   return seeds;
+}
+
+// A 6-D task without orientations: the tool orientation at the start pose
+// (else at the middle of the joint ranges), as stiffrt-analyze map.
+Eigen::Matrix3d default_rotation(const Model& model) {
+  const std::optional<core::JointVector> start = start_pose(model);
+  core::Workspace ws(model.robot);
+  core::forward_kinematics(model.robot, start ? *start : core::spread_seeds(model.robot, 0).front(), ws);
+  return ws.X_W_tool.linear();
+}
+
+// A quaternion (w, x, y, z) normalised as stiffrt-analyze map's
+// --orientations reader does (the same bits of R).
+Eigen::Matrix3d rotation_of(const Eigen::Vector4d& q) {
+  const double norm = q.norm();
+  return Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm).toRotationMatrix();
 }
 
 core::CapabilitySettings settings_arg(const Model& model, const py::handle& stiffness, const py::handle& push,
@@ -70,24 +105,25 @@ core::CapabilitySettings settings_arg(const Model& model, const py::handle& stif
   return s;
 }
 
-// positions (R, 2 or 3); quaternions (R, 4) w, x, y, z for a 6-D task.
+// positions (R, 2 or 3); quaternions (R, 4) w, x, y, z for a 6-D task
+// (None: default_rotation for every row).
 std::vector<core::TaskTarget> targets_arg(const Model& model, const py::handle& positions_obj,
                                           const py::handle& quaternions_obj) {
   const Eigen::MatrixXd P = to_matrix(positions_obj, "points");
   const int d = model.robot.task == core::TaskSpace::kPlanarXY ? 2 : 3;
   if (P.cols() != d) throw std::invalid_argument("points: expected an (N, " + std::to_string(d) + ") array");
   const bool oriented = model.robot.task == core::TaskSpace::kPose6D;
+  const bool given = oriented && !quaternions_obj.is_none();
   Eigen::MatrixXd Q;
-  if (oriented) Q = to_matrix(quaternions_obj, "orientations");
-  if (oriented && (Q.cols() != 4 || Q.rows() != P.rows())) {
+  if (given) Q = to_matrix(quaternions_obj, "orientations");
+  if (given && (Q.cols() != 4 || Q.rows() != P.rows())) {
     throw std::invalid_argument("orientations: expected one (w, x, y, z) quaternion per point");
   }
+  const Eigen::Matrix3d fallback = oriented && !given ? default_rotation(model) : Eigen::Matrix3d::Identity();
   std::vector<core::TaskTarget> targets(static_cast<std::size_t>(P.rows()));
   for (Eigen::Index r = 0; r < P.rows(); ++r) {
     targets[r].position_m.head(d) = P.row(r).transpose();
-    if (oriented) {
-      targets[r].rotation = Eigen::Quaterniond(Q(r, 0), Q(r, 1), Q(r, 2), Q(r, 3)).normalized().toRotationMatrix();
-    }
+    if (oriented) targets[r].rotation = given ? rotation_of(Q.row(r).transpose()) : fallback;
   }
   return targets;
 }
