@@ -69,7 +69,7 @@ MapCase lwr4() {
   c.settings.push[2] = -1.0;
   for (int k = 0; k < 16; ++k) {
     TaskTarget t;
-    t.position_m << 0.35 + 0.1 * (k % 4), -0.15 + 0.1 * (k / 4), 0.3;
+    t.position_m << 0.42 + 0.08 * (k % 4), -0.15 + 0.1 * (k / 4), 0.3;
     t.rotation = Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()).toRotationMatrix();
     c.points.push_back(t);
   }
