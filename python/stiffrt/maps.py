@@ -27,11 +27,14 @@ _INT_COLUMNS = ("orientation", "seed", "optimizer_iterations")
 _NULLABLE_INT_COLUMNS = ("saturating_joint_initial", "saturating_joint_final")
 _BOOL_COLUMNS = ("reachable",)
 
-# Without chunk_size: about this many chunks per worker thread (load balance)
-# but never chunks so small that Dask's cost per task shows (docs give the
-# measured overhead per chunk).
+# Without chunk_size: about this many chunks per worker thread (load balance),
+# but at least _MIN_CHUNK_POINTS points (Dask costs about 5-10 ms a chunk, a
+# point 0.2-0.3 ms of work on the shipped arms: 1000 points keep the overhead
+# under 5 %; docs/capability-maps.md) and at most _MAX_CHUNK_POINTS (a chunk
+# lost with its worker is a few seconds of work, and the progress bar moves).
 _CHUNKS_PER_THREAD = 4
-_MIN_CHUNK_POINTS = 64
+_MIN_CHUNK_POINTS = 1000
+_MAX_CHUNK_POINTS = 20000
 
 
 def _real_array(obj, name):
@@ -122,7 +125,7 @@ def _chunk_size(rows, client, chunk_size):
     if chunk_size is not None:
         return _count(chunk_size, "chunk_size", 1)
     threads = max(1, sum(client.nthreads().values()))
-    return max(_MIN_CHUNK_POINTS, math.ceil(rows / (_CHUNKS_PER_THREAD * threads)))
+    return min(_MAX_CHUNK_POINTS, max(_MIN_CHUNK_POINTS, math.ceil(rows / (_CHUNKS_PER_THREAD * threads))))
 
 
 def _on_dask(client, model, tasks, settings, chunk_size, retries, progress, kill_first_attempt):
