@@ -218,6 +218,7 @@ def capability_map(model, points, stiffness=None, push=None, *, orientations=Non
         line = progress if callable(progress) else _ProgressLine() if progress else None
         rows = _rows(model, *tasks, settings, local_threads, line)
         if isinstance(line, _ProgressLine):
+            line(len(rows), len(rows))
             sys.stderr.write("\n")
         return _frame(model, rows)
     if threads is not None:

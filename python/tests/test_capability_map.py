@@ -4,7 +4,8 @@
 # an unreachable point is a row, not an error; threads, chunks, a Dask
 # LocalCluster of two worker processes and a worker killed mid-map change no
 # bit of the frame; bad inputs are one-line ValueErrors; Ctrl-C stops a local
-# run. The cluster binds 127.0.0.1 only.
+# run; the rows equal stiffrt-analyze map's CSV for the same points (when the
+# CLI has `map`). The cluster binds 127.0.0.1 only.
 import math
 import os
 import pickle
@@ -251,6 +252,13 @@ def test_ctrl_c_stops_a_local_run(four):
     with pytest.raises(KeyboardInterrupt, match=r"interrupted after (\d+) of 20000 points") as e:
         stiffrt.capability_map(four, points, KC, PUSH, threads=2, progress=interrupt)
     assert int(e.value.args[0].split()[4]) < 20000
+
+
+def test_progress_line_on_stderr(four, capsys):
+    stiffrt.capability_map(four, grid(5), KC, PUSH, threads=1, progress=True)
+    err = capsys.readouterr().err
+    assert err.startswith("\rcapability map: 0/25 points") and err.rstrip().endswith("left")
+    assert "capability map: 25/25 points" in err
 
 
 BAD = [
