@@ -147,6 +147,25 @@ def test_pickled_model_gives_the_same_numbers(four, lwr):
     assert pickle.loads(pickle.dumps(four)).analysis["resolution"] == four.analysis["resolution"]
 
 
+def test_a_pickled_model_needs_no_file(tmp_path):
+    # A Dask worker on another machine has no config: the pickle carries the numbers.
+    robot = tmp_path / "arm.yaml"
+    robot.write_text((CONFIG_DIR / "robots" / "paper_4link.yaml").read_text())
+    model = stiffrt.load_model(str(robot))
+    expected = stiffrt.capability_map(model, grid(4), KC, PUSH, threads=1)
+    data = pickle.dumps(model)
+    robot.unlink()
+    copy = pickle.loads(data)
+    pdt.assert_frame_equal(stiffrt.capability_map(copy, grid(4), KC, PUSH, threads=1), expected, check_exact=True)
+
+
+def test_client_arguments_that_do_not_apply_are_errors(four):
+    with pytest.raises(ValueError, match="threads: not used with a client"):
+        stiffrt.capability_map(four, grid(2), KC, PUSH, client=object(), threads=2)
+    with pytest.raises(ValueError, match="progress: a callable is for local runs"):
+        stiffrt.capability_map(four, grid(2), KC, PUSH, client=object(), progress=lambda done, total: None)
+
+
 def test_a_damaged_pickle_state_is_a_value_error(four):
     state = four.__getstate__()
     with pytest.raises(ValueError, match="version"):
