@@ -260,7 +260,7 @@ def test_a_killed_worker_is_retried_and_the_map_is_complete(four, four_map, clus
 
 
 def test_ctrl_c_stops_a_local_run(four):
-    points = np.tile(grid(), (200, 1))  # 20000 points: tens of seconds on this arm
+    points = np.tile(grid(), (600, 1))  # 60000 points: about 10 s of CPU on this arm
     calls = []
 
     def interrupt(done, total):
@@ -268,16 +268,18 @@ def test_ctrl_c_stops_a_local_run(four):
         if len(calls) == 1:
             os.kill(os.getpid(), signal.SIGINT)
 
-    with pytest.raises(KeyboardInterrupt, match=r"interrupted after (\d+) of 20000 points") as e:
+    with pytest.raises(KeyboardInterrupt, match=r"interrupted after (\d+) of 60000 points") as e:
         stiffrt.capability_map(four, points, KC, PUSH, threads=2, progress=interrupt)
-    assert int(e.value.args[0].split()[4]) < 20000
+    assert int(e.value.args[0].split()[4]) < 60000
 
 
 def test_progress_line_on_stderr(four, capsys):
     stiffrt.capability_map(four, grid(5), KC, PUSH, threads=1, progress=True)
     err = capsys.readouterr().err
-    assert err.startswith("\rcapability map: 0/25 points") and err.rstrip().endswith("left")
-    assert "capability map: 25/25 points" in err
+    # how many lines come before the last depends on the threads' pace; the last is 25/25
+    lines = err.rstrip("\n").split("\r")[1:]
+    assert lines and all(line.startswith("capability map: ") and "/25 points" in line for line in lines)
+    assert lines[-1].startswith("capability map: 25/25 points") and err.endswith("\n")
 
 
 BAD = [
