@@ -3,13 +3,16 @@
 // sfr_shipped_arms.hpp) and N directions (default 1000), the largest
 // relative difference of each mode, how many rays are off by more than
 // 0.5 %, how many come out longer than the reference by more than that, and
-// the time of the whole region (CPU time of this thread, one run). Rays on
+// the time of the whole region (CPU time of this thread; with --repeat N the
+// shortest of N runs, which a machine shared with other builds perturbs
+// least). Rays on
 // which the reference itself stops at a singularity (the fixed step loses
 // the ray; its extent there depends on the step) are counted, not compared.
-//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING]
+//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING] [--repeat N]
 // --cache keeps the reference extents (the slow part, ~30 s a 7-DOF case) in
 // DIR/<case>.ref so that a second run only times the candidate modes.
 // Not a ctest test: docs/benchmarks.md reports what it printed.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -96,6 +99,7 @@ Reference reference_rays(const core::RobotModel& model, const test::ShippedSfrCa
 int main(int argc, char** argv) {
   int rays = 1000;
   std::string cache, only;
+  int repeat = 1;
   int verbose = 0;  // > 0: list the rays of the first mode that are off by more than 0.5 %
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -103,6 +107,7 @@ int main(int argc, char** argv) {
     else if (a == "--cache") cache = argv[i + 1];
     else if (a == "--only") only = argv[i + 1];
     else if (a == "--verbose") verbose = std::stoi(argv[i + 1]);
+    else if (a == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
   }
   std::vector<Mode> modes;
   core::SfrOptions def;
@@ -124,9 +129,13 @@ int main(int argc, char** argv) {
     std::printf("%-26s %-24s %9s %9s %8s %8s %10.3f   (%d rays end at a singularity, not compared)\n", c.name.c_str(),
                 "reference 1e-5 m", "-", "-", "-", "-", reference.seconds, not_at_limit);
     for (const Mode& m : modes) {
-      const double t0 = cpu_seconds();
-      last_region = test::case_region(model, c, rays, m.options);
-      const double secs = cpu_seconds() - t0;
+      double secs = 0.0;
+      for (int r = 0; r < repeat; ++r) {
+        const double t0 = cpu_seconds();
+        last_region = test::case_region(model, c, rays, m.options);
+        const double t = cpu_seconds() - t0;
+        secs = r == 0 ? t : std::min(secs, t);
+      }
       const std::vector<double> e = extents_of(last_region);
       double worst = 0.0, longest = 0.0;
       int off = 0, too_long = 0;

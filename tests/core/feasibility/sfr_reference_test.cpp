@@ -1,11 +1,15 @@
 // The default SFR march (bracketed) ray by ray against the fixed 1e-5 m
-// reference march of eq. (3) on every shipped arm (sfr_shipped_arms.hpp):
-// within 0.5 % on every ray, never longer than the reference by more (on a
-// ray where the reference itself stops at a singularity, not longer than
-// where it stopped). The
-// reference costs ~30 ms a ray on a 7-DOF arm, so this suite takes every
-// 40th ray of the 1000-direction set; tests/bench/sfr_march_accuracy runs
-// all 1000 (docs/benchmarks.md). Also the work bounds of bug 6 (issue 21).
+// reference march of eq. (3) on every shipped arm (sfr_shipped_arms.hpp: the
+// 2-link, the 4-link and every 6/7-DOF arm under config/robots/, the
+// OpenArm's two included): within 0.5 % on every ray, never longer than the
+// reference by more (on a ray where the reference itself stops at a
+// singularity, not longer than where it stopped). The reference is computed
+// here, independently of the march under test (a different march: eq. (3)
+// accumulated with a fixed step), on every 20th ray of the 1000-direction
+// set (50 rays a 3-D arm, 200 a planar one; about 5 s in Release);
+// tests/bench/sfr_march_accuracy runs all 1000 (docs/benchmarks.md). Also
+// the near-singular passages the fixed step loses (the march must not claim
+// range beyond them) and the work bounds of bug 6 (issue 21).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,7 +26,7 @@ using stiffrt::test::ShippedSfrCase;
 namespace {
 
 constexpr int kDirections = 1000;
-constexpr int kStride = 40;
+constexpr int kStride = 20;
 
 std::vector<TaskVector> sampled_directions(const RobotModel& model) {
   std::vector<TaskVector> out;
@@ -81,6 +85,35 @@ INSTANTIATE_TEST_SUITE_P(ShippedArms, DefaultMarchVsReference, ::testing::Values
                            for (char ch : info.param.name) name += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
                            return name;
                          });
+
+// The rays of the 1000-direction set where the fixed step loses the ray in
+// a near-singular stretch (σmin(J) down to ~3e-4) and the march used to
+// crawl through with steps down to 1e-9 m and report a torque limit beyond
+// it (LWR 4 paper pose: 22 %, Panda: 3.3 % past where a 2e-6 m step stops):
+// it must stop there too, as singular, not further than the reference.
+TEST(SfrNearSingularPassage, DefaultMarchClaimsNoRangeBeyondTheReference) {
+  struct Case {
+    const char* name;
+    int ray;
+  };
+  for (const Case& k : {Case{"kuka_lwr4 paper", 312}, Case{"franka_panda", 539}}) {
+    ShippedSfrCase c;
+    for (const ShippedSfrCase& s : stiffrt::test::shipped_sfr_cases()) {
+      if (s.name == k.name) c = s;
+    }
+    ASSERT_EQ(c.name, k.name);
+    const RobotModel model = stiffrt::test::load_case_model(c);
+    TaskVector d = TaskVector::Zero(model.task_dim());
+    d.head<3>() = fibonacci_sphere(kDirections)[static_cast<std::size_t>(k.ray)];
+    const TaskMatrix Kc = stiffrt::test::case_kc(c);
+    const SfrRay ref = sfr_march(model, stiffrt::test::case_q(c), Kc, d, stiffrt::test::reference_options());
+    const SfrRay got = sfr_march(model, stiffrt::test::case_q(c), Kc, d);
+    ASSERT_EQ(ref.status, FeasibilityStatus::kSingular) << k.name;
+    EXPECT_EQ(got.status, FeasibilityStatus::kSingular) << k.name;
+    EXPECT_LE(got.extent_m, ref.extent_m * (1 + 5e-3)) << k.name << ": " << got.extent_m << " vs " << ref.extent_m;
+    EXPECT_GE(got.extent_m, ref.extent_m * (1 - 5e-3)) << k.name << ": " << got.extent_m << " vs " << ref.extent_m;
+  }
+}
 
 // Bug 6 (issue 21): a fixed step so small that a ray would never end is
 // refused up front, naming the step and the smallest one allowed; the

@@ -2,6 +2,7 @@
 // The SFR cases of the shipped arms (config/robots/): the paper's 2-link and
 // 4-link arms at the poses of their analysis configs, and every 6/7-DOF arm
 // at the start pose and stiffness of its demo config (config/demo_*_sim.yaml;
+// the OpenArm's left arm, which has no demo, at the right arm's;
 // the LWR also at the paper experiment's pose and Kc). Shared by the march
 // accuracy test (sfr_reference_test.cpp) and the full comparison program
 // (tests/bench/sfr_march_accuracy.cpp). Needs STIFFRT_CONFIG_DIR.
@@ -48,6 +49,12 @@ inline std::vector<ShippedSfrCase> shipped_sfr_cases() {
       {"kuka_lwr4 paper", "kuka_lwr4.yaml", {-1.0769, -0.2321, 0.3927, -0.7487, -1.6284, 0.9250, -0.6632},
        {3000, 3000, 3000, 300, 300, 300}},
       {"ur5e", "ur5e.yaml", {0.0, -1.571, 1.571, -1.571, -1.571, 0.0}, {2000, 2000, 2000}},
+      // OpenArm v1.0: the start pose and Kc of config/demo_openarm_sim.yaml
+      // (30, 10, -30, 60, 40, -20, 30 deg), the left arm at the same angles.
+      {"openarm_v1_right", "openarm_v1_right.yaml", {0.5236, 0.1745, -0.5236, 1.0472, 0.6981, -0.3491, 0.5236},
+       {300, 300, 300, 5, 5, 5}},
+      {"openarm_v1_left", "openarm_v1_left.yaml", {0.5236, 0.1745, -0.5236, 1.0472, 0.6981, -0.3491, 0.5236},
+       {300, 300, 300, 5, 5, 5}},
   };
 }
 

@@ -16,9 +16,13 @@
 // redone. Where the best estimate predicts a crossing the step goes a little
 // past it, so that a feasible start and an infeasible end bracket it; a
 // cubic through both ends' torques and rates checks each accepted step for a
-// crossing inside it. The bracket is then narrowed by a safeguarded
+// crossing inside it. The bracket is then narrowed to a width of
+// tolerance × extent: first around the crossing that the cubic Hermite
+// interpolants of both ends predict (one equilibrium tracked either side of
+// it usually closes the bracket), then, if that did not, by a safeguarded
 // bisection (regula falsi with the Illinois modification, a plain halving
-// whenever that stalls) to a width of tolerance × extent.
+// whenever that stalls). Every bracket end is a tracked equilibrium, so the
+// crossing is never taken from the interpolant alone.
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -40,13 +44,26 @@ constexpr int kNewtonCorrections = 4;
 // than this (rad or m, largest joint) is redone shorter: where the self-
 // motion turns quickly, the path needs short steps.
 constexpr double kPathTolerance = 1e-3;
-// Newton stops this close to the ray (m, rad; 1e-7 m moves no torque by a
-// measurable amount), and a point left further off than kConvergedTolerance
-// is refused (the step was too long).
-constexpr double kOnRay = 1e-7;
+// Newton stops this close to the ray (m, rad), and a point left further off
+// than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
+// torque by |∂τ/∂x| · 1e-6, below 1e-5 of the extent on every shipped arm,
+// and the error does not accumulate: the next step's task error starts from
+// where this point really is. (1e-7 cost a second Newton correction on most
+// steps and changed no extent by more than 1e-6 relative on the 1000-ray
+// comparison.)
+constexpr double kOnRay = 1e-6;
 constexpr double kConvergedTolerance = 1e-6;
-// A coarse step that does not track is halved down to this before the ray
-// is called singular.
+// A coarse step that does not track is halved down to tolerance × s (and
+// this) before the ray is called singular (kSingular, extent = the last
+// tracked point). Not further: the rays where the fixed-step reference loses
+// the ray (Panda, LWR 4) pass through near-singular stretches where the
+// equilibria on the ray still exist (checked: on the ray to 3e-8 m, τ = Jᵀ f,
+// σmin(J) down to 3e-4, cond(J) ~5e3) but the configuration swings by up to
+// 3 rad per metre of push (|dq/ds| ~3e3) and the arm comes out in another
+// posture; halving down to 1e-9 m crawled through them and reported torque
+// limits up to 22 % beyond where the reference stops, a range no controller
+// tracking Kc there would deliver. With the floor the march stops where the
+// reference does.
 constexpr double kShortestTrackedStep_m = 1e-9;
 constexpr int kMaxRefinements = 100;
 
@@ -140,6 +157,7 @@ class BracketedMarch {
   void learn_curvature(const RayPoint& a, const RayPoint& b, JointVector& seen) const;
   bool was_safe(const RayPoint& a, const JointVector& seen, double h) const;
   bool cubic_crossing(const RayPoint& a, const RayPoint& b, double& s_peak) const;
+  double hermite_crossing(const RayPoint& a, const RayPoint& b) const;
   SfrRay refine(RayPoint a, RayPoint b);
 
   SfrRay finish(double s, const JointVector& q, const JointVector& tau, int joint, FeasibilityStatus status) {
@@ -246,12 +264,56 @@ bool BracketedMarch::cubic_crossing(const RayPoint& a, const RayPoint& b, double
   return worst >= 0.0;
 }
 
+// The first crossing on a → b (a feasible with its rate, b at or past a
+// limit with its rate) predicted by each joint's cubic Hermite interpolant:
+// the earliest root in (a.s, b.s) over the joints past a limit at b (a few
+// safeguarded Newton steps on the cubic; arithmetic only). A guess only: the
+// caller tracks equilibria on both sides of it and keeps a true bracket.
+double BracketedMarch::hermite_crossing(const RayPoint& a, const RayPoint& b) const {
+  const double h = b.s - a.s;
+  double t_best = 1.0;
+  for (int i = 0; i < n_; ++i) {
+    if (std::abs(b.tau[i]) < c_.limits[i]) continue;
+    const double side = b.tau[i] > 0.0 ? 1.0 : -1.0;  // the limit crossed: side · τlim
+    const double p0 = side * a.tau[i] - c_.limits[i], p1 = side * b.tau[i] - c_.limits[i];
+    const double m0 = side * a.dtau[i] * h, m1 = side * b.dtau[i] * h;
+    const double c2 = 3.0 * (p1 - p0) - 2.0 * m0 - m1, c3 = 2.0 * (p0 - p1) + m0 + m1;
+    double lo = 0.0, hi = 1.0, t = p0 / (p0 - p1);  // p0 < 0 <= p1: start from the secant
+    for (int k = 0; k < 8; ++k) {
+      const double g = p0 + t * (m0 + t * (c2 + t * c3));
+      (g < 0.0 ? lo : hi) = t;
+      const double dg = m0 + t * (2.0 * c2 + 3.0 * t * c3);
+      double next = dg != 0.0 ? t - g / dg : 0.5 * (lo + hi);
+      if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+      t = next;
+    }
+    t_best = std::min(t_best, t);
+  }
+  return a.s + t_best * h;
+}
+
 // a feasible, b at or past a limit: narrow the bracket to the crossing.
+// First a guess from both ends' torques and rates (hermite_crossing) with
+// equilibria tracked just either side of it: where the guess is good (the
+// usual case, its error is O(h⁴)) that pair is the final bracket, two
+// tracks instead of a bisection's five to seven. Then regula falsi.
 SfrRay BracketedMarch::refine(RayPoint a, RayPoint b) {
+  rate(b);  // both callers leave the workspace at b
+  const double guess = hermite_crossing(a, b);
+  const double half_width = 0.4 * o_.tolerance * guess;
+  RayPoint p;
+  for (double s : {guess + half_width, guess - half_width}) {
+    if (!(s > a.s && s < b.s) || ray_.steps >= o_.max_steps || !track(s, p)) break;
+    if (excess(p.tau) >= 0.0) {
+      b = p;
+    } else {
+      a = p;
+      break;  // feasible: the bracket closed on the infeasible side already, or the guess was late
+    }
+  }
   double ga = excess(a.tau), gb = excess(b.tau);
   int kept = 0;  // +1: b kept last time, −1: a kept (Illinois)
   double width_before = 2.0 * (b.s - a.s);
-  RayPoint p;
   for (int it = 0; it < kMaxRefinements && b.s - a.s > o_.tolerance * b.s + kSmallestStep_m; ++it) {
     const double w = b.s - a.s;
     double s = a.s + w * (-ga) / (gb - ga);
@@ -311,7 +373,9 @@ SfrRay BracketedMarch::run() {
       q_ws_ = a.q;
     }
     if (!track(a.s + h, b, redundant_ ? &curve : nullptr, h)) {
-      if (h <= kShortestTrackedStep_m) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      if (h <= std::max(kShortestTrackedStep_m, o_.tolerance * a.s)) {
+        return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      }
       h_cap = 0.5 * h;
       ++ray_.steps;
       continue;

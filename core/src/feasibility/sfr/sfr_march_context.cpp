@@ -41,6 +41,25 @@ void check_march_options(const SfrOptions& o) {
   }
 }
 
+// The rotation vector θ·axis of R. Below 90° (every march step: the tool
+// stays within micro-radians of its target) from the skew part directly,
+// θ = atan2(|v|/2, (tr R − 1)/2) with v = vee(R − Rᵀ) = 2 sin θ · axis; the
+// general conversion (a quaternion, then an axis and angle) was a tenth of
+// the 6-D march. Beyond 90° the general one, which stays exact near 180°.
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::Vector3d v(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double c = 0.5 * (R.trace() - 1.0);
+  if (!(c > 0.0)) {
+    const Eigen::AngleAxisd aa(R);
+    return aa.angle() * aa.axis();
+  }
+  const double s = 0.5 * v.norm();
+  // θ / (2 sin θ): its series below 1e-4 (error < 1e-17), where atan2 / s loses digits.
+  const double theta = std::atan2(s, c);
+  const double scale = s < 1e-4 ? 0.5 * (1.0 + theta * theta / 6.0) : 0.5 * theta / s;
+  return scale * v;
+}
+
 }  // namespace
 
 MarchContext::MarchContext(const RobotModel& mdl, const JointVector& q_start, const TaskMatrix& K,
@@ -79,8 +98,7 @@ void MarchContext::task_error(const TaskVector& d, double s, TaskVector& e) cons
     const double angle = w.norm();
     Eigen::Matrix3d R_target = R0;
     if (angle > 0.0) R_target = Eigen::AngleAxisd(angle, w / angle).toRotationMatrix() * R0;
-    const Eigen::AngleAxisd err(R_target * ws.X_W_tool.linear().transpose());
-    e.tail<3>() = err.angle() * err.axis();
+    e.tail<3>() = rotation_vector(R_target * ws.X_W_tool.linear().transpose());
   } else {
     e = x0 + s * d - ws.x;
   }

@@ -39,8 +39,11 @@ enum class SfrTorqueUpdate { kIncremental, kDirect };
 //    seen so far, doubled) reaches ±τlim, and by max_step_m — so a thin
 //    infeasible interval or a torque that turns back is not stepped over;
 //    a cubic through both ends' torques and rates checks each step inside.
-//    The first crossing found is refined by a safeguarded bisection to a
-//    bracket of relative width `tolerance`.
+//    The first crossing found is bracketed by two equilibria either side of
+//    where both ends' cubic Hermite interpolants put it (a safeguarded
+//    bisection if they do not bracket it) to a relative width `tolerance`.
+//    A ray that cannot be tracked with steps of tolerance × s ends kSingular
+//    there (a near-singular stretch is not crawled through).
 //  kFixedStep: eq. (3) with the fixed step step_m (the reference march;
 //    first order, the extent error is O(step)).
 //  kAdaptive: step = clamp(adaptive_fraction · predicted margin, step_m,
