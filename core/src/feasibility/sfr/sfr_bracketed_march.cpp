@@ -40,24 +40,16 @@ constexpr double kFirstStepFraction = 0.5; // of the linear prediction, before a
 constexpr double kGrowth = 2.0;            // a step is at most this × the previous one
 constexpr double kSmallestStep_m = 1e-12;
 constexpr int kNewtonCorrections = 4;
-// A redundant arm's configuration is integrated along dq/ds = P(q) d with a
-// second-order predictor (½ h² q'' from the last step). Its error on a step,
-// estimated by how far q'' moved ("miss": the predicted against the
-// trapezoidal configuration, the largest joint), sets the next step:
-// miss ≈ C h³, so h_next = h · (kPathStepError / miss)^(1/3) (safety 0.9, a
-// factor 0.2 to kGrowth). A step that missed by more than kPathTolerance
-// (rad or m) is redone shorter. The extents follow the path's accuracy
-// (measured on the 1000-ray comparison): an a-priori bound ½ h² |q''| ≤ 1e-3
-// gave the same accuracy with 10-17 % more steps on the LWR 4 demo pose and
-// the OpenArm; kPathStepError 4e-4 took the LWR 4 paper pose to 0.45 %
-// from the reference, 2e-3 on the a-priori bound to 0.65 %.
+// A redundant arm's step is bounded by ½ h² |q''| ≤ this (rad or m, the
+// largest joint, q'' from the last step), and redone shorter where its Euler
+// and Heun configurations differ by more: where the self-motion turns
+// quickly the path needs short steps, and the extents follow the path's
+// accuracy (1000-ray comparison: 2e-3 took the LWR 4 paper pose to 0.65 %
+// from the reference; a step from the error estimate instead, (2e-4/miss)^⅓,
+// saved 10-17 % of the steps on the LWR 4 and the OpenArm but passed the
+// near-singular stretches without a failed step, and a floor on it ended 3
+// Panda rays 2.8 % early).
 constexpr double kPathTolerance = 1e-3;
-constexpr double kPathStepError = 2e-4;
-
-double next_path_step(double h, double miss) {
-  if (!(miss > 0.0)) return kGrowth * h;
-  return h * std::clamp(0.9 * std::cbrt(kPathStepError / miss), 0.2, kGrowth);
-}
 // Newton stops this close to the ray (m, rad), and a point left further off
 // than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
 // torque by |∂τ/∂x| · 1e-6, below 1e-5 of the extent on every shipped arm,
@@ -68,13 +60,16 @@ double next_path_step(double h, double miss) {
 constexpr double kOnRay = 1e-6;
 constexpr double kConvergedTolerance = 1e-6;
 // A coarse step that does not track is halved down to tolerance × s (and
-// this) before the ray is called singular (extent = the last tracked point),
-// and so is a redundant arm's ray whose path needs steps that short.
-// Not further: where the fixed-step reference loses a ray (Panda, LWR 4) it
-// passes a near-singular stretch whose equilibria exist (on the ray to 3e-8
-// m, τ = Jᵀ f, σmin(J) down to 3e-4) but swing by up to 3 rad per metre of
-// push and leave the arm in another posture; halving to 1e-9 m crawled
-// through and reported limits up to 22 % beyond where the reference stops.
+// this) before the ray is called singular (kSingular, extent = the last
+// tracked point). Not further: the rays where the fixed-step reference loses
+// the ray (Panda, LWR 4) pass through near-singular stretches where the
+// equilibria on the ray still exist (checked: on the ray to 3e-8 m, τ = Jᵀ f,
+// σmin(J) down to 3e-4, cond(J) ~5e3) but the configuration swings by up to
+// 3 rad per metre of push (|dq/ds| ~3e3) and the arm comes out in another
+// posture; halving down to 1e-9 m crawled through them and reported torque
+// limits up to 22 % beyond where the reference stops, a range no controller
+// tracking Kc there would deliver. With the floor the march stops where the
+// reference does.
 constexpr double kShortestTrackedStep_m = 1e-9;
 constexpr int kMaxRefinements = 100;
 
@@ -120,9 +115,6 @@ class BracketedMarch {
   }
 
   TaskVector force(double s) const { return c_.f0 + s * Kd_; }
-
-  // The shortest step a ray is followed with at s (kShortestTrackedStep_m).
-  double shortest_step(double s) const { return std::max(kShortestTrackedStep_m, o_.tolerance * s); }
 
   // The equilibrium at s, tracked from the configuration the workspace
   // holds (q_ws_): a predictor, then Newton corrections onto the ray. A
@@ -376,35 +368,34 @@ SfrRay BracketedMarch::run() {
   JointVector seen, curve = JointVector::Zero(n_), curve_seen(n_);
   double h_prev = 0.0;
   double h_cap = kInf;  // after a step was redone: the next one is shorter
-  double h_path = kInf;  // redundant arms: the step the path's error estimate allows
   while (true) {
     if (a.s >= o_.max_extent_m) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kUnbounded);
     if (ray_.steps >= o_.max_steps) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kStepLimit);
     double h = std::min({next_step(a, h_prev), h_cap, o_.max_extent_m - a.s});
-    if (redundant_ && h_path <= shortest_step(a.s)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
-    if (redundant_) h = std::min(h, h_path);
+    const double curve_max = curve.cwiseAbs().maxCoeff();
+    if (redundant_ && curve_max > 0.0) h = std::min(h, std::sqrt(2.0 * kPathTolerance / curve_max));
     if (q_ws_ != a.q) {  // a step from a was redone: back to a's kinematics
       if (!c_.update(a.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
       q_ws_ = a.q;
     }
     if (!track(a.s + h, b, redundant_ ? &curve : nullptr, h)) {
-      if (h <= shortest_step(a.s)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      if (h <= std::max(kShortestTrackedStep_m, o_.tolerance * a.s)) {
+        return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+      }
       h_cap = 0.5 * h;
       ++ray_.steps;
       continue;
     }
     if (excess(b.tau) >= 0.0) return refine(a, b);
     rate(b);
-    double miss = 0.0;
     if (redundant_) {
       // The self-motion's curvature on this step; where it differs from the
       // one predicted with by more than the tolerance allows, redo shorter.
       curve_seen = (b.dq_ds - a.dq_ds) / h;
-      miss = 0.5 * h * h * (curve_seen - curve).cwiseAbs().maxCoeff();
+      const double miss = 0.5 * h * h * (curve_seen - curve).cwiseAbs().maxCoeff();
       if (miss > kPathTolerance && h > kShortestTrackedStep_m) {
         curve = curve_seen;
         h_cap = h * std::max(0.2, 0.9 * std::sqrt(kPathTolerance / miss));
-        if (h_cap <= shortest_step(a.s)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
         continue;
       }
     }
@@ -426,10 +417,7 @@ SfrRay BracketedMarch::run() {
     }
     curvature_ = seen;
     curvature_known_ = true;
-    if (redundant_) {
-      curve = curve_seen;
-      h_path = next_path_step(h, miss);
-    }
+    if (redundant_) curve = curve_seen;
     h_prev = h;
     h_cap = kInf;
     a = b;
