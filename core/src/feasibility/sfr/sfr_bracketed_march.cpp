@@ -54,18 +54,17 @@ constexpr double kPathTolerance = 1e-3;
 // than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
 // torque by |∂τ/∂x| · 1e-6, below 1e-5 of the extent on every shipped arm,
 // and the error does not accumulate: the next step's task error starts from
-// where this point really is. (1e-7 cost a second Newton correction on most
-// steps and changed no extent by more than 1e-6 relative on the 1000-ray
-// comparison.)
+// where this point really is. (1e-7 cost more corrections and changed none
+// of the 1000-ray comparison's deviations in the digits it prints.)
 constexpr double kOnRay = 1e-6;
 constexpr double kConvergedTolerance = 1e-6;
 // A coarse step that does not track is halved down to tolerance × s (and
 // this) before the ray is called singular (kSingular, extent = the last
 // tracked point). Not further: the rays where the fixed-step reference loses
 // the ray (Panda, LWR 4) pass through near-singular stretches where the
-// equilibria on the ray still exist (checked: on the ray to 3e-8 m, τ = Jᵀ f,
+// equilibria on the ray still exist (checked: on the ray to 6e-8 m, τ = Jᵀ f,
 // σmin(J) down to 3e-4, cond(J) ~5e3) but the configuration swings by up to
-// 3 rad per metre of push (|dq/ds| ~3e3) and the arm comes out in another
+// 3 rad per mm of push (|dq/ds| ~3e3 rad/m) and the arm comes out in another
 // posture; halving down to 1e-9 m crawled through them and reported torque
 // limits up to 22 % beyond where the reference stops, a range no controller
 // tracking Kc there would deliver. With the floor the march stops where the
