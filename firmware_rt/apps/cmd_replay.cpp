@@ -153,6 +153,7 @@ void print_overview(const ReplayRequest& req, const std::string& log_path, const
   common::print("stiffrt replay: %s: %zu ticks at %g Hz, %zu frames on the map's buses (%zu fed to the loop",
               log_path.c_str(), log.ticks.size(), o.config.loop.rate_hz, log.frames, run.frames_fed);
   if (run.error_frames_not_fed > 0) common::print(", %zu error frames not fed", run.error_frames_not_fed);
+  if (log.register_frames > 0) common::print(", %zu Damiao register frames of the start-up not fed", log.register_frames);
   common::print("), %zu on other interfaces\n", log.frames_other_interfaces);
   common::print("iterations: %zu with commands, %zu silent (a faulted loop); %llu deadlines slept through by the "
               "recorded loop, %llu counted missed by the replayed one\n",

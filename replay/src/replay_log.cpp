@@ -9,6 +9,7 @@
 
 #include "stiffrt/firmware_rt/safety/stop_sequence.hpp"  // kDisableRepeats
 #include "stiffrt/drivers/logs/command_senders.hpp"
+#include "stiffrt/drivers/protocols/damiao/damiao_codec.hpp"
 
 namespace stiffrt::firmware_rt {
 
@@ -123,6 +124,24 @@ void check_clock_order(const drivers::LogRecord& r, std::optional<std::pair<std:
   }
 }
 
+// A Damiao register request (on 0x7FF) or a register reply from a Damiao
+// joint's reply id: the start-up verification's traffic (or a set-up tool's),
+// never a tick of the loop. A capture by another process has it before the
+// loop's first tick (the loop's own record starts after it); fed as ticks,
+// the first iterations did not line up.
+bool is_damiao_register_frame(const CanFrame& frame, std::size_t bus, const JointBusMap& map) {
+  if (frame.extended || frame.rtr || frame.error || frame.len != 8) return false;
+  drivers::damiao::RegisterFrame reg;
+  if (!drivers::damiao::DamiaoCodec::decode_register(frame, reg)) return false;
+  for (std::size_t j = 0; j < map.joint_count(); ++j) {
+    const drivers::JointConfig& jc = map.config().joints[j];
+    if (jc.bus_index != bus || jc.protocol != "damiao") continue;
+    if (frame.id == drivers::damiao::kRegisterCanId) return true;
+    if (frame.id == jc.reply_id && reg.esc_id == jc.drive_id) return true;
+  }
+  return false;
+}
+
 // Direction by protocol first (header comment): feedback a protocol of the bus
 // claims and error frames go to the host, a frame on a command id from it,
 // anything else follows its mark.
@@ -168,6 +187,10 @@ ClassifiedLog classify_records(std::span<const drivers::LogRecord> records, cons
       continue;
     }
     if (c.frame.error) ++out.error_frames;
+    if (is_damiao_register_frame(c.frame, *bus, map)) {
+      ++out.register_frames;
+      continue;
+    }
     c.to_host = goes_to_host(c.frame, r.direction, *bus, map, command_ids);
     log.frames.push_back(c);
   }

@@ -102,4 +102,51 @@ TEST(ReplayDamiao, AnFdTorqueAboveTheLimitFailsTheSafetyCheck) {
   EXPECT_NE(c.out.find("above the limit 7 N·m"), std::string::npos) << c.out;
 }
 
+// A capture by another process (candump -L: no direction marks) holds the
+// start-up verification's register reads before the loop's first tick: a
+// read of each survey register on 0x7FF and each motor's answer from its
+// master id. They are counted and not fed; the loop's ticks line up as in
+// its own record (before: tick 0 was a register read, "frame count:
+// recorded 2 frames, produced 7").
+TEST(ReplayDamiao, AnOutsideCaptureWithTheStartUpRegisterReadsReplaysBitExact) {
+  const fs::path log = recorded("outside.candump");
+  std::istringstream in(slurp(log));
+  std::string body, line;
+  std::string first_stamp;
+  // Stamps moved 100 s on (the lockstep record starts at 0), " T" / " R"
+  // dropped: an outside capture has no marks.
+  const auto later = [](const std::string& stamp) {
+    char text[32];
+    std::snprintf(text, sizeof text, "(%.6f)", std::stod(stamp) + 100.0);
+    return std::string(text);
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind('(', 0) != 0) continue;
+    const std::size_t close = line.find(')');
+    const std::string stamp = line.substr(1, close - 1);
+    if (first_stamp.empty()) first_stamp = stamp;
+    body += later(stamp) + line.substr(close + 1, line.size() - close - 3) + "\n";
+  }
+  ASSERT_FALSE(first_stamp.empty());
+  const double t0 = std::stod(first_stamp) + 100.0 - 0.05;
+  std::string start_up;
+  const char* rids[] = {"0A", "15", "16", "17", "08", "07", "0E"};  // CTRL_MODE PMAX VMAX TMAX ESC_ID MST_ID sw_ver
+  int n = 0;
+  for (int esc = 1; esc <= 7; ++esc) {
+    for (const char* rid : rids) {
+      char stamp[32];
+      std::snprintf(stamp, sizeof stamp, "(%.6f)", t0 + 1e-4 * n++);
+      start_up += std::string(stamp) + " can0 7FF#0" + std::to_string(esc) + "0033" + rid + "00000000\n";
+      start_up += std::string(stamp) + " can0 01" + std::to_string(esc) + "#0" + std::to_string(esc) + "0033" + rid +
+                  "01000000\n";
+    }
+  }
+  std::ofstream(log) << start_up << body;
+  const Cmd c = run("replay --config " + kDemo + " --log " + log.string() + " --compare");
+  fs::remove(log);
+  EXPECT_EQ(c.exit_code, 0) << c.out;
+  EXPECT_NE(c.out.find("compare: bit-exact"), std::string::npos) << c.out;
+  EXPECT_NE(c.out.find("98 Damiao register frames of the start-up not fed"), std::string::npos) << c.out;
+}
+
 }  // namespace

@@ -70,6 +70,7 @@ struct TickedLog {
   std::vector<ReplayTickFrames> ticks;
   std::size_t frames = 0;                    // frames on the joint map's buses
   std::size_t frames_other_interfaces = 0;   // on interfaces not in the joint map (ignored)
+  std::size_t register_frames = 0;           // Damiao register requests and replies (start-up; not fed)
   std::size_t error_frames = 0;
   std::uint64_t deadlines_missed = 0;        // sum of skipped_periods
   std::size_t silent_ticks = 0;              // iterations of a faulted loop that sent nothing

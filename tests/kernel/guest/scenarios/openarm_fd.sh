@@ -75,6 +75,7 @@ for log in own.candump capture.log; do
   [ "$log" = capture.log ] && tol="--torque-tolerance-ticks 2"
   "$STIFFRT_BIN_stiffrt" replay --config $d/runtime.yaml --log $d/$log --compare $tol > $d/replay.out 2>&1
   r=$?
+  if [ "$log" = capture.log ]; then grep -E "tolerance|divergence|compare:" $d/replay.out; fi
   tail -4 $d/replay.out
   echo "openarm_fd: replay of $log exit $r"
   [ "$r" = 0 ] || rc_all=1
