@@ -21,6 +21,8 @@ import pandas.testing as pdt  # noqa: E402
 import stiffrt
 from conftest import CONFIG_DIR
 
+MARCH_TOLERANCE = 1e-4  # SfrOptions::tolerance, the relative bracket of a crossing
+
 FOUR = str(CONFIG_DIR / "paper_4link.yaml")
 LWR = str(CONFIG_DIR / "robots" / "kuka_lwr4.yaml")
 KC = np.array([[1000.0, 200.0], [200.0, 2000.0]])
@@ -92,10 +94,15 @@ def test_map_equals_region_and_optimize_point_by_point(four, four_map):
         q0 = q_of(row, "initial", 4)
         region = stiffrt.region(four, q0, KC, PUSH, directions=8, resolution=RESOLUTION)
         assert row["sigma_initial_m"] == pytest.approx(region["extent_m"]["sfe"], rel=1e-12)
-        assert row["sfr_extent_initial_m"] == pytest.approx(region["extent_m"]["sfr"], rel=1e-12)
+        # The SFR march refines a crossing to a bracket of 1e-4 of the extent
+        # (SfrOptions::tolerance): two marches along directions normalised
+        # by different code (the last bit of d) agree to that, not to the bit.
+        assert row["sfr_extent_initial_m"] == pytest.approx(region["extent_m"]["sfr"], rel=MARCH_TOLERANCE)
         assert row["saturating_joint_initial"] == region["saturating_joint"]
-        assert row["force_max_initial_N"] == pytest.approx(region["extent_m"]["sfr"] * stiffness_along_push,
+        assert row["force_max_initial_N"] == pytest.approx(row["sfr_extent_initial_m"] * stiffness_along_push,
                                                            rel=1e-14)
+        assert row["force_max_initial_N"] == pytest.approx(region["extent_m"]["sfr"] * stiffness_along_push,
+                                                           rel=MARCH_TOLERANCE)
         opt = stiffrt.optimize(four, q0, KC, PUSH, iterations=200, resolution=RESOLUTION)
         assert row["sigma_initial_m"] == pytest.approx(opt["sigma_initial_m"], rel=1e-12)
         q_final = opt["q_final_rad"]
@@ -108,10 +115,12 @@ def test_map_equals_region_and_optimize_point_by_point(four, four_map):
             # sigma and the march along the push, normalised by each in its own
             # way (the last bit may differ)
             assert row["sigma_final_m"] == pytest.approx(opt["sigma_final_m"], rel=1e-12)
-            assert row["sfr_extent_final_m"] == pytest.approx(opt["sfr_extent_final_m"], rel=1e-12)
+            assert row["sfr_extent_final_m"] == pytest.approx(opt["sfr_extent_final_m"], rel=MARCH_TOLERANCE)
             assert row["optimizer_iterations"] == opt["iterations"]
-            assert row["force_gain"] == pytest.approx(opt["sfr_extent_final_m"] / opt["sfr_extent_initial_m"],
+            assert row["force_gain"] == pytest.approx(row["sfr_extent_final_m"] / row["sfr_extent_initial_m"],
                                                       rel=1e-13)
+            assert row["force_gain"] == pytest.approx(opt["sfr_extent_final_m"] / opt["sfr_extent_initial_m"],
+                                                      rel=2 * MARCH_TOLERANCE)
         assert row["sigma_final_m"] >= row["sigma_initial_m"] - 1e-15  # the climb never loses sigma
         assert row["joint_margin_final"] >= 0.0  # where it met a limit, it stayed within
     assert compared_final > 0.7 * len(ok)  # 60 of 76 here
