@@ -72,31 +72,6 @@ int whole_flag(const Flags& flags, const std::string& name, int lo, int hi, int 
   return static_cast<int>(v[0]);
 }
 
-// The start pose: --pose NAME, else the configuration "initial", else the
-// first named one; none: nullopt (the middle of the joint ranges is used).
-std::optional<JointVector> start_pose(const Flags& flags, const AnalysisConfig& cfg) {
-  const auto& poses = cfg.configurations_deg;
-  auto it = poses.end();
-  if (flags.has("--pose")) {
-    it = poses.find(flags.value("--pose"));
-    if (it == poses.end()) {
-      std::string known;
-      for (const auto& kv : poses) known += (known.empty() ? "" : ", ") + kv.first;
-      throw UsageError("--pose: no configuration '" + flags.value("--pose") + "' in " + cfg.source +
-                       " (known: " + (known.empty() ? "none" : known) + ")");
-    }
-  } else {
-    it = poses.count("initial") ? poses.find("initial") : poses.begin();
-  }
-  if (it == poses.end()) return std::nullopt;
-  JointVector q(cfg.model.dof());
-  for (int i = 0; i < q.size(); ++i) {
-    const double v = it->second[static_cast<std::size_t>(i)];
-    q[i] = cfg.model.joints[i].type == JointType::kPrismatic ? v : v * M_PI / 180.0;
-  }
-  return q;
-}
-
 struct MapJob {
   AnalysisConfig config;
   CapabilitySettings settings;
@@ -112,9 +87,7 @@ void resolve_box(const Flags& flags, MapJob& job, double max_points) {
     if (flags.has("--orientations")) {
       job.box.orientations = read_orientations(flags.value("--orientations"));
     } else {
-      Workspace ws(model);
-      forward_kinematics(model, job.q_start, ws);
-      job.box.orientations = {ws.X_W_tool.linear()};  // the tool orientation at the start pose
+      job.box.orientations = {map_default_orientation(model, job.q_start)};
     }
   } else if (flags.has("--orientations")) {
     throw UsageError("--orientations: only for a 6-D task (pose_6d); " + model.name + " has a " +
@@ -128,9 +101,10 @@ MapJob resolve_job(const Flags& flags) {
   const double max_points = flags.has("--max-points") ? parse_max_points(flags.value("--max-points")) : kDefaultMaxPoints;
   job.config = load_analysis_config(flags.value("--config"), chain_choice(flags));
   const RobotModel& model = job.config.model;
-  const std::optional<JointVector> start = start_pose(flags, job.config);
+  const std::optional<JointVector> start =
+      map_start_pose(job.config, flags.has("--pose") ? std::optional(flags.value("--pose")) : std::nullopt);
   const int seeds = whole_flag(flags, "--seeds", 0, 1000, 8);
-  job.q_start = start ? *start : spread_seeds(model, 0).front();
+  job.q_start = map_reference_posture(model, start);
   resolve_box(flags, job, max_points);
   CapabilitySettings& s = job.settings;
   s.Kc = stiffness_or_config(
@@ -145,8 +119,7 @@ MapJob resolve_job(const Flags& flags) {
   s.push = *push;
   s.sfr.resolution = resolution_or_config(
       flags.has("--resolution") ? std::optional(flags.value("--resolution")) : std::nullopt, job.config, "--resolution");
-  if (start) s.seeds.push_back(*start);
-  for (const JointVector& q : spread_seeds(model, seeds)) s.seeds.push_back(q);
+  s.seeds = map_seeds(model, start, seeds);
   s.optimizer.max_iterations = whole_flag(flags, "--iterations", 1, 100000, 200);
   s.optimize = !flags.has("--no-optimize");
   job.threads = whole_flag(flags, "--threads", 1, 256, 1);

@@ -10,6 +10,8 @@
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/printable.hpp"
 #include "stiffrt/common/strict_number.hpp"
+#include "stiffrt/core/model/kinematics.hpp"
+#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core::cli {
 namespace {
@@ -59,12 +61,7 @@ MapRange parse_range(const std::string& text, const std::string& which, double m
 }
 
 Eigen::Matrix3d orientation_from(const std::vector<double>& v, const std::string& where) {
-  if (v.size() == 4) {
-    const Eigen::Vector4d q(v[0], v[1], v[2], v[3]);
-    const double norm = q.norm();
-    if (!(norm > 1e-9) || !std::isfinite(norm)) throw UsageError(where + ": the quaternion has zero length");
-    return Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm).toRotationMatrix();
-  }
+  if (v.size() == 4) return rotation_from_wxyz(Eigen::Vector4d(v[0], v[1], v[2], v[3]), where);
   if (v.size() == 3) {
     const double k = M_PI / 180.0;
     return (Eigen::AngleAxisd(v[2] * k, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(v[1] * k, Eigen::Vector3d::UnitY()) *
@@ -177,6 +174,52 @@ std::vector<TaskTarget> map_points(const MapBox& box, std::size_t first, std::si
   points.reserve(count);
   for (std::size_t i = first; i < first + count; ++i) points.push_back(map_point(box, i));
   return points;
+}
+
+Eigen::Matrix3d rotation_from_wxyz(const Eigen::Vector4d& q, const std::string& where) {
+  const double norm = q.norm();
+  if (!(norm > 1e-9) || !std::isfinite(norm)) throw UsageError(where + ": the quaternion has zero length");
+  return Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm).toRotationMatrix();
+}
+
+std::optional<JointVector> map_start_pose(const AnalysisConfig& config, const std::optional<std::string>& name) {
+  const auto& poses = config.configurations_deg;
+  auto it = poses.end();
+  if (name) {
+    it = poses.find(*name);
+    if (it == poses.end()) {
+      std::string known;
+      for (const auto& kv : poses) known += (known.empty() ? "" : ", ") + kv.first;
+      throw UsageError("--pose: no configuration '" + *name + "' in " + config.source +
+                       " (known: " + (known.empty() ? "none" : known) + ")");
+    }
+  } else {
+    it = poses.count("initial") ? poses.find("initial") : poses.begin();
+  }
+  if (it == poses.end() || it->second.size() != static_cast<std::size_t>(config.model.dof())) return std::nullopt;
+  JointVector q(config.model.dof());
+  for (int i = 0; i < q.size(); ++i) {
+    const double v = it->second[static_cast<std::size_t>(i)];
+    q[i] = config.model.joints[static_cast<std::size_t>(i)].type == JointType::kPrismatic ? v : v * M_PI / 180.0;
+  }
+  return q;
+}
+
+std::vector<JointVector> map_seeds(const RobotModel& model, const std::optional<JointVector>& start, int spread) {
+  std::vector<JointVector> seeds;
+  if (start) seeds.push_back(*start);
+  for (const JointVector& q : spread_seeds(model, spread)) seeds.push_back(q);
+  return seeds;
+}
+
+JointVector map_reference_posture(const RobotModel& model, const std::optional<JointVector>& start) {
+  return start ? *start : spread_seeds(model, 0).front();
+}
+
+Eigen::Matrix3d map_default_orientation(const RobotModel& model, const std::optional<JointVector>& start) {
+  Workspace ws(model);
+  forward_kinematics(model, map_reference_posture(model, start), ws);
+  return ws.X_W_tool.linear();
 }
 
 }  // namespace stiffrt::core::cli

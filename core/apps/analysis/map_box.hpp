@@ -23,6 +23,9 @@
 
 #include <Eigen/Core>
 
+#include <optional>
+
+#include "analysis/analysis_setup.hpp"
 #include "stiffrt/core/maps/inverse_kinematics.hpp"
 #include "stiffrt/core/model/robot_model.hpp"
 
@@ -48,6 +51,23 @@ inline constexpr double kLargestMaxPoints = 1e8;
 // otherwise). UsageError naming --box, the range and what was expected;
 // refuses a box of more than max_points positions before building it.
 std::vector<MapRange> parse_map_box(const std::string& text, const RobotModel& model, double max_points);
+
+// The defaults every map writer shares (stiffrt-analyze map, Python's
+// stiffrt.capability_map), so that the same points give the same rows:
+//  - the start pose: configuration `name` of the config (UsageError naming
+//    it and the known ones when absent), or without a name "initial", else
+//    the first by name; nullopt when the config has none;
+//  - the IK seeds: the start pose first, then `spread` postures (spread_seeds);
+//  - the posture the defaults refer to without a start pose: the middle of
+//    the joint ranges (spread_seeds' first);
+//  - a 6-D task's orientation without a list: the tool's at that posture;
+//  - a quaternion (w, x, y, z) normalised to a rotation, as the orientations
+//    file's are (UsageError `where` for a zero or non-finite one).
+std::optional<JointVector> map_start_pose(const AnalysisConfig& config, const std::optional<std::string>& name);
+std::vector<JointVector> map_seeds(const RobotModel& model, const std::optional<JointVector>& start, int spread);
+JointVector map_reference_posture(const RobotModel& model, const std::optional<JointVector>& start);
+Eigen::Matrix3d map_default_orientation(const RobotModel& model, const std::optional<JointVector>& start);
+Eigen::Matrix3d rotation_from_wxyz(const Eigen::Vector4d& q, const std::string& where);
 
 // The orientations file; UsageError naming the file, line and what was expected.
 std::vector<Eigen::Matrix3d> read_orientations(const std::string& path);

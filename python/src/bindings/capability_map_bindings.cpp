@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "bindings/bindings.hpp"
+#include "analysis/map_box.hpp"
 #include "bindings/model_object.hpp"
 #include "stiffrt/core/maps/capability_map.hpp"
 #include "stiffrt/core/maps/capability_table.hpp"
@@ -35,17 +36,7 @@ namespace cli = core::cli;
 // is the first seed, then this many Halton postures (spread_seeds).
 constexpr int kDefaultSeedCount = 8;
 
-std::optional<core::JointVector> start_pose(const Model& model) {
-  const auto& poses = model.config.configurations_deg;
-  const auto it = poses.count("initial") ? poses.find("initial") : poses.begin();
-  if (it == poses.end() || it->second.size() != static_cast<std::size_t>(model.robot.dof())) return std::nullopt;
-  core::JointVector q(model.robot.dof());
-  for (int i = 0; i < q.size(); ++i) {
-    const double v = it->second[static_cast<std::size_t>(i)];
-    q[i] = model.robot.joints[i].type == core::JointType::kPrismatic ? v : v * M_PI / 180.0;
-  }
-  return q;
-}
+std::optional<core::JointVector> start_pose(const Model& model) { return cli::map_start_pose(model.config, std::nullopt); }
 
 std::vector<core::JointVector> seeds_arg(const Model& model, const py::handle& obj) {
   long count = kDefaultSeedCount;
@@ -64,26 +55,13 @@ std::vector<core::JointVector> seeds_arg(const Model& model, const py::handle& o
   if (count < 0 || count > 1000) {
     throw std::invalid_argument("seeds: " + std::to_string(count) + " is not a seed count in 0..1000");
   }
-  std::vector<core::JointVector> seeds;
-  if (const std::optional<core::JointVector> start = start_pose(model)) seeds.push_back(*start);
-  for (const core::JointVector& q : core::spread_seeds(model.robot, static_cast<int>(count))) seeds.push_back(q);
-  return seeds;
+  return cli::map_seeds(model.robot, start_pose(model), static_cast<int>(count));
 }
 
 // A 6-D task without orientations: the tool orientation at the start pose
 // (else at the middle of the joint ranges), as stiffrt-analyze map.
 Eigen::Matrix3d default_rotation(const Model& model) {
-  const std::optional<core::JointVector> start = start_pose(model);
-  core::Workspace ws(model.robot);
-  core::forward_kinematics(model.robot, start ? *start : core::spread_seeds(model.robot, 0).front(), ws);
-  return ws.X_W_tool.linear();
-}
-
-// A quaternion (w, x, y, z) normalised as stiffrt-analyze map's
-// --orientations reader does (the same bits of R).
-Eigen::Matrix3d rotation_of(const Eigen::Vector4d& q) {
-  const double norm = q.norm();
-  return Eigen::Quaterniond(q[0] / norm, q[1] / norm, q[2] / norm, q[3] / norm).toRotationMatrix();
+  return cli::map_default_orientation(model.robot, start_pose(model));
 }
 
 core::CapabilitySettings settings_arg(const Model& model, const py::handle& stiffness, const py::handle& push,
@@ -123,7 +101,10 @@ std::vector<core::TaskTarget> targets_arg(const Model& model, const py::handle& 
   std::vector<core::TaskTarget> targets(static_cast<std::size_t>(P.rows()));
   for (Eigen::Index r = 0; r < P.rows(); ++r) {
     targets[r].position_m.head(d) = P.row(r).transpose();
-    if (oriented) targets[r].rotation = given ? rotation_of(Q.row(r).transpose()) : fallback;
+    if (oriented) {
+      targets[r].rotation =
+          given ? cli::rotation_from_wxyz(Q.row(r).transpose(), "orientations row " + std::to_string(r)) : fallback;
+    }
   }
   return targets;
 }
