@@ -18,8 +18,6 @@
 #include "figures/svg_map.hpp"
 #include "map_progress.hpp"
 #include "stiffrt/common/output_file.hpp"
-#include "stiffrt/core/model/kinematics.hpp"
-#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::core::cli {
 namespace {

@@ -6,6 +6,8 @@
 // "unknown": 0 torque commands checked and the stop not found.
 #include <gtest/gtest.h>
 
+#include "replay_tool.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -17,21 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Cmd {
-  int exit_code = -1;
-  std::string out;
-};
+using Cmd = stiffrt::test::ToolRun;
 
-Cmd run(const std::string& args) {
-  Cmd c;
-  FILE* p = ::popen((std::string(STIFFRT_TOOL) + " " + args + " 2>&1").c_str(), "r");
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) c.out.append(buf, n);
-  const int status = ::pclose(p);
-  c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return c;
-}
+Cmd run(const std::string& args) { return stiffrt::test::run_tool(args); }
 
 const std::string kDemo = STIFFRT_CONFIG_DIR "/demo_openarm_sim.yaml";
 

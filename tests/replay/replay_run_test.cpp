@@ -5,6 +5,8 @@
 // exits 2 naming the file (and line).
 #include <gtest/gtest.h>
 
+#include "replay_tool.hpp"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,21 +40,9 @@ Loaded load(const std::string& name) {
   return l;
 }
 
-struct Cmd {
-  int exit_code = -1;
-  std::string out;
-};
+using Cmd = stiffrt::test::ToolRun;
 
-Cmd run(const std::string& args) {
-  Cmd c;
-  FILE* p = ::popen((std::string(STIFFRT_TOOL) + " " + args + " 2>&1").c_str(), "r");
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) c.out.append(buf, n);
-  const int status = ::pclose(p);
-  c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return c;
-}
+Cmd run(const std::string& args) { return stiffrt::test::run_tool(args); }
 
 }  // namespace
 

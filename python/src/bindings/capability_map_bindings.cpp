@@ -21,8 +21,6 @@
 #include "bindings/model_object.hpp"
 #include "stiffrt/core/maps/capability_map.hpp"
 #include "stiffrt/core/maps/capability_table.hpp"
-#include "stiffrt/core/model/kinematics.hpp"
-#include "stiffrt/core/model/workspace.hpp"
 
 namespace stiffrt::python {
 namespace {
