@@ -321,13 +321,18 @@ void Simulator::on_tick() noexcept {
 }
 
 void Simulator::on_unattended_tick() noexcept {
+  // The sensors are sampled every period, read or not: the noise streams and
+  // the fault windows (a stuck value latches at its window's first tick)
+  // stay on the tick grid whether or not the process stalled.
   sample_sensors();
   advance_physics();
   ++counters_.unattended_ticks;
 }
 
 void Simulator::advance_physics() noexcept {
-  for (const auto& d : drives_) supported_ = supported_ && !d->motor_mode();
+  if (supported_) {
+    for (const auto& d : drives_) supported_ = supported_ && !d->motor_mode();
+  }
   if (supported_) {
     plant_.rest();  // on its support until the first drive is enabled
   } else {
