@@ -8,7 +8,8 @@
 // least). Rays on
 // which the reference itself stops at a singularity (the fixed step loses
 // the ray; its extent there depends on the step) are counted, not compared.
-//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING] [--repeat N]
+//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING] [--mode SUBSTRING] [--repeat N]
+// (--only picks cases, --mode picks marches by name, e.g. "bracketed").
 // --cache keeps the reference extents (the slow part, ~30 s a 7-DOF case) in
 // DIR/<case>.ref so that a second run only times the candidate modes.
 // Not a ctest test: docs/benchmarks.md reports what it printed.
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   int rays = 1000;
   std::string cache, only;
   int repeat = 1;
+  std::string mode_filter;
   int verbose = 0;  // > 0: list the rays of the first mode that are off by more than 0.5 %
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -108,6 +110,7 @@ int main(int argc, char** argv) {
     else if (a == "--only") only = argv[i + 1];
     else if (a == "--verbose") verbose = std::stoi(argv[i + 1]);
     else if (a == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
+    else if (a == "--mode") mode_filter = argv[i + 1];
   }
   std::vector<Mode> modes;
   core::SfrOptions def;
@@ -129,6 +132,7 @@ int main(int argc, char** argv) {
     std::printf("%-26s %-24s %9s %9s %8s %8s %10.3f   (%d rays end at a singularity, not compared)\n", c.name.c_str(),
                 "reference 1e-5 m", "-", "-", "-", "-", reference.seconds, not_at_limit);
     for (const Mode& m : modes) {
+      if (!mode_filter.empty() && m.name.find(mode_filter) == std::string::npos) continue;
       double secs = 0.0;
       for (int r = 0; r < repeat; ++r) {
         const double t0 = cpu_seconds();

@@ -41,15 +41,20 @@ constexpr double kGrowth = 2.0;            // a step is at most this × the prev
 constexpr double kSmallestStep_m = 1e-12;
 constexpr int kNewtonCorrections = 4;
 // A redundant arm's step is bounded by ½ h² |q''| ≤ this (rad or m, the
-// largest joint, q'' from the last step), and redone shorter where its Euler
-// and Heun configurations differ by more: where the self-motion turns
-// quickly the path needs short steps, and the extents follow the path's
-// accuracy (1000-ray comparison: 2e-3 took the LWR 4 paper pose to 0.65 %
-// from the reference; a step from the error estimate instead, (2e-4/miss)^⅓,
-// saved 10-17 % of the steps on the LWR 4 and the OpenArm but passed the
-// near-singular stretches without a failed step, and a floor on it ended 3
-// Panda rays 2.8 % early).
-constexpr double kPathTolerance = 1e-3;
+// largest joint, q'' from the last step), and redone shorter where the
+// predicted configuration and the trapezoidal one, q(a) + ½ h (q'(a) +
+// q'(b)), differ by more (the "miss"): where the self-motion turns quickly
+// the path needs short steps, and the extents follow the path's accuracy.
+// The miss is not left in the path: its nullspace part is added to the next
+// step's predictor (path_fix_), so that the self-motion follows the
+// trapezoidal rule, whose local error is about a sixth of the two-step
+// predictor's. Measured on the 1000-ray comparison (docs/benchmarks.md):
+// with the correction, 3e-3 is more accurate than 1e-3 was without it (LWR 4
+// paper pose 0.17 % from the reference instead of 0.32 %) in 25-30 % fewer
+// steps. Tried and not kept: 5e-3 and 1e-2, and a step from the miss alone
+// ((target/miss)^⅓); each ended one to four Panda rays up to 3 % early in
+// the near-singular stretches described below.
+constexpr double kPathTolerance = 3e-3;
 // Newton stops this close to the ray (m, rad), and a point left further off
 // than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
 // torque by |∂τ/∂x| · 1e-6, below 1e-5 of the extent on every shipped arm,
@@ -122,7 +127,10 @@ class BracketedMarch {
   // integrate it to second order or the self-motion drifts off the fine
   // march's. `curve` (if given) is d²q/ds² from the last two points: the
   // predictor adds ½ h² q'' (a two-step Adams–Bashforth step, no extra
-  // kinematics). False when the step stops tracking the ray (the ray left
+  // kinematics) and the last step's trapezoidal correction (path_fix_).
+  // Newton's corrections onto the ray move q in the range of P only, so the
+  // self-motion keeps what the predictor gave it. False when the step stops
+  // tracking the ray (the ray left
   // the reachable workspace, met a singularity, or the step was too long to
   // converge): the caller shortens it.
   bool track(double s, RayPoint& p, const JointVector* curve = nullptr, double h = 0.0) {
@@ -130,7 +138,10 @@ class BracketedMarch {
     const double dist = e_.norm();
     c_.resolve(e_, dq_);
     p.q = q_ws_ + dq_;
-    if (curve) p.q.noalias() += (0.5 * h * h) * *curve;
+    if (curve) {
+      p.q.noalias() += (0.5 * h * h) * *curve;
+      p.q += path_fix_;
+    }
     if (!c_.update(p.q)) return false;
     q_ws_ = p.q;
     c_.task_error(d_, s, e_);
@@ -186,6 +197,14 @@ class BracketedMarch {
   bool curvature_known_ = false;
   bool redundant_;
   JointVector q_ws_, dq_;
+  // The nullspace part of the last accepted step's miss (the trapezoidal
+  // configuration minus the predicted one), added to the next predictor.
+  JointVector path_fix_, fix_candidate_, fix_range_;
+  // A step from the extrapolated predictor failed to track: retries from
+  // the same point use the plain one (as the fixed-step march does). Where
+  // the self-motion swings through a near-singular stretch the
+  // extrapolation is the first thing that stops converging.
+  bool plain_predictor_ = false;
   SfrRay ray_;
 };
 
@@ -365,6 +384,7 @@ SfrRay BracketedMarch::run() {
   record(0.0, a.q, a.tau);
   RayPoint b;
   JointVector seen, curve = JointVector::Zero(n_), curve_seen(n_);
+  path_fix_ = JointVector::Zero(n_);
   double h_prev = 0.0;
   double h_cap = kInf;  // after a step was redone: the next one is shorter
   while (true) {
@@ -377,10 +397,14 @@ SfrRay BracketedMarch::run() {
       if (!c_.update(a.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
       q_ws_ = a.q;
     }
-    if (!track(a.s + h, b, redundant_ ? &curve : nullptr, h)) {
-      if (h <= std::max(kShortestTrackedStep_m, o_.tolerance * a.s)) {
+    const bool extrapolate = redundant_ && !plain_predictor_;
+    if (!track(a.s + h, b, extrapolate ? &curve : nullptr, h)) {
+      // The plain predictor is tried before the floor is: a ray is singular
+      // only where even it stops tracking.
+      if (h <= std::max(kShortestTrackedStep_m, o_.tolerance * a.s) && !extrapolate) {
         return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
       }
+      plain_predictor_ = redundant_;
       h_cap = 0.5 * h;
       ++ray_.steps;
       continue;
@@ -391,7 +415,11 @@ SfrRay BracketedMarch::run() {
       // The self-motion's curvature on this step; where it differs from the
       // one predicted with by more than the tolerance allows, redo shorter.
       curve_seen = (b.dq_ds - a.dq_ds) / h;
-      const double miss = 0.5 * h * h * (curve_seen - curve).cwiseAbs().maxCoeff();
+      // The miss vector: the trapezoidal configuration minus the predicted
+      // one (b's equilibrium carries the predictor's self-motion). A plain
+      // predictor step missed by all of ½ h² q''.
+      fix_candidate_ = (0.5 * h * h) * (extrapolate ? JointVector(curve_seen - curve) : curve_seen);
+      const double miss = fix_candidate_.cwiseAbs().maxCoeff();
       if (miss > kPathTolerance && h > kShortestTrackedStep_m) {
         curve = curve_seen;
         h_cap = h * std::max(0.2, 0.9 * std::sqrt(kPathTolerance / miss));
@@ -416,7 +444,18 @@ SfrRay BracketedMarch::run() {
     }
     curvature_ = seen;
     curvature_known_ = true;
-    if (redundant_) curve = curve_seen;
+    if (redundant_) {
+      curve = curve_seen;
+      // The miss's nullspace part, (I − P J) at b: Newton puts the range
+      // part back on the ray by itself.
+      if (q_ws_ != b.q) {
+        if (!c_.update(b.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
+        q_ws_ = b.q;
+      }
+      c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
+      path_fix_ = fix_candidate_ - fix_range_;
+      plain_predictor_ = false;
+    }
     h_prev = h;
     h_cap = kInf;
     a = b;
