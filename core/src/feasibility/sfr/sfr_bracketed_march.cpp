@@ -43,17 +43,20 @@ constexpr int kNewtonCorrections = 4;
 // A redundant arm's step is bounded by ½ h² |q''| ≤ this (rad or m, the
 // largest joint, q'' from the last step), and redone shorter where the
 // predicted configuration and the trapezoidal one, q(a) + ½ h (q'(a) +
-// q'(b)), differ by more (the "miss"): where the self-motion turns quickly
-// the path needs short steps, and the extents follow the path's accuracy.
-// The miss is not left in the path: its nullspace part is added to the next
-// step's predictor (path_fix_), so that the self-motion follows the
-// trapezoidal rule, whose local error is about a sixth of the two-step
+// q'(b)), differ in the nullspace by more (the "miss"; see run()): where the
+// self-motion turns quickly the path needs short steps, and the extents
+// follow the path's accuracy. The miss is not left in the path: it is added
+// to the next step's predictor (path_fix_), so that the self-motion follows
+// the trapezoidal rule, whose local error is about a sixth of the two-step
 // predictor's. Measured on the 1000-ray comparison (docs/benchmarks.md):
 // with the correction, 3e-3 is more accurate than 1e-3 was without it (LWR 4
-// paper pose 0.17 % from the reference instead of 0.32 %) in 25-30 % fewer
-// steps. Tried and not kept: 5e-3 and 1e-2, and a step from the miss alone
-// ((target/miss)^⅓); each ended one to four Panda rays up to 3 % early in
-// the near-singular stretches described below.
+// paper pose 0.17 % from the reference instead of 0.32 %) in 40-50 % fewer
+// steps on the LWR 4 and the OpenArm. Tried and not kept, each of which
+// ended one or two Panda rays up to 3 % early in the near-singular stretches
+// described below: 5e-3 and 1e-2; the bound on the nullspace part of q''
+// only (the whole q'' keeps the predictor within Newton's reach); a looser
+// bound (6e-3) with the same redo; a step from the miss alone ((target /
+// miss)^⅓).
 constexpr double kPathTolerance = 3e-3;
 // Newton stops this close to the ray (m, rad), and a point left further off
 // than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
@@ -198,7 +201,8 @@ class BracketedMarch {
   bool redundant_;
   JointVector q_ws_, dq_;
   // The nullspace part of the last accepted step's miss (the trapezoidal
-  // configuration minus the predicted one), added to the next predictor.
+  // configuration minus the predicted one), added to the next predictor;
+  // fix_range_ is scratch for its range part.
   JointVector path_fix_, fix_candidate_, fix_range_;
   // A step from the extrapolated predictor failed to track: retries from
   // the same point use the plain one (as the fixed-step march does). Where
@@ -415,10 +419,16 @@ SfrRay BracketedMarch::run() {
       // The self-motion's curvature on this step; where it differs from the
       // one predicted with by more than the tolerance allows, redo shorter.
       curve_seen = (b.dq_ds - a.dq_ds) / h;
-      // The miss vector: the trapezoidal configuration minus the predicted
-      // one (b's equilibrium carries the predictor's self-motion). A plain
-      // predictor step missed by all of ½ h² q''.
+      // The miss: the trapezoidal configuration minus the predicted one (a
+      // plain predictor step missed by all of ½ h² q''), and of it only the
+      // nullspace part, (I − P J) at b. The range part is no error of the
+      // path: Newton puts it back on the ray by itself, and near a
+      // singularity it is most of the miss (q' = P d grows along the range
+      // of P). Counting it too cost the LWR 4 and the OpenArm 20-35 % more
+      // steps at the same accuracy.
       fix_candidate_ = (0.5 * h * h) * (extrapolate ? JointVector(curve_seen - curve) : curve_seen);
+      c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
+      fix_candidate_ -= fix_range_;
       const double miss = fix_candidate_.cwiseAbs().maxCoeff();
       if (miss > kPathTolerance && h > kShortestTrackedStep_m) {
         curve = curve_seen;
@@ -446,14 +456,7 @@ SfrRay BracketedMarch::run() {
     curvature_known_ = true;
     if (redundant_) {
       curve = curve_seen;
-      // The miss's nullspace part, (I − P J) at b: Newton puts the range
-      // part back on the ray by itself.
-      if (q_ws_ != b.q) {
-        if (!c_.update(b.q)) return finish(a.s, a.q, a.tau, -1, FeasibilityStatus::kSingular);
-        q_ws_ = b.q;
-      }
-      c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
-      path_fix_ = fix_candidate_ - fix_range_;
+      path_fix_ = fix_candidate_;
       plain_predictor_ = false;
     }
     h_prev = h;
