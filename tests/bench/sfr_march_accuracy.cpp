@@ -8,8 +8,10 @@
 // least). Rays on
 // which the reference itself stops at a singularity (the fixed step loses
 // the ray; its extent there depends on the step) are counted, not compared.
-//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING] [--mode SUBSTRING] [--repeat N]
-// (--only picks cases, --mode picks marches by name, e.g. "bracketed").
+//   sfr_march_accuracy [--rays N] [--cache DIR] [--only SUBSTRING] [--mode SUBSTRING] [--repeat N] [--by-status 1]
+// (--only picks cases, --mode picks marches by name, e.g. "bracketed";
+// --by-status 1 adds each mode's steps a ray on the rays it ends singular
+// and on the others).
 // --cache keeps the reference extents (the slow part, ~30 s a 7-DOF case) in
 // DIR/<case>.ref so that a second run only times the candidate modes.
 // Not a ctest test: docs/benchmarks.md reports what it printed.
@@ -102,6 +104,7 @@ int main(int argc, char** argv) {
   std::string cache, only;
   int repeat = 1;
   std::string mode_filter;
+  bool by_status = false;
   int verbose = 0;  // > 0: list the rays of the first mode that are off by more than 0.5 %
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -111,6 +114,7 @@ int main(int argc, char** argv) {
     else if (a == "--verbose") verbose = std::stoi(argv[i + 1]);
     else if (a == "--repeat") repeat = std::max(1, std::stoi(argv[i + 1]));
     else if (a == "--mode") mode_filter = argv[i + 1];
+    else if (a == "--by-status") by_status = std::stoi(argv[i + 1]) != 0;
   }
   std::vector<Mode> modes;
   core::SfrOptions def;
@@ -182,6 +186,19 @@ int main(int argc, char** argv) {
                     100 * singular_ratio_max, finer_longer, 100 * finer_ratio_max);
       }
       std::printf("\n");
+      if (by_status) {  // where the steps go: rays that end singular cost the most
+        long steps_singular = 0;
+        int singular = 0;
+        for (const auto& r : last_region.rays) {
+          if (r.status != core::FeasibilityStatus::kSingular) continue;
+          steps_singular += r.steps;
+          ++singular;
+        }
+        const int others = rays - singular;
+        std::printf("  (%d rays end singular: %.1f steps a ray; the other %d: %.1f)\n", singular,
+                    singular ? static_cast<double>(steps_singular) / singular : 0.0, others,
+                    others ? static_cast<double>(steps - steps_singular) / others : 0.0);
+      }
       std::fflush(stdout);
     }
   }
