@@ -60,6 +60,7 @@ TEST_P(DefaultMarchVsReference, EveryRayWithinHalfAPercent) {
   def_o.resolution = c.resolution;
   ASSERT_EQ(def_o.mode, SfrMarchMode::kBracketed);
   int compared = 0;
+  double q_end_deviation = 0.0;  // rad, the largest joint over the compared rays
   for (const TaskVector& d : sampled_directions(model)) {
     const SfrRay ref = sfr_march(model, stiffrt::test::case_q(c), stiffrt::test::case_kc(c), d, ref_o);
     const SfrRay got = sfr_march(model, stiffrt::test::case_q(c), stiffrt::test::case_kc(c), d, def_o);
@@ -74,9 +75,16 @@ TEST_P(DefaultMarchVsReference, EveryRayWithinHalfAPercent) {
     EXPECT_LE(std::abs(rel), 5e-3) << c.name << " direction " << d.transpose() << ": " << got.extent_m << " vs "
                                    << ref.extent_m;
     EXPECT_EQ(got.saturating_joint, ref.saturating_joint) << c.name << " direction " << d.transpose();
+    q_end_deviation = std::max(q_end_deviation, (got.q_end - ref.q_end).cwiseAbs().maxCoeff());
     ++compared;
   }
   EXPECT_GT(compared, 10) << c.name;
+  // A redundant arm's self-motion along the ray is followed, not only its
+  // extents: the end configurations stay within 5e-3 rad of the reference's
+  // (measured: 3.9e-3 on the LWR 4 paper pose, at most 1.3e-3 elsewhere;
+  // without the trapezoidal correction of the path 1.4e-2, 5.9e-3 on the
+  // Panda and 7.6e-3 on the OpenArm left arm, while the extents still passed).
+  EXPECT_LE(q_end_deviation, 5e-3) << c.name;
 }
 
 INSTANTIATE_TEST_SUITE_P(ShippedArms, DefaultMarchVsReference, ::testing::ValuesIn(stiffrt::test::shipped_sfr_cases()),

@@ -6,6 +6,7 @@
 // the LWR also at the paper experiment's pose and Kc). Shared by the march
 // accuracy test (sfr_reference_test.cpp) and the full comparison program
 // (tests/bench/sfr_march_accuracy.cpp). Needs STIFFRT_CONFIG_DIR.
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct ShippedSfrCase {
   std::vector<double> kc_diag;  // diagonal Kc (empty: the paper's [[1000, 200], [200, 2000]])
   core::RedundancyResolution resolution = core::RedundancyResolution::kMoorePenrose;
 };
+
+// GoogleTest names a failing case by this instead of its bytes.
+inline void PrintTo(const ShippedSfrCase& c, std::ostream* os) { *os << c.name; }
 
 inline std::vector<ShippedSfrCase> shipped_sfr_cases() {
   using core::RedundancyResolution;
