@@ -47,16 +47,16 @@ constexpr int kNewtonCorrections = 4;
 // self-motion turns quickly the path needs short steps, and the extents
 // follow the path's accuracy. The miss is not left in the path: it is added
 // to the next step's predictor (path_fix_), so that the self-motion follows
-// the trapezoidal rule, whose local error is about a sixth of the two-step
-// predictor's. Measured on the 1000-ray comparison (docs/benchmarks.md):
-// with the correction, 3e-3 is more accurate than 1e-3 was without it (LWR 4
-// paper pose 0.17 % from the reference instead of 0.32 %) in 40-50 % fewer
-// steps on the LWR 4 and the OpenArm. Tried and not kept, each of which
-// ended one or two Panda rays up to 3 % early in the near-singular stretches
-// described below: 5e-3 and 1e-2; the bound on the nullspace part of q''
-// only (the whole q'' keeps the predictor within Newton's reach); a looser
-// bound (6e-3) with the same redo; a step from the miss alone ((target /
-// miss)^⅓).
+// the trapezoidal rule (local error h³ q'''/12, against 5 h³ q'''/12 for the
+// two-step predictor). Measured on the 1000-ray comparison
+// (docs/benchmarks.md): at the same steps the correction made the
+// deviations from the reference five to eight times smaller, and with it
+// 3e-3 is more accurate than 1e-3 was without it (LWR 4 paper pose 0.17 %
+// instead of 0.32 %) in about 40 % (LWR 4) and 50 % (OpenArm) fewer steps.
+// Looser settings (5e-3, 1e-2, a bound on the nullspace part of q'' only,
+// a step from the miss alone) each ended one to four Panda rays 1.5-3 %
+// early in the near-singular stretches described below; the whole q'' in
+// the bound is what keeps the predictor within Newton's reach there.
 constexpr double kPathTolerance = 3e-3;
 // Newton stops this close to the ray (m, rad), and a point left further off
 // than kConvergedTolerance is refused (the step was too long). 1e-6 m moves a
@@ -424,7 +424,7 @@ SfrRay BracketedMarch::run() {
       // nullspace part, (I − P J) at b. The range part is no error of the
       // path: Newton puts it back on the ray by itself, and near a
       // singularity it is most of the miss (q' = P d grows along the range
-      // of P). Counting it too cost the LWR 4 and the OpenArm 20-35 % more
+      // of P). Counting it too cost the LWR 4 and the OpenArm 20-50 % more
       // steps at the same accuracy.
       fix_candidate_ = (0.5 * h * h) * (extrapolate ? JointVector(curve_seen - curve) : curve_seen);
       c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
