@@ -178,6 +178,7 @@ class BracketedMarch {
   bool cubic_crossing(const RayPoint& a, const RayPoint& b, double& s_peak) const;
   double hermite_crossing(const RayPoint& a, const RayPoint& b) const;
   SfrRay refine(RayPoint a, RayPoint b);
+  double path_miss(const RayPoint& a, const RayPoint& b, double h, const JointVector* curve, JointVector& curve_seen);
 
   SfrRay finish(double s, const JointVector& q, const JointVector& tau, int joint, FeasibilityStatus status) {
     ray_.extent_m = s;
@@ -375,6 +376,24 @@ SfrRay BracketedMarch::refine(RayPoint a, RayPoint b) {
                 FeasibilityStatus::kOk);
 }
 
+// The self-motion's curvature on the step a → b (into curve_seen) and the
+// nullspace part of its miss (into fix_candidate_; the workspace holds b):
+// the trapezoidal configuration minus the predicted one, where the predictor
+// used `curve` (a plain predictor step, curve null, missed by all of
+// ½ h² q''). Only the nullspace part, (I − P J) at b, is an error of the
+// path: Newton puts the range part back on the ray by itself, and near a
+// singularity it is most of the miss (q' = P d grows along the range of P).
+// Counting it too cost the LWR 4 and the OpenArm 20-50 % more steps at the
+// same accuracy. Returns the miss's largest joint.
+double BracketedMarch::path_miss(const RayPoint& a, const RayPoint& b, double h, const JointVector* curve,
+                                 JointVector& curve_seen) {
+  curve_seen = (b.dq_ds - a.dq_ds) / h;
+  fix_candidate_ = (0.5 * h * h) * (curve ? JointVector(curve_seen - *curve) : curve_seen);
+  c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
+  fix_candidate_ -= fix_range_;
+  return fix_candidate_.cwiseAbs().maxCoeff();
+}
+
 SfrRay BracketedMarch::run() {
   RayPoint a;
   a.s = 0.0;
@@ -418,18 +437,7 @@ SfrRay BracketedMarch::run() {
     if (redundant_) {
       // The self-motion's curvature on this step; where it differs from the
       // one predicted with by more than the tolerance allows, redo shorter.
-      curve_seen = (b.dq_ds - a.dq_ds) / h;
-      // The miss: the trapezoidal configuration minus the predicted one (a
-      // plain predictor step missed by all of ½ h² q''), and of it only the
-      // nullspace part, (I − P J) at b. The range part is no error of the
-      // path: Newton puts it back on the ray by itself, and near a
-      // singularity it is most of the miss (q' = P d grows along the range
-      // of P). Counting it too cost the LWR 4 and the OpenArm 20-50 % more
-      // steps at the same accuracy.
-      fix_candidate_ = (0.5 * h * h) * (extrapolate ? JointVector(curve_seen - curve) : curve_seen);
-      c_.resolve(c_.ws.J * fix_candidate_, fix_range_);
-      fix_candidate_ -= fix_range_;
-      const double miss = fix_candidate_.cwiseAbs().maxCoeff();
+      const double miss = path_miss(a, b, h, extrapolate ? &curve : nullptr, curve_seen);
       if (miss > kPathTolerance && h > kShortestTrackedStep_m) {
         curve = curve_seen;
         h_cap = h * std::max(0.2, 0.9 * std::sqrt(kPathTolerance / miss));
