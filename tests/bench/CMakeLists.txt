@@ -17,7 +17,8 @@ foreach(src ${BENCH_SOURCES})
 endforeach()
 
 # The ray-by-ray comparison of the SFR marches with the fixed 1e-5 m
-# reference on every shipped arm (prints a table; docs/benchmarks.md).
-add_executable(sfr_march_accuracy sfr_march_accuracy.cpp)
+# reference on every shipped arm and on issue 23's measurement case (prints a
+# table; docs/benchmarks.md).
+add_executable(sfr_march_accuracy sfr_march_accuracy.cpp ../core/test_models.cpp)
 target_link_libraries(sfr_march_accuracy PRIVATE stiffrt::core)
 target_compile_definitions(sfr_march_accuracy PRIVATE STIFFRT_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -12,6 +12,10 @@
 // (--only picks cases, --mode picks marches by name, e.g. "bracketed";
 // --by-status 1 adds each mode's steps a ray on the rays it ends singular
 // and on the others).
+// Besides the shipped arms, the case issue 23 measured its speed target on
+// (the in-code LWR-like arm of tests/core/test_models at its bent pose,
+// 1000 directions: the 3-D position task with Kc = 3000 I, and the 3-D
+// section of the 6-D task), so that target is checked where it was set.
 // --cache keeps the reference extents (the slow part, ~30 s a 7-DOF case) in
 // DIR/<case>.ref so that a second run only times the candidate modes.
 // Not a ctest test: docs/benchmarks.md reports what it printed.
@@ -26,6 +30,7 @@
 #include <vector>
 
 #include "../core/feasibility/sfr_shipped_arms.hpp"
+#include "../core/test_models.hpp"
 
 using namespace stiffrt;
 
@@ -49,6 +54,27 @@ std::vector<double> extents_of(const core::SfrRegion& r) {
 }
 
 core::SfrRegion last_region;
+
+struct BenchCase {
+  test::ShippedSfrCase c;
+  core::RobotModel model;
+};
+
+// The shipped arms' cases, then issue 23's measurement case.
+std::vector<BenchCase> bench_cases() {
+  std::vector<BenchCase> out;
+  for (const auto& c : test::shipped_sfr_cases()) out.push_back({c, test::load_case_model(c)});
+  const core::JointVector q = test::lwr4_like_bent_pose();
+  const std::vector<double> q_rad(q.data(), q.data() + q.size());
+  core::RobotModel position = test::make_lwr4_like();
+  position.task = core::TaskSpace::kPosition3D;
+  out.push_back({{"lwr4_like bent 3-D (issue)", "", q_rad, {3000, 3000, 3000}}, position});
+  const core::TaskMatrix K6 = test::lwr4_like_kc6();
+  std::vector<double> k6;
+  for (int i = 0; i < K6.rows(); ++i) k6.push_back(K6(i, i));
+  out.push_back({{"lwr4_like bent 6-D (issue)", "", q_rad, k6}, test::make_lwr4_like()});
+  return out;
+}
 
 struct Reference {
   std::vector<double> extent_m;
@@ -126,9 +152,10 @@ int main(int argc, char** argv) {
   modes.push_back({"fixed 1e-3 m", fixed3});
   std::printf("%-26s %-24s %9s %9s %8s %8s %10s %8s\n", "case", "mode", "max|rel|", "max long", ">0.5%", "long>0.5", "time_s",
               "steps/ray");
-  for (const auto& c : test::shipped_sfr_cases()) {
+  for (const BenchCase& bc : bench_cases()) {
+    const test::ShippedSfrCase& c = bc.c;
     if (!only.empty() && c.name.find(only) == std::string::npos) continue;
-    const core::RobotModel model = test::load_case_model(c);
+    const core::RobotModel& model = bc.model;
     const Reference reference = reference_rays(model, c, rays, cache);
     const std::vector<double>& ref = reference.extent_m;
     int not_at_limit = 0;
