@@ -87,26 +87,54 @@ void OutputFile::fail(const std::string& doing, int error, const std::string& co
   throw OutputError(what_ + " " + path_ + ": " + doing + ": " + std::strerror(error) + " (" + consequence + ")", path_);
 }
 
-void OutputFile::commit(std::string_view text) {
-  if (done_ || fd_ < 0) throw OutputError(what_ + " " + path_ + ": written twice (a bug)", path_);
-  done_ = true;
+void OutputFile::write_or_give_up(std::string_view text) {
+  if (mode_ == Mode::kTruncate && !truncated_) {
+    if (::ftruncate(fd_, 0) != 0) {
+      done_ = true;
+      fail("cannot truncate", errno, "file unchanged");
+    }
+    truncated_ = true;
+  }
   const std::span<const char> bytes(text.data(), text.size());
-  if (mode_ == Mode::kTruncate && ::ftruncate(fd_, 0) != 0) fail("cannot truncate", errno, "file unchanged");
   const int limit_ms = mode_ == Mode::kInPlace ? kOutputStallLimitMs : -1;
   const FdWriteResult w = write_fd(fd_, bytes, limit_ms);
+  written_ += w.written;
   const int error = w.stalled ? ETIMEDOUT : w.error;
+  if (error == 0) return;
+  done_ = true;
   switch (mode_) {
     case Mode::kInPlace:
-      if (error != 0) {
-        fail(w.stalled ? "the reader took nothing for " + std::to_string(kOutputStallLimitMs / 1000) + " s"
-                       : "write failed",
-             error,
-             std::to_string(w.written) + " of " + std::to_string(text.size()) + " bytes written; the reader saw an incomplete file");
-      }
+      fail(w.stalled ? "the reader took nothing for " + std::to_string(kOutputStallLimitMs / 1000) + " s"
+                     : "write failed",
+           error, std::to_string(written_) + " bytes written; the reader saw an incomplete file");
+    case Mode::kTruncate: {
+      const bool emptied = ::ftruncate(fd_, 0) == 0;
+      fail("write failed", error, emptied ? "truncated to 0 bytes" : "left incomplete, and truncating it failed too");
+    }
+    case Mode::kTemporary:
+      ::close(fd_);
+      fd_ = -1;
+      ::unlink(temporary_.c_str());
+      temporary_.clear();
+      fail("write failed", error, "the file was not written; an earlier one of that name is unchanged");
+  }
+}
+
+void OutputFile::append(std::string_view text) {
+  if (done_ || fd_ < 0) throw OutputError(what_ + " " + path_ + ": appended to after it was done (a bug)", path_);
+  write_or_give_up(text);
+}
+
+void OutputFile::commit(std::string_view text) {
+  if (done_ || fd_ < 0) throw OutputError(what_ + " " + path_ + ": written twice (a bug)", path_);
+  write_or_give_up(text);
+  done_ = true;
+  switch (mode_) {
+    case Mode::kInPlace:
       return;
     case Mode::kTruncate:
-      if (error != 0 || ::fsync(fd_) != 0) {
-        const int e = error != 0 ? error : errno;
+      if (::fsync(fd_) != 0) {
+        const int e = errno;
         const bool emptied = ::ftruncate(fd_, 0) == 0;
         fail("write failed", e, emptied ? "truncated to 0 bytes" : "left incomplete, and truncating it failed too");
       }
@@ -114,8 +142,8 @@ void OutputFile::commit(std::string_view text) {
     case Mode::kTemporary: {
       // fsync before rename: after a crash the name holds the old file or the
       // whole new one, never a new name with missing blocks.
-      int e = error;
-      if (e == 0 && ::fsync(fd_) != 0 && errno != EINVAL) e = errno;
+      int e = 0;
+      if (::fsync(fd_) != 0 && errno != EINVAL) e = errno;
       const int closed = ::close(fd_);  // the descriptor is gone even when close reports an error
       fd_ = -1;
       if (e == 0 && closed != 0) e = errno;

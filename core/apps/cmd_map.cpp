@@ -125,32 +125,33 @@ MapJob resolve_job(const Flags& flags) {
   return job;
 }
 
-std::string summary(const std::vector<MapCell>& cells) {
-  std::size_t count[3] = {0, 0, 0};
-  for (const MapCell& c : cells) ++count[static_cast<int>(c.status)];
-  std::ostringstream os;
-  os << count[0] << " ok, " << count[1] << " unreachable, " << count[2] << " singular";
-  return os.str();
-}
-
-// Points are computed a chunk at a time, its CSV rows appended and its
-// results let go but for what the figure needs: a map holds its CSV text
-// and 24 bytes a point, not every posture (the numbers of a point do not
-// depend on the chunking).
+// Points are computed a chunk at a time; its CSV rows are streamed to the
+// output and its results let go but for what the figure needs (24 bytes a
+// point, none without --figure): a map of 10^7 points holds one chunk, not
+// its 5 GB of CSV (the numbers of a point do not depend on the chunking).
 constexpr std::size_t kChunkPoints = 4096;
 
 struct MapOutput {
-  std::string csv;
-  std::vector<MapCell> cells;  // one per finished point
+  std::size_t done = 0;
+  std::size_t count[3] = {0, 0, 0};  // per CapabilityStatus: ok, unreachable, singular
+  std::vector<MapCell> cells;        // one per finished point, with --figure only
 };
 
-MapOutput run_in_chunks(const MapJob& job, MapProgress& progress, const std::atomic<bool>* stop) {
+std::string summary(const MapOutput& map) {
+  std::ostringstream os;
+  os << map.count[0] << " ok, " << map.count[1] << " unreachable, " << map.count[2] << " singular";
+  return os.str();
+}
+
+MapOutput run_in_chunks(const MapJob& job, common::OutputFile& csv, bool keep_cells, MapProgress& progress,
+                        const std::atomic<bool>* stop) {
   const RobotModel& model = job.config.model;
   const std::size_t total = job.box.points(), per_orientation = map_points_per_orientation(job.box);
   MapOutput out;
-  out.csv = capability_csv_header(model);
-  out.cells.reserve(total);
+  if (keep_cells) out.cells.reserve(total);
+  csv.append(capability_csv_header(model));
   std::vector<CapabilityResult> results;
+  std::string rows;
   for (std::size_t first = 0; first < total; first += kChunkPoints) {
     const std::vector<TaskTarget> chunk = map_points(job.box, first, std::min(kChunkPoints, total - first));
     CapabilityRun run;
@@ -158,8 +159,15 @@ MapOutput run_in_chunks(const MapJob& job, MapProgress& progress, const std::ato
     run.stop = stop;
     run.progress = [&progress, first](std::size_t k) { progress(first + k); };
     const std::size_t k = capability_map(model, job.settings, chunk, results, run);
-    append_capability_rows(out.csv, model, chunk, first, per_orientation, results, k);
-    for (std::size_t i = 0; i < k; ++i) out.cells.push_back(map_cell(results[i]));
+    rows.clear();
+    append_capability_rows(rows, model, chunk, first, per_orientation, results, k);
+    csv.append(rows);
+    out.done += k;
+    for (std::size_t i = 0; i < k; ++i) {
+      const MapCell cell = map_cell(results[i]);
+      ++out.count[static_cast<int>(cell.status)];
+      if (keep_cells) out.cells.push_back(cell);
+    }
     if (k < chunk.size()) break;  // stopped: the rows so far are the finished prefix
   }
   return out;
@@ -189,17 +197,17 @@ int run_map(const std::vector<std::string>& args) {
   // The handlers stay until the files are written: a Ctrl-C while they are
   // written does not leave a temporary behind.
   const MapStopSignals signals;
-  const MapOutput map = run_in_chunks(job, progress, signals.flag());
-  const std::size_t done = map.cells.size();
+  const MapOutput map = run_in_chunks(job, out, figure.has_value(), progress, signals.flag());
+  const std::size_t done = map.done;
   progress.finish();
-  out.commit(map.csv);
+  out.commit("");
   if (figure) figure->commit(map_svg(figure_title(job), model, job.box, map.cells, done, job.q_start));
   if (done < total) {
     std::cerr << "stiffrt-analyze map: stopped after " << done << " of " << total << " points; " << out.path()
               << " holds the first " << done << "\n";
     return kExitInterrupted;
   }
-  std::cout << "map: " << total << " points (" << summary(map.cells) << ") at " << std::llround(progress.rate())
+  std::cout << "map: " << total << " points (" << summary(map) << ") at " << std::llround(progress.rate())
             << " points/s on " << job.threads << " thread(s) -> " << out.path() << "\n";
   return kExitOk;
 }

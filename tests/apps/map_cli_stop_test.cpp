@@ -1,9 +1,14 @@
 // stiffrt-analyze map's clean stop and progress: SIGINT/SIGTERM through the
 // real handler, raised by the test hook at a known point or sent by another
 // process after the first progress line (no sleeping, no timing); progress
-// on a terminal only, or when asked.
+// on a terminal only, or when asked; the rows streamed as chunks finish.
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+
+#include <algorithm>
 
 #include "map_test_support.hpp"
 
@@ -107,6 +112,50 @@ TEST(AnalyzeMap, SigintFromAnotherProcessKeepsTheFinishedRows) {
       stopped_run(k4Link + " --box 0:0.8:0.004,-0.4:0.4:0.004 --threads 1", k.c_str(), code, err2);
   EXPECT_EQ(code, 130) << err2;
   EXPECT_TRUE(part == reference) << "k = " << k;
+}
+
+// The CSV is streamed a chunk (4096 points) at a time, not held until the
+// end: into a FIFO, the reader has the header and the first chunk's rows
+// while the map still runs, which the test proves by then killing it
+// (SIGKILL: no handler, no final write). The rows are those of a run
+// stopped after the same 4096 points.
+TEST(AnalyzeMap, RowsAreStreamedAsChunksFinish) {
+  const std::string fifo = temp_path("rows.fifo");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const int rd = ::open(fifo.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  ASSERT_GE(rd, 0);
+  const std::string box = " --box 0:0.8:0.004,-0.4:0.4:0.004";  // 40401 points, 10 chunks
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec '" + kExe + "' " + k4Link + box + " --out '" + fifo + "' 2>/dev/null").c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::string got;
+  char buf[65536];
+  const auto lines = [&got] { return std::count(got.begin(), got.end(), '\n'); };
+  while (lines() < 4097) {
+    pollfd p{rd, POLLIN, 0};
+    if (::poll(&p, 1, -1) < 0) continue;  // no clock: waits for the writer's bytes or its close
+    const ssize_t n = ::read(rd, buf, sizeof buf);
+    if (n == 0) break;  // the writer is gone
+    if (n > 0) got.append(buf, static_cast<std::size_t>(n));
+  }
+  ::kill(pid, SIGKILL);
+  ::close(rd);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  std::filesystem::remove(fifo);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL)
+      << "the map ended before the reader had its first chunk (the rows were not streamed)";
+  EXPECT_EQ(lines(), 4097);  // the header and the first chunk, nothing torn
+  int code = 0;
+  std::string err;
+  const std::string reference = stopped_run(k4Link + box + " --threads 1", "4096", code, err);
+  EXPECT_EQ(code, 130) << err;
+  EXPECT_TRUE(got == reference);
 }
 
 // On a terminal (a pseudo-terminal from script(1), bsdutils) the progress

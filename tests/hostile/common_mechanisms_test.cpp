@@ -1,5 +1,8 @@
-// The three shared mechanisms the hostile table relies on, checked directly:
-// strict decimal numbers, the strict YAML loader and the bounded reader.
+// The shared mechanisms the hostile table relies on, checked directly:
+// strict decimal numbers, the strict YAML loader, the bounded reader and the
+// streamed output file.
+#include <fcntl.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -8,8 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "stiffrt/common/bounded_file.hpp"
+#include "stiffrt/common/output_file.hpp"
 #include "stiffrt/common/strict_number.hpp"
 #include "stiffrt/common/strict_yaml.hpp"
 
@@ -151,6 +156,100 @@ TEST(BoundedFile, CapIsExactAndNonRegularFilesAreNamed) {
   EXPECT_NE(read_error(d.path + "/missing", 1000).find("cannot open config file: file not found"), std::string::npos);
   EXPECT_EQ(regular_file_problem(f), "");
   EXPECT_EQ(regular_file_problem(fifo), "is a FIFO (named pipe)");
+}
+
+std::string slurp_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// The temporaries (".NAME.tmp.PID.N") in dir, with what they hold.
+std::vector<std::string> temporaries_in(const std::string& dir) {
+  std::vector<std::string> held;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.starts_with(".") && name.find(".tmp.") != std::string::npos) held.push_back(slurp_file(e.path()));
+  }
+  return held;
+}
+
+// Property: appended bytes are on disk (in the temporary) as they are
+// appended, the name keeps its earlier content until commit, and commit
+// makes the name hold everything appended and committed, in order.
+TEST(OutputFile, AppendsStreamToTheTemporaryAndOnlyCommitReplacesTheName) {
+  TempDir d;
+  const std::string f = d.path + "/map.csv";
+  std::ofstream(f) << "earlier\n";
+  {
+    OutputFile out(f, "--out");
+    out.append("x,y\n");
+    out.append("1,2\n");
+    EXPECT_EQ(slurp_file(f), "earlier\n");
+    EXPECT_EQ(temporaries_in(d.path), std::vector<std::string>{"x,y\n1,2\n"});
+    out.commit("3,4\n");
+  }
+  EXPECT_EQ(slurp_file(f), "x,y\n1,2\n3,4\n");
+  EXPECT_TRUE(temporaries_in(d.path).empty());
+}
+
+// Property: an output given up before its commit (an exception, a stop that
+// never commits) leaves the name as it was and no temporary.
+TEST(OutputFile, UncommittedAppendsLeaveTheNameAsItWas) {
+  TempDir d;
+  const std::string f = d.path + "/map.csv";
+  std::ofstream(f) << "earlier\n";
+  {
+    OutputFile out(f, "--out");
+    out.append(std::string(100000, 'r'));
+  }
+  EXPECT_EQ(slurp_file(f), "earlier\n");
+  EXPECT_TRUE(temporaries_in(d.path).empty());
+  const std::string fresh = d.path + "/new.csv";
+  { OutputFile(fresh, "--out").append("x\n"); }
+  EXPECT_FALSE(std::filesystem::exists(fresh));
+}
+
+// Property: a failed append is an OutputError naming the flag, the path and
+// the errno text, and the output is done after it (a later append or commit
+// is refused, not written after the hole).
+TEST(OutputFile, AFailedAppendNamesThePathAndEndsTheOutput) {
+  OutputFile out("/dev/full", "--out");
+  try {
+    out.append("x,y\n");
+    FAIL() << "an append to /dev/full succeeded";
+  } catch (const OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--out /dev/full: write failed: No space left on device"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(out.append("1,2\n"), OutputError);
+  EXPECT_THROW(out.commit(""), OutputError);
+}
+
+// Property: written in place (a FIFO), a reader gets each append when it is
+// made, before the commit.
+TEST(OutputFile, AFifoReaderGetsEachAppendBeforeTheCommit) {
+  TempDir d;
+  const std::string fifo = d.path + "/rows.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const int rd = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  ASSERT_GE(rd, 0);
+  const auto read_some = [rd] {
+    pollfd p{rd, POLLIN, 0};
+    EXPECT_EQ(::poll(&p, 1, -1), 1);  // no clock: blocks until bytes are there
+    char buf[256];
+    const ssize_t n = ::read(rd, buf, sizeof buf);
+    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+  };
+  {
+    OutputFile out(fifo, "--out");
+    out.append("x,y\n");
+    EXPECT_EQ(read_some(), "x,y\n");
+    out.append("1,2\n");
+    EXPECT_EQ(read_some(), "1,2\n");
+    out.commit("3,4\n");
+    EXPECT_EQ(read_some(), "3,4\n");
+  }
+  ::close(rd);
 }
 
 }  // namespace

@@ -272,6 +272,24 @@ TEST(LostFile, ReplayOutFifoWithoutReaderIsRefusedBeforeTheReplay) {
   EXPECT_EQ(r.out.find("result:"), std::string::npos);  // refused before any work
 }
 
+// The capability map streams its CSV: a write failure stops the run at the
+// chunk that failed, exit 3 naming the path, and never leaves a partial file
+// (or a temporary) under the name (/dev/full: AnalyzeMap.LostOutputIsExit3).
+std::vector<std::string> map_out(const std::string& path) {
+  return {STIFFRT_ANALYZE_BIN, "map", "--config", kConfigDir + "/paper_4link.yaml", "--box",
+          "0.08:0.72:0.08,-0.4:0.4:0.08", "--out", path};
+}
+
+TEST(LostFile, MapOutOnAFullFileSystemKeepsTheEarlierFile) {
+  const std::string csv = dir() + "/map.csv";
+  std::ofstream(csv) << "earlier\n";
+  const Ran r = run(with_fsize_limit(map_out(csv), "4096"), "map_fsize");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("--out " + csv + ": write failed: File too large"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(csv), "earlier\n");
+  EXPECT_EQ(temporaries_left(), 0);
+}
+
 std::vector<std::string> lockstep(std::vector<std::string> extra, const std::string& seconds = "0.1") {
   std::vector<std::string> a = {STIFFRT_BIN, "--config", kConfigDir + "/demo_4link_sim.yaml", "--lockstep",
                                 "--seconds", seconds};

@@ -47,8 +47,15 @@ class OutputFile {
   OutputFile(const OutputFile&) = delete;
   OutputFile& operator=(const OutputFile&) = delete;
 
-  // Writes all of text and makes it the file's content (rename, or in place).
-  // Call once. Throws OutputError naming the path and what became of it.
+  // Writes text after what earlier appends wrote, without making it the
+  // file's content yet (a long run streams its rows instead of holding them;
+  // a temporary is still renamed only by commit). A failure throws as commit
+  // does, and the output is then done: the name is left as it was (or
+  // truncated to 0 bytes, or, written in place, partly read).
+  void append(std::string_view text);
+  // Writes all of text after the appended bytes and makes them the file's
+  // content (rename, or in place). Call once. Throws OutputError naming the
+  // path and what became of it.
   void commit(std::string_view text);
   const std::string& path() const noexcept { return path_; }
 
@@ -56,6 +63,9 @@ class OutputFile {
   enum class Mode { kTemporary, kTruncate, kInPlace };
   [[noreturn]] void fail(const std::string& doing, int error, const std::string& consequence);
   void open_temporary(const std::string& target);
+  // Writes text at the end of what is written; on a failure gives the output
+  // up (as described for append) and throws.
+  void write_or_give_up(std::string_view text);
 
   std::string path_, what_;
   std::string target_;     // the name renamed over (a symlink's target)
@@ -63,6 +73,8 @@ class OutputFile {
   Mode mode_ = Mode::kTemporary;
   int fd_ = -1;
   bool done_ = false;
+  bool truncated_ = false;          // kTruncate: emptied before the first byte
+  unsigned long long written_ = 0;  // bytes written so far (for messages)
 };
 
 // OutputFile(path, what).commit(text).
