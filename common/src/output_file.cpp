@@ -88,13 +88,6 @@ void OutputFile::fail(const std::string& doing, int error, const std::string& co
 }
 
 void OutputFile::write_or_give_up(std::string_view text) {
-  if (mode_ == Mode::kTruncate && !truncated_) {
-    if (::ftruncate(fd_, 0) != 0) {
-      done_ = true;
-      fail("cannot truncate", errno, "file unchanged");
-    }
-    truncated_ = true;
-  }
   const std::span<const char> bytes(text.data(), text.size());
   const int limit_ms = mode_ == Mode::kInPlace ? kOutputStallLimitMs : -1;
   const FdWriteResult w = write_fd(fd_, bytes, limit_ms);
@@ -122,12 +115,27 @@ void OutputFile::write_or_give_up(std::string_view text) {
 
 void OutputFile::append(std::string_view text) {
   if (done_ || fd_ < 0) throw OutputError(what_ + " " + path_ + ": appended to after it was done (a bug)", path_);
+  // Written over the file itself, streamed bytes would be a shorter file
+  // that looks complete after a kill: held until the commit instead.
+  if (mode_ == Mode::kTruncate) {
+    held_.append(text);
+    return;
+  }
   write_or_give_up(text);
 }
 
 void OutputFile::commit(std::string_view text) {
   if (done_ || fd_ < 0) throw OutputError(what_ + " " + path_ + ": written twice (a bug)", path_);
-  write_or_give_up(text);
+  if (mode_ == Mode::kTruncate && ::ftruncate(fd_, 0) != 0) {
+    done_ = true;
+    fail("cannot truncate", errno, "file unchanged");
+  }
+  if (!held_.empty()) {
+    held_.append(text);
+    write_or_give_up(held_);
+  } else {
+    write_or_give_up(text);
+  }
   done_ = true;
   switch (mode_) {
     case Mode::kInPlace:

@@ -197,7 +197,13 @@ int run_map(const std::vector<std::string>& args) {
   // The handlers stay until the files are written: a Ctrl-C while they are
   // written does not leave a temporary behind.
   const MapStopSignals signals;
-  const MapOutput map = run_in_chunks(job, out, figure.has_value(), progress, signals.flag());
+  MapOutput map;
+  try {
+    map = run_in_chunks(job, out, figure.has_value(), progress, signals.flag());
+  } catch (...) {
+    progress.finish();  // a lost --out ends the terminal's progress line before its error line
+    throw;
+  }
   const std::size_t done = map.done;
   progress.finish();
   out.commit("");

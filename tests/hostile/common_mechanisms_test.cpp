@@ -3,7 +3,9 @@
 // streamed output file.
 #include <fcntl.h>
 #include <poll.h>
+#include <grp.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -223,6 +225,46 @@ TEST(OutputFile, AFailedAppendNamesThePathAndEndsTheOutput) {
   }
   EXPECT_THROW(out.append("1,2\n"), OutputError);
   EXPECT_THROW(out.commit(""), OutputError);
+}
+
+// Property: where no temporary can be made beside the name (a directory the
+// user may not write) and the file is written over itself, appends are held
+// until the commit: a run killed before it (here: _exit, no destructor)
+// leaves the earlier file whole, not a shorter one that looks complete. Run
+// as `nobody` in a child, since root may create files anywhere.
+TEST(OutputFile, WrittenOverItselfTheAppendsWaitForTheCommit) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root to become nobody";
+  TempDir d;
+  ::chmod(d.path.c_str(), 0755);
+  const std::string f = d.path + "/map.csv";
+  std::ofstream(f) << "earlier\n";
+  ::chmod(f.c_str(), 0666);
+  const auto as_nobody = [&f](bool commit) {
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      if (::setgroups(0, nullptr) != 0 || ::setresgid(65534, 65534, 65534) != 0 || ::setresuid(65534, 65534, 65534) != 0) {
+        ::_exit(10);
+      }
+      try {
+        OutputFile* out = new OutputFile(f, "--out");  // never deleted: a kill runs no destructor
+        out->append("x,y\n");
+        out->append("1,2\n");
+        if (slurp_file(f) != "earlier\n") ::_exit(11);
+        if (commit) out->commit("3,4\n");
+      } catch (...) {
+        ::_exit(12);
+      }
+      ::_exit(0);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  ASSERT_EQ(as_nobody(false), 0);
+  EXPECT_EQ(slurp_file(f), "earlier\n");
+  ASSERT_EQ(as_nobody(true), 0);
+  EXPECT_EQ(slurp_file(f), "x,y\n1,2\n3,4\n");
+  EXPECT_TRUE(temporaries_in(d.path).empty());
 }
 
 // Property: written in place (a FIFO), a reader gets each append when it is

@@ -49,9 +49,11 @@ class OutputFile {
 
   // Writes text after what earlier appends wrote, without making it the
   // file's content yet (a long run streams its rows instead of holding them;
-  // a temporary is still renamed only by commit). A failure throws as commit
-  // does, and the output is then done: the name is left as it was (or
-  // truncated to 0 bytes, or, written in place, partly read).
+  // a temporary is still renamed only by commit, and a file written over
+  // itself, which a kill would leave shorter but whole-looking, holds them
+  // until the commit). A failure throws as commit does, and the output is
+  // then done: the name is left as it was (or, written in place, partly
+  // read).
   void append(std::string_view text);
   // Writes all of text after the appended bytes and makes them the file's
   // content (rename, or in place). Call once. Throws OutputError naming the
@@ -73,7 +75,7 @@ class OutputFile {
   Mode mode_ = Mode::kTemporary;
   int fd_ = -1;
   bool done_ = false;
-  bool truncated_ = false;          // kTruncate: emptied before the first byte
+  std::string held_;                // kTruncate: the appends, written by commit
   unsigned long long written_ = 0;  // bytes written so far (for messages)
 };
 
