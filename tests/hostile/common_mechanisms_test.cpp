@@ -2,8 +2,8 @@
 // strict decimal numbers, the strict YAML loader, the bounded reader and the
 // streamed output file.
 #include <fcntl.h>
-#include <poll.h>
 #include <grp.h>
+#include <poll.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "scratch_files.hpp"
 #include "stiffrt/common/bounded_file.hpp"
 #include "stiffrt/common/output_file.hpp"
 #include "stiffrt/common/strict_number.hpp"
@@ -160,17 +161,14 @@ TEST(BoundedFile, CapIsExactAndNonRegularFilesAreNamed) {
   EXPECT_EQ(regular_file_problem(fifo), "is a FIFO (named pipe)");
 }
 
-std::string slurp_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
+using stiffrt::test_support::slurp;
 
 // The temporaries (".NAME.tmp.PID.N") in dir, with what they hold.
 std::vector<std::string> temporaries_in(const std::string& dir) {
   std::vector<std::string> held;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name.starts_with(".") && name.find(".tmp.") != std::string::npos) held.push_back(slurp_file(e.path()));
+    if (name.starts_with(".") && name.find(".tmp.") != std::string::npos) held.push_back(slurp(e.path()));
   }
   return held;
 }
@@ -186,11 +184,11 @@ TEST(OutputFile, AppendsStreamToTheTemporaryAndOnlyCommitReplacesTheName) {
     OutputFile out(f, "--out");
     out.append("x,y\n");
     out.append("1,2\n");
-    EXPECT_EQ(slurp_file(f), "earlier\n");
+    EXPECT_EQ(slurp(f), "earlier\n");
     EXPECT_EQ(temporaries_in(d.path), std::vector<std::string>{"x,y\n1,2\n"});
     out.commit("3,4\n");
   }
-  EXPECT_EQ(slurp_file(f), "x,y\n1,2\n3,4\n");
+  EXPECT_EQ(slurp(f), "x,y\n1,2\n3,4\n");
   EXPECT_TRUE(temporaries_in(d.path).empty());
 }
 
@@ -204,7 +202,7 @@ TEST(OutputFile, UncommittedAppendsLeaveTheNameAsItWas) {
     OutputFile out(f, "--out");
     out.append(std::string(100000, 'r'));
   }
-  EXPECT_EQ(slurp_file(f), "earlier\n");
+  EXPECT_EQ(slurp(f), "earlier\n");
   EXPECT_TRUE(temporaries_in(d.path).empty());
   const std::string fresh = d.path + "/new.csv";
   { OutputFile(fresh, "--out").append("x\n"); }
@@ -249,7 +247,7 @@ TEST(OutputFile, WrittenOverItselfTheAppendsWaitForTheCommit) {
         OutputFile* out = new OutputFile(f, "--out");  // never deleted: a kill runs no destructor
         out->append("x,y\n");
         out->append("1,2\n");
-        if (slurp_file(f) != "earlier\n") ::_exit(11);
+        if (slurp(f) != "earlier\n") ::_exit(11);
         if (commit) out->commit("3,4\n");
       } catch (...) {
         ::_exit(12);
@@ -261,9 +259,9 @@ TEST(OutputFile, WrittenOverItselfTheAppendsWaitForTheCommit) {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   };
   ASSERT_EQ(as_nobody(false), 0);
-  EXPECT_EQ(slurp_file(f), "earlier\n");
+  EXPECT_EQ(slurp(f), "earlier\n");
   ASSERT_EQ(as_nobody(true), 0);
-  EXPECT_EQ(slurp_file(f), "x,y\n1,2\n3,4\n");
+  EXPECT_EQ(slurp(f), "x,y\n1,2\n3,4\n");
   EXPECT_TRUE(temporaries_in(d.path).empty());
 }
 
